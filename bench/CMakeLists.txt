@@ -1,0 +1,6 @@
+file(GLOB RAGMOP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(RAGMOP_BENCH_SOURCES)
+  add_executable(ragmop_bench ${RAGMOP_BENCH_SOURCES})
+  target_link_libraries(ragmop_bench PRIVATE ragmop_core benchmark::benchmark)
+  target_compile_definitions(ragmop_bench PRIVATE RAGMOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,38 @@
+// summary.json of a single simulated trajectory (`ragmop simulate`), with the key set of
+// interfaces.md. The optimizer's summary fills "payoff", "constraints" and "weights";
+// for a simulation they are present and null, so that scripts see the same keys.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ragmop/trajectory/record.hpp"
+
+namespace ragmop {
+
+struct SummaryParameter {
+    std::string name;        // KDB name as the manual spells it, e.g. "TAUT(5)"
+    double value = 0.0;      // in `unit`
+    std::string unit;        // e.g. "s", "deg", "kg"
+    bool optimized = false;
+};
+
+// What the flight record does not carry.
+struct SummaryContext {
+    std::string case_name;   // goes into "message" (the key set has no case key)
+    double wall_time_s = 0.0;
+    std::vector<SummaryParameter> parameters;
+    // Earth of the case, for the two-body orbit at injection. Defaults: the manual's
+    // CMUE and RE defaults (§3.2.5.2, Table 9-9); pass the case's EarthSettings.
+    double mu_m3_s2 = 3.986032e14;
+    double equatorial_radius_m = 6378165.0;
+};
+
+// status "simulated" when the flight completed, else "trajectory_failed" with the
+// reason in "message". "liftoff" is null without points; "injection" is null unless
+// the flight completed (there was no injection). Non-finite numbers become null.
+nlohmann::json simulation_summary(const FlightResult& result, const SummaryContext& context);
+
+}  // namespace ragmop

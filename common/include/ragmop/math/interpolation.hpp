@@ -1,0 +1,72 @@
+// Table interpolation of manual Appendix B.
+//
+// LinearTable is AMULG: piecewise-linear, linear extrapolation from the end intervals
+// (below x1 the first interval is extended, above xn the last). Used for base force vs
+// altitude, winds vs altitude and c.g. vs expended mass.
+//
+// SplineTable is SPLINE/SPLIN2: a local cubic on [x_m, x_m+1] whose end slopes are the
+// averages of the adjacent chord slopes, c_m = (s_{m-1} + s_m)/2 (first derivative is
+// continuous across data points). At the table ends the missing chord slope is
+// reflected: s_0 = 2 s_1 - s_2 and s_n = 2 s_{n-1} - s_{n-2} (Appendix B, "m = 1" and
+// "m = n-1" rules). Outside the table the end cubic is extended (extrapolation), as
+// the manual's routine does. With two points it reduces to linear interpolation.
+//
+// Both are immutable after construction and thread-safe: the manual's "last interval"
+// cache is the caller's Cursor, so concurrent trajectories never share state.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace ragmop {
+
+// Remembers the last interval used, so lookups along a trajectory are O(1) amortised.
+struct Cursor {
+    std::size_t index = 0;
+};
+
+struct ValueSlope {
+    double value = 0.0;
+    double slope = 0.0;  // dy/dx
+};
+
+class LinearTable {
+public:
+    LinearTable() = default;
+    // x strictly increasing, same length as y, at least one point (one point = constant).
+    LinearTable(std::vector<double> x, std::vector<double> y);
+    double operator()(double x, Cursor& cursor) const;
+    ValueSlope evaluate(double x, Cursor& cursor) const;
+    bool empty() const { return x_.empty(); }
+    const std::vector<double>& x() const { return x_; }
+    const std::vector<double>& y() const { return y_; }
+
+private:
+    std::vector<double> x_, y_;
+};
+
+// Several dependent variables over one abscissa (e.g. all aero coefficients vs Mach),
+// so the interval search is done once per lookup.
+class SplineTable {
+public:
+    SplineTable() = default;
+    // x strictly increasing; every column has x.size() entries; at least 2 points.
+    SplineTable(std::vector<double> x, std::vector<std::vector<double>> columns);
+    std::size_t columns() const { return cols_.size(); }
+    // Writes value (and slope, if slopes != nullptr) of every column at x.
+    void evaluate(double x, Cursor& cursor, double* values, double* slopes = nullptr) const;
+    ValueSlope evaluate(double x, std::size_t column, Cursor& cursor) const;
+    bool empty() const { return x_.empty(); }
+    const std::vector<double>& x() const { return x_; }
+
+private:
+    std::size_t locate(double x, Cursor& cursor) const;
+    std::vector<double> x_;
+    std::vector<std::vector<double>> cols_;
+    // Per interval and column: cubic coefficients in R = (x - x_m)/(x_{m+1} - x_m),
+    // y = y_m + ((a R + b) R + c) dx  (precomputed, Appendix B stores them too).
+    struct Coeff { double a, b, c; };
+    std::vector<std::vector<Coeff>> coeff_;  // [column][interval]
+};
+
+}  // namespace ragmop

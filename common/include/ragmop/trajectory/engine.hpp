@@ -1,0 +1,48 @@
+// The trajectory engine: integrates the equations of motion of manual §3.2 in the launch
+// plumbline inertial frame from lift-off (or a jump start) through every thrust event
+// to injection (AFORUN/ATHREV/ADER1/ADER of §6.3).
+//
+// Discontinuities (thrust-event changes, jettisons, end of vertical rise, start of
+// continuous g-limit throttling) and print triggers (10 km, 14 km, Mach 1, max q) are
+// event functions located by CVODE rootfinding or known-time stop times; after every
+// discontinuity the integrator is re-initialised, so it never steps across one (§3.4).
+// Adams (variable order and step, the DESOLV Adams-Moulton equivalent) is the default;
+// fixed-step RK4 is KIND = 2, with the same event functions located by secant iteration.
+//
+// A TrajectoryEngine owns its integrator memory and is reused across flights; one per
+// thread. The Vehicle is shared read-only. Nothing in a flight depends on wall-clock
+// time or on other threads, so the same inputs give bit-identical results.
+#pragma once
+
+#include <memory>
+
+#include "ragmop/trajectory/record.hpp"
+#include "ragmop/vehicle/vehicle.hpp"
+
+namespace ragmop {
+
+struct FlightOptions {
+    bool record_prints = true;   // periodic print points (PRINT interval)
+    bool record_events = true;   // event points (captions)
+};
+
+class TrajectoryEngine {
+public:
+    TrajectoryEngine();
+    ~TrajectoryEngine();
+    TrajectoryEngine(const TrajectoryEngine&) = delete;
+    TrajectoryEngine& operator=(const TrajectoryEngine&) = delete;
+
+    FlightResult fly(const Vehicle& vehicle, const FlightParameters& parameters,
+                     const FlightOptions& options = {});
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Convenience: one flight with a temporary engine.
+FlightResult fly(const Vehicle& vehicle, const FlightParameters& parameters,
+                 const FlightOptions& options = {});
+
+}  // namespace ragmop

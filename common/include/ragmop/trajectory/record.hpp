@@ -1,0 +1,136 @@
+// What a flown trajectory reports: one TrajectoryPoint per print time and per event,
+// holding every quantity of the manual's trajectory block printout (§9.3.1, lines 1-11),
+// in SI units and radians. Conversion to the manual's print units (lb, ft, n mi, deg)
+// happens only in io/printout.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ragmop {
+
+enum class EventKind {
+    None,           // periodic print
+    Liftoff,        // LIFTOFF
+    Ignition,       // IGNITION (jump start)
+    BeginTilt,      // BEGIN TILT (end of vertical rise, TLIFT)
+    EndTilt,        // END TILT (TTILT)
+    ThrustEvent,    // THRUST EVENT (start of event k)
+    Altitude10km,   // 10 KMS
+    Altitude14km,   // 14 KMS
+    MachOne,        // MACH ONE
+    MaxQ,           // Q MAXIMUM
+    BeginGLimit,    // BEGIN GLIMIT
+    Separation,     // SEPARATION (staging)
+    Injection,      // INJECTION
+};
+
+const char* event_caption(EventKind kind);   // the manual's caption, "" for None
+const char* event_json_name(EventKind kind); // summary.json name, e.g. "max_q"
+
+struct TrajectoryPoint {
+    EventKind event = EventKind::None;
+    int thrust_event = 0;          // 1-based thrust event in force
+
+    // line 1
+    double time_s = 0;             // TIME, from liftoff
+    double range_m = 0;            // RANGE, surface range launch site -> subpoint
+    double range_angle_rad = 0;    // RNGAN, inertial
+    double thrust_N = 0;           // THRST
+    double mass_kg = 0;            // XMLB
+    double axial_acceleration_g = 0;  // LACC
+    // line 2: plumbline inertial state (x down-range, y up, z cross-range)
+    double position_m[3] = {0, 0, 0};
+    double velocity_m_s[3] = {0, 0, 0};
+    // line 3
+    double radius_m = 0;           // R
+    double inertial_velocity_m_s = 0;        // VSUBI
+    double inertial_flight_path_rad = 0;     // GAMI
+    double inertial_azimuth_rad = 0;         // AZI
+    double geocentric_latitude_rad = 0;      // LAT
+    double longitude_rad = 0;                // LONG (relative, east positive)
+    // line 4
+    double altitude_m = 0;         // ALT above the ellipsoid
+    double relative_velocity_m_s = 0;        // VSUBR
+    double relative_flight_path_rad = 0;     // GAMR
+    double relative_azimuth_rad = 0;         // AZR
+    double descending_node_rad = 0;          // NODS (inertial, from the launch meridian)
+    double inclination_rad = 0;              // INCL
+    // line 5
+    double geodetic_latitude_rad = 0;        // GDLAT
+    double impact_latitude_rad = 0;          // LTIMP
+    double impact_longitude_rad = 0;         // LNGMP
+    double chi_pitch_rad = 0;                // CHIP
+    double chi_yaw_rad = 0;                  // CHIY
+    double chi_roll_rad = 0;                 // CHIR
+    // line 6
+    double mach = 0;
+    double alpha_rad = 0;
+    double beta_rad = 0;
+    double pitch_gimbal_rad = 0;   // DELPC
+    double yaw_gimbal_rad = 0;     // DELYC
+    double roll_gimbal_rad = 0;    // DELRC (always 0)
+    // line 7
+    double dynamic_pressure_Pa = 0;          // Q
+    double q_alpha_Pa_rad = 0;               // QALPH
+    double q_beta_Pa_rad = 0;                // QBETA
+    double pitch_moment_Nm = 0;              // PIT M (residual)
+    double yaw_moment_Nm = 0;                // YAW M
+    double roll_moment_Nm = 0;               // ROL M
+    // line 8
+    double axial_force_N = 0;                // FAA
+    double side_force_N = 0;                 // FAS
+    double normal_force_N = 0;               // FAN
+    double liquid_mass_flow_kg_s = 0;        // WDOT
+    double liquid_thrust_N = 0;              // TORB
+    double liquid_mass_expended_kg = 0;      // DWORB
+    // line 9
+    double q_cn_Pa = 0;                      // QCN
+    double wind_speed_m_s = 0;               // VWIND
+    double wind_azimuth_rad = 0;             // AZW
+    double liquid_isp_s = 0;                 // ISP
+    double srm_thrust_N = 0;                 // TSRM
+    double srm_mass_expended_kg = 0;         // DWSRM
+    // line 10-11: velocity losses of Appendix F
+    double characteristic_velocity_m_s = 0;  // CH VL = ideal - back pressure - gimbal
+    double turning_loss_m_s = 0;             // TN L
+    double gravity_loss_m_s = 0;             // GV L
+    double aero_loss_m_s = 0;                // DR L
+    double back_pressure_loss_m_s = 0;       // BKP L
+    double gimbal_loss_m_s = 0;              // GIM L
+    double ideal_velocity_m_s = 0;           // ID VL
+    double zero_moment_gimbal_rad = 0;       // GIMAN
+};
+
+enum class FlightStatus {
+    Completed,          // all thrust events flown, injection reached
+    NoLiftoff,          // thrust-to-weight below one on the pad
+    Crashed,            // altitude fell below the ground
+    StepLimit,          // integrator step budget exhausted
+    TimeLimit,          // max_flight_time_s exceeded
+    IntegratorFailure,  // CVODE error (message says which)
+    InvalidState,       // NaN/Inf in the state or a model evaluation
+};
+
+const char* flight_status_name(FlightStatus status);  // "completed", "no_liftoff", ...
+
+struct FlightCounters {
+    long rhs_evaluations = 0;
+    long steps = 0;
+    long restarts = 0;       // integrator re-initialisations at discontinuities
+};
+
+struct FlightResult {
+    FlightStatus status = FlightStatus::Completed;
+    std::string message;                // why it ended, for a person
+    std::vector<TrajectoryPoint> points;  // print times and events, in time order
+    TrajectoryPoint final_point;          // injection (or the last state reached)
+    FlightCounters counters;
+    double max_dynamic_pressure_Pa = 0;
+    double max_q_alpha_Pa_rad = 0;
+    double max_q_beta_Pa_rad = 0;
+    double max_axial_acceleration_g = 0;
+    bool ok() const { return status == FlightStatus::Completed; }
+};
+
+}  // namespace ragmop

@@ -1,0 +1,185 @@
+// Case settings: the plain-data description of one RAGMOP case, in SI units.
+//
+// This is the layer between the case JSON (io/case_json) and the physical models
+// (settings -> factory -> model, as in tudat). Nothing here parses, logs or computes;
+// every field carries its unit in its name, angles are radians unless the name says
+// otherwise. The presets of manual Section IX (Tables 9-9..9-11) are the defaults
+// written in configs/schema/case.schema.json; the loader fills every field.
+//
+// Input body axes follow manual §9.1.3.1 / Figure 9-2 (Apollo standard): x along the
+// longitudinal axis (forward), y out of the right wing, z "down" (downrange at the pad).
+// The engine works in the x'y'z' axes of §3.2.2.4 (x' down = input z, y' longitudinal =
+// input x, z' right wing = input y); the conversion happens in the vehicle factory.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ragmop {
+
+struct EarthSettings {
+    bool oblate = true;                          // JORB = 0 (oblate) / 1 (spherical)
+    double equatorial_radius_m = 6378165.0;      // RE
+    double flattening = 1.0 / 298.3;             // FLAT, Fischer ellipsoid
+    double mu_m3_s2 = 3.986032e14;               // CMUE
+    double cj = 1.62345e-3;                      // CJ   (§3.2.5.2)
+    double h = -0.575e-5;                        // H
+    double dj = 0.7875e-5;                       // DJ
+    double rotation_rate_rad_s = 7.2921158e-5;   // OMEGA; 0 = non-rotating earth
+    double g0_m_s2 = 9.80665;                    // GZERO
+};
+
+struct LaunchSettings {
+    double geodetic_latitude_rad = 0.0;   // ALAT
+    double longitude_east_rad = 0.0;      // -ALONG (the manual's ALONG is positive west)
+    double altitude_m = 0.0;              // ALTLS, above the ellipsoid
+    double azimuth_rad = 0.0;             // AZ (parameter KDB 12)
+    double liftoff_mass_kg = 0.0;         // W01 (parameter KDB 11)
+    double time_s = 0.0;                  // TZERO
+};
+
+// A table sampled at strictly increasing abscissae.
+struct AtmosphereTable {
+    std::vector<double> altitude_m;
+    std::vector<double> pressure_Pa;
+    std::vector<double> density_kg_m3;
+    std::vector<double> speed_of_sound_m_s;
+};
+
+struct AtmosphereSettings {
+    std::string model = "us1962";   // "us1962" (built in) or "table"
+    AtmosphereTable table;          // used when model == "table"
+    double sea_level_pressure_Pa = 101325.0;  // P_SL in the SRM thrust law (§3.2.3.2)
+};
+
+struct WindSettings {  // NWIND, ALTTBL, WTBL, AZWTBL; linear interpolation (AMULG)
+    std::vector<double> altitude_m;
+    std::vector<double> speed_m_s;
+    std::vector<double> azimuth_rad;  // direction toward which the wind blows, + CW from north
+};
+
+// Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B).
+// Slopes are per radian here (the JSON carries the manual's per-degree values).
+struct AeroTable {
+    std::vector<double> mach;
+    std::vector<double> ca0, ca_alpha_per_rad, cn0, cn_alpha_per_rad, cy_beta_per_rad;
+    std::vector<double> cm0, cm_alpha_per_rad, cl_beta_per_rad, cn_beta_per_rad;
+    std::vector<double> alpha_schedule_rad;  // TALFP (FACT = 3); empty if unused
+    bool empty() const { return mach.empty(); }
+};
+
+struct Point3 {  // input body axes (Figure 9-2), metres
+    double x_m = 0.0, y_m = 0.0, z_m = 0.0;
+};
+
+struct AttitudeTable {  // one χ polynomial: order and its fitting points
+    int order = 0;                   // KP / KY (0 = constant)
+    std::vector<double> time_s;      // TTBL (from TLIFT) or TOBL (from staging)
+    std::vector<double> angle_rad;   // CPTBL / CYTBL / CPOTBL / CYOTBL
+};
+
+struct StageSettings {
+    std::string name;
+    AeroTable aero;
+    double reference_length_m = 0.0;          // XLEN
+    Point3 aero_reference_point;              // XREF, ZREF (y = 0)
+    std::vector<double> base_force_altitude_m;  // ALTBAS
+    std::vector<double> base_force_N;           // BAXIAL (linear, AMULG)
+    std::vector<double> cg_delta_mass_kg;       // TBDWT: mass expended since stage start
+    std::vector<double> cg_x_m, cg_z_m;         // TXCG, TZCG (linear, AMULG)
+    std::vector<Point3> engine_positions;       // XGP/YGP/ZGP, liquid engines
+    AttitudeTable pitch;                        // χp
+    AttitudeTable yaw;                          // χy
+};
+
+struct SrmSettings {  // present when any thrust event has JTHR = 1
+    double exit_area_m2 = 0.0;                 // SRMAE, per motor
+    double propellant_mass_kg = 0.0;           // SRMPRP
+    std::vector<double> time_s;                // SRMTTB, from liftoff
+    std::vector<double> thrust_sl_N;           // SRMFTB, per motor, sea level
+    std::vector<double> mass_overboard_kg;     // SRDWTB, all motors together
+    std::vector<Point3> gimbal_positions;      // SRXGP/SRYGP/SRZGP
+    Point3 aim_point;                          // SRXCGF, SRZCGF (MOMBAL = 1)
+};
+
+enum class EventEnd { Time, Fuel };                 // |MSWCH| 0-3 time, 4-7 fuel
+enum class GLimitMode { Continuous, Discrete };     // sign of MSWCH
+
+struct ThrustEventSettings {
+    int stage = 1;                          // 1-based stage index
+    double duration_s = 0.0;                // TAUT (parameters KDB 1-10)
+    int liquid_engines = 0;                 // TNE(1,i)
+    int srm_engines = 0;                    // TNE(2,i)
+    bool use_srm = false;                   // JTHR
+    double thrust_vac_per_engine_N = 0.0;   // FLBS
+    double exit_area_per_engine_m2 = 0.0;   // AE
+    double mass_flow_per_engine_kg_s = 0.0; // WDOT
+    double throttle_isp_s = 0.0;            // CISP (continuous throttling); 0 = Isp of FLBS/WDOT
+    double fuel_kg = 0.0;                   // FUELIQ (first event of a liquid burn)
+    EventEnd end_on = EventEnd::Fuel;       // MSWCH preset 4
+    std::optional<double> g_limit_g;        // GLIM; set = g-limit trigger on
+    GLimitMode g_limit_mode = GLimitMode::Continuous;
+    bool relative_velocity_cutoff = false;  // VSUBR trigger (issue: VRCUT)
+    double jettison_mass_kg = 0.0;          // WTJET, dropped at the end of the event
+    double print_interval_s = 10.0;         // PRINT
+    double step_s = 8.0;                    // STEP (fixed-step RK4)
+    double reference_area_m2 = 0.0;         // S
+    int coordinated_turn = 0;               // NCORD: 0, +1, -1 (physics in a later issue)
+};
+
+enum class AlphaMode { Optimized, ZeroNormalForce, ZeroAlpha, MachSchedule };  // FACT -1,1,2,3
+
+struct ControlSettings {
+    double vertical_rise_end_s = 8.0;       // TLIFT, from TZERO
+    std::optional<double> tilt_end_s;       // TTILT (alpha control after it)
+    bool discontinuous_pitch_at_staging = false;  // KDB(19)=1 semantics of §9.1.3.5
+    AlphaMode alpha_mode = AlphaMode::Optimized;
+    double q_alpha_limit_Pa_rad = 1e300;    // QALPM
+    double q_beta_limit_Pa_rad = 1e300;     // QBETAM
+    int moment_balance = 0;                 // MOMBAL 0-3
+};
+
+struct JumpStartSettings {   // JUMP > 1 with VIV
+    int thrust_event = 1;    // 1-based event at which the trajectory starts
+    double time_s = 0.0;
+    double position_m[3] = {0, 0, 0};    // plumbline inertial frame
+    double velocity_m_s[3] = {0, 0, 0};
+    double mass_kg = 0.0;
+    double liquid_fuel_kg = 0.0;          // remaining in the current liquid burn
+    double ideal_velocity_m_s = 0.0;      // VIV(8)
+    double back_pressure_loss_m_s = 0.0;  // VIV(9)
+    double gimbal_loss_m_s = 0.0;         // VIV(10)
+};
+
+enum class IntegratorKind { Adams, RungeKutta4 };  // KIND 1 / 2
+
+struct IntegratorSettings {
+    IntegratorKind kind = IntegratorKind::Adams;
+    // Tight enough that finite-difference influence coefficients are smooth and the
+    // rocket equation holds to 1e-9 (tests/unit/test_engine.cpp).
+    double relative_tolerance = 1e-11;
+    double absolute_tolerance_position_m = 1e-5;
+    double absolute_tolerance_velocity_m_s = 1e-9;   // velocities and the Appendix F losses
+    double absolute_tolerance_mass_kg = 1e-6;
+    long max_steps = 200000;           // per trajectory; exceeded -> typed failure
+    double max_flight_time_s = 20000;  // trajectory time limit -> typed failure
+};
+
+struct CaseSettings {
+    std::string name;
+    std::string description;
+    EarthSettings earth;
+    LaunchSettings launch;
+    AtmosphereSettings atmosphere;
+    WindSettings wind;
+    std::vector<StageSettings> stages;
+    std::optional<SrmSettings> srm;
+    std::vector<ThrustEventSettings> events;
+    bool parallel_burn = false;         // NPARBN
+    ControlSettings control;
+    std::optional<JumpStartSettings> jump_start;
+    IntegratorSettings integrator;
+};
+
+}  // namespace ragmop

@@ -1,0 +1,88 @@
+// The built vehicle: every model a trajectory needs, constructed once from the case
+// settings (settings -> factory -> model) and then shared read-only by any number of
+// concurrent trajectories. Flying it for a FlightParameters vector does no parsing and
+// no table building.
+//
+// FlightParameters are the numbers the optimizer varies (manual Table 9-2, KDB): thrust
+// event durations, liftoff mass, launch azimuth and the χ table points of each stage.
+// The nominal vector comes from the case; a perturbed copy is one optimizer job.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ragmop/math/interpolation.hpp"
+#include "ragmop/models/atmosphere.hpp"
+#include "ragmop/models/earth.hpp"
+#include "ragmop/vehicle/case_settings.hpp"
+
+namespace ragmop {
+
+struct FlightParameters {
+    std::vector<double> duration_s;            // per thrust event (TAUT)
+    double liftoff_mass_kg = 0.0;              // W01
+    double azimuth_rad = 0.0;                  // AZ
+    std::vector<std::vector<double>> pitch_rad;  // per stage: χp table angles
+    std::vector<std::vector<double>> yaw_rad;    // per stage: χy table angles
+};
+
+// Aerodynamic coefficient columns, in the order the spline table stores them.
+enum AeroColumn : std::size_t {
+    kCA0, kCAalpha, kCN0, kCNalpha, kCYbeta, kCM0, kCMalpha, kCLbeta, kCNbeta, kAlphaSchedule,
+    kAeroColumns
+};
+
+struct StageModel {
+    const StageSettings* settings = nullptr;
+    bool has_aero = false;
+    SplineTable aero;              // columns AeroColumn vs Mach
+    bool has_alpha_schedule = false;
+    LinearTable base_force;        // N vs altitude (empty = none)
+    LinearTable cg_x, cg_z;        // input-axis c.g. vs mass expended in the stage
+};
+
+struct SrmModel {
+    const SrmSettings* settings = nullptr;
+    SplineTable thrust_and_overboard;  // columns: thrust_sl_N per motor, mass overboard (SPLIN2)
+    double end_time_s = 0.0;           // last table time; thrust zero after it
+};
+
+class Vehicle {
+public:
+    explicit Vehicle(CaseSettings settings);
+
+    const CaseSettings& settings() const { return s_; }
+    const Earth& earth() const { return earth_; }
+    const Atmosphere& atmosphere() const { return atmosphere_; }
+    const std::vector<StageModel>& stages() const { return stages_; }
+    const std::optional<SrmModel>& srm() const { return srm_; }
+    bool has_wind() const { return !wind_speed_.empty(); }
+    const LinearTable& wind_speed() const { return wind_speed_; }
+    const LinearTable& wind_azimuth() const { return wind_azimuth_; }
+
+    // The case's own parameter values (the nominal guess).
+    FlightParameters nominal_parameters() const;
+
+    // Options the case sets that this build does not model yet (said, never ignored
+    // silently); empty when everything in the case is flown as specified.
+    const std::vector<std::string>& warnings() const { return warnings_; }
+
+private:
+    CaseSettings s_;
+    Earth earth_;
+    Atmosphere atmosphere_;
+    std::vector<StageModel> stages_;
+    std::optional<SrmModel> srm_;
+    LinearTable wind_speed_, wind_azimuth_;
+    std::vector<std::string> warnings_;
+};
+
+// Polynomial through (t_i, y_i), i = 0..order (subroutine FIND); coefficients in
+// ascending powers of t. Throws std::invalid_argument if the points are degenerate.
+std::vector<double> fit_polynomial(const std::vector<double>& t, const std::vector<double>& y,
+                                   int order);
+double eval_polynomial(const std::vector<double>& coeff, double t);
+
+}  // namespace ragmop

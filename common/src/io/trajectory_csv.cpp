@@ -1,0 +1,137 @@
+#include "ragmop/io/trajectory_csv.hpp"
+
+#include <fstream>
+#include <iterator>
+#include <ostream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "ragmop/core/units.hpp"
+
+namespace ragmop {
+namespace {
+
+using P = const TrajectoryPoint&;
+constexpr double deg(double rad) { return units::to_deg(rad); }
+
+struct Column {
+    const char* name;
+    double (*value)(const TrajectoryPoint&);
+};
+
+// After time_s, event and thrust_event; the order of the block printout, lines 1-11.
+constexpr Column numeric_columns[] = {
+    // line 1 (time_s is written first, separately)
+    {"range_m", [](P p) { return p.range_m; }},
+    {"range_angle_deg", [](P p) { return deg(p.range_angle_rad); }},
+    {"thrust_N", [](P p) { return p.thrust_N; }},
+    {"mass_kg", [](P p) { return p.mass_kg; }},
+    {"axial_acceleration_g", [](P p) { return p.axial_acceleration_g; }},
+    // line 2: plumbline inertial frame
+    {"x_m", [](P p) { return p.position_m[0]; }},
+    {"y_m", [](P p) { return p.position_m[1]; }},
+    {"z_m", [](P p) { return p.position_m[2]; }},
+    {"vx_m_s", [](P p) { return p.velocity_m_s[0]; }},
+    {"vy_m_s", [](P p) { return p.velocity_m_s[1]; }},
+    {"vz_m_s", [](P p) { return p.velocity_m_s[2]; }},
+    // line 3
+    {"radius_m", [](P p) { return p.radius_m; }},
+    {"inertial_velocity_m_s", [](P p) { return p.inertial_velocity_m_s; }},
+    {"inertial_flight_path_angle_deg", [](P p) { return deg(p.inertial_flight_path_rad); }},
+    {"inertial_azimuth_deg", [](P p) { return deg(p.inertial_azimuth_rad); }},
+    {"geocentric_latitude_deg", [](P p) { return deg(p.geocentric_latitude_rad); }},
+    {"longitude_deg", [](P p) { return deg(p.longitude_rad); }},
+    // line 4
+    {"altitude_m", [](P p) { return p.altitude_m; }},
+    {"relative_velocity_m_s", [](P p) { return p.relative_velocity_m_s; }},
+    {"relative_flight_path_angle_deg", [](P p) { return deg(p.relative_flight_path_rad); }},
+    {"relative_azimuth_deg", [](P p) { return deg(p.relative_azimuth_rad); }},
+    {"descending_node_deg", [](P p) { return deg(p.descending_node_rad); }},
+    {"inclination_deg", [](P p) { return deg(p.inclination_rad); }},
+    // line 5
+    {"geodetic_latitude_deg", [](P p) { return deg(p.geodetic_latitude_rad); }},
+    {"impact_latitude_deg", [](P p) { return deg(p.impact_latitude_rad); }},
+    {"impact_longitude_deg", [](P p) { return deg(p.impact_longitude_rad); }},
+    {"chi_pitch_deg", [](P p) { return deg(p.chi_pitch_rad); }},
+    {"chi_yaw_deg", [](P p) { return deg(p.chi_yaw_rad); }},
+    {"chi_roll_deg", [](P p) { return deg(p.chi_roll_rad); }},
+    // line 6
+    {"mach", [](P p) { return p.mach; }},
+    {"alpha_deg", [](P p) { return deg(p.alpha_rad); }},
+    {"beta_deg", [](P p) { return deg(p.beta_rad); }},
+    {"pitch_gimbal_deg", [](P p) { return deg(p.pitch_gimbal_rad); }},
+    {"yaw_gimbal_deg", [](P p) { return deg(p.yaw_gimbal_rad); }},
+    {"roll_gimbal_deg", [](P p) { return deg(p.roll_gimbal_rad); }},
+    // line 7
+    {"dynamic_pressure_Pa", [](P p) { return p.dynamic_pressure_Pa; }},
+    {"q_alpha_Pa_deg", [](P p) { return deg(p.q_alpha_Pa_rad); }},
+    {"q_beta_Pa_deg", [](P p) { return deg(p.q_beta_Pa_rad); }},
+    {"pitch_moment_Nm", [](P p) { return p.pitch_moment_Nm; }},
+    {"yaw_moment_Nm", [](P p) { return p.yaw_moment_Nm; }},
+    {"roll_moment_Nm", [](P p) { return p.roll_moment_Nm; }},
+    // line 8
+    {"axial_force_N", [](P p) { return p.axial_force_N; }},
+    {"side_force_N", [](P p) { return p.side_force_N; }},
+    {"normal_force_N", [](P p) { return p.normal_force_N; }},
+    {"liquid_mass_flow_kg_s", [](P p) { return p.liquid_mass_flow_kg_s; }},
+    {"liquid_thrust_N", [](P p) { return p.liquid_thrust_N; }},
+    {"liquid_mass_expended_kg", [](P p) { return p.liquid_mass_expended_kg; }},
+    // line 9
+    {"q_cn_Pa", [](P p) { return p.q_cn_Pa; }},
+    {"wind_speed_m_s", [](P p) { return p.wind_speed_m_s; }},
+    {"wind_azimuth_deg", [](P p) { return deg(p.wind_azimuth_rad); }},
+    {"liquid_isp_s", [](P p) { return p.liquid_isp_s; }},
+    {"srm_thrust_N", [](P p) { return p.srm_thrust_N; }},
+    {"srm_mass_expended_kg", [](P p) { return p.srm_mass_expended_kg; }},
+    // lines 10-11: Appendix F velocity losses
+    {"characteristic_velocity_m_s", [](P p) { return p.characteristic_velocity_m_s; }},
+    {"turning_loss_m_s", [](P p) { return p.turning_loss_m_s; }},
+    {"gravity_loss_m_s", [](P p) { return p.gravity_loss_m_s; }},
+    {"aero_loss_m_s", [](P p) { return p.aero_loss_m_s; }},
+    {"back_pressure_loss_m_s", [](P p) { return p.back_pressure_loss_m_s; }},
+    {"gimbal_loss_m_s", [](P p) { return p.gimbal_loss_m_s; }},
+    {"ideal_velocity_m_s", [](P p) { return p.ideal_velocity_m_s; }},
+    {"zero_moment_gimbal_deg", [](P p) { return deg(p.zero_moment_gimbal_rad); }},
+};
+
+}  // namespace
+
+const std::vector<std::string>& trajectory_csv_columns() {
+    static const std::vector<std::string> columns = [] {
+        std::vector<std::string> c{"time_s", "event", "thrust_event"};
+        for (const Column& col : numeric_columns) c.emplace_back(col.name);
+        return c;
+    }();
+    return columns;
+}
+
+void write_trajectory_csv(std::ostream& out, const std::vector<TrajectoryPoint>& points) {
+    fmt::memory_buffer buf;
+    auto it = std::back_inserter(buf);
+    const auto& header = trajectory_csv_columns();
+    for (std::size_t i = 0; i < header.size(); ++i)
+        fmt::format_to(it, "{}{}", i == 0 ? "" : ",", header[i]);
+    buf.push_back('\n');
+    for (const TrajectoryPoint& p : points) {
+        // Event names contain no comma or quote, so no quoting is needed.
+        fmt::format_to(it, "{:.17g},{},{}", p.time_s, event_json_name(p.event), p.thrust_event);
+        for (const Column& col : numeric_columns) fmt::format_to(it, ",{:.17g}", col.value(p));
+        buf.push_back('\n');
+    }
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+}
+
+void write_trajectory_csv(std::ostream& out, const FlightResult& result) {
+    write_trajectory_csv(out, result.points);
+}
+
+void write_trajectory_csv_file(const std::filesystem::path& path, const FlightResult& result) {
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot open " + path.string() + " for writing");
+    write_trajectory_csv(file, result);
+    file.flush();
+    if (!file) throw std::runtime_error("writing " + path.string() + " failed");
+}
+
+}  // namespace ragmop

@@ -1,0 +1,151 @@
+#include "ragmop/math/interpolation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace ragmop {
+namespace {
+
+[[noreturn]] void fail(const std::string& table, const std::string& what) {
+    throw std::invalid_argument(table + ": " + what);
+}
+
+std::string number(double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+void check_abscissae(const std::vector<double>& x, std::size_t min_points, const std::string& table) {
+    if (x.size() < min_points) {
+        fail(table, x.empty() ? "table is empty"
+                              : "needs at least " + std::to_string(min_points) + " points, got " +
+                                    std::to_string(x.size()));
+    }
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        if (!std::isfinite(x[i])) fail(table, "x[" + std::to_string(i) + "] is not finite");
+        if (i > 0 && !(x[i] > x[i - 1])) {
+            fail(table, "x must be strictly increasing, but x[" + std::to_string(i - 1) + "] = " +
+                            number(x[i - 1]) + " and x[" + std::to_string(i) + "] = " + number(x[i]));
+        }
+    }
+}
+
+void check_ordinates(const std::vector<double>& y, std::size_t n, const std::string& table) {
+    if (y.size() != n) {
+        fail(table, "has " + std::to_string(n) + " x values but " + std::to_string(y.size()) + " y values");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(y[i])) fail(table, "y[" + std::to_string(i) + "] is not finite");
+    }
+}
+
+// Interval m with x_m <= xq < x_{m+1}, clamped to the end intervals so that values
+// outside the table extrapolate. Walks from the cursor (one or two steps along a
+// trajectory); a distant jump falls back to bisection, which finds the same interval.
+std::size_t find_interval(const std::vector<double>& x, double xq, Cursor& cursor) {
+    constexpr std::size_t kMaxWalk = 4;
+    const std::size_t last = x.size() - 2;
+    std::size_t m = std::min(cursor.index, last);
+    std::size_t steps = 0;
+    if (xq >= x[m]) {
+        while (m < last && xq >= x[m + 1] && steps < kMaxWalk) { ++m; ++steps; }
+        if (m < last && xq >= x[m + 1]) {
+            m = static_cast<std::size_t>(std::upper_bound(x.begin() + m + 1, x.end() - 1, xq) - x.begin()) - 1;
+        }
+    } else {
+        while (m > 0 && xq < x[m] && steps < kMaxWalk) { --m; ++steps; }
+        if (m > 0 && xq < x[m]) {
+            m = static_cast<std::size_t>(std::upper_bound(x.begin() + 1, x.begin() + m, xq) - x.begin()) - 1;
+        }
+    }
+    cursor.index = m;
+    return m;
+}
+
+}  // namespace
+
+LinearTable::LinearTable(std::vector<double> x, std::vector<double> y) : x_(std::move(x)), y_(std::move(y)) {
+    check_abscissae(x_, 1, "linear table");
+    check_ordinates(y_, x_.size(), "linear table");
+}
+
+ValueSlope LinearTable::evaluate(double x, Cursor& cursor) const {
+    if (x_.empty()) throw std::logic_error("linear table: evaluated before it was filled");
+    if (x_.size() == 1) return {y_[0], 0.0};
+    const std::size_t m = find_interval(x_, x, cursor);
+    const double dy = y_[m + 1] - y_[m];
+    const double dx = x_[m + 1] - x_[m];
+    const double slope = dy / dx;
+    if (x == x_[m + 1]) return {y_[m + 1], slope};
+    return {y_[m] + (x - x_[m]) / dx * dy, slope};
+}
+
+double LinearTable::operator()(double x, Cursor& cursor) const { return evaluate(x, cursor).value; }
+
+SplineTable::SplineTable(std::vector<double> x, std::vector<std::vector<double>> columns)
+    : x_(std::move(x)), cols_(std::move(columns)) {
+    check_abscissae(x_, 2, "spline table");
+    if (cols_.empty()) fail("spline table", "has no dependent columns");
+    const std::size_t n = x_.size();
+    coeff_.resize(cols_.size());
+    std::vector<double> chord(n - 1);
+    for (std::size_t k = 0; k < cols_.size(); ++k) {
+        const std::vector<double>& y = cols_[k];
+        check_ordinates(y, n, "spline table column " + std::to_string(k));
+        for (std::size_t i = 0; i + 1 < n; ++i) chord[i] = (y[i + 1] - y[i]) / (x_[i + 1] - x_[i]);
+        coeff_[k].resize(n - 1);
+        for (std::size_t m = 0; m + 1 < n; ++m) {
+            const double s = chord[m];
+            const bool first = m == 0;
+            const bool last = m + 2 == n;
+            double s_m = s;
+            double s_p = s;
+            if (!first) s_m = chord[m - 1];
+            if (!last) s_p = chord[m + 1];
+            if (first && !last) s_m = 2.0 * s - s_p;
+            if (last && !first) s_p = 2.0 * s - s_m;
+            const double c0 = 0.5 * (s + s_m);
+            const double c1 = 0.5 * (s + s_p);
+            coeff_[k][m] = {c0 + c1 - 2.0 * s, 3.0 * s - 2.0 * c0 - c1, c0};
+        }
+    }
+}
+
+std::size_t SplineTable::locate(double x, Cursor& cursor) const {
+    if (x_.empty()) throw std::logic_error("spline table: evaluated before it was filled");
+    return find_interval(x_, x, cursor);
+}
+
+void SplineTable::evaluate(double x, Cursor& cursor, double* values, double* slopes) const {
+    const std::size_t m = locate(x, cursor);
+    const double dx = x - x_[m];
+    const double r = dx / (x_[m + 1] - x_[m]);
+    const bool at_end = x == x_[m + 1];
+    for (std::size_t k = 0; k < cols_.size(); ++k) {
+        const Coeff& c = coeff_[k][m];
+        values[k] = at_end ? cols_[k][m + 1] : cols_[k][m] + ((c.a * r + c.b) * r + c.c) * dx;
+        if (slopes != nullptr) slopes[k] = (3.0 * c.a * r + 2.0 * c.b) * r + c.c;
+    }
+}
+
+ValueSlope SplineTable::evaluate(double x, std::size_t column, Cursor& cursor) const {
+    if (column >= cols_.size()) {
+        throw std::out_of_range("spline table: column " + std::to_string(column) + " of " +
+                                std::to_string(cols_.size()));
+    }
+    const std::size_t m = locate(x, cursor);
+    const double dx = x - x_[m];
+    const double r = dx / (x_[m + 1] - x_[m]);
+    const Coeff& c = coeff_[column][m];
+    const double slope = (3.0 * c.a * r + 2.0 * c.b) * r + c.c;
+    if (x == x_[m + 1]) return {cols_[column][m + 1], slope};
+    return {cols_[column][m] + ((c.a * r + c.b) * r + c.c) * dx, slope};
+}
+
+}  // namespace ragmop

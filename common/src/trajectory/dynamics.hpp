@@ -1,0 +1,108 @@
+// Right-hand side of the equations of motion (ADER1 + ADER, manual §6.3.2-6.3.3).
+// Private to the trajectory engine.
+//
+// The flight conditions (altitude, relative velocity with earth rotation and wind,
+// Mach, q, α, β) are computed once per call and shared by the force models (style:
+// tudat's flight conditions). Everything the RHS needs that changes only at events
+// (thrust event, stage, throttling, attitude polynomials, jettisoned mass) is in
+// Segment, so within a segment the RHS is smooth in (t, y).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "ragmop/models/earth.hpp"
+#include "ragmop/vehicle/vehicle.hpp"
+
+namespace ragmop::detail {
+
+// State vector layout, plumbline inertial frame.
+enum StateIndex : int {
+    kRx, kRy, kRz, kVx, kVy, kVz,
+    kLiquidUsed,                 // liquid propellant consumed since lift-off, kg
+    kIdealV, kBackPressureLoss, kGimbalLoss, kGravityLoss, kTurningLoss, kAeroLoss,  // App. F
+    kStateSize
+};
+using State = std::array<double, kStateSize>;
+
+enum class AttitudePhase { VerticalRise, Programmed };
+
+// Root (event) functions; all are registered for the whole flight, an inactive one
+// returns a constant.
+enum RootIndex : int { kRootFuel, kRootGLimit, kRootAlt10, kRootAlt14, kRootMach1, kRootMaxQ,
+                       kRootCrash, kRootCount };
+
+struct Segment {
+    int event = 0;                 // 0-based thrust event
+    int stage = 0;                 // 0-based stage
+    double event_start_s = 0.0;
+    double stage_start_s = 0.0;
+    double stage_start_mass_kg = 0.0;
+    AttitudePhase phase = AttitudePhase::VerticalRise;
+    bool throttling = false;       // continuous g-limit throttling active
+    bool has_fuel_budget = false;
+    double fuel_budget_kg = 0.0;   // propellant of the current liquid burn
+    double fuel_used_at_burn_start_kg = 0.0;
+    double jettisoned_kg = 0.0;    // Σ WTJET so far
+    bool srm_released = false;     // SRM cases jettisoned: SRM propellant all gone
+    std::vector<double> pitch_poly, yaw_poly;  // ascending powers of (t - t_ref)
+    double poly_ref_s = 0.0;       // TLIFT (stage 1) or TSTG (later stages)
+    // Vertical rise (t < TLIFT): the body axis holds the pad's local vertical, which
+    // turns with the earth in the inertial plumbline frame; pitch offset from it.
+    double vertical_pitch_offset_rad = 0.0;
+    std::array<bool, kRootCount> root_active{};
+};
+
+// Quantities derived at one (t, y): what the RHS needs, and what a print needs.
+struct Derived {
+    double t = 0;
+    Vec3 r, v;
+    double radius = 0, cos_colat = 0, sin_colat = 0;
+    double altitude_m = 0;
+    double pressure_Pa = 0, density = 0, sound_speed = 0, density_slope = 0;
+    Vec3 wind;                   // P frame
+    double wind_speed = 0, wind_azimuth = 0, wind_speed_slope = 0;
+    Vec3 v_air, v_rel;           // v_air = Ω×r + wind
+    double v_rel_norm = 0, mach = 0, q = 0;
+    double mass = 0;
+    double srm_thrust = 0, srm_thrust_vac = 0, srm_overboard = 0;
+    double liquid_thrust = 0, liquid_thrust_vac = 0, liquid_flow = 0, liquid_isp = 0;
+    double thrust = 0;
+    double chi_p = 0, chi_y = 0;
+    Mat3 dcm_PB;                 // body x'y'z' -> plumbline
+    double alpha = 0, beta = 0;
+    double ca = 0, cn = 0, cy = 0;   // total coefficients at α, β
+    double f_axial = 0, f_normal = 0, f_side = 0;  // FAA, FAN, FAS (N)
+    Vec3 force_body;             // aero + thrust, body axes
+    Vec3 thrust_body;
+    Vec3 aero_body;
+    Vec3 gravity;
+    Vec3 accel;
+    double axial_accel_g = 0;    // LACC
+    double thrust_accel_g = 0;   // T/(m g0), the quantity held at the g-limit
+    double dq_dt = 0;
+};
+
+class Dynamics {
+public:
+    Dynamics(const Vehicle& vehicle, const LaunchFrame& frame, double liftoff_mass_kg);
+
+    // Fills d; returns false if a model produced a non-finite value or the mass is gone.
+    bool evaluate(double t, const State& y, const Segment& seg, Derived& d) const;
+    void derivatives(const Derived& d, State& ydot) const;
+    void roots(const Derived& d, const State& y, const Segment& seg, double* g) const;
+
+    const Vehicle& vehicle() const { return vehicle_; }
+    const LaunchFrame& frame() const { return frame_; }
+    double launch_altitude_m() const { return launch_alt_; }
+
+private:
+    const Vehicle& vehicle_;
+    const LaunchFrame& frame_;
+    double liftoff_mass_;
+    double launch_alt_ = 0.0;
+    // Interpolation cursors: per flight (Dynamics lives in one flight), mutable caches.
+    mutable Cursor atmo_cursor_, wind_cursor_, aero_cursor_, base_cursor_, srm_cursor_;
+};
+
+}  // namespace ragmop::detail

@@ -1,0 +1,677 @@
+#include "ragmop/trajectory/engine.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "dynamics.hpp"
+#include "point.hpp"
+
+namespace ragmop {
+
+using namespace detail;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const int kRootDirections[kRootCount] = {
+    -1,  // fuel remaining falls through zero
+    +1,  // thrust acceleration rises through the g-limit
+    +1, +1,  // 10 km, 14 km on the way up
+    +1,  // Mach 1 on the way up
+    -1,  // dq/dt falls through zero: maximum q
+    -1,  // altitude falls below the pad
+};
+
+enum class StepKind { Success, Root, StopTime, Failure };
+
+struct StepOutcome {
+    StepKind kind = StepKind::Success;
+    double t = 0.0;
+    State y{};
+    std::array<int, kRootCount> roots{};  // nonzero where a root was found
+    std::string error;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// One flight: the sequencer of thrust events and triggers (AFORUN, ATHREV, ATILT).
+
+struct Flight {
+    Flight(const Vehicle& v, const FlightParameters& p, const FlightOptions& o, double initial_mass_kg)
+        : veh(v), params(p), options(o), earth(v.earth()),
+          frame(make_launch_frame(v.earth(), v.settings().launch.geodetic_latitude_rad,
+                                  v.settings().launch.altitude_m, p.azimuth_rad)),
+          dyn(v, frame, initial_mass_kg) {}
+
+    const Vehicle& veh;
+    const FlightParameters& params;
+    const FlightOptions& options;
+    const Earth& earth;
+    LaunchFrame frame;
+    Dynamics dyn;
+    Segment seg;
+    FlightResult result;
+    bool model_failure = false;
+
+    const CaseSettings& cs() const { return veh.settings(); }
+    const ThrustEventSettings& event(int k) const { return cs().events[static_cast<std::size_t>(k)]; }
+
+    bool eval(double t, const State& y, Derived& d) {
+        if (!dyn.evaluate(t, y, seg, d)) {
+            model_failure = true;
+            return false;
+        }
+        return true;
+    }
+
+    void record(double t, const State& y, EventKind kind) {
+        Derived d;
+        if (!eval(t, y, d)) return;
+        TrajectoryPoint p = make_point(dyn, d, y, seg, kind);
+        note_extremes(d);
+        if (kind == EventKind::None ? options.record_prints : options.record_events)
+            result.points.push_back(p);
+        result.final_point = p;
+    }
+
+    void note_extremes(const Derived& d) {
+        result.max_dynamic_pressure_Pa = std::max(result.max_dynamic_pressure_Pa, d.q);
+        result.max_q_alpha_Pa_rad = std::max(result.max_q_alpha_Pa_rad, std::abs(d.q * d.alpha));
+        result.max_q_beta_Pa_rad = std::max(result.max_q_beta_Pa_rad, std::abs(d.q * d.beta));
+        result.max_axial_acceleration_g = std::max(result.max_axial_acceleration_g, d.axial_accel_g);
+    }
+
+    // Polynomial of one attitude table for the current parameters (FIND). When the
+    // angle must be continuous (the start of the booster program at TLIFT, a continuous
+    // χp or any χy at staging) the first fitting point is replaced by (0, angle flown),
+    // which makes the constant term the attitude at that moment (§3.2.7).
+    std::vector<double> attitude_polynomial(const AttitudeTable& table, const std::vector<double>& angles,
+                                            bool continuous, double angle_now) const {
+        if (angles.empty()) return {continuous ? angle_now : 0.0};
+        std::vector<double> t = table.time_s;
+        std::vector<double> a = angles;
+        if (continuous) {
+            t[0] = 0.0;
+            a[0] = angle_now;
+        }
+        return fit_polynomial(t, a, table.order);
+    }
+
+    // Enters stage `stage` at time t. pitch_now/yaw_now: the attitude flown just before
+    // (ignored for the first stage, whose program starts at TLIFT).
+    void enter_stage(int stage, double t, double mass, double pitch_now, double yaw_now) {
+        seg.stage = stage;
+        seg.stage_start_s = t;
+        seg.stage_start_mass_kg = mass;
+        const StageSettings& st = cs().stages[static_cast<std::size_t>(stage)];
+        const bool first_stage = stage == 0;
+        seg.poly_ref_s = first_stage ? cs().control.vertical_rise_end_s : t;
+        const bool pitch_continuous = !first_stage && !cs().control.discontinuous_pitch_at_staging;
+        const auto s_idx = static_cast<std::size_t>(stage);
+        seg.pitch_poly = attitude_polynomial(st.pitch, params.pitch_rad[s_idx], pitch_continuous, pitch_now);
+        seg.yaw_poly = attitude_polynomial(st.yaw, params.yaw_rad[s_idx], !first_stage, yaw_now);
+    }
+
+    // End of the vertical rise (ATILT): the booster polynomials start from the attitude
+    // held at TLIFT.
+    void begin_programmed_attitude(double pitch_now, double yaw_now) {
+        const StageSettings& st = cs().stages[static_cast<std::size_t>(seg.stage)];
+        const auto s_idx = static_cast<std::size_t>(seg.stage);
+        seg.phase = AttitudePhase::Programmed;
+        seg.pitch_poly = attitude_polynomial(st.pitch, params.pitch_rad[s_idx], true, pitch_now);
+        seg.yaw_poly = attitude_polynomial(st.yaw, params.yaw_rad[s_idx], true, yaw_now);
+    }
+
+    // Configures seg for thrust event k starting at t (ATHREV).
+    void enter_event(int k, double t, const State& y) {
+        const ThrustEventSettings& ev = event(k);
+        seg.event = k;
+        seg.event_start_s = t;
+        seg.throttling = false;
+        const bool new_burn = ev.fuel_kg > 0.0 && (!cs().parallel_burn || k == 0);
+        if (new_burn) {
+            seg.has_fuel_budget = true;
+            seg.fuel_budget_kg = ev.fuel_kg;
+            seg.fuel_used_at_burn_start_kg = y[kLiquidUsed];
+        }
+        seg.root_active[kRootFuel] = ev.end_on == EventEnd::Fuel && seg.has_fuel_budget;
+        seg.root_active[kRootGLimit] = ev.g_limit_g.has_value();
+    }
+};
+
+// ---------------------------------------------------------------------------------------
+// Integrators. Both advance from the last (re)initialisation to a stop time, reporting
+// roots of the event functions; both are re-initialised at every discontinuity.
+
+namespace {
+
+void check_flag(int flag, const char* what) {
+    if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
+}
+
+int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* f = static_cast<Flight*>(user);
+    State s;
+    std::copy(NV_DATA_S(y), NV_DATA_S(y) + kStateSize, s.begin());
+    Derived d;
+    if (!f->eval(t, s, d)) return -1;
+    State out;
+    f->dyn.derivatives(d, out);
+    std::copy(out.begin(), out.end(), NV_DATA_S(ydot));
+    return 0;
+}
+
+int cvode_roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
+    auto* f = static_cast<Flight*>(user);
+    State s;
+    std::copy(NV_DATA_S(y), NV_DATA_S(y) + kStateSize, s.begin());
+    Derived d;
+    if (!f->eval(t, s, d)) return -1;
+    f->dyn.roots(d, s, f->seg, g);
+    return 0;
+}
+
+void cvode_silent(int, const char*, const char*, char* msg, void* user) {
+    auto* last = static_cast<std::string*>(user);
+    *last = msg;
+}
+
+}  // namespace
+
+struct TrajectoryEngine::Impl {
+    SUNContext ctx = nullptr;
+    N_Vector y = nullptr;
+    N_Vector abstol = nullptr;
+    N_Vector dky = nullptr;
+    void* cvode = nullptr;
+    SUNNonlinearSolver nls = nullptr;
+    bool initialised = false;
+    std::string last_error;
+
+    Impl() {
+        if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+        y = N_VNew_Serial(kStateSize, ctx);
+        abstol = N_VNew_Serial(kStateSize, ctx);
+        dky = N_VNew_Serial(kStateSize, ctx);
+        cvode = CVodeCreate(CV_ADAMS, ctx);
+        if (!y || !abstol || !dky || !cvode) throw std::runtime_error("CVODE allocation failed");
+        nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+    }
+    ~Impl() {
+        if (cvode) CVodeFree(&cvode);
+        if (nls) SUNNonlinSolFree(nls);
+        if (dky) N_VDestroy(dky);
+        if (abstol) N_VDestroy(abstol);
+        if (y) N_VDestroy(y);
+        if (ctx) SUNContext_Free(&ctx);
+    }
+
+    void begin(Flight& f) {
+        const IntegratorSettings& is = f.cs().integrator;
+        double* a = NV_DATA_S(abstol);
+        for (int i = 0; i < 3; ++i) a[kRx + i] = is.absolute_tolerance_position_m;
+        for (int i = 0; i < 3; ++i) a[kVx + i] = is.absolute_tolerance_velocity_m_s;
+        a[kLiquidUsed] = is.absolute_tolerance_mass_kg;
+        for (int i = kIdealV; i <= kAeroLoss; ++i) a[i] = is.absolute_tolerance_velocity_m_s;
+        if (!initialised) {
+            N_VConst(0.0, y);
+            check_flag(CVodeInit(cvode, cvode_rhs, 0.0, y), "CVodeInit");
+            check_flag(CVodeSetNonlinearSolver(cvode, nls), "CVodeSetNonlinearSolver");
+            check_flag(CVodeSetErrHandlerFn(cvode, cvode_silent, &last_error), "CVodeSetErrHandlerFn");
+            check_flag(CVodeRootInit(cvode, kRootCount, cvode_roots), "CVodeRootInit");
+            check_flag(CVodeSetNoInactiveRootWarn(cvode), "CVodeSetNoInactiveRootWarn");
+            initialised = true;
+        }
+        check_flag(CVodeSetUserData(cvode, &f), "CVodeSetUserData");
+        check_flag(CVodeSVtolerances(cvode, is.relative_tolerance, abstol), "CVodeSVtolerances");
+        check_flag(CVodeSetMaxNumSteps(cvode, 1000000), "CVodeSetMaxNumSteps");
+    }
+
+    void restart(double t, const State& s, double t_stop) {
+        std::copy(s.begin(), s.end(), NV_DATA_S(y));
+        check_flag(CVodeReInit(cvode, t, y), "CVodeReInit");
+        check_flag(CVodeRootInit(cvode, kRootCount, cvode_roots), "CVodeRootInit");
+        int dirs[kRootCount];
+        std::copy(std::begin(kRootDirections), std::end(kRootDirections), dirs);
+        check_flag(CVodeSetRootDirection(cvode, dirs), "CVodeSetRootDirection");
+        if (std::isfinite(t_stop)) check_flag(CVodeSetStopTime(cvode, t_stop), "CVodeSetStopTime");
+    }
+
+    StepOutcome step(double t_stop) {
+        StepOutcome out;
+        sunrealtype t = 0.0;
+        const int flag = CVode(cvode, t_stop, y, &t, CV_ONE_STEP);
+        out.t = t;
+        std::copy(NV_DATA_S(y), NV_DATA_S(y) + kStateSize, out.y.begin());
+        if (flag == CV_ROOT_RETURN) {
+            out.kind = StepKind::Root;
+            int info[kRootCount];
+            CVodeGetRootInfo(cvode, info);
+            std::copy(std::begin(info), std::end(info), out.roots.begin());
+        } else if (flag == CV_TSTOP_RETURN) {
+            out.kind = StepKind::StopTime;
+        } else if (flag < 0) {
+            out.kind = StepKind::Failure;
+            out.error = std::string(CVodeGetReturnFlagName(flag)) + (last_error.empty() ? "" : ": " + last_error);
+        }
+        return out;
+    }
+
+    bool interpolate(double t, State& s) {
+        if (CVodeGetDky(cvode, t, 0, dky) < 0) return false;
+        std::copy(NV_DATA_S(dky), NV_DATA_S(dky) + kStateSize, s.begin());
+        return true;
+    }
+
+    void counters(FlightCounters& c) {
+        long n = 0;
+        CVodeGetNumRhsEvals(cvode, &n);
+        c.rhs_evaluations += n;
+        CVodeGetNumSteps(cvode, &n);
+        c.steps += n;
+    }
+};
+
+namespace {
+
+// Classic fixed-step RK4 (KIND = 2) with the same event functions; a root inside a step
+// is located by secant iteration on the step length from the step's start.
+struct Rk4 {
+    Flight* f = nullptr;
+    double t = 0.0, t_stop = kInf;
+    State y{};
+    long rhs = 0, steps = 0;
+
+    bool deriv(double tt, const State& s, State& out) {
+        Derived d;
+        if (!f->eval(tt, s, d)) return false;
+        f->dyn.derivatives(d, out);
+        ++rhs;
+        return true;
+    }
+    bool advance(double t0, const State& y0, double h, State& y1) {
+        State k1, k2, k3, k4, tmp;
+        if (!deriv(t0, y0, k1)) return false;
+        for (int i = 0; i < kStateSize; ++i) tmp[i] = y0[i] + 0.5 * h * k1[i];
+        if (!deriv(t0 + 0.5 * h, tmp, k2)) return false;
+        for (int i = 0; i < kStateSize; ++i) tmp[i] = y0[i] + 0.5 * h * k2[i];
+        if (!deriv(t0 + 0.5 * h, tmp, k3)) return false;
+        for (int i = 0; i < kStateSize; ++i) tmp[i] = y0[i] + h * k3[i];
+        if (!deriv(t0 + h, tmp, k4)) return false;
+        for (int i = 0; i < kStateSize; ++i) y1[i] = y0[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        return true;
+    }
+    bool roots_at(double tt, const State& s, double* g) {
+        Derived d;
+        if (!f->eval(tt, s, d)) return false;
+        f->dyn.roots(d, s, f->seg, g);
+        return true;
+    }
+
+    StepOutcome step(double h_max, double t_print) {
+        StepOutcome out;
+        double h = std::min({h_max, t_stop - t, t_print - t});
+        if (h <= 0) h = std::min(h_max, t_stop - t);
+        State y1;
+        double g0[kRootCount], g1[kRootCount];
+        if (!roots_at(t, y, g0) || !advance(t, y, h, y1) || !roots_at(t + h, y1, g1)) {
+            out.kind = StepKind::Failure;
+            out.error = "model evaluation failed";
+            return out;
+        }
+        ++steps;
+        int hit = -1;
+        double h_hit = h;
+        for (int i = 0; i < kRootCount; ++i) {
+            const bool crossed = kRootDirections[i] > 0 ? (g0[i] < 0 && g1[i] >= 0) : (g0[i] > 0 && g1[i] <= 0);
+            if (!crossed) continue;
+            // Secant/bisection (Illinois) on the step length for root i.
+            double a = 0.0, b = h, ga = g0[i], gb = g1[i];
+            for (int it = 0; it < 60 && b - a > 1e-10; ++it) {
+                double c = b - gb * (b - a) / (gb - ga);
+                if (!(c > a && c < b)) c = 0.5 * (a + b);
+                State yc;
+                double gc[kRootCount];
+                if (!advance(t, y, c, yc) || !roots_at(t + c, yc, gc)) break;
+                if ((gc[i] > 0) == (gb > 0)) { b = c; gb = gc[i]; ga *= 0.5; }
+                else { a = c; ga = gc[i]; gb *= 0.5; }
+            }
+            if (b < h_hit || hit < 0) { h_hit = b; hit = i; }
+        }
+        if (hit >= 0) {
+            State yh;
+            advance(t, y, h_hit, yh);
+            double gh[kRootCount];
+            roots_at(t + h_hit, yh, gh);
+            t += h_hit;
+            y = yh;
+            out.kind = StepKind::Root;
+            out.roots.fill(0);
+            for (int i = 0; i < kRootCount; ++i) {
+                const bool crossed = kRootDirections[i] > 0 ? (g0[i] < 0 && gh[i] >= -1e-9 * std::max(1.0, std::abs(g0[i])))
+                                                            : (g0[i] > 0 && gh[i] <= 1e-9 * std::max(1.0, std::abs(g0[i])));
+                if (i == hit || crossed) out.roots[static_cast<std::size_t>(i)] = kRootDirections[i];
+            }
+        } else {
+            t += h;
+            y = y1;
+            out.kind = (t >= t_stop) ? StepKind::StopTime : StepKind::Success;
+        }
+        out.t = t;
+        out.y = y;
+        return out;
+    }
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+TrajectoryEngine::TrajectoryEngine() : impl_(std::make_unique<Impl>()) {}
+TrajectoryEngine::~TrajectoryEngine() = default;
+
+FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameters& params,
+                                   const FlightOptions& options) {
+    const CaseSettings& cs = vehicle.settings();
+    // A jump start fixes the mass bookkeeping from its own state mass.
+    const double mass0 = cs.jump_start ? cs.jump_start->mass_kg : params.liftoff_mass_kg;
+    Flight f(vehicle, params, options, mass0);
+    const int n_events = static_cast<int>(cs.events.size());
+    const bool adams = cs.integrator.kind == IntegratorKind::Adams;
+    FlightResult& res = f.result;
+    auto fail = [&](FlightStatus st, const std::string& why) {
+        res.status = st;
+        res.message = why;
+    };
+
+    // Initial state: lift-off from the pad with the earth's rotation, or a jump start.
+    State y{};
+    double t = cs.launch.time_s;
+    int first_event = 0;
+    EventKind start_caption = EventKind::Liftoff;
+    if (cs.jump_start) {
+        const JumpStartSettings& j = *cs.jump_start;
+        first_event = j.thrust_event - 1;
+        t = j.time_s;
+        for (int i = 0; i < 3; ++i) {
+            y[kRx + i] = j.position_m[i];
+            y[kVx + i] = j.velocity_m_s[i];
+        }
+        y[kIdealV] = j.ideal_velocity_m_s;
+        y[kBackPressureLoss] = j.back_pressure_loss_m_s;
+        y[kGimbalLoss] = j.gimbal_loss_m_s;
+        start_caption = EventKind::Ignition;
+    } else {
+        const Vec3 v0 = f.frame.omega_P.cross(f.frame.site_P);
+        for (int i = 0; i < 3; ++i) {
+            y[kRx + i] = f.frame.site_P[i];
+            y[kVx + i] = v0[i];
+        }
+    }
+
+    Segment& seg = f.seg;
+    seg.root_active.fill(false);
+    seg.root_active[kRootAlt10] = seg.root_active[kRootAlt14] = seg.root_active[kRootMach1] = true;
+    seg.root_active[kRootCrash] = true;
+    const double tlift = cs.control.vertical_rise_end_s;
+    seg.phase = t < tlift ? AttitudePhase::VerticalRise : AttitudePhase::Programmed;
+    seg.root_active[kRootMaxQ] = seg.phase == AttitudePhase::Programmed;
+    // Earlier events' jettisons and SRM release for a jump start.
+    for (int k = 0; k < first_event; ++k) {
+        seg.jettisoned_kg += cs.events[static_cast<std::size_t>(k)].jettison_mass_kg;
+        if (cs.events[static_cast<std::size_t>(k)].use_srm && !cs.events[static_cast<std::size_t>(k) + 1].use_srm)
+            seg.srm_released = true;
+    }
+    if (cs.jump_start) seg.jettisoned_kg = 0.0;  // already out of the jump-start mass
+    {
+        const int stage = cs.events[static_cast<std::size_t>(first_event)].stage - 1;
+        double stage_time = t;
+        for (int k = first_event - 1; k >= 0 && cs.events[static_cast<std::size_t>(k)].stage - 1 == stage; --k)
+            stage_time -= params.duration_s[static_cast<std::size_t>(k)];
+        try {
+            f.enter_stage(stage, stage_time, mass0, 0.0, 0.0);
+        } catch (const std::invalid_argument& e) {
+            fail(FlightStatus::InvalidState, e.what());
+            return res;
+        }
+        f.enter_event(first_event, t, y);
+        if (cs.jump_start && cs.jump_start->liquid_fuel_kg > 0) {
+            seg.has_fuel_budget = true;
+            seg.fuel_budget_kg = cs.jump_start->liquid_fuel_kg;
+            seg.fuel_used_at_burn_start_kg = 0.0;
+            seg.root_active[kRootFuel] = f.event(first_event).end_on == EventEnd::Fuel;
+        }
+    }
+
+    {
+        Derived d;
+        if (!f.eval(t, y, d)) {
+            fail(FlightStatus::InvalidState, "the initial state cannot be evaluated (mass or models invalid)");
+            return res;
+        }
+        if (!cs.jump_start) {
+            // The vehicle lifts off only if it out-accelerates the pad itself, which moves
+            // on its circle about the earth's axis.
+            const Vec3 up = f.frame.site_P.normalized();
+            const Vec3 pad_accel = f.frame.omega_P.cross(f.frame.omega_P.cross(f.frame.site_P));
+            if (d.accel.dot(up) <= pad_accel.dot(up)) {
+                fail(FlightStatus::NoLiftoff,
+                     "the vehicle does not lift off: thrust " + std::to_string(d.thrust) + " N against weight " +
+                         std::to_string(d.mass * cs.earth.g0_m_s2) + " N (thrust-to-weight " +
+                         std::to_string(d.thrust / (d.mass * cs.earth.g0_m_s2)) + ")");
+                res.final_point = make_point(f.dyn, d, y, seg, start_caption);
+                return res;
+            }
+        }
+    }
+    f.record(t, y, start_caption);
+
+    const double t_limit = cs.launch.time_s + cs.integrator.max_flight_time_s;
+    const long max_steps = cs.integrator.max_steps;
+    long steps_taken = 0;
+    auto print_interval = [&]() { return f.event(seg.event).print_interval_s; };
+    auto next_print_after = [&](double tt) { return (std::floor(tt / print_interval() + 1e-12) + 1.0) * print_interval(); };
+    double next_print = next_print_after(t);
+
+    if (adams) impl_->begin(f);
+    Rk4 rk;
+    rk.f = &f;
+
+    enum class EndReason { None, Time, Fuel, GLimitDiscrete };
+
+    while (true) {
+        const ThrustEventSettings& ev = f.event(seg.event);
+        const double t_event_end = ev.end_on == EventEnd::Time
+                                       ? seg.event_start_s + params.duration_s[static_cast<std::size_t>(seg.event)]
+                                       : kInf;
+        const double t_tlift = seg.phase == AttitudePhase::VerticalRise ? tlift : kInf;
+        const double t_stop = std::min({t_event_end, t_tlift, t_limit});
+        if (t_stop <= t) {
+            // Zero-length segment (e.g. a zero duration): handle its end at once.
+        }
+        if (adams) impl_->restart(t, y, t_stop);
+        rk.t = t;
+        rk.y = y;
+        rk.t_stop = t_stop;
+        ++res.counters.restarts;
+
+        EndReason end = EndReason::None;
+        bool restart = false;   // a discontinuity that is not an event end
+        bool begin_tilt = false;
+        bool failed = false;
+        while (!restart && end == EndReason::None && !failed) {
+            if (t >= t_stop) {
+                StepOutcome fake;
+                fake.kind = StepKind::StopTime;
+                fake.t = t;
+                fake.y = y;
+                // fall through the stop-time handling below
+                if (t >= t_limit) { fail(FlightStatus::TimeLimit, "flight time limit reached at t = " + std::to_string(t) + " s before the last thrust event ended"); failed = true; break; }
+                if (t >= t_tlift) { begin_tilt = true; restart = true; break; }
+                end = EndReason::Time;
+                break;
+            }
+            StepOutcome out = adams ? impl_->step(t_stop) : rk.step(ev.step_s, next_print);
+            if (f.model_failure) {
+                fail(FlightStatus::InvalidState, "a model evaluation failed near t = " + std::to_string(out.t) +
+                                                     " s (vehicle mass exhausted or non-finite forces)");
+                failed = true;
+                break;
+            }
+            if (out.kind == StepKind::Failure) {
+                fail(FlightStatus::IntegratorFailure, "integration failed near t = " + std::to_string(t) + " s: " + out.error);
+                failed = true;
+                break;
+            }
+            if (++steps_taken > max_steps) {
+                fail(FlightStatus::StepLimit, "integrator step limit (" + std::to_string(max_steps) + ") reached at t = " + std::to_string(out.t) + " s");
+                failed = true;
+                break;
+            }
+            // Periodic prints inside the step (dense output for Adams; RK4 lands on them).
+            while (next_print <= out.t && next_print < t_stop) {
+                State yp = out.y;
+                if (adams && next_print < out.t) impl_->interpolate(next_print, yp);
+                f.record(next_print, yp, EventKind::None);
+                next_print = next_print_after(next_print);
+            }
+            t = out.t;
+            y = out.y;
+            {
+                Derived d;
+                if (f.eval(t, y, d)) f.note_extremes(d);
+            }
+            if (out.kind == StepKind::Root) {
+                const auto& r = out.roots;
+                if (r[kRootCrash] && seg.root_active[kRootCrash]) {
+                    f.record(t, y, EventKind::None);
+                    fail(FlightStatus::Crashed, "the vehicle fell back to the ground at t = " + std::to_string(t) + " s");
+                    failed = true;
+                    break;
+                }
+                auto one_shot = [&](RootIndex i, EventKind kind) {
+                    if (r[i] && seg.root_active[i]) {
+                        seg.root_active[i] = false;
+                        f.record(t, y, kind);
+                    }
+                };
+                one_shot(kRootAlt10, EventKind::Altitude10km);
+                one_shot(kRootAlt14, EventKind::Altitude14km);
+                one_shot(kRootMach1, EventKind::MachOne);
+                one_shot(kRootMaxQ, EventKind::MaxQ);
+                if (r[kRootFuel] && seg.root_active[kRootFuel]) {
+                    end = EndReason::Fuel;
+                } else if (r[kRootGLimit] && seg.root_active[kRootGLimit]) {
+                    seg.root_active[kRootGLimit] = false;
+                    if (ev.g_limit_mode == GLimitMode::Discrete) {
+                        f.record(t, y, EventKind::BeginGLimit);
+                        end = EndReason::GLimitDiscrete;
+                    } else {
+                        seg.throttling = true;
+                        f.record(t, y, EventKind::BeginGLimit);
+                        restart = true;
+                    }
+                }
+                if (adams && !restart && end == EndReason::None) {
+                    // Print-only triggers: carry on without a restart.
+                }
+            } else if (out.kind == StepKind::StopTime) {
+                if (t >= t_limit) {
+                    fail(FlightStatus::TimeLimit, "flight time limit (" + std::to_string(cs.integrator.max_flight_time_s) +
+                                                      " s) reached before the last thrust event ended");
+                    failed = true;
+                } else if (t >= t_tlift) {
+                    begin_tilt = true;
+                    restart = true;
+                } else {
+                    end = EndReason::Time;
+                }
+            }
+        }
+        if (adams) impl_->counters(res.counters);
+        else {
+            res.counters.rhs_evaluations = rk.rhs;
+            res.counters.steps = rk.steps;
+        }
+        if (failed || f.model_failure) {
+            if (f.model_failure && res.status == FlightStatus::Completed)
+                fail(FlightStatus::InvalidState, "a model evaluation failed (vehicle mass exhausted or non-finite forces)");
+            return res;
+        }
+        if (begin_tilt) {
+            Derived held;
+            f.eval(t, y, held);
+            try {
+                f.begin_programmed_attitude(held.chi_p, held.chi_y);
+            } catch (const std::invalid_argument& e) {
+                fail(FlightStatus::InvalidState, e.what());
+                return res;
+            }
+            seg.root_active[kRootMaxQ] = true;
+            f.record(t, y, EventKind::BeginTilt);
+            continue;
+        }
+        if (restart) continue;
+
+        // End of thrust event seg.event.
+        const int k = seg.event;
+        if (next_print <= t + 1e-9 && std::abs(next_print - t) < 1e-9) next_print = next_print_after(t);
+        f.record(t, y, EventKind::None);
+        Derived before;
+        const bool have_before = f.eval(t, y, before);
+        if (k + 1 >= n_events) {
+            f.record(t, y, EventKind::Injection);
+            break;
+        }
+        seg.jettisoned_kg += ev.jettison_mass_kg;
+        const ThrustEventSettings& next = f.event(k + 1);
+        if (ev.use_srm && !next.use_srm) seg.srm_released = true;
+        const bool staging = next.stage != ev.stage;
+        if (staging) {
+            Derived now;
+            f.eval(t, y, now);
+            try {
+                f.enter_stage(next.stage - 1, t, now.mass, have_before ? before.chi_p : 0.0,
+                              have_before ? before.chi_y : 0.0);
+            } catch (const std::invalid_argument& e) {
+                fail(FlightStatus::InvalidState, e.what());
+                return res;
+            }
+            if (!cs.parallel_burn) seg.has_fuel_budget = false;
+        }
+        f.enter_event(k + 1, t, y);
+        // A new event can turn q over: mark max q at the boundary (ATHREV).
+        if (seg.root_active[kRootMaxQ] && have_before) {
+            Derived after;
+            if (f.eval(t, y, after) && before.dq_dt > 0 && after.dq_dt <= 0) {
+                seg.root_active[kRootMaxQ] = false;
+                f.record(t, y, EventKind::MaxQ);
+            }
+        }
+        f.record(t, y, staging ? EventKind::Separation : EventKind::ThrustEvent);
+        next_print = next_print_after(t);
+    }
+
+    if (!res.points.empty() || res.status == FlightStatus::Completed) {
+        res.status = FlightStatus::Completed;
+        res.message = "injection at t = " + std::to_string(res.final_point.time_s) + " s";
+    }
+    return res;
+}
+
+FlightResult fly(const Vehicle& vehicle, const FlightParameters& parameters, const FlightOptions& options) {
+    TrajectoryEngine engine;
+    return engine.fly(vehicle, parameters, options);
+}
+
+}  // namespace ragmop

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every build, test and run-time dependency of RAGMOP from Debian 12 packages.
+# Shared by the README's set-up command, .ci/run and docker/Dockerfile: add a dependency
+# here and nowhere else. Idempotent: packages already present are left as they are.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev            # linear algebra (frames, moment balance, optimizer)
+  libsundials-dev          # CVODE: Adams / BDF integrator with rootfinding
+  cyclonedds-dev cyclonedds-tools   # DDS C API and idlc
+  nlohmann-json3-dev       # case JSON
+  libvalijson-dev          # JSON Schema validation of cases
+  libcli11-dev             # command-line parsing
+  libfmt-dev               # formatting of printouts
+  libgtest-dev libgmock-dev  # unit and integration tests
+  libbenchmark-dev         # bench/
+  libsqlite3-dev sqlite3   # coordinator store
+  iproute2                 # network namespaces for multi-host service tests
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,113 @@
+#include "commands.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "ragmop/core/units.hpp"
+#include "ragmop/io/case_json.hpp"
+#include "ragmop/io/printout.hpp"
+#include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/trajectory_csv.hpp"
+#include "ragmop/trajectory/engine.hpp"
+#include "ragmop/vehicle/vehicle.hpp"
+
+namespace ragmop::cli {
+
+namespace {
+
+// Loads and validates; on failure prints every issue and returns nullopt.
+std::optional<CaseSettings> load_or_report(const std::string& path) {
+    try {
+        return load_case_file(path);
+    } catch (const CaseError& e) {
+        for (const auto& issue : e.issues()) std::cerr << format_issue(issue) << "\n";
+        // A file that is not JSON at all is already one self-explaining line.
+        const bool unreadable = e.issues().size() == 1 && e.issues().front().pointer.empty();
+        if (!unreadable)
+            std::cerr << "ragmop: " << path << " is not a valid case (" << e.issues().size() << " problem"
+                      << (e.issues().size() == 1 ? "" : "s") << "); fix the keys above; nothing was flown\n";
+        return std::nullopt;
+    }
+}
+
+std::vector<SummaryParameter> parameter_list(const CaseSettings& cs, const FlightParameters& p) {
+    std::vector<SummaryParameter> out;
+    for (std::size_t i = 0; i < p.duration_s.size(); ++i)
+        out.push_back({"TAUT(" + std::to_string(i + 1) + ")", p.duration_s[i], "s", false});
+    out.push_back({"W01", p.liftoff_mass_kg, "kg", false});
+    out.push_back({"AZ", units::to_deg(p.azimuth_rad), "deg", false});
+    const char* pitch_names[] = {"CPTBL", "CPOTBL"};
+    const char* yaw_names[] = {"CYTBL", "CYOTBL"};
+    for (std::size_t s = 0; s < cs.stages.size() && s < 2; ++s) {
+        for (std::size_t i = 0; i < p.pitch_rad[s].size(); ++i)
+            out.push_back({std::string(pitch_names[s]) + "(" + std::to_string(i + 1) + ")",
+                           units::to_deg(p.pitch_rad[s][i]), "deg", false});
+        for (std::size_t i = 0; i < p.yaw_rad[s].size(); ++i)
+            out.push_back({std::string(yaw_names[s]) + "(" + std::to_string(i + 1) + ")",
+                           units::to_deg(p.yaw_rad[s][i]), "deg", false});
+    }
+    return out;
+}
+
+}  // namespace
+
+int run_validate(const std::string& case_path) {
+    auto cs = load_or_report(case_path);
+    if (!cs) return 2;
+    std::cout << case_path << ": valid case '" << cs->name << "' (" << cs->stages.size() << " stage"
+              << (cs->stages.size() == 1 ? "" : "s") << ", " << cs->events.size() << " thrust events)\n";
+    return 0;
+}
+
+int run_simulate(const std::string& case_path, const std::string& out_dir, bool quiet) {
+    auto cs = load_or_report(case_path);
+    if (!cs) return 2;
+    const auto start = std::chrono::steady_clock::now();
+    std::optional<Vehicle> vehicle;
+    try {
+        vehicle.emplace(*cs);
+    } catch (const std::exception& e) {
+        std::cerr << case_path << ": the vehicle cannot be built: " << e.what() << "\n";
+        return 2;
+    }
+    for (const auto& w : vehicle->warnings()) std::cerr << "warning: " << w << "\n";
+    const FlightParameters params = vehicle->nominal_parameters();
+    const FlightResult result = fly(*vehicle, params);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    if (!quiet) write_trajectory_blocks(std::cout, result, cs->name);
+
+    if (!out_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(out_dir, ec);
+        if (ec) {
+            std::cerr << "cannot create output directory " << out_dir << ": " << ec.message() << "\n";
+            return 2;
+        }
+        write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
+        SummaryContext ctx;
+        ctx.case_name = cs->name;
+        ctx.wall_time_s = wall;
+        ctx.parameters = parameter_list(*cs, params);
+        ctx.mu_m3_s2 = cs->earth.mu_m3_s2;
+        ctx.equatorial_radius_m = cs->earth.equatorial_radius_m;
+        std::ofstream sj(std::filesystem::path(out_dir) / "summary.json");
+        sj << simulation_summary(result, ctx).dump(2) << "\n";
+        if (!sj) {
+            std::cerr << "cannot write " << out_dir << "/summary.json\n";
+            return 2;
+        }
+    }
+    if (!result.ok()) {
+        std::cerr << "trajectory failed (" << flight_status_name(result.status) << "): " << result.message << "\n";
+        return 1;
+    }
+    std::cerr << "simulated '" << cs->name << "': " << result.message << ", " << result.counters.rhs_evaluations
+              << " right-hand-side evaluations, " << wall << " s\n";
+    return 0;
+}
+
+}  // namespace ragmop::cli

@@ -1,0 +1,18 @@
+# One test executable for unit and integration tests keeps link time down on 2 cores.
+file(GLOB_RECURSE RAGMOP_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
+add_executable(ragmop_tests ${RAGMOP_TEST_SOURCES})
+target_link_libraries(ragmop_tests PRIVATE ragmop_core GTest::gtest GTest::gtest_main GTest::gmock)
+target_compile_definitions(ragmop_tests PRIVATE
+  RAGMOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RAGMOP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+include(GoogleTest)
+gtest_discover_tests(ragmop_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# CLI behaviour (exit codes, messages) through the real binary.
+file(GLOB RAGMOP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${RAGMOP_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ragmop> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# `ragmop validate` contract (docs: /work/shared/design/interfaces.md): exit 0 for a valid
+# case; exit 2 with one `JSON-POINTER: message` line per problem on stderr otherwise
+# ("/" is the document root, e.g. for a file that is not JSON).
+# Usage: bash validate.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+
+ragmop=${1:?usage: validate.sh PATH_TO_ragmop SOURCE_DIR}
+source_dir=${2:?usage: validate.sh PATH_TO_ragmop SOURCE_DIR}
+cases="$source_dir/tests/data/cases"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+# run FILE: sets rc, out, err
+run() {
+    file=$1
+    "$ragmop" validate "$file" >"$work/out" 2>"$work/err"
+    rc=$?
+    out=$(cat "$work/out")
+    err=$(cat "$work/err")
+}
+
+# Lines that report a problem: "POINTER: message", the pointer starting with "/". A
+# summary line that starts with the (absolute) case path is not a problem line.
+issue_lines() { grep -E '^/[^ ]*: .+' "$work/err" | awk -v summary="$file: " 'index($0, summary) != 1'; }
+
+# --- a valid case -------------------------------------------------------------------
+run "$cases/valid-two-stage.json"
+[ "$rc" -eq 0 ] || fail "valid case: exit $rc, expected 0; stderr:
+$err"
+[ -z "$(issue_lines)" ] || fail "valid case printed problems:
+$err"
+
+# --- a case with many problems: every one reported, each with its pointer ------------
+run "$cases/invalid-many.json"
+[ "$rc" -eq 2 ] || fail "invalid case: exit $rc, expected 2"
+expected=(
+    '/earth/model: must be one of "oblate", "spherical"'
+    '/launch/geodetic_latitude_deg: must be between -90 and 90'
+    "/launch/liftoff_mass_kg: missing required key 'liftoff_mass_kg'"
+    '/stages/0/pitch/time_s: has 2 entries but a polynomial of order 3 needs at least 4 points'
+    '/thrust_events/0/duration_s: must be >= 0 (got -3)'
+    '/thrust_events/0/fuel_kg: number overflows a double'
+    "/thrust_events/1/duraton_s: unknown key 'duraton_s' (did you mean 'duration_s'?)"
+    '/thrust_events/1/stage: is 2 but only 1 stage is defined'
+    '/wind/altitude_m/2: must be greater than the previous entry'
+    '/wind/speed_m_s: has 2 entries but altitude_m has 3'
+)
+for line in "${expected[@]}"; do
+    grep -qF -- "$line" "$work/err" || fail "invalid case: no line '$line' on stderr"
+done
+n=$(issue_lines | wc -l)
+[ "$n" -eq "${#expected[@]}" ] || fail "invalid case: $n problem lines, expected ${#expected[@]}:
+$err"
+[ -z "$out" ] || fail "invalid case: problems must go to stderr, stdout had:
+$out"
+
+# --- not JSON: one clear line naming the file and the position ------------------------
+run "$cases/not-json.json"
+[ "$rc" -eq 2 ] || fail "non-JSON file: exit $rc, expected 2"
+n=$(issue_lines | wc -l)
+[ "$n" -eq 1 ] || fail "non-JSON file: $n problem lines, expected 1:
+$err"
+issue_lines | grep -q 'not-json.json' || fail "non-JSON file: the message does not name the file: $err"
+issue_lines | grep -q 'line 4, column' || fail "non-JSON file: the message has no line/column: $err"
+
+# --- a number that overflows a double is a problem, not a crash ------------------------
+printf '{"schema_version": 1, "name": "big", "launch": {"liftoff_mass_kg": 1e999},\n "stages": [{}], "thrust_events": [{"end_on": "time"}]}\n' >"$work/overflow.json"
+run "$work/overflow.json"
+[ "$rc" -eq 2 ] || fail "overflowing number: exit $rc, expected 2"
+issue_lines | grep -q '^/launch/liftoff_mass_kg: number overflows a double' ||
+    fail "overflowing number: not reported at /launch/liftoff_mass_kg: $err"
+
+# --- a file that does not exist ---------------------------------------------------------
+run "$work/no-such-case.json"
+[ "$rc" -eq 2 ] || fail "missing file: exit $rc, expected 2"
+issue_lines | grep -q "^/: cannot read .*no-such-case.json" || fail "missing file: unclear message: $err"
+
+if [ "$failures" -gt 0 ]; then
+    echo "$failures check(s) failed" >&2
+    exit 1
+fi
+echo "validate.sh: all checks passed"

@@ -1,0 +1,281 @@
+// Trajectory engine against numbers that follow from the physics or that the manual
+// printed. Each test says where its reference and its tolerance come from.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "ragmop/core/units.hpp"
+#include "ragmop/models/earth.hpp"
+#include "ragmop/trajectory/engine.hpp"
+#include "ragmop/trajectory/orbit.hpp"
+#include "ragmop/vehicle/vehicle.hpp"
+
+using namespace ragmop;
+using units::deg;
+
+namespace {
+
+// One liquid stage in vacuum-like conditions (no aero), launched from the manual's pad.
+CaseSettings single_stage(double thrust_N, double flow_kg_s, double mass_kg, double duration_s) {
+    CaseSettings cs;
+    cs.name = "test";
+    cs.launch.geodetic_latitude_rad = 28.661059 * deg;
+    cs.launch.longitude_east_rad = -80.5649528 * deg;
+    cs.launch.azimuth_rad = 90 * deg;
+    cs.launch.liftoff_mass_kg = mass_kg;
+    StageSettings st;
+    st.name = "stage";
+    st.pitch.order = 1;
+    st.pitch.time_s = {0.0, 100.0};
+    st.pitch.angle_rad = {10 * deg, 60 * deg};
+    cs.stages.push_back(st);
+    ThrustEventSettings ev;
+    ev.stage = 1;
+    ev.duration_s = duration_s;
+    ev.liquid_engines = 1;
+    ev.thrust_vac_per_engine_N = thrust_N;
+    ev.mass_flow_per_engine_kg_s = flow_kg_s;
+    ev.end_on = EventEnd::Time;
+    cs.events.push_back(ev);
+    return cs;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+}  // namespace
+
+// Manual Figure 9-24/9-27 LIFTOFF block (lines ~4330 and ~4680 of the manual):
+// GDLAT .28661059+02 gives LAT .28499409+02, R .63732778+07, VSUBI .40842974+03,
+// INCL .28499408+02. Angles and VSUBI to half a unit in the last printed digit. R and
+// the pad's cross-range offset Y13-Z .17981219+05 come out 0.22 m and 0.14 m from the
+// printed values: the exact ellipsoid gives 6373278.02 m and 17981.08 m, and the
+// Univac 1108's 27-bit single precision (~0.05 m per operation at 6.4e6 m) explains
+// the rest, so those two are held to 0.5 m (the issue quotes R as 6 373 278 m).
+TEST(Engine, ManualLiftoffBlock) {
+    Vehicle v(single_stage(3e7, 1000, 1e6, 10));
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_FALSE(r.points.empty());
+    const TrajectoryPoint& p = r.points.front();
+    EXPECT_EQ(p.event, EventKind::Liftoff);
+    EXPECT_NEAR(units::to_deg(p.geocentric_latitude_rad), 28.499409, 5e-7);
+    EXPECT_NEAR(units::to_deg(p.geodetic_latitude_rad), 28.661059, 5e-7);
+    EXPECT_NEAR(p.radius_m, 6373278.0, 0.5);
+    EXPECT_NEAR(p.inertial_velocity_m_s, 408.42974, 5e-6);
+    EXPECT_NEAR(units::to_deg(p.inclination_rad), 28.499409, 2e-6);
+    EXPECT_NEAR(units::to_deg(p.inertial_azimuth_rad), 90.0, 1e-9);
+    EXPECT_NEAR(units::to_deg(p.descending_node_rad), 90.0, 1e-9);
+    // Plumbline position of the pad: y along the geodetic normal, the pad 17981.219 m
+    // cross-range (Y13-Z .17981219+05) because the normal misses the earth's centre.
+    EXPECT_NEAR(p.position_m[2], 17981.219, 0.5);
+    EXPECT_NEAR(p.position_m[0], 0.0, 1e-6);
+}
+
+// Tsiolkovsky: with no gravity and no atmosphere, the Appendix F ideal velocity
+// ∫T_vac/m dt equals g0·Isp·ln(m0/m1) exactly; the integrator's error must stay
+// below 1e-9 relative at the default tolerances.
+TEST(Engine, IdealVelocityIsTheRocketEquation) {
+    CaseSettings cs = single_stage(2.0e6, 600.0, 1.5e5, 200.0);
+    cs.earth.mu_m3_s2 = 0.0;
+    cs.earth.oblate = false;
+    cs.earth.rotation_rate_rad_s = 0.0;
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    const double m0 = 1.5e5, m1 = m0 - 600.0 * 200.0;
+    const double expected = (2.0e6 / 600.0) * std::log(m0 / m1);
+    EXPECT_LT(rel(r.final_point.ideal_velocity_m_s, expected), 1e-9);
+    // With no gravity and thrust along the path, ΔV_I is the ideal velocity too less
+    // the turning loss: the Appendix F losses must add up to the velocity change.
+    const double dv = r.final_point.inertial_velocity_m_s - r.points.front().inertial_velocity_m_s;
+    const TrajectoryPoint& f = r.final_point;
+    const double sum = f.ideal_velocity_m_s - f.back_pressure_loss_m_s - f.gimbal_loss_m_s - f.gravity_loss_m_s -
+                       f.turning_loss_m_s - f.aero_loss_m_s;
+    EXPECT_LT(std::abs(dv - sum), 1e-6 * expected);
+}
+
+// Appendix F: ΔV_I = ideal − back pressure − gimbal − gravity − turning − aero holds along
+// any trajectory (it is an identity of the integrands), here with the full oblate earth.
+TEST(Engine, VelocityLossesAddUp) {
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+    cs.events[0].exit_area_per_engine_m2 = 1.0;
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    for (const TrajectoryPoint& p : r.points) {
+        const double dv = p.inertial_velocity_m_s - r.points.front().inertial_velocity_m_s;
+        const double sum = p.ideal_velocity_m_s - p.back_pressure_loss_m_s - p.gimbal_loss_m_s - p.gravity_loss_m_s -
+                           p.turning_loss_m_s - p.aero_loss_m_s;
+        EXPECT_NEAR(dv, sum, 1e-5) << "t = " << p.time_s;
+    }
+    EXPECT_GT(r.final_point.back_pressure_loss_m_s, 0.0);
+    EXPECT_GT(r.final_point.gravity_loss_m_s, 0.0);
+}
+
+// Spherical earth, no thrust: a Keplerian coast conserves energy and angular momentum.
+// A jump start puts the vehicle on an ellipse (200 × 1000 km); after one period both
+// invariants must hold to 1e-9 relative.
+TEST(Engine, SphericalCoastConservesEnergyAndAngularMomentum) {
+    CaseSettings cs = single_stage(0.0, 0.0, 1000.0, 0.0);
+    cs.earth.oblate = false;
+    cs.events[0].liquid_engines = 0;
+    cs.atmosphere.model = "table";
+    // Vacuum in effect everywhere (the table must decay to set the scale height above it).
+    cs.atmosphere.table = {{0, 1e6}, {1e-30, 1e-31}, {1e-30, 1e-31}, {300, 300}};
+    const double mu = cs.earth.mu_m3_s2, Re = cs.earth.equatorial_radius_m;
+    const double rp = Re + 200e3, ra = Re + 1000e3, a = 0.5 * (rp + ra);
+    const double vp = std::sqrt(mu * (2.0 / rp - 1.0 / a));
+    const double period = 2.0 * M_PI * std::sqrt(a * a * a / mu);
+    JumpStartSettings j;
+    j.thrust_event = 1;
+    j.time_s = 100.0;
+    j.position_m[1] = rp;
+    j.velocity_m_s[0] = vp * std::cos(0.3);
+    j.velocity_m_s[2] = vp * std::sin(0.3);
+    j.mass_kg = 1000.0;
+    cs.jump_start = j;
+    cs.control.vertical_rise_end_s = 0.0;
+    cs.events[0].duration_s = period;
+    cs.events[0].print_interval_s = 500.0;
+    cs.integrator.max_flight_time_s = 1e5;
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    const TrajectoryPoint& f = r.final_point;
+    const Vec3 rf(f.position_m[0], f.position_m[1], f.position_m[2]);
+    const Vec3 vf(f.velocity_m_s[0], f.velocity_m_s[1], f.velocity_m_s[2]);
+    const double e0 = 0.5 * vp * vp - mu / rp;
+    const double e1 = 0.5 * vf.squaredNorm() - mu / rf.norm();
+    const double h0 = rp * vp;
+    EXPECT_LT(rel(e1, e0), 1e-9);
+    EXPECT_LT(rel(rf.cross(vf).norm(), h0), 1e-9);
+    // And it is back where it started: one period of a two-body ellipse.
+    EXPECT_LT((rf - Vec3(0, rp, 0)).norm(), 1.0);
+}
+
+// Event location: fuel depletion at fuel/flow and the g-limit onset at the mass where
+// T/m reaches the limit, both analytic for a constant-flow engine; found to 1e-6 s.
+TEST(Engine, FuelDepletionAndGLimitOnsetLocated) {
+    CaseSettings cs = single_stage(1.0e6, 300.0, 6.0e4, 0.0);
+    cs.earth.mu_m3_s2 = 0.0;
+    cs.earth.oblate = false;
+    cs.events[0].end_on = EventEnd::Fuel;
+    cs.events[0].fuel_kg = 4.0e4;
+    cs.events[0].g_limit_g = 3.0;
+    cs.events[0].g_limit_mode = GLimitMode::Continuous;
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    const double g0 = cs.earth.g0_m_s2;
+    const double t_glim = (6.0e4 - 1.0e6 / (3.0 * g0)) / 300.0;
+    bool saw_glimit = false;
+    for (const auto& p : r.points)
+        if (p.event == EventKind::BeginGLimit) {
+            saw_glimit = true;
+            EXPECT_NEAR(p.time_s, t_glim, 1e-6);
+        }
+    EXPECT_TRUE(saw_glimit);
+    // After the onset the thrust is throttled to hold 3 g, so the flow falls with the
+    // mass: m(t) = m_g exp(-3 g0 (t - t_g)/ (g0 Isp)); fuel runs out when 4e4 kg are gone.
+    const double isp = 1.0e6 / (300.0 * g0);
+    const double m_g = 6.0e4 - 300.0 * t_glim;
+    const double m_end = 6.0e4 - 4.0e4;
+    const double t_fuel = t_glim + std::log(m_g / m_end) * isp / 3.0;
+    EXPECT_NEAR(r.final_point.time_s, t_fuel, 1e-6);
+    EXPECT_NEAR(r.final_point.mass_kg, m_end, 1e-6);
+    EXPECT_NEAR(r.final_point.axial_acceleration_g, 3.0, 1e-9);
+}
+
+// Gravity of §3.2.5.2 against a central-difference gradient of the potential U of the
+// same section (independent evaluation): agreement to 1e-7 relative (difference step
+// 1 m at ~7000 km, truncation ~1e-12, rounding ~1e-9).
+TEST(Earth, GravityIsTheGradientOfThePotential) {
+    Earth earth{EarthSettings{}};
+    const Vec3 pole = Vec3(0.3, 0.8, 0.1).normalized();
+    for (const Vec3& r : {Vec3(6.4e6, 1.0e6, 2.0e5), Vec3(-1.0e6, 6.5e6, 3.0e5), Vec3(2e6, -3e6, -5.8e6)}) {
+        const Vec3 g = earth.gravity(r, pole);
+        Vec3 grad;
+        for (int i = 0; i < 3; ++i) {
+            Vec3 d = Vec3::Zero();
+            d[i] = 1.0;
+            grad[i] = (earth.potential(r + d, pole) - earth.potential(r - d, pole)) / 2.0;
+        }
+        EXPECT_LT((g - grad).norm() / g.norm(), 1e-7);
+    }
+}
+
+// The ellipsoid radius of §3.2.5 at the pole and the equator.
+TEST(Earth, EllipsoidRadius) {
+    Earth earth{EarthSettings{}};
+    EXPECT_DOUBLE_EQ(earth.surface_radius_m(0.0), 6378165.0);
+    EXPECT_NEAR(earth.surface_radius_m(1.0), 6378165.0 * (1.0 - 1.0 / 298.3), 1e-6);
+    const auto gd = earth.geodetic(earth.meridian_position(0.5, 1234.5).x(), earth.meridian_position(0.5, 1234.5).y());
+    EXPECT_NEAR(gd.latitude_rad, 0.5, 1e-13);
+    EXPECT_NEAR(gd.height_m, 1234.5, 1e-6);
+}
+
+// Typed failures, never a hang: no lift-off, falling back, step and time limits.
+TEST(Engine, TypedFailures) {
+    {
+        Vehicle v(single_stage(5.0e5, 100.0, 1.0e5, 50.0));  // T/W ≈ 0.5
+        EXPECT_EQ(fly(v, v.nominal_parameters()).status, FlightStatus::NoLiftoff);
+    }
+    {
+        CaseSettings cs = single_stage(1.5e6, 300.0, 1.0e5, 5.0);  // burns 5 s, then coasts down
+        ThrustEventSettings coast = cs.events[0];
+        coast.liquid_engines = 0;
+        coast.duration_s = 600.0;
+        cs.events.push_back(coast);
+        Vehicle v(cs);
+        EXPECT_EQ(fly(v, v.nominal_parameters()).status, FlightStatus::Crashed);
+    }
+    {
+        CaseSettings cs = single_stage(3e6, 900.0, 2e5, 150.0);
+        cs.integrator.max_steps = 10;
+        Vehicle v(cs);
+        EXPECT_EQ(fly(v, v.nominal_parameters()).status, FlightStatus::StepLimit);
+    }
+    {
+        CaseSettings cs = single_stage(3e6, 900.0, 2e5, 150.0);
+        cs.integrator.max_flight_time_s = 60.0;
+        Vehicle v(cs);
+        EXPECT_EQ(fly(v, v.nominal_parameters()).status, FlightStatus::TimeLimit);
+    }
+}
+
+// Build once, fly many: concurrent flights of one vehicle on several threads give
+// bit-identical results to a flight on this thread.
+TEST(Engine, ConcurrentFlightsAreBitIdentical) {
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+    cs.events[0].exit_area_per_engine_m2 = 1.0;
+    Vehicle v(cs);
+    const FlightResult ref = fly(v, v.nominal_parameters());
+    std::vector<FlightResult> out(4);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 4; ++i)
+        threads.emplace_back([&, i] {
+            TrajectoryEngine engine;
+            for (int rep = 0; rep < 3; ++rep) out[static_cast<std::size_t>(i)] = engine.fly(v, v.nominal_parameters());
+        });
+    for (auto& t : threads) t.join();
+    for (const auto& r : out) {
+        ASSERT_EQ(r.points.size(), ref.points.size());
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(r.final_point.position_m[k], ref.final_point.position_m[k]);
+        EXPECT_EQ(r.final_point.mass_kg, ref.final_point.mass_kg);
+        EXPECT_EQ(r.counters.rhs_evaluations, ref.counters.rhs_evaluations);
+    }
+}
+
+// RK4 (KIND = 2) and Adams agree on the same trajectory to the accuracy of a 0.25 s RK4.
+TEST(Engine, RungeKuttaAgreesWithAdams) {
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+    Vehicle adams(cs);
+    cs.integrator.kind = IntegratorKind::RungeKutta4;
+    cs.events[0].step_s = 0.25;
+    Vehicle rk4(cs);
+    const FlightResult a = fly(adams, adams.nominal_parameters());
+    const FlightResult b = fly(rk4, rk4.nominal_parameters());
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_NEAR(a.final_point.radius_m, b.final_point.radius_m, 1e-3);
+    EXPECT_NEAR(a.final_point.inertial_velocity_m_s, b.final_point.inertial_velocity_m_s, 1e-5);
+}
