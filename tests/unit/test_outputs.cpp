@@ -262,9 +262,9 @@ TEST(Printout, WholeFlightHasPageHeadersLegendAndFailureReason) {
 TEST(TrajectoryCsv, HeaderHasTimeFirstAndOneColumnPerQuantity) {
     // Tripwire: a field added to TrajectoryPoint must get a CSV column and a block label.
     // 62 doubles + event + thrust_event.
-    static_assert(sizeof(TrajectoryPoint) == 62 * sizeof(double) + 2 * sizeof(int));
+    static_assert(sizeof(TrajectoryPoint) == 65 * sizeof(double) + 2 * sizeof(int));
     const auto& columns = trajectory_csv_columns();
-    ASSERT_EQ(columns.size(), 64u);
+    ASSERT_EQ(columns.size(), 67u);
     EXPECT_EQ(columns[0], "time_s");
     EXPECT_EQ(columns[1], "event");
     EXPECT_EQ(columns[2], "thrust_event");

@@ -93,6 +93,9 @@ constexpr Column numeric_columns[] = {
     {"gimbal_loss_m_s", [](P p) { return p.gimbal_loss_m_s; }},
     {"ideal_velocity_m_s", [](P p) { return p.ideal_velocity_m_s; }},
     {"zero_moment_gimbal_deg", [](P p) { return deg(p.zero_moment_gimbal_rad); }},
+    {"balanced_pitch_moment_Nm", [](P p) { return p.balanced_pitch_moment_Nm; }},
+    {"balanced_yaw_moment_Nm", [](P p) { return p.balanced_yaw_moment_Nm; }},
+    {"balanced_roll_moment_Nm", [](P p) { return p.balanced_roll_moment_Nm; }},
 };
 
 }  // namespace

@@ -3,7 +3,210 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ragmop/models/moment_balance.hpp"
+
 namespace ragmop::detail {
+
+namespace {
+
+// A_x'x of §3.2.2.6: columns are the body x', y', z' axes in the plumbline frame.
+Mat3 body_to_plumbline(double chi_p, double chi_y) {
+    const double sp = std::sin(chi_p), cp = std::cos(chi_p);
+    const double sy = std::sin(chi_y), cy = std::cos(chi_y);
+    Mat3 m;
+    m << cp, sp * cy, -sp * sy,
+         -sp, cp * cy, -cp * sy,
+         0.0, sy, cy;
+    return m;
+}
+
+constexpr int kAttitudeIterations = 4;  // fixed, so the RHS stays a smooth function
+
+}  // namespace
+
+Vec3 Dynamics::cg_body(const Segment& seg, double mass) const {
+    const StageModel& st = vehicle_.stages()[static_cast<std::size_t>(seg.stage)];
+    if (st.cg_x.empty()) return Vec3::Zero();
+    const double dm = seg.stage_start_mass_kg - mass;
+    Cursor c2 = cg_cursor_;
+    const double x_in = st.cg_x(dm, cg_cursor_);
+    const double z_in = st.cg_z(dm, c2);
+    return Vec3(z_in, x_in, 0.0);
+}
+
+double Dynamics::alpha_of(const Mat3& dcm, const Vec3& v_rel) const {
+    const Vec3 vb = dcm.transpose() * v_rel;
+    return std::atan2(vb.x(), vb.y());
+}
+
+// Attitude (§3.2.7): the vertical rise, the stage's χ polynomials, and the overrides
+// that replace χp/χy while they are in force: angle-of-attack control after TTILT
+// (FACT 1-3, §3.2.7.1), the qα/qβ limits (§2.3, ADER), coordinated turns (§3.2.7.2).
+void Dynamics::attitude(double t, const Segment& seg, const StageModel& stage, const double* coef,
+                        Derived& d) const {
+    const CaseSettings& cs = vehicle_.settings();
+    const ThrustEventSettings& ev = cs.events[static_cast<std::size_t>(seg.event)];
+    const Earth& earth = vehicle_.earth();
+    if (seg.phase == AttitudePhase::VerticalRise) {
+        // The pad normal rotated by ω t about the earth's axis (Rodrigues); the manual's
+        // printed CHIP grows by ω cos(lat) during the vertical rise (Figure 9-27).
+        const double angle = earth.rotation_rate() * (t - cs.launch.time_s);
+        const Vec3& k = frame_.pole_P;
+        const Vec3 n0(0.0, 1.0, 0.0);
+        const Vec3 n = n0 * std::cos(angle) + k.cross(n0) * std::sin(angle) + k * (k.dot(n0) * (1.0 - std::cos(angle)));
+        d.chi_p = std::atan2(n.x(), n.y()) + seg.vertical_pitch_offset_rad;
+        d.chi_y = std::asin(std::clamp(n.z(), -1.0, 1.0));
+    } else {
+        const double tau = t - seg.poly_ref_s;
+        d.chi_p = eval_polynomial(seg.pitch_poly, tau);
+        d.chi_y = eval_polynomial(seg.yaw_poly, tau);
+    }
+    d.chi_r = 0.0;
+    d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
+    const bool moving = d.v_rel_norm > 1e-6;
+    const double q_alpha_limit = cs.control.q_alpha_limit_Pa_rad;
+    const double q_beta_limit = cs.control.q_beta_limit_Pa_rad;
+
+    if (moving && ev.coordinated_turn != 0 && seg.phase == AttitudePhase::Programmed) {
+        // Coordinated turn: roll about ŷ so that V_R lies in the x'-y' plane; α keeps the
+        // sign NCORD gives; a qα limit rotates ŷ toward V_R in that plane.
+        Vec3 yhat = d.dcm_PB.col(1);
+        const Vec3 vr = d.v_rel / d.v_rel_norm;
+        double alpha = std::acos(std::clamp(vr.dot(yhat), -1.0, 1.0));
+        if (d.q * alpha > q_alpha_limit && alpha > 1e-12) {
+            const double a_new = q_alpha_limit / d.q;
+            yhat = (std::sin(alpha - a_new) / std::sin(alpha)) * vr + (std::sin(a_new) / std::sin(alpha)) * yhat;
+            yhat.normalize();
+            alpha = a_new;
+        }
+        Vec3 xhat = vr - vr.dot(yhat) * yhat;
+        const double xn = xhat.norm();
+        if (xn > 1e-12) {
+            xhat = (ev.coordinated_turn > 0 ? 1.0 : -1.0) * xhat / xn;
+            const Vec3 zhat = xhat.cross(yhat);
+            d.dcm_PB.col(0) = xhat;
+            d.dcm_PB.col(1) = yhat;
+            d.dcm_PB.col(2) = zhat;
+            d.chi_p = std::atan2(yhat.x(), yhat.y());
+            d.chi_y = std::asin(std::clamp(yhat.z(), -1.0, 1.0));
+            const Mat3 plain = body_to_plumbline(d.chi_p, d.chi_y);
+            d.chi_r = std::atan2(plain.col(0).cross(xhat).dot(yhat), plain.col(0).dot(xhat));
+        }
+        d.alpha = ev.coordinated_turn > 0 ? alpha : -alpha;
+        d.beta = 0.0;
+        return;
+    }
+
+    auto angles = [&](const Mat3& m, double& a, double& b) {
+        const Vec3 vb = m.transpose() * d.v_rel;
+        if (moving) {
+            a = std::atan2(vb.x(), vb.y());
+            b = std::asin(std::clamp(vb.z() / d.v_rel_norm, -1.0, 1.0));
+        } else {
+            a = b = 0.0;
+        }
+    };
+    angles(d.dcm_PB, d.alpha, d.beta);
+    if (!moving) return;
+
+    // α target: FACT control after the programmed tilt, then the qα limit.
+    std::optional<double> alpha_target;
+    if (seg.alpha_control) {
+        switch (cs.control.alpha_mode) {
+            case AlphaMode::ZeroNormalForce:
+                alpha_target = stage.has_aero && coef[kCNalpha] != 0.0 ? -coef[kCN0] / coef[kCNalpha] : 0.0;
+                break;
+            case AlphaMode::ZeroAlpha: alpha_target = 0.0; break;
+            case AlphaMode::MachSchedule: alpha_target = stage.has_aero ? coef[kAlphaSchedule] : 0.0; break;
+            case AlphaMode::Optimized: break;
+        }
+    }
+    const double a_now = alpha_target.value_or(d.alpha);
+    if (d.q * std::abs(a_now) > q_alpha_limit) alpha_target = std::copysign(q_alpha_limit / d.q, a_now);
+    if (alpha_target) {
+        // α decreases one for one with χp (exactly so when χy = 0): fixed-point steps.
+        for (int i = 0; i < kAttitudeIterations; ++i) {
+            d.chi_p += alpha_of(body_to_plumbline(d.chi_p, d.chi_y), d.v_rel) - *alpha_target;
+        }
+        d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
+        angles(d.dcm_PB, d.alpha, d.beta);
+    }
+    if (d.q * std::abs(d.beta) > q_beta_limit) {
+        const double b_target = std::copysign(q_beta_limit / d.q, d.beta);
+        for (int i = 0; i < kAttitudeIterations; ++i) {
+            double a, b;
+            angles(body_to_plumbline(d.chi_p, d.chi_y), a, b);
+            d.chi_y += b - b_target;
+        }
+        d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
+        angles(d.dcm_PB, d.alpha, d.beta);
+    }
+}
+
+// Thrust vector in body axes with the moment balance of §3.2.6.2 (MOMBAL 0-3); bypassed
+// below 10 000 N of balancing thrust, as in ADER. Fills the gimbal angles and moments.
+void Dynamics::thrust_vector(const Segment& seg, const StageModel& stage, const ThrustEventSettings& ev,
+                             Derived& d) const {
+    constexpr double kMinBalancingThrust_N = 1.0e4;
+    const int mombal = vehicle_.settings().control.moment_balance;
+    d.pitch_gimbal = d.yaw_gimbal = d.zero_moment_gimbal = 0.0;
+    d.balanced_moment = d.aero_moment_body;
+    d.residual_moment = d.aero_moment_body;
+    if (mombal == 0) {
+        d.thrust_body = Vec3(0.0, d.thrust, 0.0);
+        return;
+    }
+    Vec3 srm_force = Vec3::Zero(), srm_moment = Vec3::Zero();
+    const auto& srm = vehicle_.srm();
+    const bool srm_on = srm && d.srm_thrust > 0 && !srm->gimbal_body.empty();
+    if (mombal != 3 && srm_on) {
+        const double per_motor = d.srm_thrust / static_cast<double>(srm->gimbal_body.size());
+        for (const Vec3& g : srm->gimbal_body) {
+            // MOMBAL 1: through the fixed aim point; MOMBAL 2: through the c.g.
+            const Vec3 target = mombal == 1 ? srm->aim_point_body : d.cg_body;
+            Vec3 dir = target - g;
+            const double n = dir.norm();
+            dir = n > 1e-9 ? Vec3(dir / n) : Vec3(0, 1, 0);
+            srm_force += per_motor * dir;
+            srm_moment += (g - d.cg_body).cross(per_motor * dir);
+        }
+    } else if (mombal != 3) {
+        srm_force = Vec3(0.0, d.srm_thrust, 0.0);
+    }
+    const bool combined = mombal == 3;
+    const double balancing_thrust = combined ? d.thrust : d.liquid_thrust;
+    const bool have_pair = combined ? stage.has_combined_pair : stage.has_liquid_pair;
+    const Vec3 pair = (combined ? stage.combined_pair_body : stage.liquid_pair_body) - d.cg_body;
+    d.balanced_moment = d.aero_moment_body + srm_moment;
+    Vec3 balancing_force;
+    if (balancing_thrust < kMinBalancingThrust_N || !have_pair) {
+        balancing_force = Vec3(0.0, balancing_thrust, 0.0);
+        d.residual_moment = d.balanced_moment;
+    } else if (ev.coordinated_turn != 0 && seg.phase == AttitudePhase::Programmed) {
+        const MomentBalance mb = balance_pitch_plane(pair, balancing_thrust, d.balanced_moment.z());
+        balancing_force = mb.thrust_body;
+        d.residual_moment = d.balanced_moment + pair.cross(mb.thrust_body);
+        d.pitch_gimbal = mb.pitch_gimbal_rad;
+        d.zero_moment_gimbal = mb.zero_moment_gimbal_rad;
+    } else {
+        const MomentBalance mb = balance_two_engines(pair, balancing_thrust, d.balanced_moment);
+        balancing_force = mb.thrust_body;
+        d.residual_moment = mb.residual_moment;
+        d.pitch_gimbal = mb.pitch_gimbal_rad;
+        d.yaw_gimbal = mb.yaw_gimbal_rad;
+        d.zero_moment_gimbal = mb.zero_moment_gimbal_rad;
+    }
+    d.thrust_body = balancing_force + (combined ? Vec3::Zero() : srm_force);
+}
+
+double Dynamics::vertical_rise_pitch_offset(double t, const State& y, Segment seg) const {
+    seg.phase = AttitudePhase::VerticalRise;
+    seg.vertical_pitch_offset_rad = 0.0;
+    Derived d;
+    if (!evaluate(t, y, seg, d)) return 0.0;
+    // Body attitude whose thrust is vertical: tan χp = −T_x'/T_y' (χy = 0).
+    return std::atan2(-d.thrust_body.x(), d.thrust_body.y());
+}
 
 Dynamics::Dynamics(const Vehicle& vehicle, const LaunchFrame& frame, double liftoff_mass_kg)
     : vehicle_(vehicle), frame_(frame), liftoff_mass_(liftoff_mass_kg) {
@@ -110,62 +313,43 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     }
     d.thrust = d.liquid_thrust + d.srm_thrust;
 
-    // Attitude (§3.2.7): vertical rise, then the stage's χ polynomials.
-    if (seg.phase == AttitudePhase::VerticalRise) {
-        // The pad normal rotated by ω t about the earth's axis (Rodrigues); the manual's
-        // printed CHIP grows by ω cos(lat) during the vertical rise (Figure 9-27).
-        const double angle = earth.rotation_rate() * (t - cs.launch.time_s);
-        const Vec3& k = frame_.pole_P;
-        const Vec3 n0(0.0, 1.0, 0.0);
-        const Vec3 n = n0 * std::cos(angle) + k.cross(n0) * std::sin(angle) + k * (k.dot(n0) * (1.0 - std::cos(angle)));
-        d.chi_p = std::atan2(n.x(), n.y()) + seg.vertical_pitch_offset_rad;
-        d.chi_y = std::asin(std::clamp(n.z(), -1.0, 1.0));
-    } else {
-        const double tau = t - seg.poly_ref_s;
-        d.chi_p = eval_polynomial(seg.pitch_poly, tau);
-        d.chi_y = eval_polynomial(seg.yaw_poly, tau);
-    }
-    const double sp = std::sin(d.chi_p), cp = std::cos(d.chi_p);
-    const double sy = std::sin(d.chi_y), cy = std::cos(d.chi_y);
-    // A_x'x of §3.2.2.6: columns are the body x', y', z' axes in the plumbline frame.
-    d.dcm_PB << cp, sp * cy, -sp * sy,
-                -sp, cp * cy, -cp * sy,
-                0.0, sy, cy;
+    // Aerodynamic coefficients at this Mach number (attitude-independent part).
+    double coef[kAeroColumns] = {0};
+    if (stage.has_aero) stage.aero.evaluate(d.mach, aero_cursor_, coef);
+    d.cg_body = cg_body(seg, d.mass);
 
-    // α, β from the relative velocity in body axes (Figure 3-5).
-    const Vec3 vb = d.dcm_PB.transpose() * d.v_rel;
-    if (d.v_rel_norm > 1e-9) {
-        d.alpha = std::atan2(vb.x(), vb.y());
-        d.beta = std::asin(std::clamp(vb.z() / d.v_rel_norm, -1.0, 1.0));
-    } else {
-        d.alpha = d.beta = 0.0;
-    }
+    attitude(t, seg, stage, coef, d);
 
     // Aerodynamic forces (§3.2.3.1): FAN along −x', FAA along −y', side force along +z'.
+    // Moments about the reference point from CM0, CMα, CLβ, CNβ (§3.2.6.1), moved to the
+    // c.g. with the force acting at the reference point.
     d.ca = d.cn = d.cy = 0.0;
     d.f_axial = d.f_normal = d.f_side = 0.0;
+    d.aero_moment_body.setZero();
+    const double qs = d.q * ev.reference_area_m2;
+    const double base = stage.base_force.empty() ? 0.0 : stage.base_force(d.altitude_m, base_cursor_);
     if (stage.has_aero) {
-        double c[kAeroColumns];
-        stage.aero.evaluate(d.mach, aero_cursor_, c);
-        d.ca = c[kCA0] + c[kCAalpha] * d.alpha;
-        d.cn = c[kCN0] + c[kCNalpha] * d.alpha;
-        d.cy = c[kCYbeta] * d.beta;
-        const double qs = d.q * ev.reference_area_m2;
-        const double base = stage.base_force.empty() ? 0.0 : stage.base_force(d.altitude_m, base_cursor_);
-        d.f_axial = d.ca * qs - base;
+        d.ca = coef[kCA0] + coef[kCAalpha] * d.alpha;
+        d.cn = coef[kCN0] + coef[kCNalpha] * d.alpha;
+        d.cy = coef[kCYbeta] * d.beta;
         d.f_normal = d.cn * qs;
         d.f_side = d.cy * qs;
-    } else if (!stage.base_force.empty()) {
-        d.f_axial = -stage.base_force(d.altitude_m, base_cursor_);
+        const double qsl = qs * stage.reference_length_m;
+        const Vec3 m_ref(coef[kCNbeta] * d.beta * qsl, coef[kCLbeta] * d.beta * qsl,
+                         (coef[kCM0] + coef[kCMalpha] * d.alpha) * qsl);
+        const Vec3 f_ref(-d.f_normal, -d.ca * qs, d.f_side);
+        d.aero_moment_body = m_ref + (stage.aero_reference_body - d.cg_body).cross(f_ref);
     }
+    d.f_axial = d.ca * qs - base;
     d.aero_body = Vec3(-d.f_normal, -d.f_axial, d.f_side);
-    // No moment balance: the thrust acts along the body axis through the c.g.
-    d.thrust_body = Vec3(0.0, d.thrust, 0.0);
+
+    thrust_vector(seg, stage, ev, d);
     d.force_body = d.aero_body + d.thrust_body;
 
     d.gravity = vehicle_.earth().gravity(d.r, frame_.pole_P);
     d.accel = d.dcm_PB * d.force_body / d.mass + d.gravity;
     d.axial_accel_g = d.force_body.y() / (d.mass * g0);
+    (void)ev;
     d.thrust_accel_g = d.thrust / (d.mass * g0);
 
     // dq/dt = ½ ρ' ḣ V² + ρ V_R·dV_R/dt (max-q trigger, AQMAX).
@@ -223,6 +407,8 @@ void Dynamics::roots(const Derived& d, const State& y, const Segment& seg, doubl
     if (seg.root_active[kRootMach1]) g[kRootMach1] = d.mach - 1.0;
     if (seg.root_active[kRootMaxQ]) g[kRootMaxQ] = d.dq_dt;
     if (seg.root_active[kRootCrash]) g[kRootCrash] = d.altitude_m - (launch_alt_ - 1.0);
+    if (seg.root_active[kRootRelativeVelocity])
+        g[kRootRelativeVelocity] = d.v_rel_norm - cs.control.relative_velocity_cutoff_m_s;
 }
 
 }  // namespace ragmop::detail

@@ -30,7 +30,7 @@ enum class AttitudePhase { VerticalRise, Programmed };
 // Root (event) functions; all are registered for the whole flight, an inactive one
 // returns a constant.
 enum RootIndex : int { kRootFuel, kRootGLimit, kRootAlt10, kRootAlt14, kRootMach1, kRootMaxQ,
-                       kRootCrash, kRootCount };
+                       kRootCrash, kRootRelativeVelocity, kRootCount };
 
 struct Segment {
     int event = 0;                 // 0-based thrust event
@@ -50,6 +50,7 @@ struct Segment {
     // Vertical rise (t < TLIFT): the body axis holds the pad's local vertical, which
     // turns with the earth in the inertial plumbline frame; pitch offset from it.
     double vertical_pitch_offset_rad = 0.0;
+    bool alpha_control = false;    // FACT 1-3 in force (after TTILT, first stage)
     std::array<bool, kRootCount> root_active{};
 };
 
@@ -68,8 +69,13 @@ struct Derived {
     double srm_thrust = 0, srm_thrust_vac = 0, srm_overboard = 0;
     double liquid_thrust = 0, liquid_thrust_vac = 0, liquid_flow = 0, liquid_isp = 0;
     double thrust = 0;
-    double chi_p = 0, chi_y = 0;
+    double chi_p = 0, chi_y = 0, chi_r = 0;
     Mat3 dcm_PB;                 // body x'y'z' -> plumbline
+    Vec3 cg_body;                // c.g. in body axes x'y'z'
+    Vec3 aero_moment_body;       // about the c.g.
+    Vec3 balanced_moment;        // what the thrust vectoring had to cancel (PIT/YAW/ROL M)
+    Vec3 residual_moment;        // left after balancing
+    double pitch_gimbal = 0, yaw_gimbal = 0, zero_moment_gimbal = 0;  // DELPC, DELYC, GIMAN
     double alpha = 0, beta = 0;
     double ca = 0, cn = 0, cy = 0;   // total coefficients at α, β
     double f_axial = 0, f_normal = 0, f_side = 0;  // FAA, FAN, FAS (N)
@@ -96,13 +102,22 @@ public:
     const LaunchFrame& frame() const { return frame_; }
     double launch_altitude_m() const { return launch_alt_; }
 
+    // Pitch offset of the vertical rise: the body attitude that makes the lift-off thrust
+    // (with its moment-balance gimbal) vertical. Evaluated once at lift-off.
+    double vertical_rise_pitch_offset(double t, const State& y, Segment seg) const;
+
 private:
+    Vec3 cg_body(const Segment& seg, double mass) const;
+    void attitude(double t, const Segment& seg, const StageModel& stage, const double* coef, Derived& d) const;
+    void thrust_vector(const Segment& seg, const StageModel& stage, const ThrustEventSettings& ev, Derived& d) const;
+    double alpha_of(const Mat3& dcm, const Vec3& v_rel) const;
+
     const Vehicle& vehicle_;
     const LaunchFrame& frame_;
     double liftoff_mass_;
     double launch_alt_ = 0.0;
     // Interpolation cursors: per flight (Dynamics lives in one flight), mutable caches.
-    mutable Cursor atmo_cursor_, wind_cursor_, aero_cursor_, base_cursor_, srm_cursor_;
+    mutable Cursor atmo_cursor_, wind_cursor_, aero_cursor_, base_cursor_, srm_cursor_, cg_cursor_;
 };
 
 }  // namespace ragmop::detail

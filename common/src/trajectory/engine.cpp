@@ -29,6 +29,7 @@ const int kRootDirections[kRootCount] = {
     +1,  // Mach 1 on the way up
     -1,  // dq/dt falls through zero: maximum q
     -1,  // altitude falls below the pad
+    +1,  // relative velocity reaches VRCUT
 };
 
 enum class StepKind { Success, Root, StopTime, Failure };
@@ -82,6 +83,13 @@ struct Flight {
         if (kind == EventKind::None ? options.record_prints : options.record_events)
             result.points.push_back(p);
         result.final_point = p;
+    }
+
+    // The state at an event boundary, kept whatever the print options.
+    void boundary(double t, const State& y, std::vector<TrajectoryPoint>& into) {
+        Derived d;
+        if (!eval(t, y, d)) return;
+        into.push_back(make_point(dyn, d, y, seg, EventKind::None));
     }
 
     void note_extremes(const Derived& d) {
@@ -146,6 +154,9 @@ struct Flight {
         }
         seg.root_active[kRootFuel] = ev.end_on == EventEnd::Fuel && seg.has_fuel_budget;
         seg.root_active[kRootGLimit] = ev.g_limit_g.has_value();
+        // VRCUT ends the last first-stage event (§2.3, Table 9-3 VSUBR trigger).
+        seg.root_active[kRootRelativeVelocity] =
+            ev.relative_velocity_cutoff && cs().control.relative_velocity_cutoff_m_s > 0.0;
     }
 };
 
@@ -453,6 +464,8 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         }
     }
 
+    if (seg.phase == AttitudePhase::VerticalRise)
+        seg.vertical_pitch_offset_rad = f.dyn.vertical_rise_pitch_offset(t, y, seg);
     {
         Derived d;
         if (!f.eval(t, y, d)) {
@@ -475,6 +488,13 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         }
     }
     f.record(t, y, start_caption);
+    for (int i = 0; i < 3; ++i) {
+        res.pole_P[i] = f.frame.pole_P[i];
+        for (int j = 0; j < 3; ++j) res.dcm_PE[3 * i + j] = f.frame.dcm_PE(i, j);
+    }
+    res.event_end_points.resize(static_cast<std::size_t>(first_event));
+    res.event_start_points.resize(static_cast<std::size_t>(first_event));
+    f.boundary(t, y, res.event_start_points);
 
     const double t_limit = cs.launch.time_s + cs.integrator.max_flight_time_s;
     const long max_steps = cs.integrator.max_steps;
@@ -487,7 +507,8 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
     Rk4 rk;
     rk.f = &f;
 
-    enum class EndReason { None, Time, Fuel, GLimitDiscrete };
+    enum class EndReason { None, Time, Fuel, GLimitDiscrete, RelativeVelocity };
+    bool tilt_done = false;
 
     while (true) {
         const ThrustEventSettings& ev = f.event(seg.event);
@@ -495,7 +516,10 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
                                        ? seg.event_start_s + params.duration_s[static_cast<std::size_t>(seg.event)]
                                        : kInf;
         const double t_tlift = seg.phase == AttitudePhase::VerticalRise ? tlift : kInf;
-        const double t_stop = std::min({t_event_end, t_tlift, t_limit});
+        const bool tilt_pending = cs.control.tilt_end_s && cs.control.alpha_mode != AlphaMode::Optimized &&
+                                  seg.stage == 0 && !seg.alpha_control && !tilt_done && t < *cs.control.tilt_end_s;
+        const double t_ttilt = tilt_pending ? std::max(*cs.control.tilt_end_s, tlift) : kInf;
+        const double t_stop = std::min({t_event_end, t_tlift, t_ttilt, t_limit});
         if (t_stop <= t) {
             // Zero-length segment (e.g. a zero duration): handle its end at once.
         }
@@ -508,6 +532,7 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         EndReason end = EndReason::None;
         bool restart = false;   // a discontinuity that is not an event end
         bool begin_tilt = false;
+        bool end_tilt = false;
         bool failed = false;
         while (!restart && end == EndReason::None && !failed) {
             if (t >= t_stop) {
@@ -518,6 +543,7 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
                 // fall through the stop-time handling below
                 if (t >= t_limit) { fail(FlightStatus::TimeLimit, "flight time limit reached at t = " + std::to_string(t) + " s before the last thrust event ended"); failed = true; break; }
                 if (t >= t_tlift) { begin_tilt = true; restart = true; break; }
+                if (t >= t_ttilt) { end_tilt = true; restart = true; break; }
                 end = EndReason::Time;
                 break;
             }
@@ -571,6 +597,8 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
                 one_shot(kRootMaxQ, EventKind::MaxQ);
                 if (r[kRootFuel] && seg.root_active[kRootFuel]) {
                     end = EndReason::Fuel;
+                } else if (r[kRootRelativeVelocity] && seg.root_active[kRootRelativeVelocity]) {
+                    end = EndReason::RelativeVelocity;
                 } else if (r[kRootGLimit] && seg.root_active[kRootGLimit]) {
                     seg.root_active[kRootGLimit] = false;
                     if (ev.g_limit_mode == GLimitMode::Discrete) {
@@ -592,6 +620,9 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
                     failed = true;
                 } else if (t >= t_tlift) {
                     begin_tilt = true;
+                    restart = true;
+                } else if (t >= t_ttilt) {
+                    end_tilt = true;
                     restart = true;
                 } else {
                     end = EndReason::Time;
@@ -621,12 +652,20 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
             f.record(t, y, EventKind::BeginTilt);
             continue;
         }
+        if (end_tilt) {
+            // END TILT (ATILT): the angle-of-attack program of FACT takes over.
+            tilt_done = true;
+            seg.alpha_control = true;
+            f.record(t, y, EventKind::EndTilt);
+            continue;
+        }
         if (restart) continue;
 
         // End of thrust event seg.event.
         const int k = seg.event;
         if (next_print <= t + 1e-9 && std::abs(next_print - t) < 1e-9) next_print = next_print_after(t);
         f.record(t, y, EventKind::None);
+        f.boundary(t, y, res.event_end_points);
         Derived before;
         const bool have_before = f.eval(t, y, before);
         if (k + 1 >= n_events) {
@@ -648,6 +687,7 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
                 return res;
             }
             if (!cs.parallel_burn) seg.has_fuel_budget = false;
+            seg.alpha_control = false;
         }
         f.enter_event(k + 1, t, y);
         // A new event can turn q over: mark max q at the boundary (ATHREV).
@@ -659,6 +699,7 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
             }
         }
         f.record(t, y, staging ? EventKind::Separation : EventKind::ThrustEvent);
+        f.boundary(t, y, res.event_start_points);
         next_print = next_print_after(t);
     }
 

@@ -101,9 +101,7 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     const double rs = earth.surface_radius_m(d.cos_colat);
     if (const auto ip = impact_point(d.r, d.v, earth.mu(), rs)) {
         const Vec3 ipf = earth_fixed(f, omega, t_since_launch + ip->time_of_flight_s, ip->position);
-        const auto ipg = earth.geodetic(std::hypot(ipf.x(), ipf.z()), ipf.y());
         p.impact_latitude_rad = std::asin(std::clamp(ipf.y() / ipf.norm(), -1.0, 1.0));
-        (void)ipg;
         p.impact_longitude_rad = wrap_pi(cs.launch.longitude_east_rad + std::atan2(ipf.x(), ipf.z()));
     } else {
         p.impact_latitude_rad = std::numeric_limits<double>::quiet_NaN();
@@ -112,7 +110,19 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
 
     p.chi_pitch_rad = d.chi_p;
     p.chi_yaw_rad = d.chi_y;
-    p.chi_roll_rad = 0.0;
+    p.chi_roll_rad = d.chi_r;
+    p.pitch_gimbal_rad = d.pitch_gimbal;
+    p.yaw_gimbal_rad = d.yaw_gimbal;
+    p.roll_gimbal_rad = 0.0;
+    p.zero_moment_gimbal_rad = d.zero_moment_gimbal;
+    // PIT M / YAW M / ROL M: the total moment left after the balance (the manual prints
+    // ~1e5 N·m where balancing needs ~1e7); the balanced moment is kept beside it.
+    p.pitch_moment_Nm = d.residual_moment.z();
+    p.yaw_moment_Nm = d.residual_moment.x();
+    p.roll_moment_Nm = d.residual_moment.y();
+    p.balanced_pitch_moment_Nm = d.balanced_moment.z();
+    p.balanced_yaw_moment_Nm = d.balanced_moment.x();
+    p.balanced_roll_moment_Nm = d.balanced_moment.y();
 
     p.mach = d.mach;
     p.alpha_rad = d.alpha;

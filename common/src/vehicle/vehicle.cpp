@@ -13,9 +13,33 @@ Atmosphere make_atmosphere(const AtmosphereSettings& a) {
     return Atmosphere(a.model == "table" ? a.table : us_standard_atmosphere_1962());
 }
 
+Vec3 to_body(const Point3& p) { return Vec3(p.z_m, p.x_m, p.y_m); }
+
+// Two-engine equivalent (§3.2.6.2): mean x', y'; Z̄ = Σ positive z' / (n/2), each
+// position weighted by its thrust (equal weights give the manual's liquid-engine rule).
+Vec3 equivalent_pair(const std::vector<Vec3>& pos, const std::vector<double>& thrust) {
+    double tsum = 0.0, zsum = 0.0;
+    Vec3 mean = Vec3::Zero();
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+        mean += thrust[i] * pos[i];
+        tsum += thrust[i];
+        if (pos[i].z() > 0) zsum += thrust[i] * pos[i].z();
+    }
+    if (tsum <= 0) return Vec3::Zero();
+    return Vec3(mean.x() / tsum, mean.y() / tsum, zsum / (0.5 * tsum));
+}
+
 StageModel make_stage(const StageSettings& st) {
     StageModel m;
     m.settings = &st;
+    m.aero_reference_body = to_body(st.aero_reference_point);
+    m.reference_length_m = st.reference_length_m;
+    if (!st.engine_positions.empty()) {
+        std::vector<Vec3> pos;
+        for (const auto& e : st.engine_positions) pos.push_back(to_body(e));
+        m.liquid_pair_body = equivalent_pair(pos, std::vector<double>(pos.size(), 1.0));
+        m.has_liquid_pair = true;
+    }
     const AeroTable& a = st.aero;
     if (!a.empty()) {
         const std::size_t n = a.mach.size();
@@ -61,21 +85,34 @@ Vehicle::Vehicle(CaseSettings settings)
         }
         m.end_time_s = s_.srm->time_s.back();
         m.thrust_and_overboard = SplineTable(std::move(t), std::move(cols));
+        for (const auto& g : s_.srm->gimbal_positions) m.gimbal_body.push_back(to_body(g));
+        m.aim_point_body = to_body(s_.srm->aim_point);
         srm_ = std::move(m);
     }
-    const ControlSettings& c = s_.control;
-    if (c.moment_balance != 0)
-        warnings_.push_back("moment_balance = " + std::to_string(c.moment_balance) +
-                            " is not modelled yet: thrust acts along the body axis through the c.g.");
-    if (c.alpha_mode != AlphaMode::Optimized || c.tilt_end_s)
-        warnings_.push_back("angle-of-attack control (alpha_mode, tilt_end_s) is not modelled yet: the chi polynomials are flown");
-    if (c.q_alpha_limit_Pa_rad < 1e100 || c.q_beta_limit_Pa_rad < 1e100)
-        warnings_.push_back("q-alpha / q-beta limits are not enforced yet");
-    for (const auto& e : s_.events)
-        if (e.coordinated_turn != 0) {
-            warnings_.push_back("coordinated turns are not modelled yet");
-            break;
+    // MOMBAL 3: liquid and SRM positions weighted by the first SRM table thrust and the
+    // liquid thrust of the stage's first event (§3.2.6.2), normalised by the total.
+    for (std::size_t si = 0; si < stages_.size(); ++si) {
+        StageModel& st = stages_[si];
+        const ThrustEventSettings* first = nullptr;
+        for (const auto& e : s_.events)
+            if (static_cast<std::size_t>(e.stage - 1) == si) { first = &e; break; }
+        if (!first) continue;
+        std::vector<Vec3> pos;
+        std::vector<double> w;
+        for (const auto& e : s_.stages[si].engine_positions) {
+            pos.push_back(to_body(e));
+            w.push_back(first->thrust_vac_per_engine_N);
         }
+        if (srm_ && first->use_srm)
+            for (const Vec3& g : srm_->gimbal_body) {
+                pos.push_back(g);
+                w.push_back(srm_->settings->thrust_sl_N.front());
+            }
+        if (!pos.empty()) {
+            st.combined_pair_body = equivalent_pair(pos, w);
+            st.has_combined_pair = true;
+        }
+    }
     if (!s_.wind.altitude_m.empty()) {
         wind_speed_ = LinearTable(s_.wind.altitude_m, s_.wind.speed_m_s);
         wind_azimuth_ = LinearTable(s_.wind.altitude_m, s_.wind.azimuth_rad);

@@ -74,9 +74,9 @@ struct TrajectoryPoint {
     double dynamic_pressure_Pa = 0;          // Q
     double q_alpha_Pa_rad = 0;               // QALPH
     double q_beta_Pa_rad = 0;                // QBETA
-    double pitch_moment_Nm = 0;              // PIT M (residual)
-    double yaw_moment_Nm = 0;                // YAW M
-    double roll_moment_Nm = 0;               // ROL M
+    double pitch_moment_Nm = 0;              // PIT M: total moment left on the vehicle after
+    double yaw_moment_Nm = 0;                // YAW M  the thrust-vectoring balance (residual),
+    double roll_moment_Nm = 0;               // ROL M  about z', x', y' at the c.g.
     // line 8
     double axial_force_N = 0;                // FAA
     double side_force_N = 0;                 // FAS
@@ -100,6 +100,10 @@ struct TrajectoryPoint {
     double gimbal_loss_m_s = 0;              // GIM L
     double ideal_velocity_m_s = 0;           // ID VL
     double zero_moment_gimbal_rad = 0;       // GIMAN
+    // The moment the thrust vectoring had to cancel (aerodynamic + fixed SRMs), z', x', y'.
+    double balanced_pitch_moment_Nm = 0;
+    double balanced_yaw_moment_Nm = 0;
+    double balanced_roll_moment_Nm = 0;
 };
 
 enum class FlightStatus {
@@ -125,6 +129,15 @@ struct FlightResult {
     std::string message;                // why it ended, for a person
     std::vector<TrajectoryPoint> points;  // print times and events, in time order
     TrajectoryPoint final_point;          // injection (or the last state reached)
+    // Always recorded, whatever the print options: the state at the end of every
+    // thrust event flown (before its jettison), and at the start of every event (after
+    // the previous one's jettison). Index = 0-based thrust event.
+    std::vector<TrajectoryPoint> event_end_points;
+    std::vector<TrajectoryPoint> event_start_points;
+    // The flight's launch geometry: dcm_PE (equatorial -> plumbline, row-major) and the
+    // earth's unit axis in the plumbline frame; payoff and constraint functions need it.
+    double dcm_PE[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double pole_P[3] = {0, 1, 0};
     FlightCounters counters;
     double max_dynamic_pressure_Pa = 0;
     double max_q_alpha_Pa_rad = 0;

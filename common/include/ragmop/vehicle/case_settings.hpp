@@ -138,6 +138,70 @@ struct ControlSettings {
     double q_alpha_limit_Pa_rad = 1e300;    // QALPM
     double q_beta_limit_Pa_rad = 1e300;     // QBETAM
     int moment_balance = 0;                 // MOMBAL 0-3
+    double relative_velocity_cutoff_m_s = 0.0;  // VRCUT: ends the last first-stage event (0 = off)
+};
+
+// Appendix D payload inputs (all zero = the payoff is the orbiter cutoff mass).
+struct PayloadSettings {
+    double fpr_fraction = 0.0;              // FPRFAC (δ_FPR): ΔV_P = δ_FPR × characteristic velocity
+    double tank_scale = 0.0;                // SCALE (η): W_TANK = η (W_Pcons + FPR)
+    double constant_tank_mass_kg = 0.0;     // CTNKWT, used when SCALE = 0
+    double oms_delta_v_m_s = 0.0;           // DVOMS
+    double oms_isp_s = 0.0;                 // OMSISP
+    double constant_orbiter_mass_kg = 0.0;  // CORBWT
+    double residual_scale = 0.0;            // SCRSD
+    double constant_residual_mass_kg = 0.0; // CRSDWT, used when SCRSD = 0
+    double booster_isp_s = 0.0;             // VISPB
+    double orbiter_isp_s = 0.0;             // VISPO
+};
+
+// Appendix E booster flyback (KBACK = 1): range from a trivariate table at staging,
+// fuel from the Breguet equation, included in the mass jettisoned at staging.
+struct FlybackSettings {
+    bool enabled = false;                   // KBACK
+    double lift_to_drag = 0.0;              // BLOD (C_L/C_D)
+    double tsfc_per_s = 0.0;                // SFC, converted from lb/(lb·h) to 1/s
+    double cruise_speed_m_s = 0.0;          // VCRUS
+    double headwind_m_s = 0.0;              // HEADWIND
+    double engine_out_fraction = 0.0;       // EOPCT
+    double go_around_fraction = 0.0;        // GAFFCT
+    double landed_mass_kg = 0.0;            // WTLAND
+    // Flyback range table: range_m[i][j][k] at flight-path angle i, velocity j, altitude k
+    // (relative quantities at staging), trilinear (TRIVLP/TEST).
+    std::vector<double> flight_path_angle_rad;
+    std::vector<double> relative_velocity_m_s;
+    std::vector<double> altitude_m;
+    std::vector<double> range_m;            // flattened [i][j][k], k fastest
+};
+
+// One payoff or constraint (Table 9-1 code, KCDPHI / KCDRES with PSIREQ / PSIRST, END).
+struct FunctionSpec {
+    int code = 0;                           // 1..20 (18, 19 reserved)
+    double target = 0.0;                    // SI value (PSIREQ / PSIRST), unit of the code
+    double tolerance = 0.0;                 // END, same unit
+};
+
+// Optimisation problem (manual §3.3, Table 9-2). Parameter KDB codes: 1-10 TAUT(k),
+// 11 W01, 12 AZ, 13-16 CPTBL(2-5), 17-18 CYTBL(2-3), 19-21 CPOTBL(1-3), 22-23 CYOTBL(1-2).
+struct OptimizationSettings {
+    std::vector<int> parameters;            // KDB locations with a 1
+    std::vector<int> tank_limit_events;     // KDT(i) for burn-time parameters (0 = none)
+    int payoff_code = 1;                    // KCDPHI(1)
+    bool maximize = true;                   // payload / mass are maximised
+    std::vector<FunctionSpec> terminal;     // KCDPHI(2..) with PSIREQ, END
+    std::vector<FunctionSpec> intermediate; // KCDRES with PSIRST, END
+    int intermediate_event = 0;             // NVRST (1-based; 0 = none)
+    int max_iterations = 30;                // NMAX
+    int print_level = 0;                    // LPRINT 0-2
+    // Perturbations (§3.3.4): burn time 1 s, W01 0.01 %, AZ 0.25°, χ per stage/axis.
+    double perturb_burn_time_s = 1.0;
+    double perturb_liftoff_fraction = 1e-4;
+    double perturb_azimuth_rad = 0.25 * 3.14159265358979323846 / 180.0;
+    double perturb_booster_pitch_rad = 0.1 * 3.14159265358979323846 / 180.0;   // SPRADB
+    double perturb_booster_yaw_rad = 0.5 * 3.14159265358979323846 / 180.0;     // SYRADB
+    double perturb_orbiter_pitch_rad = 0.1 * 3.14159265358979323846 / 180.0;   // SPRADO
+    double perturb_orbiter_yaw_rad = 0.5 * 3.14159265358979323846 / 180.0;     // SYRADO
+    std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1)
 };
 
 struct JumpStartSettings {   // JUMP > 1 with VIV
@@ -180,6 +244,9 @@ struct CaseSettings {
     ControlSettings control;
     std::optional<JumpStartSettings> jump_start;
     IntegratorSettings integrator;
+    PayloadSettings payload;
+    FlybackSettings flyback;
+    std::optional<OptimizationSettings> optimization;
 };
 
 }  // namespace ragmop

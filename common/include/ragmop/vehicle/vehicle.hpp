@@ -34,6 +34,8 @@ enum AeroColumn : std::size_t {
     kAeroColumns
 };
 
+// Geometry below is in the engine body axes x'y'z' of §3.2.2.4 (x' = input z, down;
+// y' = input x, forward; z' = input y, right wing).
 struct StageModel {
     const StageSettings* settings = nullptr;
     bool has_aero = false;
@@ -41,12 +43,23 @@ struct StageModel {
     bool has_alpha_schedule = false;
     LinearTable base_force;        // N vs altitude (empty = none)
     LinearTable cg_x, cg_z;        // input-axis c.g. vs mass expended in the stage
+    Vec3 aero_reference_body = Vec3::Zero();  // (ZREF, XREF, 0)
+    double reference_length_m = 0.0;
+    // Two-engine equivalent of the liquid engines (§3.2.6.2): (X̄, Ȳ, Z̄) with the pair
+    // at ±Z̄; Z̄ = Σ positive z' over half the engine count. False if no positions.
+    bool has_liquid_pair = false;
+    Vec3 liquid_pair_body = Vec3::Zero();
+    // MOMBAL 3: thrust-weighted equivalent of liquid engines and SRMs together.
+    bool has_combined_pair = false;
+    Vec3 combined_pair_body = Vec3::Zero();
 };
 
 struct SrmModel {
     const SrmSettings* settings = nullptr;
     SplineTable thrust_and_overboard;  // columns: thrust_sl_N per motor, mass overboard (SPLIN2)
     double end_time_s = 0.0;           // last table time; thrust zero after it
+    std::vector<Vec3> gimbal_body;     // per motor
+    Vec3 aim_point_body = Vec3::Zero();  // (SRZCGF, SRXCGF, 0), MOMBAL = 1
 };
 
 class Vehicle {
