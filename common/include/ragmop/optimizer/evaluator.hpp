@@ -1,0 +1,61 @@
+// The optimizer's only view of the world (architecture.md §4): a batch of parameter
+// vectors in, one result per vector out, in the same order. Whether a batch runs on
+// local threads or on remote workers over DDS is the evaluator's business; the
+// optimizer's decisions depend only on the results, never on which slot produced them
+// or when, so every evaluator gives bit-identical iterates.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ragmop::optimizer {
+
+struct EvaluationResult {
+    bool ok = false;
+    std::string failure;  // why, when !ok (the trajectory's typed failure, an exception, ...)
+    double payoff = 0.0;
+    std::vector<double> constraints;  // values (not errors), in ConstraintSpec order
+    // d(payoff, constraints...)/d(last burn time), size 1 + m, from the final-state
+    // partials of Appendix G (§3.3.4: "when the final burn time is optimized without the
+    // payload option"). The evaluator decides whether it can supply them.
+    std::optional<std::vector<double>> last_burn_partials;
+};
+
+class Evaluator {
+public:
+    virtual ~Evaluator();
+    // results[k] belongs to batch[k]. May block; called from one thread at a time.
+    virtual std::vector<EvaluationResult> evaluate(const std::vector<std::vector<double>>& batch) = 0;
+    // How many evaluations can run at once; the QY search sizes its ladder from it.
+    virtual int slots() const = 0;
+};
+
+// Local worker slots: `slots` persistent threads take jobs from a shared index and store
+// each result at its job's index. Slot k is always thread k, so a caller can keep one
+// trajectory engine per slot without locking. An exception thrown by the function
+// becomes a failed result (ok = false) for that job only.
+class ThreadPoolEvaluator final : public Evaluator {
+public:
+    using Function = std::function<EvaluationResult(const std::vector<double>& parameters, int slot)>;
+
+    // slots <= 0: default_slots().
+    explicit ThreadPoolEvaluator(Function function, int slots = 0);
+    ~ThreadPoolEvaluator() override;
+    ThreadPoolEvaluator(const ThreadPoolEvaluator&) = delete;
+    ThreadPoolEvaluator& operator=(const ThreadPoolEvaluator&) = delete;
+
+    std::vector<EvaluationResult> evaluate(const std::vector<std::vector<double>>& batch) override;
+    int slots() const override;
+
+    // Two per core (the design's worker default), at least 1.
+    static int default_slots();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ragmop::optimizer
