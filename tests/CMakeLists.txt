@@ -16,3 +16,6 @@ foreach(script ${RAGMOP_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ragmop> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
 endforeach()
+
+# Service tests (coordinator and worker processes over loopback DDS).
+add_subdirectory(service)

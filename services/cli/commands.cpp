@@ -6,6 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "ragmop/app/local_evaluator.hpp"
+#include "ragmop/app/run_case.hpp"
 #include "ragmop/core/units.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/printout.hpp"
@@ -108,6 +110,41 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
     std::cerr << "simulated '" << cs->name << "': " << result.message << ", " << result.counters.rhs_evaluations
               << " right-hand-side evaluations, " << wall << " s\n";
     return 0;
+}
+
+int run_optimize(const std::string& case_path, const std::string& out_dir, int workers, bool quiet) {
+    nlohmann::json doc;
+    CaseSettings settings;
+    try {
+        doc = read_json_file(case_path);
+        settings = case_from_json(doc);
+    } catch (const CaseError& e) {
+        for (const auto& issue : e.issues()) std::cerr << format_issue(issue) << "\n";
+        std::cerr << "ragmop: " << case_path << " is not a valid case; nothing was flown\n";
+        return 2;
+    }
+    if (!settings.optimization) {
+        std::cerr << "/optimization: missing: `run` needs an optimization block (parameters, payoff, constraints); "
+                     "use `ragmop simulate` to fly the nominal only\n";
+        return 2;
+    }
+    try {
+        auto evaluator = make_local_evaluator(settings, workers);
+        RunOptions options;
+        if (!out_dir.empty()) options.out_dir = out_dir;
+        options.print_text = !quiet;
+        const RunReport report = run_case(doc, *evaluator, options);
+        const auto& s = report.summary;
+        std::cerr << "ragmop run: " << s.value("status", std::string("?")) << ": " << s.value("message", std::string())
+                  << "\n";
+        return report.exit_code;
+    } catch (const CaseError& e) {
+        for (const auto& issue : e.issues()) std::cerr << format_issue(issue) << "\n";
+        return 2;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "ragmop run: the optimisation problem is not well posed: " << e.what() << "\n";
+        return 2;
+    }
 }
 
 }  // namespace ragmop::cli

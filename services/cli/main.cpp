@@ -9,7 +9,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cmd_service.hpp"
 #include "commands.hpp"
+#include "cmd_import.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"RAGMOP: rocket ascent trajectory optimizer (NASA MSFC 1972, rebuilt)"};
@@ -26,6 +28,21 @@ int main(int argc, char** argv) {
     bool quiet = false;
     simulate->add_flag("--quiet", quiet, "do not print the trajectory blocks");
 
+    int workers = 0;
+    auto* run = app.add_subcommand("run", "optimise the case on the embedded default (local worker slots)");
+    run->add_option("CASE", case_path, "case JSON file with an optimization block")->required();
+    run->add_option("--out", out_dir, "write summary.json, trajectory.csv, iterations.csv, converged-case.json here");
+    run->add_option("--workers", workers, "worker slots (default two per core)")->check(CLI::NonNegativeNumber);
+    run->add_flag("--quiet", quiet, "print only the progress lines");
+
+    std::string deck_path;
+    int import_case = 0;
+    auto* import = app.add_subcommand("import", "convert a legacy $INPUT ... $END namelist deck to case JSON on stdout");
+    import->add_option("DECK", deck_path, "namelist deck (manual 9.4.2)")->required();
+    import->add_option("--case", import_case, "import the N-th $INPUT case (default 1)")->check(CLI::PositiveNumber);
+
+    ragmop::cli::ServiceCommands service_commands(app);  // submit, watch, workers, cases
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -33,7 +50,10 @@ int main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
 
+    if (const int rc = service_commands.run_selected(); rc >= 0) return rc;
     if (*validate) return ragmop::cli::run_validate(case_path);
     if (*simulate) return ragmop::cli::run_simulate(case_path, out_dir, quiet);
+    if (*import) return ragmop::cli::run_import(deck_path, import_case);
+    if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet);
     return 2;
 }

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -23,6 +24,8 @@
 #include <valijson/schema_parser.hpp>
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
+
+#include "ragmop/evaluation/functions.hpp"
 
 namespace ragmop::generated {
 extern const std::string_view case_schema_text;
@@ -388,6 +391,12 @@ public:
         check_events();
         check_control();
         check_jump_start();
+        check_relative_velocity_cutoff();
+        check_moment_balance();
+        check_coordinated_turns();
+        check_payload();
+        check_flyback();
+        check_optimization();
     }
 
 private:
@@ -634,6 +643,366 @@ private:
                                                 (n == 1 ? " thrust event is" : " thrust events are") + " defined");
     }
 
+    // ------------------------------------------------ issue 3: payoff, constraints, parameters
+
+    std::size_t event_count() const { return array_size(member(&doc_, "thrust_events")); }
+    const json* event_node(std::size_t i) const {
+        const json* events = member(&doc_, "thrust_events");
+        return events && events->is_array() && i < events->size() ? &(*events)[i] : nullptr;
+    }
+    const json* stage_node(std::size_t k) const {
+        const json* stages = member(&doc_, "stages");
+        return stages && stages->is_array() && k < stages->size() ? &(*stages)[k] : nullptr;
+    }
+    long long stage_of_event(std::size_t i) const {
+        const json* ev = event_node(i);
+        if (!ev || !ev->is_object()) return 0;
+        const json* s = member(ev, "stage");
+        return s ? integer(s).value_or(0) : 1;
+    }
+    bool ends_on_time(std::size_t i) const { return string(member(event_node(i), "end_on")) == "time"; }
+    bool any_event_uses_srm() const {
+        for (std::size_t i = 0; i < event_count(); ++i)
+            if (boolean(member(event_node(i), "use_srm")).value_or(false)) return true;
+        return false;
+    }
+
+    void check_relative_velocity_cutoff() {
+        const double vrcut = number(member(member(&doc_, "control"), "relative_velocity_cutoff_m_s")).value_or(0.0);
+        if (vrcut > 0.0) return;
+        for (std::size_t i = 0; i < event_count(); ++i)
+            if (boolean(member(event_node(i), "relative_velocity_cutoff")).value_or(false))
+                add(child(child("/thrust_events", i), "relative_velocity_cutoff"),
+                    "is true but control.relative_velocity_cutoff_m_s (VRCUT) is 0: give the relative velocity "
+                    "at which the event is cut off (> 0)");
+    }
+
+    void check_moment_balance() {
+        const long long mode = integer(member(member(&doc_, "control"), "moment_balance")).value_or(0);
+        if (mode < 1 || mode > 3) return;
+        const std::string why = "control.moment_balance is " + std::to_string(mode);
+        const json* srm = member(&doc_, "srm");
+        if (srm && srm->is_object() && any_event_uses_srm()) {
+            if (mode == 1 && !member(srm, "aim_point_m"))
+                add("/srm/aim_point_m", "missing: " + why +
+                                            " points the fixed SRM thrust through this point (SRXCGF, SRZCGF); give it");
+            if (array_size(member(srm, "gimbal_points")) == 0)
+                add("/srm/gimbal_points", "must list at least one SRM gimbal point (SRXGP, SRYGP, SRZGP): " + why +
+                                              " needs the moment arms of the SRM thrust");
+        }
+        // The liquid engines balance the aerodynamic and SRM moments, so a stage that burns
+        // liquid engines and has either needs their positions. A vacuum liquid-only stage
+        // has nothing to balance (the sample's orbiter: XGP(., 2) = 0, DELPC = 0 printed).
+        std::set<long long> liquid_stages, srm_stages;
+        for (std::size_t i = 0; i < event_count(); ++i) {
+            if (integer(member(event_node(i), "liquid_engines")).value_or(0) > 0) liquid_stages.insert(stage_of_event(i));
+            if (boolean(member(event_node(i), "use_srm")).value_or(false)) srm_stages.insert(stage_of_event(i));
+        }
+        for (long long stage : liquid_stages) {
+            const json* st = stage < 1 ? nullptr : stage_node(static_cast<std::size_t>(stage - 1));
+            if (!st || !st->is_object()) continue;
+            const bool aero = member(st, "aero") != nullptr, srm_moments = srm_stages.count(stage) > 0;
+            if ((aero || srm_moments) && array_size(member(st, "engines")) == 0)
+                add(child(child("/stages", static_cast<std::size_t>(stage - 1)), "engines"),
+                    "must list at least one liquid engine position (XGP, YGP, ZGP): " + why +
+                        " balances the " + (aero ? "aerodynamic" : "SRM") + " moments of stage " +
+                        std::to_string(stage) + " with its liquid engines");
+        }
+    }
+
+    void check_coordinated_turns() {
+        for (std::size_t i = 0; i < event_count(); ++i) {
+            const long long ncord = integer(member(event_node(i), "coordinated_turn")).value_or(0);
+            const long long stage = stage_of_event(i);
+            if (ncord == 0 || stage < 1) continue;
+            const json* st = stage_node(static_cast<std::size_t>(stage - 1));
+            if (st && st->is_object() && !member(st, "aero"))
+                add(child(child("/thrust_events", i), "coordinated_turn"),
+                    "is " + std::to_string(ncord) + " but stage " + std::to_string(stage) +
+                        " has no aero tables: a coordinated turn (NCORD) is flown with the aerodynamic side force; "
+                        "give /stages/" + std::to_string(stage - 1) + "/aero or set 0");
+        }
+    }
+
+    void check_payload() {
+        const json* pl = member(&doc_, "payload");
+        if (!pl || !pl->is_object()) return;
+        auto needs_isp = [&](const char* dv_key, const char* isp_key, const char* what) {
+            const json* dv = member(pl, dv_key);
+            if (number(dv).value_or(0.0) > 0.0 && !(number(member(pl, isp_key)).value_or(0.0) > 0.0))
+                add(child("/payload", isp_key), std::string("must be > 0 because ") + dv_key + " is " +
+                                                    value_text(*dv) + ": " + what);
+        };
+        needs_isp("fpr_fraction", "orbiter_isp_s", "VISPO turns the reserve delta-v into the FPR propellant");
+        needs_isp("oms_delta_v_m_s", "oms_isp_s", "OMSISP turns DVOMS into the OMS propellant");
+    }
+
+    bool flyback_table_given() const {
+        const json* fb = member(&doc_, "flyback");
+        return member(fb, "range_m") != nullptr;
+    }
+
+    void check_flyback() {
+        const json* fb = member(&doc_, "flyback");
+        if (!fb || !fb->is_object()) return;
+        const std::string p = "/flyback";
+        const char* axes[] = {"flight_path_angle_deg", "relative_velocity_m_s", "altitude_m"};
+        for (const char* a : axes) increasing(fb, p, a);
+        const bool enabled = boolean(member(fb, "enabled")).value_or(false);
+        bool any_table = member(fb, "range_m") != nullptr;
+        for (const char* a : axes) any_table = any_table || member(fb, a) != nullptr;
+        if (enabled || any_table) {
+            const std::string why = enabled ? "required because enabled is true (KBACK = 1)"
+                                            : "the range table needs its three axes and range_m";
+            for (const char* key : {"flight_path_angle_deg", "relative_velocity_m_s", "altitude_m", "range_m"})
+                if (!member(fb, key)) add(child(p, key), std::string("missing: ") + why);
+        }
+        // range_m[i][j][k]: one entry per axis value at every level.
+        const json* range = member(fb, "range_m");
+        const std::size_t n[3] = {array_size(member(fb, axes[0])), array_size(member(fb, axes[1])),
+                                  array_size(member(fb, axes[2]))};
+        auto shape = [&](auto&& self, const json& node, const std::string& ptr, int level) -> void {
+            if (!node.is_array() || n[level] == 0) return;
+            if (node.size() != n[level]) {
+                add(ptr, "has " + entries(node.size()) + " but " + axes[level] + " has " + std::to_string(n[level]) +
+                             ": range_m[i][j][k] needs one entry per " + axes[level] + " entry at this level");
+                return;
+            }
+            if (level < 2)
+                for (std::size_t i = 0; i < node.size(); ++i) self(self, node[i], child(ptr, i), level + 1);
+        };
+        if (range) shape(shape, *range, p + "/range_m", 0);
+        if (!enabled) return;
+        auto positive = [&](const char* key, const char* what) {
+            const json* v = member(fb, key);
+            if (number(v).value_or(0.0) > 0.0) return;
+            add(child(p, key), std::string("must be > 0 because enabled is true: ") + what + " (got " +
+                                   (v ? value_text(*v) : "nothing, preset 0") + ")");
+        };
+        positive("lift_to_drag", "the Breguet equation divides by BLOD");
+        positive("tsfc_per_hour", "SFC sets the flyback fuel");
+        positive("landed_mass_kg", "the flyback fuel is proportional to WTLAND");
+        const double cruise = number(member(fb, "cruise_speed_m_s")).value_or(0.0);
+        const double headwind = number(member(fb, "headwind_m_s")).value_or(0.0);
+        if (!(cruise > headwind))
+            add(p + "/cruise_speed_m_s", "must exceed headwind_m_s (" + number_text(headwind) +
+                                             ") because enabled is true: the ground speed back is VCRUS - HEADWIND (got " +
+                                             number_text(cruise) + ")");
+        if (array_size(member(&doc_, "stages")) < 2)
+            add(p + "/enabled", "is true but there is no staging (one stage in /stages): the flyback fuel is computed "
+                                "for the booster at staging");
+    }
+
+    struct Parameter {
+        std::string kind;  // TAUT, W01, AZ, CPTBL, CYTBL, CPOTBL, CYOTBL
+        int point = 0;     // the (k) of the name
+    };
+
+    static std::optional<Parameter> parse_parameter(const std::string& name) {
+        if (!kdb_parameter_code(name)) return std::nullopt;
+        const auto open = name.find('(');
+        if (open == std::string::npos) return Parameter{name, 0};
+        return Parameter{name.substr(0, open), std::stoi(name.substr(open + 1))};
+    }
+
+    // Number of points of stages[stage].key (a missing table is the single preset point).
+    std::size_t attitude_points(std::size_t stage, const char* key) const {
+        const json* t = member(stage_node(stage), key);
+        return t ? array_size(member(t, "time_s")) : 1;
+    }
+
+    void check_parameter(const Parameter& prm, const std::string& name, const std::string& ptr) {
+        const std::size_t n_events = event_count();
+        const json* jump = member(&doc_, "jump_start");
+        if (prm.kind == "TAUT") {
+            const auto k = static_cast<std::size_t>(prm.point);
+            if (n_events > 0 && k > n_events) {
+                add(ptr, name + " is the duration of thrust event " + std::to_string(k) + " but only " +
+                             std::to_string(n_events) + (n_events == 1 ? " thrust event is" : " thrust events are") +
+                             " defined");
+                return;
+            }
+            const auto jump_event = integer(member(jump, "thrust_event"));
+            if (jump_event && static_cast<long long>(k) < *jump_event)
+                add(ptr, name + " has no effect: the jump start begins at thrust event " + std::to_string(*jump_event));
+            else if (n_events > 0 && !ends_on_time(k - 1))
+                add(ptr, name + " cannot be optimised: thrust event " + std::to_string(k) +
+                             " does not end on \"time\", so its duration is not used; set its end_on to \"time\"");
+        } else if (prm.kind == "W01") {
+            if (jump) add(ptr, "W01 has no effect with a jump start: the flight starts from jump_start.mass_kg");
+        } else if (prm.kind == "CPTBL" || prm.kind == "CYTBL" || prm.kind == "CPOTBL" || prm.kind == "CYOTBL") {
+            const bool orbiter = prm.kind == "CPOTBL" || prm.kind == "CYOTBL";
+            const bool pitch = prm.kind == "CPTBL" || prm.kind == "CPOTBL";
+            const std::size_t stage = orbiter ? 1 : 0;
+            const std::string table = "/stages/" + std::to_string(stage) + (pitch ? "/pitch" : "/yaw");
+            if (orbiter && array_size(member(&doc_, "stages")) < 2) {
+                add(ptr, name + " is a point of the orbiter (stage 2) " + (pitch ? "pitch" : "yaw") +
+                             " table but there is no stage 2 in /stages");
+                return;
+            }
+            const std::size_t points = attitude_points(stage, pitch ? "pitch" : "yaw");
+            if (static_cast<std::size_t>(prm.point) > points) {
+                add(ptr, name + " is point " + std::to_string(prm.point) + " of " + table + " but it has " +
+                             std::to_string(points) + (points == 1 ? " point" : " points") +
+                             (member(stage_node(stage), pitch ? "pitch" : "yaw") ? "" : " (absent: the preset single point)"));
+                return;
+            }
+            if (prm.kind == "CPOTBL" && prm.point == 1 &&
+                !boolean(member(member(&doc_, "control"), "discontinuous_pitch_at_staging")).value_or(false))
+                add(ptr, "CPOTBL(1) has no effect unless control.discontinuous_pitch_at_staging is true: a continuous "
+                         "orbiter chi_p starts from the booster's last chi_p (manual 9.1.3.5, KDB(19))");
+            if (prm.kind == "CYOTBL" && prm.point == 1)
+                add(ptr, "CYOTBL(1) has no effect: the orbiter chi_y program always starts from the booster's last "
+                         "chi_y (the yaw program is continuous at staging, manual 2.2)");
+        }
+    }
+
+    // {"name" | "code"} of a payoff or constraint; the code, or nullopt if unusable.
+    std::optional<int> function_ref(const json* spec, const std::string& ptr) {
+        if (!spec || !spec->is_object()) return std::nullopt;
+        const json* name = member(spec, "name");
+        const json* code = member(spec, "code");
+        if (name && code) {
+            add(ptr, "give either name or code, not both");
+            return std::nullopt;
+        }
+        if (!name && !code) {
+            add(ptr + "/name", "missing: give the function by name (e.g. \"inertial_velocity\") or by its Table 9-1 code");
+            return std::nullopt;
+        }
+        if (name) {
+            const auto s = string(name);
+            return s ? function_code(*s) : std::nullopt;
+        }
+        const auto c = integer(code);
+        if (!c || *c < 1 || *c > 20) return std::nullopt;  // the schema reports it
+        if (*c == 18 || *c == 19) {
+            add(ptr + "/code", "is " + std::to_string(*c) + ", reserved in Table 9-1 (\"not used\"): use 1-17 or 20");
+            return std::nullopt;
+        }
+        return static_cast<int>(*c);
+    }
+
+    void needs_flyback_table(int code, const std::string& ptr) {
+        if (code == kFnFlybackRange && !flyback_table_given())
+            add(ptr, "flyback_range (code 20) needs the flyback range table: give /flyback with its axes and range_m");
+    }
+
+    void check_optimization() {
+        const json* opt = member(&doc_, "optimization");
+        if (!opt || !opt->is_object()) return;
+        const std::string p = "/optimization";
+
+        // Parameters.
+        std::set<std::string> optimised;
+        const json* params = member(opt, "parameters");
+        std::size_t n_params = 0;
+        if (params && params->is_array()) {
+            n_params = params->size();
+            std::map<std::string, std::size_t> seen;
+            for (std::size_t i = 0; i < params->size(); ++i) {
+                const auto name = string(&(*params)[i]);
+                if (!name) continue;
+                const std::string ptr = child(p + "/parameters", i);
+                if (auto it = seen.find(*name); it != seen.end()) {
+                    add(ptr, "'" + *name + "' is listed twice (also at " + child(p + "/parameters", it->second) + ")");
+                    continue;
+                }
+                seen[*name] = i;
+                optimised.insert(*name);
+                if (const auto prm = parse_parameter(*name)) check_parameter(*prm, *name, ptr);
+            }
+        }
+
+        // KDT.
+        if (const json* kdt = member(opt, "tank_limit_events"); kdt && kdt->is_object()) {
+            const std::size_t n_events = event_count();
+            for (const auto& [key, value] : kdt->items()) {
+                const std::string ptr = child(p + "/tank_limit_events", key);
+                const auto prm = parse_parameter(key);
+                if (!prm || prm->kind != "TAUT" || !optimised.count(key)) {
+                    add(ptr, "'" + key + "' is not an optimised burn time: keys are TAUT(k) names listed in " + p +
+                                 "/parameters");
+                    continue;
+                }
+                const auto event = integer(&value);
+                if (!event || *event < 1 || (n_events > 0 && static_cast<std::size_t>(*event) > n_events)) {
+                    add(ptr, "must be a thrust event number between 1 and " + std::to_string(n_events) + " (got " +
+                                 value_text(value) + ")");
+                    continue;
+                }
+                const std::string taut = "TAUT(" + std::to_string(*event) + ")";
+                if (*event == prm->point)
+                    add(ptr, "is the event " + key + " itself: name another event whose duration holds the tank limit");
+                else if (optimised.count(taut))
+                    add(ptr, "is thrust event " + std::to_string(*event) + ", whose duration " + taut +
+                                 " is optimised itself");
+                else if (!ends_on_time(static_cast<std::size_t>(*event - 1)))
+                    add(ptr, "is thrust event " + std::to_string(*event) +
+                                 ", which does not end on \"time\": its duration cannot hold the tank limit");
+            }
+        }
+
+        // Weights.
+        if (const json* w = member(opt, "weights"); w && w->is_object()) {
+            for (const auto& [key, value] : w->items()) {
+                const std::string ptr = child(p + "/weights", key);
+                if (!optimised.count(key))
+                    add(ptr, "'" + key + "' is not an optimised parameter: keys are names listed in " + p + "/parameters");
+                else if (!value.is_number() || !(value.get<double>() > 0.0))
+                    add(ptr, "must be a number > 0 (got " + value_text(value) + ")");
+            }
+        }
+
+        // Payoff and constraints.
+        const auto payoff = function_ref(member(opt, "payoff"), p + "/payoff");
+        if (payoff) needs_flyback_table(*payoff, p + "/payoff");
+        std::size_t n_constraints = 0;
+        for (const char* list : {"terminal", "intermediate"}) {
+            const json* specs = member(opt, list);
+            if (!specs || !specs->is_array()) continue;
+            n_constraints += specs->size();
+            std::map<int, std::size_t> seen;
+            for (std::size_t i = 0; i < specs->size(); ++i) {
+                const std::string ptr = child(p + "/" + list, i);
+                const auto code = function_ref(&(*specs)[i], ptr);
+                if (!code) continue;
+                needs_flyback_table(*code, ptr);
+                if (auto it = seen.find(*code); it != seen.end()) {
+                    add(ptr, function_name(*code) + " (code " + std::to_string(*code) + ") is constrained twice (also " +
+                                 child(p + "/" + list, it->second) + ")");
+                    continue;
+                }
+                seen[*code] = i;
+                if (std::string(list) == "terminal" && payoff && *code == *payoff)
+                    add(ptr, function_name(*code) + " is the payoff: a function cannot be both the payoff and a terminal "
+                                                    "constraint");
+            }
+        }
+
+        // NVRST.
+        const json* nvrst_node = member(opt, "intermediate_event");
+        const long long nvrst = integer(nvrst_node).value_or(0);
+        const std::size_t n_intermediate = array_size(member(opt, "intermediate"));
+        const std::size_t n_events = event_count();
+        if (n_intermediate > 0 && nvrst == 0)
+            add(p + "/intermediate_event", std::string(nvrst_node ? "is 0" : "missing") +
+                                               ": the intermediate constraints apply at the end of thrust event NVRST; "
+                                               "give its number (1-based)");
+        else if (nvrst > 0 && n_events > 0 && static_cast<std::size_t>(nvrst) > n_events)
+            add(p + "/intermediate_event", "is " + std::to_string(nvrst) + " but only " + std::to_string(n_events) +
+                                               (n_events == 1 ? " thrust event is" : " thrust events are") + " defined");
+        else if (nvrst > 0 && n_intermediate == 0)
+            add(p + "/intermediate_event", "is " + std::to_string(nvrst) +
+                                               " but there are no intermediate constraints: NVRST must be 0 then (9.2)");
+
+        if (params && params->is_array() && n_constraints > n_params)
+            add(p + "/parameters", "has " + std::to_string(n_params) + (n_params == 1 ? " parameter" : " parameters") +
+                                       " for " + std::to_string(n_constraints) +
+                                       " equality constraints: the restoration step (3-1) needs at least as many "
+                                       "parameters as constraints, and more to optimise the payoff");
+    }
+
     const json& doc_;
     Issues& out_;
 };
@@ -772,6 +1141,91 @@ AlphaMode alpha_mode(const std::string& s) {
     return AlphaMode::Optimized;
 }
 
+PayloadSettings payload_settings(const json& p) {
+    PayloadSettings s;
+    s.fpr_fraction = p.at("fpr_fraction").get<double>();
+    s.tank_scale = p.at("tank_scale").get<double>();
+    s.constant_tank_mass_kg = p.at("constant_tank_mass_kg").get<double>();
+    s.oms_delta_v_m_s = p.at("oms_delta_v_m_s").get<double>();
+    s.oms_isp_s = p.at("oms_isp_s").get<double>();
+    s.constant_orbiter_mass_kg = p.at("constant_orbiter_mass_kg").get<double>();
+    s.residual_scale = p.at("residual_scale").get<double>();
+    s.constant_residual_mass_kg = p.at("constant_residual_mass_kg").get<double>();
+    s.booster_isp_s = p.at("booster_isp_s").get<double>();
+    s.orbiter_isp_s = p.at("orbiter_isp_s").get<double>();
+    return s;
+}
+
+FlybackSettings flyback_settings(const json& f) {
+    FlybackSettings s;
+    s.enabled = f.at("enabled").get<bool>();
+    s.lift_to_drag = f.at("lift_to_drag").get<double>();
+    s.tsfc_per_s = f.at("tsfc_per_hour").get<double>() / 3600.0;
+    s.cruise_speed_m_s = f.at("cruise_speed_m_s").get<double>();
+    s.headwind_m_s = f.at("headwind_m_s").get<double>();
+    s.engine_out_fraction = f.at("engine_out_fraction").get<double>();
+    s.go_around_fraction = f.at("go_around_fraction").get<double>();
+    s.landed_mass_kg = f.at("landed_mass_kg").get<double>();
+    if (f.contains("range_m")) {
+        s.flight_path_angle_rad = doubles(f.at("flight_path_angle_deg"), kRadPerDeg);
+        s.relative_velocity_m_s = doubles(f.at("relative_velocity_m_s"));
+        s.altitude_m = doubles(f.at("altitude_m"));
+        for (const auto& plane : f["range_m"])
+            for (const auto& row : plane)
+                for (const auto& v : row) s.range_m.push_back(v.get<double>());
+    }
+    return s;
+}
+
+int function_code_of(const json& spec) {
+    if (spec.contains("code")) return spec["code"].get<int>();
+    return function_code(spec.at("name").get<std::string>()).value_or(0);
+}
+
+// Targets and tolerances arrive in the Table 9-1 units converted to SI, angles in degrees.
+FunctionSpec function_spec(const json& spec) {
+    FunctionSpec f;
+    f.code = function_code_of(spec);
+    const double scale = function_is_angle(f.code) ? kRadPerDeg : 1.0;
+    f.target = spec.at("target").get<double>() * scale;
+    f.tolerance = spec.at("tolerance").get<double>() * scale;
+    return f;
+}
+
+OptimizationSettings optimization_settings(const json& o) {
+    OptimizationSettings s;
+    // KDB order (the manual's parameter order, which the weighting matrix of §3.3.5
+    // refers to its first parameter), whatever the order of the list.
+    std::vector<std::pair<int, std::string>> params;
+    for (const auto& name : o.at("parameters"))
+        params.emplace_back(kdb_parameter_code(name.get<std::string>()).value_or(0), name.get<std::string>());
+    std::sort(params.begin(), params.end());
+    const json& kdt = o.at("tank_limit_events");
+    const json& weights = o.at("weights");
+    for (const auto& [kdb, name] : params) {
+        s.parameters.push_back(kdb);
+        s.tank_limit_events.push_back(kdt.contains(name) ? kdt[name].get<int>() : 0);
+        s.weights.push_back(weights.contains(name) ? weights[name].get<double>() : 1.0);
+    }
+    const json& payoff = o.at("payoff");
+    s.payoff_code = function_code_of(payoff);
+    s.maximize = payoff.contains("maximize") ? payoff["maximize"].get<bool>() : s.payoff_code == kFnPayload;
+    for (const auto& t : o.at("terminal")) s.terminal.push_back(function_spec(t));
+    for (const auto& t : o.at("intermediate")) s.intermediate.push_back(function_spec(t));
+    s.intermediate_event = o.at("intermediate_event").get<int>();
+    s.max_iterations = o.at("max_iterations").get<int>();
+    s.print_level = o.at("print_level").get<int>();
+    const json& p = o.at("perturbations");
+    s.perturb_burn_time_s = p.at("burn_time_s").get<double>();
+    s.perturb_liftoff_fraction = p.at("liftoff_mass_fraction").get<double>();
+    s.perturb_azimuth_rad = p.at("azimuth_deg").get<double>() * kRadPerDeg;
+    s.perturb_booster_pitch_rad = p.at("booster_pitch_deg").get<double>() * kRadPerDeg;
+    s.perturb_booster_yaw_rad = p.at("booster_yaw_deg").get<double>() * kRadPerDeg;
+    s.perturb_orbiter_pitch_rad = p.at("orbiter_pitch_deg").get<double>() * kRadPerDeg;
+    s.perturb_orbiter_yaw_rad = p.at("orbiter_yaw_deg").get<double>() * kRadPerDeg;
+    return s;
+}
+
 CaseSettings convert(json d) {
     // STEP's preset depends on the event: 1 s for the first, 8 s (the schema default) after.
     if (auto& events = d["thrust_events"]; !events.empty() && !events[0].contains("step_s")) events[0]["step_s"] = 1.0;
@@ -826,6 +1280,7 @@ CaseSettings convert(json d) {
     c.control.q_alpha_limit_Pa_rad = q_limit(control.at("q_alpha_limit_Pa_deg").get<double>());
     c.control.q_beta_limit_Pa_rad = q_limit(control.at("q_beta_limit_Pa_deg").get<double>());
     c.control.moment_balance = control.at("moment_balance").get<int>();
+    c.control.relative_velocity_cutoff_m_s = control.at("relative_velocity_cutoff_m_s").get<double>();
 
     const json& stages = d.at("stages");
     for (std::size_t k = 0; k < stages.size(); ++k) c.stages.push_back(stage_settings(stages[k], k, c.control.alpha_mode));
@@ -862,6 +1317,10 @@ CaseSettings convert(json d) {
         js.gimbal_loss_m_s = j.at("gimbal_loss_m_s").get<double>();
         c.jump_start = js;
     }
+
+    c.payload = payload_settings(d.at("payload"));
+    c.flyback = flyback_settings(d.at("flyback"));
+    if (d.contains("optimization")) c.optimization = optimization_settings(d["optimization"]);
 
     const json& integ = d.at("integrator");
     c.integrator.kind = integ.at("method").get<std::string>() == "rk4" ? IntegratorKind::RungeKutta4
@@ -1001,6 +1460,24 @@ json parse_once(const std::string& text, const std::string& source, DuplicateKey
 }  // namespace
 
 // ---------------------------------------------------------------- public API
+
+std::optional<int> kdb_parameter_code(std::string_view name) {
+    for (int kdb = 1; kdb <= 23; ++kdb)
+        if (kdb_parameter_name(kdb) == name) return kdb;
+    return std::nullopt;
+}
+
+std::string kdb_parameter_name(int kdb) {
+    auto indexed = [](const char* table, int k) { return std::string(table) + "(" + std::to_string(k) + ")"; };
+    if (kdb >= 1 && kdb <= 10) return indexed("TAUT", kdb);
+    if (kdb == 11) return "W01";
+    if (kdb == 12) return "AZ";
+    if (kdb >= 13 && kdb <= 16) return indexed("CPTBL", kdb - 11);
+    if (kdb >= 17 && kdb <= 18) return indexed("CYTBL", kdb - 15);
+    if (kdb >= 19 && kdb <= 21) return indexed("CPOTBL", kdb - 18);
+    if (kdb >= 22 && kdb <= 23) return indexed("CYOTBL", kdb - 21);
+    return "";
+}
 
 std::string format_issue(const ValidationIssue& issue) {
     return (issue.pointer.empty() ? std::string("/") : issue.pointer) + ": " + issue.message;

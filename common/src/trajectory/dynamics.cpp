@@ -264,15 +264,17 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     d.q = 0.5 * d.density * d.v_rel_norm * d.v_rel_norm;
 
     // Mass (§3.2.4): lift-off mass less jettisons, liquid consumed and SRM overboard.
-    d.srm_thrust = d.srm_thrust_vac = d.srm_overboard = 0.0;
+    d.srm_thrust = d.srm_thrust_vac = d.srm_overboard = d.srm_overboard_rate = 0.0;
     if (const auto& srm = vehicle_.srm()) {
         if (seg.srm_released) {
             d.srm_overboard = srm->settings->propellant_mass_kg;
         } else {
-            double vals[2];
+            double vals[2], slopes[2];
             const double tt = std::min(t, srm->end_time_s);
-            srm->thrust_and_overboard.evaluate(tt, srm_cursor_, vals);
+            srm->thrust_and_overboard.evaluate(tt, srm_cursor_, vals, slopes);
             d.srm_overboard = std::clamp(vals[1], 0.0, srm->settings->propellant_mass_kg);
+            d.srm_overboard_rate = (t < srm->end_time_s && vals[1] > 0.0 && vals[1] < srm->settings->propellant_mass_kg)
+                                       ? slopes[1] : 0.0;
             if (ev.use_srm && ev.srm_engines > 0 && t <= srm->end_time_s) {
                 const double n = ev.srm_engines;
                 const double ae = srm->settings->exit_area_m2;

@@ -66,7 +66,7 @@ struct Derived {
     Vec3 v_air, v_rel;           // v_air = Ω×r + wind
     double v_rel_norm = 0, mach = 0, q = 0;
     double mass = 0;
-    double srm_thrust = 0, srm_thrust_vac = 0, srm_overboard = 0;
+    double srm_thrust = 0, srm_thrust_vac = 0, srm_overboard = 0, srm_overboard_rate = 0;
     double liquid_thrust = 0, liquid_thrust_vac = 0, liquid_flow = 0, liquid_isp = 0;
     double thrust = 0;
     double chi_p = 0, chi_y = 0, chi_r = 0;

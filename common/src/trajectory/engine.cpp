@@ -12,6 +12,7 @@
 #include <string>
 
 #include "dynamics.hpp"
+#include "ragmop/evaluation/flyback.hpp"
 #include "point.hpp"
 
 namespace ragmop {
@@ -670,12 +671,27 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         const bool have_before = f.eval(t, y, before);
         if (k + 1 >= n_events) {
             f.record(t, y, EventKind::Injection);
+            if (have_before) {
+                State rate;
+                f.dyn.derivatives(before, rate);
+                for (int i = 0; i < 6; ++i) res.final_state_rate[i] = rate[static_cast<std::size_t>(i)];
+                // dm/dt: liquid flow plus the SRM overboard rate (spline slope).
+                res.final_state_rate[6] = -before.liquid_flow - before.srm_overboard_rate;
+            }
             break;
         }
         seg.jettisoned_kg += ev.jettison_mass_kg;
         const ThrustEventSettings& next = f.event(k + 1);
         if (ev.use_srm && !next.use_srm) seg.srm_released = true;
         const bool staging = next.stage != ev.stage;
+        if (staging && ev.stage == 1 && cs.flyback.enabled && !res.event_end_points.empty()) {
+            // Appendix E: the booster's flyback fuel (Breguet, range from the staging
+            // state) leaves with the jettisoned booster.
+            const TrajectoryPoint& st = res.event_end_points.back();
+            res.flyback_fuel_kg = flyback_fuel_kg(cs.flyback, st.relative_flight_path_rad, st.relative_velocity_m_s,
+                                                  st.altitude_m, &res.flyback_range_m);
+            seg.jettisoned_kg += res.flyback_fuel_kg;
+        }
         if (staging) {
             Derived now;
             f.eval(t, y, now);

@@ -5,13 +5,17 @@
 // are the presets of manual Section IX (Tables 9-9..9-11). On top of the schema,
 // validate_case checks what a schema cannot express: strictly increasing tables, columns
 // as long as their abscissa, stage/event/SRM counts that agree, fuel available for fuel
-// cutoffs, attitude polynomial orders per stage, and numbers that overflow a double.
+// cutoffs, attitude polynomial orders per stage, and numbers that overflow a double;
+// for the optimisation problem: payoff/constraint codes of Table 9-1, parameters whose
+// table point or event exists in the case, NVRST, the flyback range table, and the data
+// moment balance (MOMBAL) and coordinated turns (NCORD) need.
 //
 // Every problem is reported at once, each with the RFC 6901 pointer of the value to fix
 // (for a missing or unknown key: the pointer the key has or would have). The root is
 // the empty pointer; format_issue() prints it as "/".
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -60,5 +64,12 @@ nlohmann::json read_json_file(const std::string& path);
 
 // read_json_file + case_from_json.
 CaseSettings load_case_file(const std::string& path);
+
+// Table 9-2 parameter names of optimization.parameters and their KDB locations:
+// "TAUT(1)".."TAUT(10)" 1-10, "W01" 11, "AZ" 12, "CPTBL(2)".."CPTBL(5)" 13-16,
+// "CYTBL(2)", "CYTBL(3)" 17-18, "CPOTBL(1)".."CPOTBL(3)" 19-21, "CYOTBL(1)", "CYOTBL(2)"
+// 22-23. The name is "" (the code nullopt) outside the table.
+std::string kdb_parameter_name(int kdb);
+std::optional<int> kdb_parameter_code(std::string_view name);
 
 }  // namespace ragmop

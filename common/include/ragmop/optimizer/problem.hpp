@@ -40,10 +40,11 @@ struct ParameterSpec {
     double perturbation = 0.0;
     double weight = 1.0;  // W_j of §3.3.5, > 0
 
-    // Overrides of the per-kind defaults below (absolute, in `unit`; > 0).
-    std::optional<double> min_significant_change;
-    std::optional<double> trivial_change;
-    std::optional<double> max_search_change;
+    // Overrides of the per-kind defaults below (absolute, in `unit`; > 0). Default member
+    // initialisers keep `{name, unit, kind, initial, perturbation}` warning-free.
+    std::optional<double> min_significant_change = std::nullopt;
+    std::optional<double> trivial_change = std::nullopt;
+    std::optional<double> max_search_change = std::nullopt;
 };
 
 struct ConstraintSpec {
@@ -54,7 +55,7 @@ struct ConstraintSpec {
     double tolerance = 0.0;  // END_i of §3.3.1, > 0: |value - target| <= END is "met"
     bool is_radius = false;  // the radius of §5.5's 1000 m QY-search limit (metres)
     // Override of the QY-search "excessive constraint error" limit on |value - target|.
-    std::optional<double> max_search_error;
+    std::optional<double> max_search_error = std::nullopt;
 };
 
 struct OptimizationProblem {

@@ -138,6 +138,13 @@ struct FlightResult {
     // earth's unit axis in the plumbline frame; payoff and constraint functions need it.
     double dcm_PE[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     double pole_P[3] = {0, 1, 0};
+    // Time derivative of (x, y, z, ẋ, ẏ, ż, m) at the final state, plumbline frame: with
+    // Appendix G's ∂f/∂state it gives ∂f/∂(last burn time) without another trajectory.
+    double final_state_rate[7] = {0, 0, 0, 0, 0, 0, 0};
+    // Appendix E (KBACK = 1): flyback range at staging and the fuel jettisoned with the
+    // booster for it.
+    double flyback_range_m = 0.0;
+    double flyback_fuel_kg = 0.0;
     FlightCounters counters;
     double max_dynamic_pressure_Pa = 0;
     double max_q_alpha_Pa_rad = 0;

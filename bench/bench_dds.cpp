@@ -1,0 +1,135 @@
+// DDS service benchmarks (loopback only; each run uses DDS domain 171 unless
+// RAGMOP_DDS_DOMAIN is set):
+//  - BM_JobRoundTrip: one trivial job through the broker to one worker process and back.
+//  - BM_JobThroughput/W: batches of 512 trivial jobs over W worker processes x 2 slots.
+//  - BM_OptimisationEmbedded/N vs BM_OptimisationDds/N: wall time of the two-stage demo
+//    optimisation by `ragmop run --workers N` vs `ragmop submit --wait` to a running
+//    coordinator with N one-slot worker processes (process start-up of the client
+//    included in both).
+// Run: build/bin/ragmop_bench --benchmark_filter='BM_Job|BM_Optimisation'
+#include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ragmop/coordinator/broker.hpp"
+#include "ragmop/transport/topics.hpp"
+
+namespace {
+
+namespace tp = ragmop::transport;
+using namespace std::chrono_literals;
+
+std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
+
+// A child process with output discarded; SIGTERM then wait on destruction.
+struct Child {
+    pid_t pid = -1;
+    explicit Child(std::vector<std::string> argv) {
+        std::vector<char*> args;
+        for (auto& a : argv) args.push_back(a.data());
+        args.push_back(nullptr);
+        pid = fork();
+        if (pid == 0) {
+            const int fd = open("/dev/null", O_WRONLY);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            execv(args[0], args.data());
+            _exit(127);
+        }
+    }
+    int wait() {
+        int st = 0;
+        waitpid(pid, &st, 0);
+        pid = -1;
+        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    }
+    ~Child() {
+        if (pid > 0) {
+            kill(pid, SIGTERM);
+            waitpid(pid, nullptr, 0);
+        }
+    }
+};
+
+void use_bench_domain() { setenv("RAGMOP_DDS_DOMAIN", "171", 0); }
+
+struct Pool {
+    std::vector<std::unique_ptr<Child>> workers;
+    std::unique_ptr<tp::Domain> domain;
+    std::unique_ptr<tp::Writer<tp::CaseDefinition>> defs;
+    std::unique_ptr<ragmop::coordinator::JobBroker> broker;
+    Pool(int n, int slots) {
+        use_bench_domain();
+        for (int k = 0; k < n; ++k)
+            workers.push_back(std::make_unique<Child>(std::vector<std::string>{
+                bin("ragmop-worker"), "--slots", std::to_string(slots), "--test-evaluator-delay-ms", "0"}));
+        domain = std::make_unique<tp::Domain>();
+        defs = std::make_unique<tp::Writer<tp::CaseDefinition>>(*domain);
+        defs->write({"bench", "h", "{}"});
+        broker = std::make_unique<ragmop::coordinator::JobBroker>(*domain);
+        const auto end = std::chrono::steady_clock::now() + 20s;
+        while (std::chrono::steady_clock::now() < end) {
+            int ready = 0;
+            for (const auto& w : broker->workers()) ready += w.matched;
+            if (ready == n) break;
+            std::this_thread::sleep_for(20ms);
+        }
+    }
+};
+
+void BM_JobRoundTrip(benchmark::State& state) {
+    Pool pool(1, 1);
+    const std::vector<std::vector<double>> batch = {{1.0, 2.0, 3.0, 4.0, 5.0}};
+    for (auto _ : state) benchmark::DoNotOptimize(pool.broker->run_batch("bench", "h", batch));
+    state.SetLabel("one worker process, one slot, loopback");
+}
+BENCHMARK(BM_JobRoundTrip)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_JobThroughput(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    Pool pool(n, 2);
+    std::vector<std::vector<double>> batch(512, std::vector<double>{1.0, 2.0, 3.0, 4.0, 5.0});
+    for (auto _ : state) benchmark::DoNotOptimize(pool.broker->run_batch("bench", "h", batch));
+    state.SetItemsProcessed(state.iterations() * static_cast<long long>(batch.size()));
+}
+BENCHMARK(BM_JobThroughput)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+const std::string kCase = std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json";
+
+void BM_OptimisationEmbedded(benchmark::State& state) {
+    const auto out = std::filesystem::temp_directory_path() / "ragmop-bench-embedded";
+    for (auto _ : state) {
+        Child run({bin("ragmop"), "run", kCase, "--workers", std::to_string(state.range(0)), "--quiet", "--out",
+                   out.string()});
+        run.wait();
+    }
+}
+BENCHMARK(BM_OptimisationEmbedded)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_OptimisationDds(benchmark::State& state) {
+    use_bench_domain();
+    const auto dir = std::filesystem::temp_directory_path() / "ragmop-bench-dds";
+    std::filesystem::remove_all(dir);
+    Child coordinator({bin("ragmop-coordinator"), "--results", (dir / "results").string()});
+    std::vector<std::unique_ptr<Child>> workers;
+    for (int k = 0; k < state.range(0); ++k)
+        workers.push_back(std::make_unique<Child>(std::vector<std::string>{bin("ragmop-worker"), "--slots", "1"}));
+    std::this_thread::sleep_for(1500ms);  // discovery
+    for (auto _ : state) {
+        Child submit({bin("ragmop"), "submit", kCase, "--wait", "--out", (dir / "out").string()});
+        submit.wait();
+    }
+}
+BENCHMARK(BM_OptimisationDds)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

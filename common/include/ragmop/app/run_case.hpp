@@ -1,0 +1,50 @@
+// The main job, shared by `ragmop run` (embedded: local worker slots) and the
+// coordinator (remote workers over DDS): validate a case, optimise it with whatever
+// Evaluator it is given, and write the outputs of interfaces.md (summary.json,
+// trajectory.csv, iterations.csv, converged-case.json). Only the evaluator differs
+// between the two paths, so their results are bit-identical.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "ragmop/optimizer/evaluator.hpp"
+
+namespace ragmop {
+
+// One line of live convergence (the progress topic's sample; the CLI's progress line).
+struct ProgressLine {
+    int iteration = 0;
+    std::string step_kind;          // "nominal", "restoration", "restoration_scaled", "optimization", "final"
+    double payoff = 0.0;            // in the payoff's unit (e.g. kg)
+    double worst_error_in_end = 0.0;  // max_i |ψ_i − target_i| / END_i
+    double max_pcon = 0.0;
+    double qy = 0.0;
+    double e2 = 0.0;
+    long trajectories = 0;          // flown so far
+};
+
+struct RunOptions {
+    std::optional<std::filesystem::path> out_dir;  // write the output files here
+    bool print_text = true;         // LPRINT blocks and final printouts on `text`
+    bool print_progress = true;     // one progress line per iteration on `text`
+    std::ostream* text = nullptr;   // where the printouts go (nullptr = std::cout)
+    // Called after every iteration; return false to abort the run.
+    std::function<bool(const ProgressLine&)> on_progress;
+};
+
+struct RunReport {
+    int exit_code = 0;              // interfaces.md: 0 converged, 1 not converged / failed
+    nlohmann::json summary;         // the summary.json content
+};
+
+// The progress line printed per iteration (and shown by `ragmop watch`).
+std::string format_progress_line(const ProgressLine& line, const std::string& payoff_unit);
+
+// case_doc must be a valid case with an "optimization" block; throws CaseError if not.
+RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluator, const RunOptions& options);
+
+}  // namespace ragmop

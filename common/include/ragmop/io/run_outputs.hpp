@@ -1,0 +1,31 @@
+// Outputs of an optimisation run (interfaces.md): summary.json, trajectory.csv,
+// iterations.csv, converged-case.json, and the text printouts that end a RAGMOP run —
+// the trajectory constraint summary (Figure 9-5), the weight summary (Figure 9-4), the
+// orbital element summary (Figure 9-13) and the parameter summary (Figure 9-14).
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+
+#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/optimizer/optimizer.hpp"
+
+namespace ragmop {
+
+nlohmann::json run_summary(const CaseProblem& problem, const optimizer::OptimizationResult& result,
+                           const FlightResult& flight, double wall_time_s);
+
+void write_run_printouts(std::ostream& out, const CaseProblem& problem, const optimizer::OptimizationResult& result,
+                         const FlightResult& flight);
+
+// The case document with the given parameter values written back (the next nominal).
+nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CaseProblem& problem,
+                                    const std::vector<double>& parameters);
+
+// Writes summary.json, trajectory.csv, iterations.csv and converged-case.json into dir.
+void write_run_files(const std::filesystem::path& dir, const nlohmann::json& case_doc, const CaseProblem& problem,
+                     const optimizer::OptimizationResult& result, const FlightResult& flight,
+                     const nlohmann::json& summary);
+
+}  // namespace ragmop

@@ -1,0 +1,229 @@
+// RAGMOP's search-accelerated gradient projection (manual §3.3, program flow §5.2–5.5).
+//
+// One iteration is one permanent parameter update (Table 9-4 footnote):
+//  1. The current point β has been flown (its payoff φ and constraint errors ψ known).
+//  2. BADLX (§3.3.4, §6.3.18): influence coefficients by forward differences when some
+//     |ψ_i| > END_i (a restoration follows), by central differences when all are within
+//     END (a QY search follows). All perturbation runs of one update are one batch. The
+//     last-burn-time column comes from the evaluator's Appendix G partials when it
+//     supplies them. A failed perturbation run is retried once at half the perturbation.
+//  3. H (§3.3.5): the log10 normalisation at every update until the first QY search is
+//     complete; after each completed search, at the next update, the DFP update with
+//     Δβ and Δ(Dφ/Dβ) between the search's start and the new point — or, once more than
+//     n - m updates have been made, a re-initialisation by normalisation.
+//  4. ANEWCH (§6.3.11): I_ψψ = ψ'ᵀ H ψ', GNU = -(φ'ᵀ H ψ') I_ψψ⁻¹, the total derivative
+//     Dφ/Dβ = φ' + ψ' GNU, Pcon_i = (Dφ/Dβ_i) / Pscale_i (Pscale_i the largest absolute
+//     term of that sum, §3.3.6).
+//  5a. Restoration (3-1): dβ = -E2 H ψ' I_ψψ⁻¹ ψ with E2 = 1, or, when some |ψ_i| >
+//     50 END_i, E2 from the quadratic fit of §3.3.1 after one trial at E2 = 0.1
+//     (restoration_scale_factor()). k_i = |GNU_i| / END_i; if that makes P0 = 0 (no
+//     payoff sensitivity, or m constraints with GNU = 0) k_i = 1 / END_i², i.e. P is the
+//     sum of squared END-normalised errors.
+//  5b. Optimization (3-3) when all |ψ_i| <= END_i: dβ = QY · (-H Dφ/Dβ), with the payoff
+//     negated for a maximised payoff so that the logic always minimises J = ±φ. The QY
+//     search minimises the composite index ΔJ + GNU·Δψ (the change of J after the
+//     constraint drift Δψ would be restored, to first order):
+//       - start: the QY at which the test parameter (W01 or the last TAUT, §5.5) changes
+//         by its minimum significant change (Figure 9-25 starts with exactly 0.01 s on
+//         TAUT(5)); without a test parameter, the smallest QY at which any parameter
+//         changes by its minimum significant change;
+//       - grow QY by doubling (298, 596, 1192, 2384 in Figure 9-25) until the index does
+//         not decrease; QY is capped where a monitored parameter reaches its maximum
+//         change, and a trial at the cap that still improves ends the search there;
+//       - a trial whose constraint errors are excessive (radius > 1000 m, others > 50
+//         END) ends the search without a fit at that trial's QY (the manual's "current
+//         value"), or at the previous QY if the index rose there as well;
+//       - a failed trial (ok = false) is an index of +∞: growth stops at the previous QY;
+//       - minimum passed with three points (the base QY = 0 counts, as NSRCH = 1 in
+//         Figure 9-25): quadratic fit, its QY flown, then cubic fits; with four or more
+//         points: cubic fit through the most recent four; then the fitted point is
+//         flown, the oldest point dropped and the cubic repeated once (§5.5). The second
+//         cubic's QY is the step, flown as the permanent update;
+//       - safeguards beyond the manual: a fit is rejected (the best point so far is
+//         taken) when it has no minimum, leaves the bracket around the best point or
+//         repeats a point; after the last fit the best flown point is taken — never a
+//         point worse than one already seen;
+//       - the first trial not better than the base: QY is halved (at most twice) to look
+//         below the noise floor; if nothing improves, there is "no descent".
+//     Parallel: the growth and halving trials are flown as a ladder of up to
+//     min(slots, 8) consecutive candidates per batch, and the results are read in
+//     ladder order with exactly the sequential search's stopping rules; trials past the
+//     first stop are discarded. Fits are inherently sequential.
+//  6. Convergence (§3.3.6, BETCON of ANEWCH): all |Pcon_i| < 0.025, every |dβ_j| below
+//     its trivial change and, at the new point, all |ψ_i| <= END_i — tested on the QY
+//     search's step, and (as in Figures 9-25/9-26, where BETCON turns T on the forward-
+//     difference restoration step that follows the search) on the restoration steps
+//     that follow a completed search until the next search begins. A search with no
+//     descent and small Pcon converges at its start point. The converged parameters are
+//     then flown once more ("final" record), as RAGMOP re-flies them with NMAX = 0.
+//
+// Ends with a typed status: Converged; MaxIterations (NMAX updates without convergence);
+// Infeasible (I_ψψ singular; a perturbation run failing twice; restoration not reducing
+// the worst END-normalised error for `restoration_stall_limit` consecutive steps; every
+// step-halving of a permanent update failing); Stalled (the QY search finds no descent
+// with Pcon not small, even after re-initialising H); EvaluationFailed (the nominal or
+// the final trajectory fails, or the evaluator throws or returns a wrong-sized batch);
+// Aborted (the progress callback returned false). It never throws for anything the
+// evaluator returns; an invalid problem throws std::invalid_argument (validate()).
+//
+// Determinism: results are consumed in job order only, no decision reads a clock or the
+// slot count (the ladder width only changes how many discarded trials are flown), so
+// the same problem and evaluator give bit-identical history for 1 or 64 slots.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ragmop/optimizer/evaluator.hpp"
+#include "ragmop/optimizer/matrix.hpp"
+#include "ragmop/optimizer/problem.hpp"
+
+namespace ragmop::optimizer {
+
+struct OptimizerOptions {
+    double pcon_tolerance = 0.025;               // §3.3.6
+    double scaled_restoration_factor = 50.0;     // §3.3.1: scale when |ψ_i| > 50 END_i
+    double e2_trial = 0.1;                       // §3.3.1, §5.5 (DP2 = .1)
+    double e2_min = 0.05, e2_max = 1.0;          // §3.3.1
+    double qy_growth = 2.0;                      // Figure 9-25
+    int max_qy_growth_trials = 40;               // bounds an unbounded-payoff search
+    int max_qy_halvings = 2;
+    int max_ladder_width = 8;                    // cap on trials per batch
+    double search_error_factor = 50.0;           // "excessive" non-radius error, × END
+    int max_step_halvings = 6;                   // retries of a failed trial/update
+    int restoration_stall_limit = 5;
+    // Test convergence also on the restoration steps that follow a completed search
+    // (Figure 9-26 passes BETCON there); false: only at the end of a QY search.
+    bool converge_after_search_restoration = true;
+    double singular_tolerance = 1e-12;           // λmin/λmax of I_ψψ scaled to unit diagonal
+};
+
+enum class StepKind { Nominal, Restoration, RestorationScaled, Optimization, Final };
+// "nominal" | "restoration" | "restoration_scaled" | "optimization" | "final"
+const char* to_string(StepKind kind);
+
+enum class OptimizationStatus { Converged, MaxIterations, Infeasible, Stalled, EvaluationFailed, Aborted };
+// The summary.json strings: "converged", "max_iterations", "infeasible", "stalled",
+// "trajectory_failed", "aborted".
+const char* to_string(OptimizationStatus status);
+
+// One line of iterations.csv / one convergence-topic sample. A record describes the
+// point reached by the update (its payoff and errors) and the update that reached it.
+struct ProgressRecord {
+    int iteration = 0;  // permanent updates so far (0 for the nominal)
+    StepKind kind = StepKind::Nominal;
+    double payoff = 0.0;
+    double worst_constraint_error = 0.0;   // max_i |ψ_i| / END_i
+    // max |Pcon_i| of the influence coefficients that produced the update (none for
+    // the nominal and final records).
+    std::optional<double> max_abs_pcon;
+    double qy = 0.0;  // E1 of the printout
+    double e2 = 0.0;
+    // Trajectories the sequential algorithm flew so far; independent of the slot count
+    // (discarded ladder trials are in OptimizationCounters::evaluations only).
+    int trajectories = 0;
+    std::vector<double> parameters;
+    std::vector<double> constraint_errors;  // value - target
+};
+
+// Return false to stop the run (status Aborted).
+using ProgressCallback = std::function<bool(const ProgressRecord&)>;
+
+enum class DifferenceKind { Forward, Central };
+const char* to_string(DifferenceKind kind);  // "FORWARD DIFFERENCES" | "CENTRAL DIFFERENCES"
+
+struct InfluenceCoefficients {
+    DifferenceKind kind = DifferenceKind::Forward;
+    DenseMatrix partials;                 // n × (1 + m): ∂φ/∂β_j, then ∂ψ_i/∂β_j
+    std::vector<double> perturbations;    // the Δβ_j used (halved after a failed run)
+    std::vector<bool> analytic;           // column from Appendix G partials
+};
+
+enum class WeightingSource { Normalised, Dfp, DfpSkipped, Reinitialised, Unchanged };
+const char* to_string(WeightingSource source);
+
+enum class SearchStepKind { Trial, Halving, Quadratic, Cubic };
+
+// One NSRCH line of Figure 9-12/9-25. DPAR of the step is qy × QySearchReport::direction.
+struct QySearchStep {
+    int nsrch = 0;  // the base QY = 0 is NSRCH 1
+    SearchStepKind kind = SearchStepKind::Trial;
+    double qy = 0.0;
+    bool ok = true;
+    std::string failure;
+    double index = 0.0;                // composite payoff index (+inf for a failed trial)
+    std::optional<double> predicted;   // of the fit that proposed this QY
+    bool excessive = false;            // constraint errors above the search limits
+};
+
+struct QySearchReport {
+    double totslp = 0.0;                 // d(index)/dQY at QY = 0, = -(Dφ/Dβ)ᵀ H Dφ/Dβ
+    double qy_start = 0.0;
+    std::optional<double> qy_limit;      // where a monitored parameter hits its max change
+    std::vector<double> direction;       // dβ per unit QY
+    std::vector<QySearchStep> steps;
+    double qy = 0.0;                     // chosen QY (0: no descent)
+    std::string outcome;                 // why the search ended and how QY was chosen
+};
+
+// Everything ANEWCH and BADLX print for one update (Table 9-4 formats 1–7).
+struct UpdateReport {
+    int iteration = 0;  // the iteration this update produced
+    StepKind kind = StepKind::Restoration;
+    InfluenceCoefficients influence;        // (1)
+    DenseMatrix weighting;                  // (2) HWIBT
+    WeightingSource weighting_source = WeightingSource::Normalised;
+    DenseMatrix i_psi_psi;                  // (3)
+    std::vector<double> drho;               // (4) ψ used in the update
+    std::vector<double> wds;                //     I_ψψ⁻¹ ψ
+    std::vector<double> gnu;                //     GNU (for the minimised J = ±φ)
+    double e1 = 0.0, e2 = 0.0;              // (5) QY, E2
+    std::vector<double> dpar;               // (6)
+    std::vector<double> old_pcon, new_pcon, pscale;
+    std::vector<double> parameters;         //     after the update
+    bool betcon = false;
+    std::optional<QySearchReport> search;   // (7)
+};
+
+struct OptimizationCounters {
+    int iterations = 0;
+    int trajectories = 0;      // as ProgressRecord::trajectories
+    int restoration_steps = 0;
+    int qy_searches = 0;
+    int evaluations = 0;       // everything flown, discarded ladder trials included
+};
+
+struct OptimizationResult {
+    OptimizationStatus status = OptimizationStatus::EvaluationFailed;
+    std::string message;
+    std::vector<double> parameters;          // best known point: final, else last flown
+    double payoff = 0.0;
+    std::vector<double> constraints;         // values
+    std::vector<double> constraint_errors;   // value - target
+    OptimizationCounters counters;
+    std::vector<ProgressRecord> history;
+    std::optional<InfluenceCoefficients> influence;  // the last ones computed
+    // GNU of the last update, for the minimised J = σφ (σ = -1 when maximising), and the
+    // trade factors they imply: d(optimal φ)/d(target_i) = -σ GNU_i (payoff unit per
+    // constraint unit), valid at a converged point.
+    std::vector<double> gnu;
+    std::vector<double> trade_factors;
+    std::vector<double> total_derivative;    // Dφ/Dβ of the last update
+    std::vector<double> pcon;
+    std::vector<UpdateReport> updates;
+};
+
+class Optimizer {
+public:
+    explicit Optimizer(OptimizerOptions options = {});
+    OptimizationResult run(const OptimizationProblem& problem, Evaluator& evaluator,
+                           const ProgressCallback& progress = {}) const;
+    const OptimizerOptions& options() const { return options_; }
+
+private:
+    OptimizerOptions options_;
+};
+
+}  // namespace ragmop::optimizer

@@ -1,0 +1,89 @@
+#include "ragmop/app/run_case.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+
+#include "ragmop/core/units.hpp"
+#include "ragmop/io/case_json.hpp"
+#include "ragmop/io/printout.hpp"
+#include "ragmop/io/run_outputs.hpp"
+#include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/trajectory_csv.hpp"
+#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/optimizer/kdb.hpp"
+#include "ragmop/optimizer/optimizer.hpp"
+#include "ragmop/optimizer/report.hpp"
+
+namespace ragmop {
+
+namespace {
+
+ProgressLine progress_line(const optimizer::ProgressRecord& r) {
+    ProgressLine p;
+    p.iteration = r.iteration;
+    p.step_kind = optimizer::to_string(r.kind);
+    p.payoff = r.payoff;
+    p.worst_error_in_end = r.worst_constraint_error;
+    p.max_pcon = r.max_abs_pcon.value_or(0.0);
+    p.qy = r.qy;
+    p.e2 = r.e2;
+    p.trajectories = r.trajectories;
+    return p;
+}
+
+}  // namespace
+
+std::string format_progress_line(const ProgressLine& p, const std::string& payoff_unit) {
+    return fmt::format("iter {:3d}  {:<18s} payoff {:16.6f} {:<3s} worst |psi|/END {:11.4e}  max Pcon {:9.3e}  "
+                       "QY {:10.4e}  E2 {:6.3f}  trajectories {:6d}",
+                       p.iteration, p.step_kind, p.payoff, payoff_unit, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
+                       p.trajectories);
+}
+
+RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluator, const RunOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    std::ostream& text = options.text ? *options.text : std::cout;
+    const CaseSettings settings = case_from_json(case_doc);
+    if (!settings.optimization)
+        throw CaseError(std::vector<ValidationIssue>{
+            {"/optimization", "missing: `run` needs an optimization block (parameters, payoff, constraints); use "
+                              "`simulate` to fly the nominal only"}});
+    const CaseProblem cp(settings);
+    const optimizer::OptimizationProblem& problem = cp.problem();
+    const int lprint = settings.optimization->print_level;
+
+    if (options.print_text) {
+        text << "RAGMOP case '" << settings.name << "': " << problem.parameters.size() << " parameters, "
+             << problem.constraints.size() << " constraints, payoff " << problem.payoff_name << " ("
+             << (problem.maximize ? "maximised" : "minimised") << "), " << evaluator.slots() << " worker slots\n";
+    }
+    const optimizer::Optimizer opt;
+    const optimizer::OptimizationResult result =
+        opt.run(problem, evaluator, [&](const optimizer::ProgressRecord& r) {
+            const ProgressLine line = progress_line(r);
+            if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
+            return options.on_progress ? options.on_progress(line) : true;
+        });
+
+    // The final trajectory of the best known point, with every print point.
+    const FlightResult flight = cp.fly_full(result.parameters);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    if (options.print_text) {
+        optimizer::write_optimization_report(text, result, problem, lprint);
+        write_trajectory_blocks(text, flight, settings.name);
+        write_run_printouts(text, cp, result, flight);
+        if (result.status == optimizer::OptimizationStatus::Converged) text << "\nTELL EM RAGMOP DID IT\n";
+    }
+
+    RunReport report;
+    report.summary = run_summary(cp, result, flight, wall);
+    report.exit_code = result.status == optimizer::OptimizationStatus::Converged ? 0 : 1;
+    if (options.out_dir) write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
+    return report;
+}
+
+}  // namespace ragmop

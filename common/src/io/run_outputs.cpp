@@ -1,0 +1,182 @@
+#include "ragmop/io/run_outputs.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+
+#include "ragmop/core/units.hpp"
+#include "ragmop/evaluation/functions.hpp"
+#include "ragmop/evaluation/orbit_summary.hpp"
+#include "ragmop/evaluation/payload.hpp"
+#include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/trajectory_csv.hpp"
+#include "ragmop/optimizer/kdb.hpp"
+
+namespace ragmop {
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+PayloadResult weights_of(const CaseProblem& cp, const FlightResult& flight) {
+    const CaseSettings& cs = cp.settings();
+    return compute_payload(cs.payload, payload_flight_data(cs, flight), cs.earth.g0_m_s2);
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream f(path);
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationResult& result,
+                           const FlightResult& flight, double wall_time_s) {
+    const CaseSettings& cs = cp.settings();
+    const optimizer::OptimizationProblem& problem = cp.problem();
+    SummaryContext ctx;
+    ctx.case_name = cs.name;
+    ctx.wall_time_s = wall_time_s;
+    ctx.mu_m3_s2 = cs.earth.mu_m3_s2;
+    ctx.equatorial_radius_m = cs.earth.equatorial_radius_m;
+    const FlightParameters fp = cp.flight_parameters(result.parameters);
+    // Every parameter of Table 9-2 the case has, optimised or fixed (Figure 9-14).
+    std::vector<int> all_codes;
+    for (int k = 1; k <= static_cast<int>(cs.events.size()) && k <= 10; ++k) all_codes.push_back(k);
+    all_codes.push_back(11);
+    all_codes.push_back(12);
+    for (const SummaryParameter& p : [&] {
+             std::vector<SummaryParameter> out;
+             for (int code : all_codes) {
+                 const KdbParameter k = kdb_parameter(code);
+                 double v = 0.0;
+                 if (k.kind == optimizer::ParameterKind::BurnTime) v = fp.duration_s[static_cast<std::size_t>(k.index)];
+                 else if (k.kind == optimizer::ParameterKind::LiftoffMass) v = fp.liftoff_mass_kg;
+                 else v = units::to_deg(fp.azimuth_rad);
+                 out.push_back({k.name, v, k.unit, false});
+             }
+             const char* pitch_names[] = {"CPTBL", "CPOTBL"};
+             const char* yaw_names[] = {"CYTBL", "CYOTBL"};
+             for (std::size_t s = 0; s < fp.pitch_rad.size() && s < 2; ++s) {
+                 for (std::size_t i = 0; i < fp.pitch_rad[s].size(); ++i)
+                     out.push_back({std::string(pitch_names[s]) + "(" + std::to_string(i + 1) + ")",
+                                    units::to_deg(fp.pitch_rad[s][i]), "deg", false});
+                 for (std::size_t i = 0; i < fp.yaw_rad[s].size(); ++i)
+                     out.push_back({std::string(yaw_names[s]) + "(" + std::to_string(i + 1) + ")",
+                                    units::to_deg(fp.yaw_rad[s][i]), "deg", false});
+             }
+             for (auto& p : out)
+                 for (const auto& q : problem.parameters)
+                     if (q.name == p.name) p.optimized = true;
+             return out;
+         }())
+        ctx.parameters.push_back(p);
+
+    nlohmann::json j = simulation_summary(flight, ctx);
+    j["status"] = optimizer::to_string(result.status);
+    j["message"] = result.message;
+    const int payoff_code = cs.optimization->payoff_code;
+    j["payoff"] = {{"code", payoff_code},
+                   {"name", function_name(payoff_code)},
+                   {"value", number_or_null(result.payoff)},
+                   {"unit", problem.payoff_unit},
+                   {"maximize", problem.maximize}};
+    nlohmann::json constraints = nlohmann::json::array();
+    for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
+        const auto& c = problem.constraints[i];
+        const bool terminal = i < cs.optimization->terminal.size();
+        nlohmann::json item = {{"code", c.code},
+                               {"name", function_name(c.code)},
+                               {"value", number_or_null(i < result.constraints.size() ? result.constraints[i] : NAN)},
+                               {"target", c.target},
+                               {"tolerance", c.tolerance},
+                               {"unit", c.unit},
+                               {"where", terminal ? "terminal" : "intermediate"}};
+        if (i < result.trade_factors.size())
+            item["trade_factor"] = {{"value", number_or_null(result.trade_factors[i])},
+                                    {"unit", problem.payoff_unit + " per " + c.unit}};
+        constraints.push_back(item);
+    }
+    j["constraints"] = constraints;
+    const PayloadResult w = weights_of(cp, flight);
+    j["weights"] = {{"orbiter_propellant_burned_kg", w.propellant_burned_kg},
+                    {"flight_performance_reserve_kg", w.flight_performance_reserve_kg},
+                    {"tank_kg", w.tank_used_kg},
+                    {"oms_propellant_kg", w.oms_propellant_kg},
+                    {"payload_kg", w.payload_kg},
+                    {"characteristic_velocity_m_s", w.characteristic_velocity_m_s},
+                    {"orbiter_cutoff_mass_kg", w.cutoff_mass_kg}};
+    j["counters"] = {{"iterations", result.counters.iterations},
+                     {"trajectories", result.counters.trajectories},
+                     {"evaluations", result.counters.evaluations},
+                     {"restoration_steps", result.counters.restoration_steps},
+                     {"qy_searches", result.counters.qy_searches},
+                     {"wall_time_s", wall_time_s}};
+    return j;
+}
+
+void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimizer::OptimizationResult& result,
+                         const FlightResult& flight) {
+    const CaseSettings& cs = cp.settings();
+    const optimizer::OptimizationProblem& problem = cp.problem();
+    // Trajectory constraint summary (Figure 9-5): payoff and every constraint, the
+    // value reached, the target, the error and the tolerance END.
+    out << "\nTRAJECTORY CONSTRAINT SUMMARY\n";
+    out << fmt::format("{:<28s} {:>18s} {:>18s} {:>15s} {:>12s} {:<6s}\n", "FUNCTION", "VALUE", "TARGET", "ERROR", "END",
+                       "UNIT");
+    out << fmt::format("{:<28s} {:18.8E} {:>18s} {:>15s} {:>12s} {:<6s}\n", "PAYOFF " + problem.payoff_name,
+                       result.payoff, problem.maximize ? "(maximise)" : "(minimise)", "", "", problem.payoff_unit);
+    for (std::size_t i = 0; i < problem.constraints.size() && i < result.constraints.size(); ++i) {
+        const auto& c = problem.constraints[i];
+        out << fmt::format("{:<28s} {:18.8E} {:18.8E} {:15.6E} {:12.4E} {:<6s}\n", c.name, result.constraints[i],
+                           c.target, result.constraints[i] - c.target, c.tolerance, c.unit);
+    }
+    write_weight_summary(out, weights_of(cp, flight), cs.optimization->payoff_code == 1 && problem.maximize);
+    write_orbit_summary(out, orbit_summary(flight, cs.earth, cp.flight_parameters(result.parameters).azimuth_rad));
+    // Parameter summary (Figure 9-14).
+    out << "\nPARAMETERS\n";
+    for (std::size_t j = 0; j < problem.parameters.size() && j < result.parameters.size(); ++j)
+        out << fmt::format("{:<12s} {:18.8E} {:<4s} (optimised; nominal {:.8E})\n", problem.parameters[j].name,
+                           result.parameters[j], problem.parameters[j].unit, problem.parameters[j].initial);
+    out << "STATUS " << optimizer::to_string(result.status) << ": " << result.message << "\n";
+}
+
+nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CaseProblem& cp,
+                                    const std::vector<double>& parameters) {
+    nlohmann::json doc = case_doc;
+    const auto& codes = cp.settings().optimization->parameters;
+    for (std::size_t j = 0; j < codes.size() && j < parameters.size(); ++j) {
+        const KdbParameter k = kdb_parameter(codes[j]);
+        doc[nlohmann::json::json_pointer(k.json_pointer)] = parameters[j];
+    }
+    return doc;
+}
+
+void write_run_files(const std::filesystem::path& dir, const nlohmann::json& case_doc, const CaseProblem& cp,
+                     const optimizer::OptimizationResult& result, const FlightResult& flight,
+                     const nlohmann::json& summary) {
+    std::filesystem::create_directories(dir);
+    write_file(dir / "summary.json", summary.dump(2) + "\n");
+    write_trajectory_csv_file(dir / "trajectory.csv", flight);
+    const optimizer::OptimizationProblem& problem = cp.problem();
+    std::string csv = "iteration,step_kind,payoff,worst_error_in_end,max_pcon,qy,e2,trajectories";
+    for (const auto& p : problem.parameters) csv += "," + p.name + "_" + p.unit;
+    for (const auto& c : problem.constraints) csv += ",error_" + function_name(c.code) + "_" + c.unit;
+    csv += "\n";
+    for (const auto& r : result.history) {
+        csv += fmt::format("{},{},{:.17g},{:.17g},{},{:.17g},{:.17g},{}", r.iteration, optimizer::to_string(r.kind),
+                           r.payoff, r.worst_constraint_error,
+                           r.max_abs_pcon ? fmt::format("{:.17g}", *r.max_abs_pcon) : std::string(), r.qy, r.e2,
+                           r.trajectories);
+        for (double v : r.parameters) csv += fmt::format(",{:.17g}", v);
+        for (double v : r.constraint_errors) csv += fmt::format(",{:.17g}", v);
+        csv += "\n";
+    }
+    write_file(dir / "iterations.csv", csv);
+    write_file(dir / "converged-case.json", case_with_parameters(case_doc, cp, result.parameters).dump(2) + "\n");
+}
+
+}  // namespace ragmop

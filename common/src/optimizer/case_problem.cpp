@@ -1,0 +1,199 @@
+#include "ragmop/optimizer/case_problem.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ragmop/core/units.hpp"
+#include "ragmop/evaluation/functions.hpp"
+#include "ragmop/optimizer/kdb.hpp"
+
+namespace ragmop {
+
+using optimizer::ConstraintSpec;
+using optimizer::EvaluationResult;
+using optimizer::ParameterKind;
+using optimizer::ParameterSpec;
+
+namespace {
+
+// The optimizer sees angles in degrees (the manual's print and perturbation unit) and
+// everything else in SI.
+double display(int code, double si) { return function_is_angle(code) ? units::to_deg(si) : si; }
+std::string display_unit(int code) { return function_is_angle(code) ? "deg" : function_si_unit(code); }
+
+}  // namespace
+
+struct CaseProblem::Impl {
+    CaseSettings settings;
+    Vehicle vehicle;
+    optimizer::OptimizationProblem problem;
+    std::vector<KdbParameter> kdb;
+    std::vector<FunctionSpec> functions;  // terminal then intermediate, as the constraints
+    std::size_t terminal_count = 0;
+
+    explicit Impl(const CaseSettings& s) : settings(s), vehicle(s) {}
+};
+
+CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<Impl>(settings)) {
+    Impl& m = *impl_;
+    if (!settings.optimization) throw std::invalid_argument("the case has no optimization block");
+    const OptimizationSettings& o = *settings.optimization;
+    const FlightParameters nominal = m.vehicle.nominal_parameters();
+
+    for (std::size_t j = 0; j < o.parameters.size(); ++j) {
+        const KdbParameter k = kdb_parameter(o.parameters[j]);
+        ParameterSpec p;
+        p.name = k.name;
+        p.unit = k.unit;
+        p.kind = k.kind;
+        p.weight = j < o.weights.size() ? o.weights[j] : 1.0;
+        switch (k.kind) {
+            case ParameterKind::BurnTime:
+                p.initial = nominal.duration_s.at(static_cast<std::size_t>(k.index));
+                p.perturbation = o.perturb_burn_time_s;
+                break;
+            case ParameterKind::LiftoffMass:
+                p.initial = nominal.liftoff_mass_kg;
+                p.perturbation = o.perturb_liftoff_fraction * nominal.liftoff_mass_kg;
+                break;
+            case ParameterKind::Azimuth:
+                p.initial = units::to_deg(nominal.azimuth_rad);
+                p.perturbation = units::to_deg(o.perturb_azimuth_rad);
+                break;
+            case ParameterKind::BoosterPitch:
+            case ParameterKind::OrbiterPitch:
+                p.initial = units::to_deg(nominal.pitch_rad.at(static_cast<std::size_t>(k.stage))
+                                              .at(static_cast<std::size_t>(k.index)));
+                p.perturbation = units::to_deg(k.kind == ParameterKind::BoosterPitch ? o.perturb_booster_pitch_rad
+                                                                                     : o.perturb_orbiter_pitch_rad);
+                break;
+            case ParameterKind::BoosterYaw:
+            case ParameterKind::OrbiterYaw:
+                p.initial = units::to_deg(nominal.yaw_rad.at(static_cast<std::size_t>(k.stage))
+                                              .at(static_cast<std::size_t>(k.index)));
+                p.perturbation = units::to_deg(k.kind == ParameterKind::BoosterYaw ? o.perturb_booster_yaw_rad
+                                                                                   : o.perturb_orbiter_yaw_rad);
+                break;
+            case ParameterKind::Generic: break;
+        }
+        m.problem.parameters.push_back(p);
+        m.kdb.push_back(k);
+    }
+
+    m.functions = o.terminal;
+    m.terminal_count = o.terminal.size();
+    m.functions.insert(m.functions.end(), o.intermediate.begin(), o.intermediate.end());
+    for (std::size_t i = 0; i < m.functions.size(); ++i) {
+        const FunctionSpec& f = m.functions[i];
+        ConstraintSpec c;
+        c.name = function_name(f.code) + (i < m.terminal_count ? "" : " (intermediate)");
+        c.unit = display_unit(f.code);
+        c.code = f.code;
+        c.target = display(f.code, f.target);
+        c.tolerance = display(f.code, f.tolerance);
+        c.is_radius = f.code == kFnRadius && i < m.terminal_count;
+        m.problem.constraints.push_back(c);
+    }
+    m.problem.payoff_name = function_name(o.payoff_code);
+    m.problem.payoff_unit = display_unit(o.payoff_code);
+    m.problem.maximize = o.maximize;
+    m.problem.max_iterations = o.max_iterations;
+
+    // Appendix G: the last burn time's influence coefficients come from the final-state
+    // partials when that burn time is a parameter (§3.3.4); whether every function's
+    // partials cover it is decided per flight in evaluate().
+    const int last_event = static_cast<int>(settings.events.size()) - 1;
+    for (std::size_t j = 0; j < m.kdb.size(); ++j)
+        if (m.kdb[j].kind == ParameterKind::BurnTime && m.kdb[j].index == last_event &&
+            settings.events.back().end_on == EventEnd::Time)
+            m.problem.last_burn_time_parameter = static_cast<int>(j);
+    optimizer::validate(m.problem);
+}
+
+CaseProblem::~CaseProblem() = default;
+
+const optimizer::OptimizationProblem& CaseProblem::problem() const { return impl_->problem; }
+const Vehicle& CaseProblem::vehicle() const { return impl_->vehicle; }
+const CaseSettings& CaseProblem::settings() const { return impl_->settings; }
+
+FlightParameters CaseProblem::flight_parameters(const std::vector<double>& parameters) const {
+    const Impl& m = *impl_;
+    if (parameters.size() != m.kdb.size())
+        throw std::invalid_argument("parameter vector has " + std::to_string(parameters.size()) + " values, the problem " +
+                                    std::to_string(m.kdb.size()));
+    FlightParameters p = m.vehicle.nominal_parameters();
+    for (std::size_t j = 0; j < m.kdb.size(); ++j) {
+        const KdbParameter& k = m.kdb[j];
+        const double v = parameters[j];
+        const auto stage = static_cast<std::size_t>(k.stage);
+        const auto index = static_cast<std::size_t>(k.index);
+        switch (k.kind) {
+            case ParameterKind::BurnTime: p.duration_s.at(index) = v; break;
+            case ParameterKind::LiftoffMass: p.liftoff_mass_kg = v; break;
+            case ParameterKind::Azimuth: p.azimuth_rad = units::to_rad(v); break;
+            case ParameterKind::BoosterPitch:
+            case ParameterKind::OrbiterPitch: p.pitch_rad.at(stage).at(index) = units::to_rad(v); break;
+            case ParameterKind::BoosterYaw:
+            case ParameterKind::OrbiterYaw: p.yaw_rad.at(stage).at(index) = units::to_rad(v); break;
+            case ParameterKind::Generic: break;
+        }
+    }
+    return p;
+}
+
+EvaluationResult CaseProblem::evaluate(const std::vector<double>& parameters, TrajectoryEngine& engine) const {
+    const Impl& m = *impl_;
+    EvaluationResult out;
+    try {
+        const FlightResult flight = engine.fly(m.vehicle, flight_parameters(parameters), FlightOptions{false, false});
+        if (!flight.ok()) {
+            out.failure = std::string(flight_status_name(flight.status)) + ": " + flight.message;
+            return out;
+        }
+        const FunctionInputs terminal = make_function_inputs(m.settings, flight, FunctionSite::Terminal);
+        const int payoff_code = m.settings.optimization->payoff_code;
+        out.payoff = display(payoff_code, evaluate_function(payoff_code, terminal));
+        std::optional<FunctionInputs> intermediate;
+        if (m.functions.size() > m.terminal_count)
+            intermediate = make_function_inputs(m.settings, flight, FunctionSite::Intermediate);
+        for (std::size_t i = 0; i < m.functions.size(); ++i) {
+            const int code = m.functions[i].code;
+            const FunctionInputs& in = i < m.terminal_count ? terminal : *intermediate;
+            out.constraints.push_back(display(code, evaluate_function(code, in)));
+        }
+        if (m.problem.last_burn_time_parameter >= 0) {
+            // ∂f/∂TAUT = ∂f/∂x · ẋ(t_f) (Appendix G); intermediate functions end before it.
+            bool covered = state_partials_cover_burn_time(payoff_code, terminal);
+            for (std::size_t i = 0; i < m.terminal_count; ++i)
+                covered = covered && state_partials_cover_burn_time(m.functions[i].code, terminal);
+            if (covered) {
+                auto rate = [&](int code) {
+                    const std::array<double, 7> g = function_state_partials(code, terminal);
+                    double s = 0.0;
+                    for (int k = 0; k < 7; ++k) s += g[static_cast<std::size_t>(k)] * flight.final_state_rate[k];
+                    return display(code, s);
+                };
+                const bool intermediate_at_end =
+                    m.settings.optimization->intermediate_event == static_cast<int>(m.settings.events.size());
+                std::vector<double> partials{rate(payoff_code)};
+                for (std::size_t i = 0; i < m.functions.size(); ++i)
+                    partials.push_back(i < m.terminal_count || intermediate_at_end ? rate(m.functions[i].code) : 0.0);
+                out.last_burn_partials = std::move(partials);
+            }
+        }
+        out.ok = std::isfinite(out.payoff);
+        for (double c : out.constraints) out.ok = out.ok && std::isfinite(c);
+        if (!out.ok) out.failure = "a payoff or constraint function is not finite";
+    } catch (const std::exception& e) {
+        out.ok = false;
+        out.failure = e.what();
+    }
+    return out;
+}
+
+FlightResult CaseProblem::fly_full(const std::vector<double>& parameters) const {
+    TrajectoryEngine engine;
+    return engine.fly(impl_->vehicle, flight_parameters(parameters));
+}
+
+}  // namespace ragmop

@@ -1,0 +1,101 @@
+// BADLX (§3.3.4, §6.3.18).
+#include <cstddef>
+
+#include "internal.hpp"
+
+namespace ragmop::optimizer::detail {
+
+namespace {
+
+struct Job {
+    int parameter;
+    int side;  // +1 or -1
+};
+
+}  // namespace
+
+InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, const std::vector<double>& beta,
+                                        const EvaluationResult& base, bool central, BatchRunner& runner) {
+    const int n = static_cast<int>(problem.parameters.size());
+    const int m = static_cast<int>(problem.constraints.size());
+    InfluenceOutcome out;
+    InfluenceCoefficients& ic = out.coefficients;
+    ic.kind = central ? DifferenceKind::Central : DifferenceKind::Forward;
+    ic.partials = DenseMatrix(n, 1 + m, 0.0);
+    ic.perturbations.resize(static_cast<std::size_t>(n));
+    ic.analytic.assign(static_cast<std::size_t>(n), false);
+
+    const int analytic = (problem.last_burn_time_parameter >= 0 && base.last_burn_partials)
+                             ? problem.last_burn_time_parameter
+                             : -1;
+    std::vector<int> pending;
+    for (int j = 0; j < n; ++j) {
+        ic.perturbations[static_cast<std::size_t>(j)] = problem.parameters[static_cast<std::size_t>(j)].perturbation;
+        if (j == analytic) {
+            ic.analytic[static_cast<std::size_t>(j)] = true;
+            for (int c = 0; c <= m; ++c) ic.partials(j, c) = (*base.last_burn_partials)[static_cast<std::size_t>(c)];
+        } else {
+            pending.push_back(j);
+        }
+    }
+
+    // Two rounds: the manual perturbations, then half of them for the parameters whose
+    // runs failed (§ "a failed perturbation run is retried once at half the step").
+    std::vector<std::string> last_failure(static_cast<std::size_t>(n));
+    for (int round = 0; round < 2 && !pending.empty(); ++round) {
+        std::vector<Job> jobs;
+        std::vector<std::vector<double>> batch;
+        for (int j : pending) {
+            if (round == 1) ic.perturbations[static_cast<std::size_t>(j)] *= 0.5;
+            const double dj = ic.perturbations[static_cast<std::size_t>(j)];
+            for (int side : {+1, -1}) {
+                if (side < 0 && !central) continue;
+                std::vector<double> b = beta;
+                b[static_cast<std::size_t>(j)] += side * dj;
+                jobs.push_back({j, side});
+                batch.push_back(std::move(b));
+            }
+        }
+        const auto results = runner.run(batch);
+        out.consumed += static_cast<int>(results.size());
+
+        std::vector<const EvaluationResult*> plus(static_cast<std::size_t>(n), nullptr);
+        std::vector<const EvaluationResult*> minus(static_cast<std::size_t>(n), nullptr);
+        std::vector<bool> failed(static_cast<std::size_t>(n), false);
+        for (std::size_t k = 0; k < jobs.size(); ++k) {
+            const auto j = static_cast<std::size_t>(jobs[k].parameter);
+            if (!results[k].ok) {
+                failed[j] = true;
+                last_failure[j] = results[k].failure;
+            }
+            (jobs[k].side > 0 ? plus : minus)[j] = &results[k];
+        }
+        std::vector<int> retry;
+        for (int j : pending) {
+            const auto ju = static_cast<std::size_t>(j);
+            if (failed[ju]) {
+                retry.push_back(j);
+                continue;
+            }
+            const double dj = ic.perturbations[ju];
+            const EvaluationResult& hi = *plus[ju];
+            const EvaluationResult& lo = central ? *minus[ju] : base;
+            const double span = central ? 2.0 * dj : dj;
+            ic.partials(j, 0) = (hi.payoff - lo.payoff) / span;
+            for (int i = 0; i < m; ++i)
+                ic.partials(j, 1 + i) =
+                    (hi.constraints[static_cast<std::size_t>(i)] - lo.constraints[static_cast<std::size_t>(i)]) / span;
+        }
+        pending = std::move(retry);
+    }
+    if (!pending.empty()) {
+        const auto j = static_cast<std::size_t>(pending.front());
+        out.failure = "influence-coefficient run for " + problem.parameters[j].name +
+                      " failed at the full and at half the perturbation: " + last_failure[j];
+        return out;
+    }
+    out.ok = true;
+    return out;
+}
+
+}  // namespace ragmop::optimizer::detail

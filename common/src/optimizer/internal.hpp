@@ -1,0 +1,93 @@
+// Building blocks of Optimizer::run, private to the optimizer: the batch runner that
+// guards the Evaluator contract, BADLX (influence coefficients), ANEWCH (the update
+// equations) and the QY search.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ragmop/optimizer/optimizer.hpp"
+
+namespace ragmop::optimizer::detail {
+
+// The evaluator threw or broke its contract; ends the run with EvaluationFailed.
+struct EvaluatorFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Runs a batch and sanitises every result: a result with a non-finite payoff or
+// constraint, or the wrong number of constraints, becomes a failed one; malformed
+// last-burn partials are dropped. Counts everything flown (OptimizationCounters::
+// evaluations); what the algorithm consumes is counted by the caller.
+class BatchRunner {
+public:
+    BatchRunner(Evaluator& evaluator, int constraint_count);
+    std::vector<EvaluationResult> run(const std::vector<std::vector<double>>& batch);
+    EvaluationResult run_one(const std::vector<double>& parameters);
+    int evaluations() const { return evaluations_; }
+    int slots() const;
+
+private:
+    Evaluator& evaluator_;
+    int m_;
+    int evaluations_ = 0;
+};
+
+struct InfluenceOutcome {
+    bool ok = false;
+    std::string failure;
+    InfluenceCoefficients coefficients;
+    int consumed = 0;
+};
+
+// BADLX for the point `beta` flown as `base`.
+InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, const std::vector<double>& beta,
+                                        const EvaluationResult& base, bool central, BatchRunner& runner);
+
+// ANEWCH: matrix products, multipliers, total derivative, Pcon and both step directions.
+// Everything is for the minimised J = σφ.
+struct UpdateEquations {
+    bool ok = false;
+    std::string failure;
+    DenseMatrix i_psi_psi;                   // m × m
+    std::vector<double> gnu;                 // m
+    std::vector<double> wds;                 // I_ψψ⁻¹ ψ
+    std::vector<double> total_derivative;    // DJ/Dβ
+    std::vector<double> pscale;
+    std::vector<double> pcon;                // (DJ/Dβ) / Pscale
+    std::vector<double> direction;           // -H DJ/Dβ: dβ per unit QY (3-3)
+    std::vector<double> restoration;         // -H ψ' I_ψψ⁻¹ ψ: dβ at E2 = 1 (3-1)
+    double totslp = 0.0;                     // -(DJ/Dβ)ᵀ H DJ/Dβ
+};
+
+UpdateEquations solve_update_equations(const OptimizationProblem& problem, const DenseMatrix& influence,
+                                       const DenseMatrix& h, const std::vector<double>& errors, double sigma,
+                                       double singular_tolerance);
+
+struct SearchContext {
+    const OptimizationProblem& problem;
+    const OptimizerOptions& options;
+    const std::vector<double>& beta;
+    const EvaluationResult& base;
+    double sigma;
+    const std::vector<double>& gnu;
+    const std::vector<double>& direction;
+    double totslp;
+};
+
+struct SearchOutcome {
+    QySearchReport report;
+    bool descent = false;  // a step is taken (qy > 0)
+    bool line_minimum = false;  // ended at a bracketed, fitted minimum (not a limit)
+    double qy = 0.0;
+    std::vector<double> beta;
+    EvaluationResult result;
+    int consumed = 0;
+};
+
+SearchOutcome qy_search(const SearchContext& context, BatchRunner& runner);
+
+std::vector<double> constraint_errors(const OptimizationProblem& problem, const EvaluationResult& result);
+
+}  // namespace ragmop::optimizer::detail

@@ -1,0 +1,41 @@
+// `ragmop submit | watch | workers | cases`: clients of a running ragmop-coordinator
+// over DDS (interfaces.md). They use the same DDS configuration rules as the services
+// (--dds-config FILE, else CYCLONEDDS_URI, else loopback only).
+#pragma once
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace ragmop::cli {
+
+struct ServiceCommandArgs {
+    std::string case_path, case_id, out_dir, dds_config;
+    bool wait = false;
+    double timeout_s = 30.0;  // submit: to find the coordinator and get its reply
+    double listen_s = 2.0;    // workers/cases: how long to collect announcements
+};
+
+// Registers the four subcommands on app; returns an exit code if one of them was
+// chosen (after parsing), or -1.
+class ServiceCommands {
+public:
+    explicit ServiceCommands(CLI::App& app);
+    int run_selected() const;  // -1 when none of them was selected
+
+private:
+    ServiceCommandArgs args_;
+    CLI::App* submit_ = nullptr;
+    CLI::App* watch_ = nullptr;
+    CLI::App* workers_ = nullptr;
+    CLI::App* cases_ = nullptr;
+};
+
+int run_submit(const ServiceCommandArgs& args);
+int run_watch(const ServiceCommandArgs& args);
+int run_workers(const ServiceCommandArgs& args);
+int run_cases(const ServiceCommandArgs& args);
+
+}  // namespace ragmop::cli

@@ -1,0 +1,84 @@
+// The job broker (architecture.md §5: "the coordinator is the broker"). One thread owns
+// the worker table and every job in flight:
+//  - Credits: a worker announces slots, free slots and how many jobs it has received.
+//    Its credit is free - (jobs sent to it - jobs it has received since we first saw
+//    it), i.e. what it offered minus what is still on the wire; a worker is never sent
+//    more than that.
+//  - Addressing: each worker gets its own Job writer in the partition
+//    "ragmop.worker.<id>" (topics.hpp); credits are used only once that writer has
+//    matched the worker's reader, so no job is sent into the void.
+//  - Fairness: cases waiting for results are served round-robin, one job per turn.
+//  - Faults: a worker whose status instance stops being alive (liveliness lost after
+//    the 3 s lease, e.g. SIGKILL, or disposed on a clean exit) loses its jobs; a job in
+//    flight longer than the job timeout is taken back too. Either way the job is queued
+//    again at the front of its case's queue with attempt + 1. A result is accepted only
+//    for the live (session, job, attempt): duplicates and late answers are counted and
+//    dropped.
+// Results are returned to each case in job order, so the optimizer's decisions never
+// depend on which worker answered or when.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/messages.hpp"
+
+namespace ragmop::coordinator {
+
+struct BrokerOptions {
+    std::chrono::milliseconds job_timeout{120000};
+    std::ostream* log = nullptr;  // one line per worker join/loss and re-dispatch
+};
+
+struct WorkerInfo {
+    transport::WorkerStatus status;
+    int credit = 0;
+    int in_flight = 0;
+    bool matched = false;
+};
+
+struct BrokerCounters {
+    std::uint64_t dispatched = 0;    // job sends, including re-dispatches
+    std::uint64_t redispatched = 0;  // jobs taken back from a lost or late worker
+    std::uint64_t accepted = 0;
+    std::uint64_t ignored = 0;       // duplicate, late or foreign results
+};
+
+class BrokerStopped : public std::runtime_error {
+public:
+    BrokerStopped() : std::runtime_error("the coordinator is shutting down") {}
+};
+
+class JobBroker {
+public:
+    JobBroker(transport::Domain& domain, BrokerOptions options = {});
+    ~JobBroker();
+    JobBroker(const JobBroker&) = delete;
+    JobBroker& operator=(const JobBroker&) = delete;
+
+    // Flies a batch of one case; blocks until every job has an accepted result and
+    // returns them in batch order. on_result(k, result) runs on the calling thread as
+    // each result arrives (in arrival order: for persistence, not for decisions).
+    // Throws BrokerStopped when stop() is called meanwhile. Thread-safe: one call per
+    // case at a time, any number of cases at once.
+    std::vector<transport::JobResult> run_batch(
+        const std::string& case_id, const std::string& content_hash, const std::vector<std::vector<double>>& batch,
+        const std::function<void(std::size_t, const transport::JobResult&)>& on_result = {});
+
+    void stop();
+    int total_slots() const;  // of the workers known now (at least 1)
+    std::vector<WorkerInfo> workers() const;
+    BrokerCounters counters() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ragmop::coordinator

@@ -1,0 +1,41 @@
+// ragmop-coordinator's logic (architecture.md §1, §5): accepts case requests, validates
+// them with the function `ragmop validate` uses, runs each accepted case through
+// ragmop::run_case (the code `ragmop run` uses) in its own thread with a DdsEvaluator,
+// publishes progress, status and results, writes the run's output files under
+// RESULTS/<case id>/, and records everything in the store so that a restarted
+// coordinator resumes unfinished cases (deterministic replay, store.hpp).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "ragmop/coordinator/broker.hpp"
+#include "ragmop/transport/domain.hpp"
+
+namespace ragmop::coordinator {
+
+struct CoordinatorOptions {
+    std::filesystem::path results_dir = "results";
+    std::string store_path;  // empty: RESULTS/coordinator.sqlite
+    BrokerOptions broker;
+    std::ostream* log = nullptr;
+};
+
+class Coordinator {
+public:
+    Coordinator(transport::Domain& domain, CoordinatorOptions options);
+    ~Coordinator();
+    Coordinator(const Coordinator&) = delete;
+    Coordinator& operator=(const Coordinator&) = delete;
+
+    void run();   // serves until stop()
+    void stop();  // any thread; unfinished cases stay "running" in the store
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ragmop::coordinator

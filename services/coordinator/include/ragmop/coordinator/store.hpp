@@ -1,0 +1,71 @@
+// The coordinator's SQLite store (architecture.md §5 persistence): cases with their
+// status, the requests that created them (for de-duplication), one row per progress
+// record, the final summary, and every accepted job result keyed by
+// (case id, the exact bytes of the parameter vector).
+//
+// The job results are what makes a restart lossless. The optimizer is deterministic
+// (its decisions read only results, in job order), so rerunning a case with an
+// evaluator that answers already-flown parameter vectors from this table reproduces
+// every iterate bit for bit and sends only the vectors never flown to workers: the
+// case resumes at its last completed job in effect. Doubles are stored as their
+// 8 bytes (BLOBs), never as SQLite REALs (NaN would become NULL).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ragmop/optimizer/evaluator.hpp"
+
+namespace ragmop::coordinator {
+
+struct CaseRecord {
+    std::string case_id, name, content_hash, case_json;
+    std::string state;  // queued | running | finished | failed
+    std::string message;
+    int exit_code = 0;
+    std::string summary_json;
+    int iteration = 0;
+    double payoff = 0.0;
+};
+
+struct IterationRecord {
+    int sequence = 0;  // index of the progress record within the run
+    int iteration = 0;
+    std::string step_kind;
+    double payoff = 0.0, worst_error_in_end = 0.0, max_pcon = 0.0, qy = 0.0, e2 = 0.0;
+    long trajectories = 0;
+};
+
+class Store {
+public:
+    explicit Store(const std::string& path);  // creates the file and tables if needed
+    ~Store();
+    Store(const Store&) = delete;
+    Store& operator=(const Store&) = delete;
+
+    // The case id of an earlier (client, request), if any.
+    std::optional<std::string> find_request(const std::string& client_id, const std::string& request_id);
+    // Inserts a new case (state queued) and its request; returns the new case id
+    // "<name>-<n>" (name reduced to [A-Za-z0-9_-]).
+    std::string add_case(const std::string& name, const std::string& content_hash, const std::string& case_json,
+                         const std::string& client_id, const std::string& request_id);
+    void set_state(const std::string& case_id, const std::string& state, const std::string& message = "");
+    void finish(const std::string& case_id, const std::string& state, int exit_code, const std::string& summary_json,
+                const std::string& message);
+    void put_iteration(const std::string& case_id, const IterationRecord& record);
+    std::vector<IterationRecord> iterations(const std::string& case_id);
+    std::vector<CaseRecord> cases();
+
+    std::optional<optimizer::EvaluationResult> find_result(const std::string& case_id, const std::vector<double>& p);
+    void put_result(const std::string& case_id, const std::vector<double>& p, const optimizer::EvaluationResult& r);
+    long result_count(const std::string& case_id);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ragmop::coordinator

@@ -1,0 +1,254 @@
+#include "ragmop/coordinator/store.hpp"
+
+#include <sqlite3.h>
+
+#include <cctype>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+
+namespace ragmop::coordinator {
+
+namespace {
+
+struct Statement {
+    sqlite3_stmt* s = nullptr;
+    Statement(sqlite3* db, const char* sql) {
+        if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK)
+            throw std::runtime_error(std::string("store: ") + sqlite3_errmsg(db) + " in: " + sql);
+    }
+    ~Statement() { sqlite3_finalize(s); }
+    Statement(const Statement&) = delete;
+    Statement& operator=(const Statement&) = delete;
+    Statement& text(int i, const std::string& v) {
+        sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+        return *this;
+    }
+    Statement& integer(int i, long long v) {
+        sqlite3_bind_int64(s, i, v);
+        return *this;
+    }
+    Statement& blob(int i, const std::vector<double>& v) {
+        sqlite3_bind_blob(s, i, v.data(), static_cast<int>(v.size() * sizeof(double)), SQLITE_TRANSIENT);
+        return *this;
+    }
+    Statement& null(int i) {
+        sqlite3_bind_null(s, i);
+        return *this;
+    }
+    bool step(sqlite3* db) {
+        const int rc = sqlite3_step(s);
+        if (rc == SQLITE_ROW) return true;
+        if (rc == SQLITE_DONE) return false;
+        throw std::runtime_error(std::string("store: ") + sqlite3_errmsg(db));
+    }
+    std::string col_text(int i) const {
+        const auto* p = sqlite3_column_text(s, i);
+        return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s, i)))
+                 : std::string();
+    }
+    long long col_int(int i) const { return sqlite3_column_int64(s, i); }
+    std::vector<double> col_doubles(int i) const {
+        const auto n = static_cast<std::size_t>(sqlite3_column_bytes(s, i)) / sizeof(double);
+        std::vector<double> v(n);
+        if (n) std::memcpy(v.data(), sqlite3_column_blob(s, i), n * sizeof(double));
+        return v;
+    }
+    bool col_null(int i) const { return sqlite3_column_type(s, i) == SQLITE_NULL; }
+};
+
+double bits_to_double(long long bits) {
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+}
+long long double_to_bits(double d) {
+    long long b;
+    std::memcpy(&b, &d, sizeof b);
+    return b;
+}
+
+}  // namespace
+
+struct Store::Impl {
+    sqlite3* db = nullptr;
+    std::mutex mutex;
+    void exec(const char* sql) {
+        char* err = nullptr;
+        if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+            std::string msg = err ? err : "unknown error";
+            sqlite3_free(err);
+            throw std::runtime_error("store: " + msg);
+        }
+    }
+};
+
+Store::Store(const std::string& path) : impl_(std::make_unique<Impl>()) {
+    if (sqlite3_open(path.c_str(), &impl_->db) != SQLITE_OK) {
+        std::string msg = impl_->db ? sqlite3_errmsg(impl_->db) : "out of memory";
+        sqlite3_close(impl_->db);
+        throw std::runtime_error("cannot open store " + path + ": " + msg);
+    }
+    sqlite3_busy_timeout(impl_->db, 5000);
+    impl_->exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    impl_->exec(
+        "CREATE TABLE IF NOT EXISTS cases(seq INTEGER PRIMARY KEY AUTOINCREMENT, case_id TEXT UNIQUE NOT NULL,"
+        " name TEXT, content_hash TEXT, case_json TEXT, state TEXT, message TEXT, exit_code INTEGER,"
+        " summary_json TEXT, created TEXT DEFAULT CURRENT_TIMESTAMP, finished TEXT);"
+        "CREATE TABLE IF NOT EXISTS requests(client_id TEXT, request_id TEXT, case_id TEXT,"
+        " PRIMARY KEY(client_id, request_id));"
+        "CREATE TABLE IF NOT EXISTS iterations(case_id TEXT, seq INTEGER, iteration INTEGER, step_kind TEXT,"
+        " payoff INTEGER, worst_error_in_end INTEGER, max_pcon INTEGER, qy INTEGER, e2 INTEGER,"
+        " trajectories INTEGER, PRIMARY KEY(case_id, seq));"
+        "CREATE TABLE IF NOT EXISTS results(case_id TEXT, parameters BLOB, ok INTEGER, failure TEXT,"
+        " payoff INTEGER, constraints BLOB, last_burn_partials BLOB, PRIMARY KEY(case_id, parameters));");
+}
+
+Store::~Store() { sqlite3_close(impl_->db); }
+
+std::optional<std::string> Store::find_request(const std::string& client_id, const std::string& request_id) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "SELECT case_id FROM requests WHERE client_id=?1 AND request_id=?2");
+    st.text(1, client_id).text(2, request_id);
+    if (st.step(impl_->db)) return st.col_text(0);
+    return std::nullopt;
+}
+
+std::string Store::add_case(const std::string& name, const std::string& hash, const std::string& case_json,
+                            const std::string& client_id, const std::string& request_id) {
+    std::string clean;
+    for (char c : name) clean += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+    if (clean.empty()) clean = "case";
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->exec("BEGIN IMMEDIATE");
+    try {
+        long long next = 1;
+        {
+            Statement st(impl_->db, "SELECT COALESCE(MAX(seq), 0) + 1 FROM cases");
+            if (st.step(impl_->db)) next = st.col_int(0);
+        }
+        const std::string id = clean + "-" + std::to_string(next);
+        {
+            Statement st(impl_->db,
+                         "INSERT INTO cases(seq, case_id, name, content_hash, case_json, state, message, exit_code)"
+                         " VALUES(?1, ?2, ?3, ?4, ?5, 'queued', '', 0)");
+            st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, case_json).step(impl_->db);
+        }
+        {
+            Statement st(impl_->db, "INSERT OR REPLACE INTO requests VALUES(?1, ?2, ?3)");
+            st.text(1, client_id).text(2, request_id).text(3, id).step(impl_->db);
+        }
+        impl_->exec("COMMIT");
+        return id;
+    } catch (...) {
+        impl_->exec("ROLLBACK");
+        throw;
+    }
+}
+
+void Store::set_state(const std::string& case_id, const std::string& state, const std::string& message) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "UPDATE cases SET state=?2, message=?3 WHERE case_id=?1");
+    st.text(1, case_id).text(2, state).text(3, message).step(impl_->db);
+}
+
+void Store::finish(const std::string& case_id, const std::string& state, int exit_code,
+                   const std::string& summary_json, const std::string& message) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db,
+                 "UPDATE cases SET state=?2, exit_code=?3, summary_json=?4, message=?5, finished=CURRENT_TIMESTAMP"
+                 " WHERE case_id=?1");
+    st.text(1, case_id).text(2, state).integer(3, exit_code).text(4, summary_json).text(5, message).step(impl_->db);
+}
+
+void Store::put_iteration(const std::string& case_id, const IterationRecord& r) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "INSERT OR REPLACE INTO iterations VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+    st.text(1, case_id).integer(2, r.sequence).integer(3, r.iteration).text(4, r.step_kind);
+    st.integer(5, double_to_bits(r.payoff)).integer(6, double_to_bits(r.worst_error_in_end));
+    st.integer(7, double_to_bits(r.max_pcon)).integer(8, double_to_bits(r.qy)).integer(9, double_to_bits(r.e2));
+    st.integer(10, r.trajectories).step(impl_->db);
+}
+
+std::vector<IterationRecord> Store::iterations(const std::string& case_id) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "SELECT * FROM iterations WHERE case_id=?1 ORDER BY seq");
+    st.text(1, case_id);
+    std::vector<IterationRecord> out;
+    while (st.step(impl_->db)) {
+        IterationRecord r;
+        r.sequence = static_cast<int>(st.col_int(1));
+        r.iteration = static_cast<int>(st.col_int(2));
+        r.step_kind = st.col_text(3);
+        r.payoff = bits_to_double(st.col_int(4));
+        r.worst_error_in_end = bits_to_double(st.col_int(5));
+        r.max_pcon = bits_to_double(st.col_int(6));
+        r.qy = bits_to_double(st.col_int(7));
+        r.e2 = bits_to_double(st.col_int(8));
+        r.trajectories = static_cast<long>(st.col_int(9));
+        out.push_back(r);
+    }
+    return out;
+}
+
+std::vector<CaseRecord> Store::cases() {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db,
+                 "SELECT c.case_id, c.name, c.content_hash, c.case_json, c.state, c.message, c.exit_code,"
+                 " c.summary_json, (SELECT i.iteration FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC"
+                 " LIMIT 1), (SELECT i.payoff FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC LIMIT 1)"
+                 " FROM cases c ORDER BY c.seq");
+    std::vector<CaseRecord> out;
+    while (st.step(impl_->db)) {
+        CaseRecord r;
+        r.case_id = st.col_text(0);
+        r.name = st.col_text(1);
+        r.content_hash = st.col_text(2);
+        r.case_json = st.col_text(3);
+        r.state = st.col_text(4);
+        r.message = st.col_text(5);
+        r.exit_code = static_cast<int>(st.col_int(6));
+        r.summary_json = st.col_text(7);
+        r.iteration = static_cast<int>(st.col_int(8));
+        if (!st.col_null(9)) r.payoff = bits_to_double(st.col_int(9));
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+std::optional<optimizer::EvaluationResult> Store::find_result(const std::string& case_id, const std::vector<double>& p) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db,
+                 "SELECT ok, failure, payoff, constraints, last_burn_partials FROM results"
+                 " WHERE case_id=?1 AND parameters=?2");
+    st.text(1, case_id).blob(2, p);
+    if (!st.step(impl_->db)) return std::nullopt;
+    optimizer::EvaluationResult r;
+    r.ok = st.col_int(0) != 0;
+    r.failure = st.col_text(1);
+    r.payoff = bits_to_double(st.col_int(2));
+    r.constraints = st.col_doubles(3);
+    if (!st.col_null(4)) r.last_burn_partials = st.col_doubles(4);
+    return r;
+}
+
+void Store::put_result(const std::string& case_id, const std::vector<double>& p, const optimizer::EvaluationResult& r) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "INSERT OR REPLACE INTO results VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    st.text(1, case_id).blob(2, p).integer(3, r.ok ? 1 : 0).text(4, r.failure).integer(5, double_to_bits(r.payoff));
+    st.blob(6, r.constraints);
+    if (r.last_burn_partials)
+        st.blob(7, *r.last_burn_partials);
+    else
+        st.null(7);
+    st.step(impl_->db);
+}
+
+long Store::result_count(const std::string& case_id) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "SELECT COUNT(*) FROM results WHERE case_id=?1");
+    st.text(1, case_id);
+    return st.step(impl_->db) ? static_cast<long>(st.col_int(0)) : 0;
+}
+
+}  // namespace ragmop::coordinator

@@ -1,0 +1,92 @@
+// The service's message payloads as plain C++ structs (Basilisk style: payloads apart
+// from the transport). They mirror idl/ragmop.idl field by field; services/transport
+// converts them to and from the idlc-generated C types, so no other code sees dds.h.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ragmop::transport {
+
+struct CaseRequest {
+    std::string client_id, request_id;  // key
+    std::string case_json;
+};
+
+struct CaseReply {
+    std::string client_id, request_id;  // key
+    bool accepted = false;
+    std::string case_id;
+    std::vector<std::string> messages;  // "POINTER: message" lines when rejected
+};
+
+struct CaseDefinition {
+    std::string case_id, content_hash;  // key
+    std::string case_json;
+};
+
+struct Job {
+    std::uint64_t session = 0;
+    std::uint64_t job_id = 0;
+    std::uint32_t attempt = 0;
+    std::string case_id, content_hash;
+    std::vector<double> parameters;
+};
+
+struct JobResult {
+    std::uint64_t session = 0;
+    std::uint64_t job_id = 0;
+    std::uint32_t attempt = 0;
+    std::string worker_id;
+    bool ok = false;
+    std::string failure;
+    double payoff = 0.0;
+    std::vector<double> constraints;
+    std::optional<std::vector<double>> last_burn_partials;
+    double wall_time_s = 0.0;
+};
+
+struct WorkerStatus {
+    std::string worker_id;  // key
+    std::string host;
+    std::int32_t pid = 0;
+    std::int32_t slots = 0;
+    std::int32_t free_slots = 0;
+    std::uint64_t jobs_received = 0;
+    std::uint64_t jobs_done = 0;
+};
+
+struct Progress {
+    std::string case_id;  // key
+    std::int32_t iteration = 0;
+    std::string step_kind;
+    double payoff = 0.0;
+    double worst_error_in_end = 0.0;
+    double max_pcon = 0.0;
+    double qy = 0.0;
+    double e2 = 0.0;
+    std::int64_t trajectories = 0;
+};
+
+struct CaseStatus {
+    std::string case_id;  // key
+    std::string name;
+    std::string state;  // queued | running | finished | failed
+    std::int32_t iteration = 0;
+    double payoff = 0.0;
+    std::string message;
+};
+
+struct CaseResult {
+    std::string case_id;  // key
+    std::int32_t exit_code = 0;
+    std::string status;
+    std::string summary_json;
+};
+
+// FNV-1a 64 of text, as 16 lower-case hex digits (CaseDefinition::content_hash).
+std::string content_hash(const std::string& text);
+
+}  // namespace ragmop::transport

@@ -1,0 +1,84 @@
+// Typed writers and readers for the service topics, and the QoS each topic runs with.
+//
+// QoS table (all RELIABLE; max blocking time 10 s; types in idl/ragmop.idl):
+//
+// | topic                  | durability      | history (writer / reader) | other                          |
+// |------------------------|-----------------|---------------------------|--------------------------------|
+// | ragmop_CaseRequest     | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_ALL    | a submit that starts before the coordinator is still heard |
+// | ragmop_CaseReply       | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | client filters on client_id    |
+// | ragmop_CaseDefinition  | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | late workers get live cases; disposed at case end |
+// | ragmop_Job             | VOLATILE        | KEEP_ALL / KEEP_ALL       | PARTITION "ragmop.worker.<id>": one writer per worker |
+// | ragmop_JobResult       | VOLATILE        | KEEP_ALL / KEEP_ALL       |                                |
+// | ragmop_WorkerStatus    | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | LIVELINESS AUTOMATIC, lease 3 s (dead worker -> NOT_ALIVE) |
+// | ragmop_Progress        | TRANSIENT_LOCAL | KEEP_LAST 8 / KEEP_LAST 64| a late watcher sees the last lines |
+// | ragmop_CaseStatus      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop cases`                 |
+// | ragmop_CaseResult      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `submit --wait` after the end still gets it |
+//
+// Job addressing: a per-worker PARTITION rather than a worker key plus a reader-side
+// filter. With a filter every worker receives (and drops) every job, so network traffic
+// grows with the number of workers; with partitions DDS matches each job writer to one
+// worker's reader and sends nothing to the others. Cost: one writer per worker and a
+// discovery round-trip before the first job (the coordinator waits for the match).
+// Measured in bench/bench_dds.cpp (BM_JobRouting/*).
+//
+// Writers of keyed topics auto-dispose their instances when deleted (a worker that
+// exits cleanly disposes its status; a killed one loses liveliness).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/messages.hpp"
+
+namespace ragmop::transport {
+
+enum class InstanceState { Alive, Disposed, NoWriters };
+
+template <class M>
+struct Sample {
+    M data;             // key fields only when !valid
+    bool valid = true;  // false: an instance-state change without data
+    InstanceState state = InstanceState::Alive;
+};
+
+// The partition a worker's jobs travel in.
+std::string worker_partition(const std::string& worker_id);
+
+template <class M>
+class Writer {
+public:
+    explicit Writer(Domain& domain, const std::string& partition = "");
+    ~Writer();
+    Writer(Writer&&) noexcept;
+    Writer& operator=(Writer&&) noexcept;
+
+    void write(const M& message);
+    void dispose(const M& message);  // by key
+    int matched_readers() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+template <class M>
+class Reader {
+public:
+    explicit Reader(Domain& domain, const std::string& partition = "");
+    ~Reader();
+    Reader(Reader&&) noexcept;
+    Reader& operator=(Reader&&) noexcept;
+
+    std::vector<Sample<M>> take(std::size_t max_samples = 256);
+    int matched_writers() const;
+    std::int32_t condition() const;  // a read condition for Waiter::attach
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ragmop::transport

@@ -1,0 +1,178 @@
+// Conversions between the C++ messages and the idlc C types, and the QoS rows of the
+// table in topics.hpp.
+#include "codec.hpp"
+
+namespace ragmop::transport::detail {
+
+namespace {
+
+char* borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
+std::string copy(const char* s) { return s ? std::string(s) : std::string(); }
+
+dds_sequence_double borrow(const std::vector<double>& v) {
+    dds_sequence_double seq{};
+    seq._maximum = seq._length = static_cast<uint32_t>(v.size());
+    seq._buffer = const_cast<double*>(v.data());
+    seq._release = false;
+    return seq;
+}
+std::vector<double> copy(const dds_sequence_double& seq) {
+    return seq._length ? std::vector<double>(seq._buffer, seq._buffer + seq._length) : std::vector<double>();
+}
+
+}  // namespace
+
+// ---- QoS rows (see the table in topics.hpp) ----
+TopicQos Codec<CaseRequest>::qos() { return {true, 1, 0, false}; }
+TopicQos Codec<CaseReply>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<CaseDefinition>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<Job>::qos() { return {false, 0, 0, false}; }
+TopicQos Codec<JobResult>::qos() { return {false, 0, 0, false}; }
+TopicQos Codec<WorkerStatus>::qos() { return {true, 1, 1, true}; }
+TopicQos Codec<Progress>::qos() { return {true, 8, 64, false}; }
+TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<CaseResult>::qos() { return {true, 1, 1, false}; }
+
+// ---- conversions ----
+void Codec<CaseRequest>::to_c(const CaseRequest& m, C& c, Scratch&) {
+    c.client_id = borrow(m.client_id);
+    c.request_id = borrow(m.request_id);
+    c.case_json = borrow(m.case_json);
+}
+CaseRequest Codec<CaseRequest>::from_c(const C& c) { return {copy(c.client_id), copy(c.request_id), copy(c.case_json)}; }
+
+void Codec<CaseReply>::to_c(const CaseReply& m, C& c, Scratch& s) {
+    c.client_id = borrow(m.client_id);
+    c.request_id = borrow(m.request_id);
+    c.accepted = m.accepted;
+    c.case_id = borrow(m.case_id);
+    s.strings.clear();
+    for (const auto& line : m.messages) s.strings.push_back(borrow(line));
+    c.messages._maximum = c.messages._length = static_cast<uint32_t>(s.strings.size());
+    c.messages._buffer = s.strings.data();
+    c.messages._release = false;
+}
+CaseReply Codec<CaseReply>::from_c(const C& c) {
+    CaseReply m{copy(c.client_id), copy(c.request_id), c.accepted, copy(c.case_id), {}};
+    for (uint32_t i = 0; i < c.messages._length; ++i) m.messages.push_back(copy(c.messages._buffer[i]));
+    return m;
+}
+
+void Codec<CaseDefinition>::to_c(const CaseDefinition& m, C& c, Scratch&) {
+    c.case_id = borrow(m.case_id);
+    c.content_hash = borrow(m.content_hash);
+    c.case_json = borrow(m.case_json);
+}
+CaseDefinition Codec<CaseDefinition>::from_c(const C& c) {
+    return {copy(c.case_id), copy(c.content_hash), copy(c.case_json)};
+}
+
+void Codec<Job>::to_c(const Job& m, C& c, Scratch&) {
+    c.session = m.session;
+    c.job_id = m.job_id;
+    c.attempt = m.attempt;
+    c.case_id = borrow(m.case_id);
+    c.content_hash = borrow(m.content_hash);
+    c.parameters = borrow(m.parameters);
+}
+Job Codec<Job>::from_c(const C& c) {
+    return {c.session, c.job_id, c.attempt, copy(c.case_id), copy(c.content_hash), copy(c.parameters)};
+}
+
+void Codec<JobResult>::to_c(const JobResult& m, C& c, Scratch&) {
+    static const std::vector<double> none;
+    c.session = m.session;
+    c.job_id = m.job_id;
+    c.attempt = m.attempt;
+    c.worker_id = borrow(m.worker_id);
+    c.ok = m.ok;
+    c.failure = borrow(m.failure);
+    c.payoff = m.payoff;
+    c.constraints = borrow(m.constraints);
+    c.has_last_burn_partials = m.last_burn_partials.has_value();
+    c.last_burn_partials = borrow(m.last_burn_partials ? *m.last_burn_partials : none);
+    c.wall_time_s = m.wall_time_s;
+}
+JobResult Codec<JobResult>::from_c(const C& c) {
+    JobResult m;
+    m.session = c.session;
+    m.job_id = c.job_id;
+    m.attempt = c.attempt;
+    m.worker_id = copy(c.worker_id);
+    m.ok = c.ok;
+    m.failure = copy(c.failure);
+    m.payoff = c.payoff;
+    m.constraints = copy(c.constraints);
+    if (c.has_last_burn_partials) m.last_burn_partials = copy(c.last_burn_partials);
+    m.wall_time_s = c.wall_time_s;
+    return m;
+}
+
+void Codec<WorkerStatus>::to_c(const WorkerStatus& m, C& c, Scratch&) {
+    c.worker_id = borrow(m.worker_id);
+    c.host = borrow(m.host);
+    c.pid = m.pid;
+    c.slots = m.slots;
+    c.free_slots = m.free_slots;
+    c.jobs_received = m.jobs_received;
+    c.jobs_done = m.jobs_done;
+}
+WorkerStatus Codec<WorkerStatus>::from_c(const C& c) {
+    return {copy(c.worker_id), copy(c.host), c.pid, c.slots, c.free_slots, c.jobs_received, c.jobs_done};
+}
+
+void Codec<Progress>::to_c(const Progress& m, C& c, Scratch&) {
+    c.case_id = borrow(m.case_id);
+    c.iteration = m.iteration;
+    c.step_kind = borrow(m.step_kind);
+    c.payoff = m.payoff;
+    c.worst_error_in_end = m.worst_error_in_end;
+    c.max_pcon = m.max_pcon;
+    c.qy = m.qy;
+    c.e2 = m.e2;
+    c.trajectories = m.trajectories;
+}
+Progress Codec<Progress>::from_c(const C& c) {
+    return {copy(c.case_id), c.iteration, copy(c.step_kind), c.payoff, c.worst_error_in_end,
+            c.max_pcon, c.qy, c.e2, c.trajectories};
+}
+
+void Codec<CaseStatus>::to_c(const CaseStatus& m, C& c, Scratch&) {
+    c.case_id = borrow(m.case_id);
+    c.name = borrow(m.name);
+    c.state = borrow(m.state);
+    c.iteration = m.iteration;
+    c.payoff = m.payoff;
+    c.message = borrow(m.message);
+}
+CaseStatus Codec<CaseStatus>::from_c(const C& c) {
+    return {copy(c.case_id), copy(c.name), copy(c.state), c.iteration, c.payoff, copy(c.message)};
+}
+
+void Codec<CaseResult>::to_c(const CaseResult& m, C& c, Scratch&) {
+    c.case_id = borrow(m.case_id);
+    c.exit_code = m.exit_code;
+    c.status = borrow(m.status);
+    c.summary_json = borrow(m.summary_json);
+}
+CaseResult Codec<CaseResult>::from_c(const C& c) {
+    return {copy(c.case_id), c.exit_code, copy(c.status), copy(c.summary_json)};
+}
+
+}  // namespace ragmop::transport::detail
+
+namespace ragmop::transport {
+
+std::string content_hash(const std::string& text) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (unsigned char ch : text) {
+        h ^= ch;
+        h *= 1099511628211ULL;
+    }
+    static const char* digits = "0123456789abcdef";
+    std::string out(16, '0');
+    for (int i = 15; i >= 0; --i, h >>= 4) out[static_cast<std::size_t>(i)] = digits[h & 0xf];
+    return out;
+}
+
+}  // namespace ragmop::transport

@@ -1,0 +1,69 @@
+// ragmop-worker's logic (architecture.md §5): receive case definitions once
+// (transient-local) and jobs addressed to this worker's partition, fly them on N slots,
+// return each result and announce credits (free slots) after every change and every
+// second. Credits are honest: free = slots - busy - queued, so a coordinator that never
+// sends more than the announced credit never makes a job wait here.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "ragmop/optimizer/evaluator.hpp"
+#include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/messages.hpp"
+
+namespace ragmop::worker {
+
+// What a worker does with jobs. define/forget run on the worker's main thread;
+// evaluate runs concurrently on slot threads, slot k always on thread k.
+class JobEvaluator {
+public:
+    virtual ~JobEvaluator();
+    virtual void define(const transport::CaseDefinition& definition) = 0;
+    virtual void forget(const std::string& case_id, const std::string& content_hash) = 0;
+    // Never throws: failures are results with ok = false.
+    virtual optimizer::EvaluationResult evaluate(const std::string& case_id, const std::string& content_hash,
+                                                 const std::vector<double>& parameters, int slot) = 0;
+};
+
+// The real thing: ragmop::CaseProblem per (case id, hash), built on first use, one
+// TrajectoryEngine per slot.
+std::unique_ptr<JobEvaluator> make_case_evaluator(int slots);
+
+// For service tests and benchmarks that must not depend on the trajectory engine:
+// payoff = -sum_i (p_i - i)^2, constraints = parameters; sleeps delay_ms per job.
+std::unique_ptr<JobEvaluator> make_test_evaluator(int delay_ms);
+
+struct WorkerOptions {
+    int slots = 0;          // <= 0: two per core
+    std::string worker_id;  // empty: <host>-<pid>-<random>
+    std::ostream* log = nullptr;
+    // Testing only: log "testing: job J attempt A started" and sleep this long before
+    // each job, so that a test can kill a worker while it holds jobs.
+    int test_slow_ms = 0;
+};
+
+class Worker {
+public:
+    Worker(transport::Domain& domain, WorkerOptions options, std::unique_ptr<JobEvaluator> evaluator);
+    ~Worker();
+    Worker(const Worker&) = delete;
+    Worker& operator=(const Worker&) = delete;
+
+    // Serves until stop() (callable from any thread, e.g. a signal thread).
+    void run();
+    void stop();
+    const std::string& id() const;
+    int slots() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+std::string default_worker_id();
+
+}  // namespace ragmop::worker

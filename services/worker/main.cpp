@@ -1,0 +1,54 @@
+// ragmop-worker [--slots N] [--dds-config FILE]: flies trajectories for a coordinator
+// (architecture.md §5). Exits cleanly on SIGINT/SIGTERM.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <iostream>
+
+#include "ragmop/optimizer/evaluator.hpp"
+#include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/error.hpp"
+#include "ragmop/transport/shutdown.hpp"
+#include "ragmop/worker/worker.hpp"
+
+int main(int argc, char** argv) {
+    ragmop::transport::ShutdownSignals signals;  // before any thread exists
+    CLI::App app{"ragmop-worker: flies RAGMOP trajectories for a ragmop-coordinator over DDS"};
+    int slots = 0;
+    std::string config, id;
+    int test_delay_ms = -1, test_slow_ms = 0;
+    app.add_option("--slots", slots, "concurrent trajectories (default: two per core)")->check(CLI::NonNegativeNumber);
+    app.add_option("--dds-config", config, "Cyclone DDS XML configuration (default: loopback only)")->check(CLI::ExistingFile);
+    app.add_option("--id", id, "worker id (default: HOST-PID-RANDOM)");
+    app.add_option("--test-evaluator-delay-ms", test_delay_ms,
+                   "testing only: answer jobs with an analytic function after this delay instead of flying");
+    app.add_option("--test-slow-ms", test_slow_ms, "testing only: sleep this long before each job (and log it)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    if (slots <= 0) slots = ragmop::optimizer::ThreadPoolEvaluator::default_slots();
+    try {
+        ragmop::transport::Domain domain({config});
+        auto evaluator = test_delay_ms >= 0 ? ragmop::worker::make_test_evaluator(test_delay_ms)
+                                            : ragmop::worker::make_case_evaluator(slots);
+        ragmop::worker::Worker worker(domain, {slots, id, &std::cerr, test_slow_ms}, std::move(evaluator));
+        static std::atomic<ragmop::worker::Worker*> running{nullptr};
+        running = &worker;
+        signals.start([](int) {
+            if (auto* w = running.load()) w->stop();
+        });
+        std::cerr << "ragmop-worker " << worker.id() << ": " << worker.slots() << " slots, DDS domain "
+                  << domain.domain_id() << ", configuration " << ragmop::transport::describe_config({config})
+                  << std::endl;
+        worker.run();
+        running = nullptr;
+        std::cerr << "ragmop-worker " << worker.id() << ": stopped" << std::endl;
+    } catch (const std::exception& e) {
+        std::cerr << "ragmop-worker: " << e.what() << std::endl;
+        return 1;
+    }
+    return 0;
+}

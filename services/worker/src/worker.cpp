@@ -1,0 +1,240 @@
+#include "ragmop/worker/worker.hpp"
+
+#include <unistd.h>
+
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "ragmop/transport/topics.hpp"
+
+namespace ragmop::worker {
+
+using namespace std::chrono_literals;
+using transport::CaseDefinition;
+using transport::Job;
+using transport::JobResult;
+using transport::WorkerStatus;
+
+JobEvaluator::~JobEvaluator() = default;
+
+std::string default_worker_id() {
+    char host[256] = {};
+    if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    std::random_device rd;
+    char suffix[8];
+    std::snprintf(suffix, sizeof suffix, "%04x", static_cast<unsigned>(rd() & 0xffff));
+    std::string h = host[0] ? host : "host";
+    for (auto& c : h)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-')) c = '-';
+    return h + "-" + std::to_string(getpid()) + "-" + suffix;
+}
+
+struct Worker::Impl {
+    transport::Domain& domain;
+    WorkerOptions options;
+    std::unique_ptr<JobEvaluator> evaluator;
+    std::string host;
+
+    transport::Reader<CaseDefinition> definitions;
+    transport::Reader<Job> jobs;
+    transport::Writer<JobResult> results;
+    transport::Writer<WorkerStatus> status;
+    transport::Waiter waiter;
+
+    std::mutex mutex;
+    std::condition_variable ready_cv;
+    std::deque<Job> ready;                                   // defined, waiting for a slot
+    std::map<std::pair<std::string, std::string>, std::vector<Job>> waiting;  // definition not yet here
+    std::set<std::pair<std::string, std::string>> known;
+    int busy = 0;
+    std::size_t waiting_count = 0;
+    std::uint64_t received = 0, done = 0;
+    std::atomic<bool> stopping{false};
+    std::vector<std::thread> slots;
+
+    Impl(transport::Domain& d, WorkerOptions o, std::unique_ptr<JobEvaluator> e)
+        : domain(d), options(std::move(o)), evaluator(std::move(e)), definitions(d),
+          jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d) {
+        waiter.attach(definitions.condition());
+        waiter.attach(jobs.condition());
+        char h[256] = {};
+        gethostname(h, sizeof h - 1);
+        host = h;
+    }
+
+    // Caller holds mutex.
+    WorkerStatus snapshot() const {
+        WorkerStatus s;
+        s.worker_id = options.worker_id;
+        s.host = host;
+        s.pid = static_cast<std::int32_t>(getpid());
+        s.slots = options.slots;
+        s.free_slots = std::max(0, options.slots - busy - static_cast<int>(ready.size() + waiting_count));
+        s.jobs_received = received;
+        s.jobs_done = done;
+        return s;
+    }
+
+    void announce() {
+        WorkerStatus s;
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            s = snapshot();
+        }
+        status.write(s);
+    }
+
+    void slot_loop(int slot) {
+        for (;;) {
+            Job job;
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                ready_cv.wait(lock, [&] { return stopping || !ready.empty(); });
+                if (stopping) return;
+                job = std::move(ready.front());
+                ready.pop_front();
+                ++busy;
+            }
+            if (options.test_slow_ms > 0) {
+                if (options.log)
+                    *options.log << "testing: job " << job.job_id << " attempt " << job.attempt << " started"
+                                 << std::endl;
+                std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
+            }
+            const auto t0 = std::chrono::steady_clock::now();
+            const optimizer::EvaluationResult r =
+                evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
+            JobResult out;
+            out.session = job.session;
+            out.job_id = job.job_id;
+            out.attempt = job.attempt;
+            out.worker_id = options.worker_id;
+            out.ok = r.ok;
+            out.failure = r.failure;
+            out.payoff = r.payoff;
+            out.constraints = r.constraints;
+            out.last_burn_partials = r.last_burn_partials;
+            out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            try {
+                results.write(out);
+            } catch (const std::exception& e) {
+                if (options.log) *options.log << "worker: " << e.what() << std::endl;
+            }
+            WorkerStatus s;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                --busy;
+                ++done;
+                s = snapshot();
+            }
+            try {
+                status.write(s);
+            } catch (const std::exception& e) {
+                if (options.log) *options.log << "worker: " << e.what() << std::endl;
+            }
+        }
+    }
+
+    void on_definitions() {
+        for (auto& s : definitions.take()) {
+            const auto key = std::make_pair(s.data.case_id, s.data.content_hash);
+            if (s.valid) {
+                evaluator->define(s.data);
+                std::lock_guard<std::mutex> lock(mutex);
+                known.insert(key);
+                auto it = waiting.find(key);
+                if (it != waiting.end()) {
+                    waiting_count -= it->second.size();
+                    for (auto& j : it->second) ready.push_back(std::move(j));
+                    waiting.erase(it);
+                    ready_cv.notify_all();
+                }
+            } else if (s.state != transport::InstanceState::Alive) {
+                {
+                    std::lock_guard<std::mutex> lock(mutex);
+                    known.erase(key);
+                }
+                evaluator->forget(key.first, key.second);
+            }
+        }
+    }
+
+    bool on_jobs() {
+        bool any = false;
+        for (auto& s : jobs.take()) {
+            if (!s.valid) continue;
+            any = true;
+            std::lock_guard<std::mutex> lock(mutex);
+            ++received;
+            const auto key = std::make_pair(s.data.case_id, s.data.content_hash);
+            if (busy + static_cast<int>(ready.size() + waiting_count) >= options.slots && options.log)
+                *options.log << "worker " << options.worker_id << ": credit exceeded (job " << s.data.job_id
+                             << " arrived with every slot taken)" << std::endl;
+            if (known.count(key)) {
+                ready.push_back(std::move(s.data));
+                ready_cv.notify_one();
+            } else {
+                waiting[key].push_back(std::move(s.data));
+                ++waiting_count;
+            }
+        }
+        return any;
+    }
+};
+
+Worker::Worker(transport::Domain& domain, WorkerOptions options, std::unique_ptr<JobEvaluator> evaluator) {
+    if (options.slots <= 0) options.slots = optimizer::ThreadPoolEvaluator::default_slots();
+    if (options.worker_id.empty()) options.worker_id = default_worker_id();
+    impl_ = std::make_unique<Impl>(domain, std::move(options), std::move(evaluator));
+}
+
+Worker::~Worker() {
+    stop();
+    for (auto& t : impl_->slots)
+        if (t.joinable()) t.join();
+}
+
+void Worker::run() {
+    for (int k = 0; k < impl_->options.slots; ++k) impl_->slots.emplace_back([this, k] { impl_->slot_loop(k); });
+    auto last = std::chrono::steady_clock::now();
+    impl_->announce();
+    while (!impl_->stopping) {
+        impl_->waiter.wait(1000ms);
+        if (impl_->stopping) break;
+        impl_->on_definitions();
+        const bool changed = impl_->on_jobs();
+        const auto now = std::chrono::steady_clock::now();
+        if (changed || now - last >= 1s) {
+            impl_->announce();
+            last = now;
+        }
+    }
+    {
+        std::lock_guard<std::mutex> lock(impl_->mutex);
+        impl_->ready_cv.notify_all();
+    }
+    for (auto& t : impl_->slots)
+        if (t.joinable()) t.join();
+}
+
+void Worker::stop() {
+    {
+        std::lock_guard<std::mutex> lock(impl_->mutex);
+        impl_->stopping = true;
+        impl_->ready_cv.notify_all();
+    }
+    impl_->waiter.trigger();
+}
+
+const std::string& Worker::id() const { return impl_->options.worker_id; }
+int Worker::slots() const { return impl_->options.slots; }
+
+}  // namespace ragmop::worker

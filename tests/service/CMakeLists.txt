@@ -1,0 +1,20 @@
+# Service tests: real coordinator and worker processes over loopback (architecture.md
+# §8). Each test uses its own DDS domain id (RAGMOP_DDS_DOMAIN) so ctest -j keeps them
+# apart. Shell scripts: one CTest each, with a TIMEOUT.
+file(GLOB RAGMOP_SERVICE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(ragmop_service_tests ${RAGMOP_SERVICE_TEST_SOURCES})
+target_link_libraries(ragmop_service_tests PRIVATE ragmop_coordinator_lib ragmop_worker_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(ragmop_service_tests PRIVATE
+  RAGMOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RAGMOP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(ragmop_service_tests ragmop-worker ragmop-coordinator)
+gtest_discover_tests(ragmop_service_tests TEST_PREFIX service. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 90)
+
+file(GLOB RAGMOP_SERVICE_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
+foreach(script ${RAGMOP_SERVICE_SCRIPTS})
+  get_filename_component(name ${script} NAME_WE)
+  if(name STREQUAL "lib")
+    continue()
+  endif()
+  add_test(NAME service.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(service.${name} PROPERTIES TIMEOUT 150 SKIP_RETURN_CODE 77)
+endforeach()

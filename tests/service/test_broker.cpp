@@ -1,0 +1,183 @@
+// Transport and broker over real worker processes on loopback (the analytic test
+// evaluator, so these do not depend on the trajectory engine). Each test uses its own
+// DDS domain id so that ctest -j cannot mix their traffic.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <set>
+#include <thread>
+#include <filesystem>
+#include <memory>
+
+#include "process.hpp"
+#include "ragmop/coordinator/broker.hpp"
+#include "ragmop/transport/topics.hpp"
+
+using namespace std::chrono_literals;
+namespace tp = ragmop::transport;
+using ragmop::coordinator::JobBroker;
+using ragmop::test::Process;
+
+namespace {
+
+std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
+
+std::filesystem::path scratch(const std::string& name) {
+    auto p = std::filesystem::path(RAGMOP_BINARY_DIR) / "service-test-scratch" / name;
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p;
+}
+
+void use_domain(int id) { setenv("RAGMOP_DDS_DOMAIN", std::to_string(id).c_str(), 1); }
+
+std::unique_ptr<Process> start_worker(const std::filesystem::path& dir, const std::string& id, int slots, int delay_ms) {
+    return std::make_unique<Process>(
+        std::vector<std::string>{bin("ragmop-worker"), "--slots", std::to_string(slots), "--id", id,
+                                 "--test-evaluator-delay-ms", std::to_string(delay_ms)},
+        (dir / (id + ".log")).string());
+}
+
+bool wait_for_slots(JobBroker& broker, int slots, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        int n = 0;
+        for (const auto& w : broker.workers())
+            if (w.matched) n += w.status.slots;
+        if (n >= slots) return true;
+        std::this_thread::sleep_for(50ms);
+    }
+    return false;
+}
+
+std::vector<std::vector<double>> make_batch(int n, int offset = 0) {
+    std::vector<std::vector<double>> b;
+    for (int k = 0; k < n; ++k) b.push_back({static_cast<double>(k + offset), 0.5 * k, -1.0 * k});
+    return b;
+}
+
+double expected_payoff(const std::vector<double>& p) {
+    double s = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) s -= (p[i] - static_cast<double>(i)) * (p[i] - static_cast<double>(i));
+    return s;
+}
+
+void check_results(const std::vector<std::vector<double>>& batch, const std::vector<tp::JobResult>& results) {
+    ASSERT_EQ(results.size(), batch.size());
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+        EXPECT_TRUE(results[k].ok);
+        EXPECT_EQ(results[k].constraints, batch[k]) << "result " << k << " belongs to another job";
+        EXPECT_EQ(results[k].payoff, expected_payoff(batch[k]));
+    }
+}
+
+void publish_definition(tp::Domain& d, tp::Writer<tp::CaseDefinition>& w) {
+    (void)d;
+    w.write({"case-a", "hash-a", "{}"});
+    w.write({"case-b", "hash-b", "{}"});
+}
+
+}  // namespace
+
+TEST(Transport, LoopbackPubSubWithTransientLocal) {
+    use_domain(141);
+    tp::Domain domain;
+    tp::Writer<tp::Progress> writer(domain);
+    writer.write({"c1", 3, "optimization", 1234.5, 0.25, 0.01, 596.0, 0.0, 42});
+    tp::Reader<tp::Progress> reader(domain);  // created after the write: transient-local
+    tp::Waiter waiter(domain);
+    waiter.attach(reader.condition());
+    std::vector<tp::Sample<tp::Progress>> got;
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    while (got.empty() && std::chrono::steady_clock::now() < end) {
+        waiter.wait(200ms);
+        got = reader.take();
+    }
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_TRUE(got[0].valid);
+    EXPECT_EQ(got[0].data.case_id, "c1");
+    EXPECT_EQ(got[0].data.iteration, 3);
+    EXPECT_EQ(got[0].data.step_kind, "optimization");
+    EXPECT_EQ(got[0].data.payoff, 1234.5);
+    EXPECT_EQ(got[0].data.trajectories, 42);
+}
+
+TEST(Broker, RoutesJobsToTwoWorkersWithinCredits) {
+    use_domain(142);
+    const auto dir = scratch("broker-routes");
+    auto w1 = start_worker(dir, "w1", 2, 5);
+    auto w2 = start_worker(dir, "w2", 2, 5);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    publish_definition(domain, defs);
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_for_slots(broker, 4, 20s));
+    // Two cases at once share the pool.
+    const auto a = make_batch(40), b = make_batch(40, 100);
+    std::vector<tp::JobResult> ra, rb;
+    std::thread ta([&] { ra = broker.run_batch("case-a", "hash-a", a); });
+    std::thread tb([&] { rb = broker.run_batch("case-b", "hash-b", b); });
+    ta.join();
+    tb.join();
+    check_results(a, ra);
+    check_results(b, rb);
+    std::set<std::string> used;
+    for (const auto& r : ra) used.insert(r.worker_id);
+    for (const auto& r : rb) used.insert(r.worker_id);
+    EXPECT_EQ(used.size(), 2u) << "both workers take jobs";
+    EXPECT_EQ(broker.counters().redispatched, 0u);
+    w1->kill(SIGTERM);
+    w2->kill(SIGTERM);
+    EXPECT_TRUE(w1->wait_for(10s));
+    EXPECT_TRUE(w2->wait_for(10s));
+    EXPECT_EQ(w1->wait(), 0) << w1->log();
+    EXPECT_EQ(w1->log().find("credit exceeded"), std::string::npos) << w1->log();
+    EXPECT_EQ(w2->log().find("credit exceeded"), std::string::npos) << w2->log();
+}
+
+TEST(Broker, SigkilledWorkersJobsAreRedispatched) {
+    use_domain(143);
+    const auto dir = scratch("broker-sigkill");
+    auto w1 = start_worker(dir, "k1", 2, 400);
+    auto w2 = start_worker(dir, "k2", 2, 400);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    publish_definition(domain, defs);
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_for_slots(broker, 4, 20s));
+    const auto a = make_batch(12);
+    std::atomic<int> seen{0};
+    std::thread killer([&] {
+        while (seen.load() < 2) std::this_thread::sleep_for(10ms);
+        w1->kill(SIGKILL);  // mid-batch: it holds up to two jobs
+    });
+    const auto r = broker.run_batch("case-a", "hash-a", a, [&](std::size_t, const tp::JobResult&) { ++seen; });
+    killer.join();
+    check_results(a, r);
+    EXPECT_GT(broker.counters().redispatched, 0u) << "the killed worker's jobs were taken back";
+}
+
+TEST(Broker, WorkerJoiningMidBatchIsUsed) {
+    use_domain(144);
+    const auto dir = scratch("broker-join");
+    auto w1 = start_worker(dir, "j1", 1, 100);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    publish_definition(domain, defs);
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_for_slots(broker, 1, 20s));
+    std::unique_ptr<Process> w2;
+    std::atomic<int> seen{0};
+    const auto a = make_batch(40);
+    std::thread joiner([&] {
+        while (seen.load() < 2) std::this_thread::sleep_for(10ms);
+        w2 = start_worker(dir, "j2", 2, 100);
+    });
+    const auto r = broker.run_batch("case-a", "hash-a", a, [&](std::size_t, const tp::JobResult&) { ++seen; });
+    joiner.join();
+    check_results(a, r);
+    std::size_t by_j2 = 0;
+    for (const auto& x : r) by_j2 += x.worker_id == "j2";
+    EXPECT_GT(by_j2, 0u) << "the late worker was used";
+}

@@ -1,0 +1,301 @@
+// End-to-end service tests: the real ragmop-coordinator, ragmop-worker and ragmop
+// processes on loopback (and, for multi-host, in network namespaces this test creates
+// and removes), on the small two-stage demo case. Every distributed result is compared
+// with `ragmop run` (embedded): payoff, parameters and constraints must be identical
+// bit for bit (nlohmann compares the parsed doubles exactly).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "process.hpp"
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using ragmop::test::Process;
+
+namespace {
+
+const std::string kCase = std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json";
+
+std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
+
+fs::path scratch(const std::string& name) {
+    auto p = fs::path(RAGMOP_BINARY_DIR) / "service-test-scratch" / name;
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+void use_domain(int id) { setenv("RAGMOP_DDS_DOMAIN", std::to_string(id).c_str(), 1); }
+
+nlohmann::json read_json(const fs::path& p) {
+    std::ifstream f(p);
+    return nlohmann::json::parse(f);
+}
+
+// The embedded reference, computed once per test binary run.
+const nlohmann::json& embedded_summary() {
+    static nlohmann::json summary = [] {
+        const auto dir = scratch("embedded");
+        Process run({bin("ragmop"), "run", kCase, "--out", (dir / "out").string(), "--quiet"}, (dir / "run.log").string());
+        run.wait();
+        return read_json(dir / "out" / "summary.json");
+    }();
+    return summary;
+}
+
+void expect_identical(const nlohmann::json& got, const nlohmann::json& want, const std::string& what) {
+    ASSERT_TRUE(got.is_object()) << what;
+    EXPECT_EQ(got.at("status"), want.at("status")) << what;
+    EXPECT_EQ(got.at("payoff"), want.at("payoff")) << what;
+    EXPECT_EQ(got.at("parameters"), want.at("parameters")) << what;
+    EXPECT_EQ(got.at("constraints"), want.at("constraints")) << what;
+}
+
+struct Services {
+    explicit Services(fs::path d) : dir(std::move(d)) {}
+    fs::path dir;
+    std::unique_ptr<Process> coordinator;
+    std::vector<std::unique_ptr<Process>> workers;
+    std::vector<std::string> prefix;  // e.g. {"ip", "netns", "exec", "ns"}
+
+    void start_coordinator(std::vector<std::string> extra = {}, const std::string& log = "coordinator.log") {
+        std::vector<std::string> argv = prefix;
+        argv.insert(argv.end(), {bin("ragmop-coordinator"), "--results", (dir / "results").string()});
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        coordinator = std::make_unique<Process>(argv, (dir / log).string());
+    }
+    Process& start_worker(int slots, int slow_ms = 0, std::vector<std::string> pre = {},
+                          std::vector<std::string> extra = {}) {
+        const std::string id = "w" + std::to_string(workers.size() + 1);
+        std::vector<std::string> argv = pre.empty() ? prefix : pre;
+        argv.insert(argv.end(), {bin("ragmop-worker"), "--slots", std::to_string(slots), "--id", id});
+        if (slow_ms > 0) argv.insert(argv.end(), {"--test-slow-ms", std::to_string(slow_ms)});
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        workers.push_back(std::make_unique<Process>(argv, (dir / (id + ".log")).string()));
+        return *workers.back();
+    }
+    // `ragmop ARGS...`; returns the exit code; output in dir/NAME.log.
+    int ragmop(const std::vector<std::string>& args, const std::string& name, std::string* output = nullptr) {
+        std::vector<std::string> argv = prefix;
+        argv.push_back(bin("ragmop"));
+        argv.insert(argv.end(), args.begin(), args.end());
+        Process p(argv, (dir / (name + ".log")).string());
+        if (!p.wait_for(120s)) {
+            ADD_FAILURE() << "ragmop " << args.front() << " did not finish";
+            return -1;
+        }
+        if (output) *output = p.log();
+        return p.wait();
+    }
+    ~Services() {
+        for (auto& w : workers) w->kill(SIGTERM);
+        if (coordinator) coordinator->kill(SIGTERM);
+        for (auto& w : workers) w->wait_for(10s);
+        if (coordinator) coordinator->wait_for(10s);
+    }
+};
+
+bool wait_for_text(Process& p, const std::string& text, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (p.log().find(text) != std::string::npos) return true;
+        if (!p.running()) return p.log().find(text) != std::string::npos;
+        std::this_thread::sleep_for(10ms);
+    }
+    return false;
+}
+
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+}  // namespace
+
+// Coordinator + 1, 2, 3 workers: submitted, watched, finished; identical to embedded.
+TEST(Service, SubmitWatchAndIdenticalResultsWith1To3Workers) {
+    use_domain(161);
+    const auto& want = embedded_summary();
+    Services s{scratch("e2e-identical")};
+    s.start_coordinator();
+    for (int n = 1; n <= 3; ++n) {
+        s.start_worker(2);
+        const auto out = s.dir / ("out-" + std::to_string(n));
+        std::string case_id;
+        if (n == 2) {
+            // Submit without waiting, then watch it to the end.
+            ASSERT_EQ(s.ragmop({"submit", kCase}, "submit-2", &case_id), 0) << case_id;
+            case_id = first_line(case_id);
+            std::string watched;
+            EXPECT_EQ(s.ragmop({"watch", case_id}, "watch-2", &watched), 0);
+            EXPECT_NE(watched.find(case_id + "  it "), std::string::npos) << watched;
+            EXPECT_NE(watched.find("ended: "), std::string::npos) << watched;
+            EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit-2b"),
+                      want.at("status") == "converged" ? 0 : 1);
+        } else {
+            EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit-" + std::to_string(n)),
+                      want.at("status") == "converged" ? 0 : 1);
+        }
+        expect_identical(read_json(out / "summary.json"), want, std::to_string(n) + " worker process(es)");
+    }
+    std::string listing;
+    EXPECT_EQ(s.ragmop({"workers"}, "workers", &listing), 0);
+    EXPECT_NE(listing.find("3 workers"), std::string::npos) << listing;
+    EXPECT_EQ(s.ragmop({"cases"}, "cases", &listing), 0);
+    EXPECT_NE(listing.find("4 cases"), std::string::npos) << listing;
+    // The coordinator writes the same files as `ragmop run` per case.
+    for (const char* f : {"summary.json", "trajectory.csv", "iterations.csv", "converged-case.json"})
+        EXPECT_TRUE(fs::exists(s.dir / "results" / "two-stage-demo-1" / f)) << f;
+}
+
+// SIGKILL one worker while it holds jobs: the case finishes identically, re-dispatched.
+TEST(Service, SigkilledWorkerMidBatchStillFinishesIdentically) {
+    use_domain(162);
+    const auto& want = embedded_summary();
+    Services s{scratch("e2e-sigkill")};
+    s.start_coordinator();
+    Process& victim = s.start_worker(2, 150);
+    s.start_worker(2, 5);
+    const auto out = s.dir / "out";
+    Process submit({bin("ragmop"), "submit", kCase, "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
+    ASSERT_TRUE(wait_for_text(submit, " it   3 ", 90s)) << submit.log();
+    const std::size_t mark = victim.log().size();
+    // Kill at the start of a job: the victim certainly holds it.
+    const auto end = std::chrono::steady_clock::now() + 60s;
+    while (victim.log().find("testing: job", mark) == std::string::npos && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(2ms);
+    victim.kill(SIGKILL);
+    ASSERT_TRUE(submit.wait_for(120s));
+    submit.wait();
+    expect_identical(read_json(out / "summary.json"), want, "after SIGKILL of a worker");
+    const std::string log = s.coordinator->log();
+    EXPECT_NE(log.find("worker w1 lost"), std::string::npos) << log;
+    EXPECT_NE(log.find("re-dispatch job"), std::string::npos) << log;
+}
+
+// Coordinator SIGKILLed mid-case and restarted on the same store: resumes, identical.
+TEST(Service, CoordinatorRestartResumesAndFinishesIdentically) {
+    use_domain(163);
+    const auto& want = embedded_summary();
+    Services s{scratch("e2e-restart")};
+    s.start_coordinator();
+    s.start_worker(2, 10);
+    s.start_worker(2, 10);
+    const auto out = s.dir / "out";
+    Process submit({bin("ragmop"), "submit", kCase, "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
+    ASSERT_TRUE(wait_for_text(submit, " it   5 ", 90s)) << submit.log();
+    s.coordinator->kill(SIGKILL);
+    s.coordinator->wait();
+    s.start_coordinator({}, "coordinator-2.log");
+    ASSERT_TRUE(submit.wait_for(120s)) << submit.log();
+    submit.wait();
+    expect_identical(read_json(out / "summary.json"), want, "after a coordinator restart");
+    const std::string log = s.coordinator->log();
+    EXPECT_TRUE(std::regex_search(log, std::regex("resuming case two-stage-demo-1: [1-9][0-9]* stored results")))
+        << log;
+    EXPECT_TRUE(std::regex_search(log, std::regex("[1-9][0-9]* replayed from the store"))) << log;
+}
+
+// Invalid case and non-JSON payload: rejected with the validate messages; still serving.
+TEST(Service, RejectsInvalidCaseAndNonJsonAndKeepsServing) {
+    use_domain(164);
+    Services s{scratch("e2e-reject")};
+    s.start_coordinator();
+    {
+        std::ofstream(s.dir / "not-json.json") << "this is { not JSON\n";
+        auto doc = read_json(kCase);
+        doc["launch"]["liftoff_mass_kg"] = -5.0;
+        doc["stages"][0].erase("name");
+        doc["bogus_key"] = 1;
+        std::ofstream(s.dir / "invalid.json") << doc.dump(2);
+    }
+    for (const char* name : {"invalid", "not-json"}) {
+        const std::string file = (s.dir / (std::string(name) + ".json")).string();
+        std::string validate, submit;
+        EXPECT_EQ(s.ragmop({"validate", file}, std::string("validate-") + name, &validate), 2);
+        EXPECT_EQ(s.ragmop({"submit", file}, std::string("submit-") + name, &submit), 2) << submit;
+        // Every "POINTER: message" line of `ragmop validate` comes back from the coordinator
+        // (the source name of a syntax error differs: the file name vs "submitted case").
+        std::istringstream lines(validate);
+        std::string line;
+        int n = 0;
+        while (std::getline(lines, line)) {
+            if (line.rfind("/", 0) != 0) continue;
+            ++n;
+            if (std::string(name) == "invalid") {
+                EXPECT_NE(submit.find(line), std::string::npos) << "missing: " << line << "\n" << submit;
+            }
+        }
+        if (std::string(name) == "invalid") {
+            EXPECT_GE(n, 2) << validate;
+        }
+        EXPECT_NE(submit.find("rejected"), std::string::npos) << submit;
+    }
+    s.start_worker(2);
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", (s.dir / "out").string()}, "submit-valid"),
+              embedded_summary().at("status") == "converged" ? 0 : 1);
+    expect_identical(read_json(s.dir / "out" / "summary.json"), embedded_summary(), "after rejections");
+}
+
+// Coordinator in one network namespace, workers in two others, joined through a bridge
+// by veth pairs; unicast peers on 10.213.0.x only, multicast off.
+TEST(Service, MultiHostOverNetworkNamespaces) {
+    const auto& want = embedded_summary();
+    auto sh = [](const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); };
+    const std::vector<std::string> ns = {"rgmt-c", "rgmt-w1", "rgmt-w2"};
+    auto cleanup = [&] {
+        for (const auto& n : ns) sh("ip netns del " + n);
+    };
+    cleanup();
+    bool ok = sh("ip netns add rgmt-c") == 0;
+    if (!ok) GTEST_SKIP() << "cannot create network namespaces here (needs root and iproute2); multi-host test skipped";
+    struct Guard {
+        std::function<void()> f;
+        ~Guard() { f(); }
+    } guard{cleanup};
+    const std::vector<std::string> setup = {
+        "ip netns add rgmt-w1", "ip netns add rgmt-w2",
+        "ip -n rgmt-c link add br0 type bridge", "ip -n rgmt-c link set br0 up",
+        "ip -n rgmt-c addr add 10.213.0.1/24 dev br0", "ip -n rgmt-c link set lo up",
+        "ip -n rgmt-c link add c1 type veth peer name eth0 netns rgmt-w1",
+        "ip -n rgmt-c link add c2 type veth peer name eth0 netns rgmt-w2",
+        "ip -n rgmt-c link set c1 master br0", "ip -n rgmt-c link set c2 master br0",
+        "ip -n rgmt-c link set c1 up", "ip -n rgmt-c link set c2 up",
+        "ip -n rgmt-w1 addr add 10.213.0.2/24 dev eth0", "ip -n rgmt-w1 link set eth0 up",
+        "ip -n rgmt-w1 link set lo up",
+        "ip -n rgmt-w2 addr add 10.213.0.3/24 dev eth0", "ip -n rgmt-w2 link set eth0 up",
+        "ip -n rgmt-w2 link set lo up"};
+    for (const auto& c : setup)
+        if (sh(c) != 0) GTEST_SKIP() << "cannot set up namespaces (" << c << " failed); multi-host test skipped";
+    Services s{scratch("e2e-multihost")};
+    auto config = [&](const std::string& me) {
+        const auto p = s.dir / ("dds-" + me + ".xml");
+        std::ofstream(p) << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
+                            "<Interfaces><NetworkInterface address=\"" << me << "\"/></Interfaces>"
+                            "<AllowMulticast>false</AllowMulticast></General><Discovery>"
+                            "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>8</MaxAutoParticipantIndex>"
+                            "<Peers><Peer address=\"10.213.0.1\"/><Peer address=\"10.213.0.2\"/>"
+                            "<Peer address=\"10.213.0.3\"/></Peers></Discovery></Domain></CycloneDDS>\n";
+        return p.string();
+    };
+    const auto c_cfg = config("10.213.0.1"), w1_cfg = config("10.213.0.2"), w2_cfg = config("10.213.0.3");
+    unsetenv("RAGMOP_DDS_DOMAIN");
+    s.prefix = {"/usr/sbin/ip", "netns", "exec", "rgmt-c"};
+    if (!fs::exists(s.prefix[0])) s.prefix[0] = "/sbin/ip";
+    s.start_coordinator({"--dds-config", c_cfg});
+    s.start_worker(2, 0, {s.prefix[0], "netns", "exec", "rgmt-w1"}, {"--dds-config", w1_cfg});
+    s.start_worker(2, 0, {s.prefix[0], "netns", "exec", "rgmt-w2"}, {"--dds-config", w2_cfg});
+    const auto out = s.dir / "out";
+    std::string log;
+    s.ragmop({"submit", kCase, "--wait", "--out", out.string(), "--dds-config", c_cfg}, "submit", &log);
+    expect_identical(read_json(out / "summary.json"), want, "coordinator and workers in three namespaces");
+    const std::string clog = s.coordinator->log();
+    EXPECT_NE(clog.find("worker w1 joined"), std::string::npos) << clog;
+    EXPECT_NE(clog.find("worker w2 joined"), std::string::npos) << clog;
+    for (auto& w : s.workers) EXPECT_NE(w->log().find("slots"), std::string::npos);
+}

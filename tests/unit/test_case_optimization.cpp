@@ -1,0 +1,316 @@
+// Case JSON for issue 3: the payload, flyback and optimization blocks and VRCUT
+// (loading, unit conversion, Table 9-1/9-2 codes) and every consistency rule they bring,
+// each checked by its pointer and message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "ragmop/evaluation/functions.hpp"
+#include "ragmop/io/case_json.hpp"
+
+namespace {
+
+using nlohmann::json;
+using ragmop::ValidationIssue;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::filesystem::path kSource = RAGMOP_SOURCE_DIR;
+
+json fixture() { return ragmop::read_json_file((kSource / "tests/data/cases/valid-two-stage.json").string()); }
+json sample() { return ragmop::read_json_file((kSource / "configs/cases/shuttle-1972-sample.json").string()); }
+
+// The fixture (4 events: 1-2 stage 1 on time, 3 stage 2 on fuel, 4 stage 2 coast on time;
+// booster pitch 3 points, orbiter pitch 2, no yaw tables) with a valid optimisation.
+json with_optimization() {
+    json d = fixture();
+    d["control"]["discontinuous_pitch_at_staging"] = true;
+    d["optimization"] = json::parse(R"json({
+      "parameters": ["TAUT(4)", "CPTBL(2)", "CPTBL(3)", "CPOTBL(1)", "CPOTBL(2)"],
+      "payoff": {"name": "payload"},
+      "terminal": [
+        {"name": "inertial_velocity", "target": 7800.0, "tolerance": 0.5},
+        {"code": 3, "target": 0.0, "tolerance": 0.01},
+        {"name": "radius", "target": 6578165.0, "tolerance": 100.0}
+      ]
+    })json");
+    return d;
+}
+
+std::string dump(const std::vector<ValidationIssue>& issues) {
+    std::string out;
+    for (const auto& i : issues) out += ragmop::format_issue(i) + "\n";
+    return out;
+}
+
+bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& pointer, const std::string& text) {
+    for (const auto& i : issues)
+        if (i.pointer == pointer && i.message.find(text) != std::string::npos) return true;
+    return false;
+}
+
+#define EXPECT_ISSUE(doc, pointer, text)                                         \
+    do {                                                                         \
+        const auto issues_ = ragmop::validate_case(doc);                         \
+        EXPECT_TRUE(has_issue(issues_, pointer, text)) << dump(issues_);         \
+    } while (0)
+
+TEST(CaseOptimization, KdbNamesAndCodes) {
+    EXPECT_EQ(ragmop::kdb_parameter_name(5), "TAUT(5)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(11), "W01");
+    EXPECT_EQ(ragmop::kdb_parameter_name(12), "AZ");
+    EXPECT_EQ(ragmop::kdb_parameter_name(13), "CPTBL(2)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(16), "CPTBL(5)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(18), "CYTBL(3)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(19), "CPOTBL(1)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(23), "CYOTBL(2)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(24), "");
+    for (int k = 1; k <= 23; ++k) EXPECT_EQ(ragmop::kdb_parameter_code(ragmop::kdb_parameter_name(k)), k);
+    EXPECT_FALSE(ragmop::kdb_parameter_code("CPTBL(1)").has_value());
+}
+
+TEST(CaseOptimization, SampleLoadsTheSection95Problem) {
+    const auto cs = ragmop::case_from_json(sample());
+    ASSERT_TRUE(cs.optimization.has_value());
+    const auto& o = *cs.optimization;
+    EXPECT_EQ(o.parameters, (std::vector<int>{5, 13, 14, 19, 20}));  // KDB(5,13,14,19,20) of Figure 9-23
+    EXPECT_EQ(o.payoff_code, 1);
+    EXPECT_TRUE(o.maximize);
+    ASSERT_EQ(o.terminal.size(), 3u);
+    EXPECT_EQ(o.terminal[0].code, 2);
+    EXPECT_DOUBLE_EQ(o.terminal[0].target, 7876.4195);
+    EXPECT_EQ(o.terminal[1].code, 3);
+    EXPECT_DOUBLE_EQ(o.terminal[1].tolerance, 0.01 * kDeg);  // degrees in the file, radians inside
+    EXPECT_EQ(o.terminal[2].code, 4);
+    EXPECT_DOUBLE_EQ(o.terminal[2].target, 6470762.0);
+    EXPECT_EQ(o.print_level, 1);  // LPRINT = +1
+    EXPECT_EQ(o.weights, (std::vector<double>(5, 1.0)));
+    EXPECT_EQ(o.tank_limit_events, (std::vector<int>(5, 0)));
+    // §3.3.4 perturbations.
+    EXPECT_DOUBLE_EQ(o.perturb_burn_time_s, 1.0);
+    EXPECT_DOUBLE_EQ(o.perturb_liftoff_fraction, 1e-4);
+    EXPECT_DOUBLE_EQ(o.perturb_azimuth_rad, 0.25 * kDeg);
+    EXPECT_DOUBLE_EQ(o.perturb_booster_pitch_rad, 0.1 * kDeg);
+    EXPECT_DOUBLE_EQ(o.perturb_booster_yaw_rad, 0.5 * kDeg);
+    EXPECT_DOUBLE_EQ(o.perturb_orbiter_pitch_rad, 0.1 * kDeg);
+    EXPECT_DOUBLE_EQ(o.perturb_orbiter_yaw_rad, 0.5 * kDeg);
+}
+
+TEST(CaseOptimization, DefaultsConversionsAndOrdering) {
+    json d = with_optimization();
+    d["optimization"]["parameters"] = {"CPOTBL(2)", "TAUT(4)", "CPTBL(2)", "CPTBL(3)"};
+    d["optimization"]["weights"] = {{"CPTBL(3)", 2.5}};
+    d["optimization"]["tank_limit_events"] = {{"TAUT(4)", 1}};
+    d["optimization"]["payoff"] = {{"code", 15}};
+    d["optimization"]["intermediate"] = {{{"name", "line_of_nodes"}, {"target", 90.0}, {"tolerance", 0.1}}};
+    d["optimization"]["intermediate_event"] = 2;
+    d["control"]["relative_velocity_cutoff_m_s"] = 1500.0;
+    const auto cs = ragmop::case_from_json(d);
+    const auto& o = *cs.optimization;
+    EXPECT_EQ(o.parameters, (std::vector<int>{4, 13, 14, 20}));  // KDB order
+    EXPECT_EQ(o.weights, (std::vector<double>{1.0, 1.0, 2.5, 1.0}));
+    EXPECT_EQ(o.tank_limit_events, (std::vector<int>{1, 0, 0, 0}));
+    EXPECT_EQ(o.payoff_code, 15);
+    EXPECT_FALSE(o.maximize);  // minimise by default for codes other than 1
+    EXPECT_EQ(o.max_iterations, 30);
+    EXPECT_EQ(o.print_level, 0);
+    ASSERT_EQ(o.intermediate.size(), 1u);
+    EXPECT_EQ(o.intermediate[0].code, 11);
+    EXPECT_DOUBLE_EQ(o.intermediate[0].target, 90.0 * kDeg);
+    EXPECT_EQ(o.intermediate_event, 2);
+    EXPECT_DOUBLE_EQ(cs.control.relative_velocity_cutoff_m_s, 1500.0);
+    EXPECT_FALSE(ragmop::case_from_json(fixture()).optimization.has_value());
+    EXPECT_EQ(ragmop::case_from_json(fixture()).control.relative_velocity_cutoff_m_s, 0.0);
+}
+
+TEST(CaseOptimization, PayloadBlockLoadsAndNeedsItsSpecificImpulses) {
+    json d = fixture();
+    d["payload"] = {{"fpr_fraction", 0.01}, {"oms_delta_v_m_s", 300.0}, {"constant_orbiter_mass_kg", 80000.0}};
+    EXPECT_ISSUE(d, "/payload/orbiter_isp_s", "must be > 0 because fpr_fraction is 0.01");
+    EXPECT_ISSUE(d, "/payload/oms_isp_s", "must be > 0 because oms_delta_v_m_s is 300");
+    d["payload"]["orbiter_isp_s"] = 450.0;
+    d["payload"]["oms_isp_s"] = 310.0;
+    const auto cs = ragmop::case_from_json(d);
+    EXPECT_DOUBLE_EQ(cs.payload.fpr_fraction, 0.01);
+    EXPECT_DOUBLE_EQ(cs.payload.oms_isp_s, 310.0);
+    EXPECT_DOUBLE_EQ(cs.payload.constant_orbiter_mass_kg, 80000.0);
+    EXPECT_EQ(cs.payload.tank_scale, 0.0);
+}
+
+TEST(CaseOptimization, PayoffPayloadWithoutPayloadInputsIsValid) {
+    EXPECT_TRUE(ragmop::validate_case(with_optimization()).empty()) << dump(ragmop::validate_case(with_optimization()));
+}
+
+TEST(CaseOptimization, FunctionCodesAndNames) {
+    json d = with_optimization();
+    d["optimization"]["terminal"][0] = {{"code", 18}, {"target", 0.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0/code", "reserved in Table 9-1");
+    d["optimization"]["terminal"][0] = {{"code", 21}, {"target", 0.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0/code", "must be between 1 and 20");
+    d["optimization"]["terminal"][0] = {{"name", "semi_major_axis"}, {"target", 0.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0/name", "must be one of");
+    d["optimization"]["terminal"][0] = {{"name", "radius"}, {"code", 4}, {"target", 0.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0", "give either name or code, not both");
+    d["optimization"]["terminal"][0] = {{"target", 0.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0/name", "missing: give the function by name");
+    d["optimization"]["terminal"][0] = {{"name", "radius"}, {"target", 0.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0/tolerance", "missing required key");
+    d["optimization"]["payoff"] = {{"code", 19}};
+    EXPECT_ISSUE(d, "/optimization/payoff/code", "reserved");
+}
+
+TEST(CaseOptimization, ConstraintListRules) {
+    json d = with_optimization();
+    d["optimization"]["terminal"][2] = {{"code", 2}, {"target", 1.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/2", "inertial_velocity (code 2) is constrained twice (also /optimization/terminal/0)");
+    d = with_optimization();
+    d["optimization"]["terminal"].push_back({{"name", "payload"}, {"target", 1.0}, {"tolerance", 1.0}});
+    EXPECT_ISSUE(d, "/optimization/terminal/3", "is the payoff");
+    d = with_optimization();
+    d["optimization"]["parameters"] = {"TAUT(4)", "CPTBL(2)"};
+    EXPECT_ISSUE(d, "/optimization/parameters", "has 2 parameters for 3 equality constraints");
+}
+
+TEST(CaseOptimization, ParametersMustExistInTheCase) {
+    json d = with_optimization();
+    auto param = [&](const std::string& name) {
+        json doc = d;
+        doc["optimization"]["parameters"][0] = name;
+        return doc;
+    };
+    EXPECT_ISSUE(param("TAUT(7)"), "/optimization/parameters/0",
+                 "TAUT(7) is the duration of thrust event 7 but only 4 thrust events are defined");
+    EXPECT_ISSUE(param("TAUT(3)"), "/optimization/parameters/0", "thrust event 3 does not end on \"time\"");
+    EXPECT_ISSUE(param("CPTBL(4)"), "/optimization/parameters/0",
+                 "CPTBL(4) is point 4 of /stages/0/pitch but it has 3 points");
+    EXPECT_ISSUE(param("CPOTBL(3)"), "/optimization/parameters/0",
+                 "CPOTBL(3) is point 3 of /stages/1/pitch but it has 2 points");
+    EXPECT_ISSUE(param("CYTBL(2)"), "/optimization/parameters/0",
+                 "CYTBL(2) is point 2 of /stages/0/yaw but it has 1 point (absent: the preset single point)");
+    EXPECT_ISSUE(param("CYOTBL(1)"), "/optimization/parameters/0", "CYOTBL(1) has no effect");
+    EXPECT_ISSUE(param("CPTBL(3)"), "/optimization/parameters/2", "'CPTBL(3)' is listed twice (also at /optimization/parameters/0)");
+
+    json continuous = d;
+    continuous["control"]["discontinuous_pitch_at_staging"] = false;
+    EXPECT_ISSUE(continuous, "/optimization/parameters/3",
+                 "CPOTBL(1) has no effect unless control.discontinuous_pitch_at_staging is true");
+
+    json one_stage = ragmop::read_json_file((kSource / "tests/data/cases/valid-two-stage.json").string());
+    one_stage["stages"].erase(1);
+    one_stage["thrust_events"] = {one_stage["thrust_events"][0]};
+    one_stage["optimization"] = {{"parameters", {"CPOTBL(2)"}}, {"payoff", {{"name", "payload"}}}};
+    EXPECT_ISSUE(one_stage, "/optimization/parameters/0", "there is no stage 2 in /stages");
+
+    json jump = d;
+    jump["jump_start"] = {{"thrust_event", 2}, {"time_s", 60.0}, {"position_m", {0.0, 6.4e6, 0.0}},
+                          {"velocity_m_s", {1000.0, 500.0, 0.0}}, {"mass_kg", 300000.0}};
+    jump["optimization"]["parameters"] = {"TAUT(1)", "W01", "CPTBL(2)", "CPTBL(3)"};
+    EXPECT_ISSUE(jump, "/optimization/parameters/0", "TAUT(1) has no effect: the jump start begins at thrust event 2");
+    EXPECT_ISSUE(jump, "/optimization/parameters/1", "W01 has no effect with a jump start");
+
+    json unknown = param("CPTBL(1)");
+    EXPECT_ISSUE(unknown, "/optimization/parameters/0", "must be one of");
+}
+
+TEST(CaseOptimization, TankLimitsAndWeights) {
+    json d = with_optimization();
+    d["optimization"]["tank_limit_events"] = {{"TAUT(2)", 1}};
+    EXPECT_ISSUE(d, "/optimization/tank_limit_events/TAUT(2)", "is not an optimised burn time");
+    d["optimization"]["tank_limit_events"] = {{"TAUT(4)", 4}};
+    EXPECT_ISSUE(d, "/optimization/tank_limit_events/TAUT(4)", "is the event TAUT(4) itself");
+    d["optimization"]["tank_limit_events"] = {{"TAUT(4)", 3}};
+    EXPECT_ISSUE(d, "/optimization/tank_limit_events/TAUT(4)", "which does not end on \"time\"");
+    d["optimization"]["tank_limit_events"] = {{"TAUT(4)", 9}};
+    EXPECT_ISSUE(d, "/optimization/tank_limit_events/TAUT(4)", "must be a thrust event number between 1 and 4");
+    d["optimization"]["tank_limit_events"] = {{"TAUT(4)", 2}};
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+
+    d["optimization"]["weights"] = {{"AZ", 1.0}, {"CPTBL(2)", 0.0}};
+    EXPECT_ISSUE(d, "/optimization/weights/AZ", "is not an optimised parameter");
+    EXPECT_ISSUE(d, "/optimization/weights/CPTBL(2)", "must be a number > 0 (got 0.0)");
+}
+
+TEST(CaseOptimization, IntermediateConstraintsNeedNvrst) {
+    json d = with_optimization();
+    d["optimization"]["intermediate"] = {{{"name", "relative_velocity"}, {"target", 0.0}, {"tolerance", 1.0}}};
+    EXPECT_ISSUE(d, "/optimization/intermediate/0/name", "must be one of");
+    d["optimization"]["intermediate"] = {{{"name", "inertial_velocity"}, {"target", 2000.0}, {"tolerance", 1.0}}};
+    EXPECT_ISSUE(d, "/optimization/intermediate_event", "missing: the intermediate constraints apply at the end of thrust event NVRST");
+    d["optimization"]["intermediate_event"] = 6;
+    EXPECT_ISSUE(d, "/optimization/intermediate_event", "is 6 but only 4 thrust events are defined");
+    d["optimization"]["intermediate_event"] = 2;
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+    d["optimization"].erase("intermediate");
+    EXPECT_ISSUE(d, "/optimization/intermediate_event", "is 2 but there are no intermediate constraints");
+}
+
+TEST(CaseOptimization, FlybackRules) {
+    json d = fixture();
+    d["flyback"] = {{"enabled", true}};
+    EXPECT_ISSUE(d, "/flyback/range_m", "missing: required because enabled is true");
+    EXPECT_ISSUE(d, "/flyback/altitude_m", "missing: required because enabled is true");
+    EXPECT_ISSUE(d, "/flyback/lift_to_drag", "must be > 0 because enabled is true");
+    EXPECT_ISSUE(d, "/flyback/landed_mass_kg", "must be > 0");
+    EXPECT_ISSUE(d, "/flyback/cruise_speed_m_s", "must exceed headwind_m_s");
+    d["flyback"] = json::parse(R"({"enabled": true, "lift_to_drag": 4, "tsfc_per_hour": 1, "cruise_speed_m_s": 150,
+        "landed_mass_kg": 1e5, "flight_path_angle_deg": [0, 10, 5], "relative_velocity_m_s": [1000, 2000],
+        "altitude_m": [40000], "range_m": [[[1], [2]], [[3], [4, 5]]]})");
+    EXPECT_ISSUE(d, "/flyback/flight_path_angle_deg/2", "strictly increasing");
+    EXPECT_ISSUE(d, "/flyback/range_m", "has 2 entries but flight_path_angle_deg has 3");
+    d["flyback"]["flight_path_angle_deg"] = {0, 10};
+    EXPECT_ISSUE(d, "/flyback/range_m/1/1", "has 2 entries but altitude_m has 1");
+    d["flyback"]["range_m"][1][1] = {4};
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+
+    json one = d;
+    one["stages"].erase(1);
+    one["thrust_events"] = {one["thrust_events"][0]};
+    EXPECT_ISSUE(one, "/flyback/enabled", "there is no staging");
+
+    json code20 = with_optimization();
+    code20["optimization"]["terminal"][0] = {{"name", "flyback_range"}, {"target", 3e5}, {"tolerance", 100.0}};
+    EXPECT_ISSUE(code20, "/optimization/terminal/0", "flyback_range (code 20) needs the flyback range table");
+}
+
+TEST(CaseOptimization, MomentBalanceNeedsItsGeometry) {
+    json d = sample();
+    d["srm"].erase("aim_point_m");
+    EXPECT_ISSUE(d, "/srm/aim_point_m", "missing: control.moment_balance is 1 points the fixed SRM thrust");
+    d = sample();
+    d["control"]["moment_balance"] = 2;
+    d["srm"].erase("gimbal_points");
+    EXPECT_ISSUE(d, "/srm/gimbal_points", "must list at least one SRM gimbal point");
+    d = sample();
+    d["stages"][0].erase("engines");
+    EXPECT_ISSUE(d, "/stages/0/engines", "must list at least one liquid engine position");
+    EXPECT_ISSUE(d, "/stages/0/engines", "balances the aerodynamic moments of stage 1");
+    d["control"]["moment_balance"] = 0;
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+    // A vacuum liquid stage has nothing to balance: the sample's orbiter lists no engines.
+    d = sample();
+    d["stages"][1].erase("engines");
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+}
+
+TEST(CaseOptimization, CoordinatedTurnNeedsAero) {
+    json d = fixture();
+    d["thrust_events"][2]["coordinated_turn"] = -1;
+    EXPECT_ISSUE(d, "/thrust_events/2/coordinated_turn", "is -1 but stage 2 has no aero tables");
+    d["thrust_events"][2]["coordinated_turn"] = 0;
+    d["thrust_events"][0]["coordinated_turn"] = 1;
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+}
+
+TEST(CaseOptimization, RelativeVelocityTriggerNeedsVrcut) {
+    json d = fixture();
+    d["thrust_events"][1]["relative_velocity_cutoff"] = true;
+    EXPECT_ISSUE(d, "/thrust_events/1/relative_velocity_cutoff", "control.relative_velocity_cutoff_m_s (VRCUT) is 0");
+    d["control"]["relative_velocity_cutoff_m_s"] = 1200.0;
+    EXPECT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+    d["control"]["relative_velocity_cutoff_m_s"] = -1.0;
+    EXPECT_ISSUE(d, "/control/relative_velocity_cutoff_m_s", "must be between 0 and 20000");
+}
+
+}  // namespace

@@ -1,0 +1,290 @@
+// ACSTOP function library (manual §6.3.1, Table 9-1) and its Appendix G state partials.
+//
+// Values: against an independently built two-body state (r, v constructed from chosen
+// p, e, i, Ω, ω, ν in the equatorial frame E, then rotated to the plumbline frame P of a
+// launch site) and against the sample's printed injection state (Figure 9-24).
+// Partials: against central differences of evaluate_function. Steps 1 m in position,
+// 1 mm/s in velocity, 1 kg in mass (≤ 1.6e-7 of the state); truncation error is
+// O(h²/L²) with L ≥ e·R ≈ 45 km the shortest length scale here (true anomaly at
+// e = 0.007), i.e. < 1e-9 relative; rounding is < 1e-10 relative. Tolerance: 1e-6 of
+// the norm of the analytic gradient block (position, velocity) being compared, plus
+// 1e-14 for components that vanish.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "ragmop/evaluation/functions.hpp"
+#include "ragmop/evaluation/payload.hpp"
+#include "ragmop/models/earth.hpp"
+
+namespace {
+
+using namespace ragmop;
+using Eigen::Vector3d;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kMu = 3.986032e14;
+
+// The flight frame of a launch at geodetic latitude lat, azimuth az.
+FlightResult flight_frame(double lat_deg, double az_deg) {
+    const EarthSettings es;
+    const LaunchFrame f = make_launch_frame(Earth(es), lat_deg * kDeg, 0.0, az_deg * kDeg);
+    FlightResult fr;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) fr.dcm_PE[3 * i + j] = f.dcm_PE(i, j);
+        fr.pole_P[i] = f.pole_P[i];
+    }
+    return fr;
+}
+
+Eigen::Matrix3d dcm(const FlightResult& fr) {
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) m(i, j) = fr.dcm_PE[3 * i + j];
+    return m;
+}
+
+struct Elements {
+    double p, e, i, raan, argp, nu;  // raan: ascending node east of the launch meridian (E: from Z to X)
+};
+
+// Two-body state in E (Y = pole, Z = launch meridian, X = east) from classical elements.
+void state_from_elements(const Elements& el, Vector3d& r, Vector3d& v) {
+    const Vector3d Y(0, 1, 0);
+    const Vector3d N = std::cos(el.raan) * Vector3d(0, 0, 1) + std::sin(el.raan) * Vector3d(1, 0, 0);
+    const Vector3d M = std::cos(el.i) * Y.cross(N) + std::sin(el.i) * Y;  // 90° ahead of N in the plane
+    const Vector3d P = std::cos(el.argp) * N + std::sin(el.argp) * M;
+    const Vector3d Q = -std::sin(el.argp) * N + std::cos(el.argp) * M;
+    const double R = el.p / (1.0 + el.e * std::cos(el.nu));
+    r = R * (std::cos(el.nu) * P + std::sin(el.nu) * Q);
+    v = std::sqrt(kMu / el.p) * (-std::sin(el.nu) * P + (el.e + std::cos(el.nu)) * Q);
+}
+
+FunctionInputs inputs_for(const FlightResult& fr, const Vector3d& r_P, const Vector3d& v_P, double mass) {
+    FunctionInputs in;
+    in.flight = &fr;
+    in.mu_m3_s2 = kMu;
+    for (int k = 0; k < 3; ++k) {
+        in.state.position_m[k] = r_P[k];
+        in.state.velocity_m_s[k] = v_P[k];
+    }
+    in.state.mass_kg = mass;
+    return in;
+}
+
+double wrap_2pi(double a) {
+    a = std::fmod(a, 2.0 * std::numbers::pi);
+    return a < 0 ? a + 2.0 * std::numbers::pi : a;
+}
+
+// The chosen test orbit, seen from a 28.5° / 70° azimuth launch frame.
+struct TestOrbit {
+    // u = ω + ν = 95°: near but not at the vertex, where ∂i/∂v vanishes.
+    Elements el{6.9e6, 0.05, 51.6 * kDeg, 40.0 * kDeg, 35.0 * kDeg, 60.0 * kDeg};
+    FlightResult fr = flight_frame(28.5, 70.0);
+    Vector3d r_E, v_E;
+    FunctionInputs in;
+    TestOrbit() {
+        state_from_elements(el, r_E, v_E);
+        in = inputs_for(fr, dcm(fr) * r_E, dcm(fr) * v_E, 30000.0);
+    }
+};
+
+TEST(Functions, NamesCodesAndUnits) {
+    for (int code : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20}) {
+        EXPECT_TRUE(is_function_code(code));
+        EXPECT_EQ(function_code(function_name(code)), code) << code;
+        EXPECT_FALSE(function_si_unit(code).empty());
+    }
+    for (int code : {0, 18, 19, 21}) EXPECT_FALSE(is_function_code(code));
+    EXPECT_EQ(function_name(2), "inertial_velocity");
+    EXPECT_EQ(function_name(11), "line_of_nodes");
+    EXPECT_EQ(function_si_unit(15), "Pa");
+    EXPECT_TRUE(function_is_angle(3));
+    EXPECT_FALSE(function_is_angle(12));
+    EXPECT_FALSE(function_code("semi_major_axis").has_value());
+    TestOrbit o;
+    EXPECT_THROW(evaluate_function(18, o.in), std::invalid_argument);
+    EXPECT_THROW(function_state_partials(19, o.in), std::invalid_argument);
+}
+
+TEST(Functions, PeriodicErrorsWrap) {
+    EXPECT_NEAR(function_error(kFnLineOfNodes, 359.9 * kDeg, 0.1 * kDeg), -0.2 * kDeg, 1e-12);
+    EXPECT_NEAR(function_error(kFnInertialLongitude, -179.0 * kDeg, 179.0 * kDeg), 2.0 * kDeg, 1e-12);
+    EXPECT_DOUBLE_EQ(function_error(kFnRadius, 10.0, 4.0), 6.0);
+    EXPECT_NEAR(function_error(kFnInclination, 1.0, 0.5), 0.5, 1e-15);
+}
+
+// Every value against the construction, computed without the library.
+TEST(Functions, RecoverConstructedTwoBodyState) {
+    TestOrbit o;
+    const Elements& el = o.el;
+    const double R = el.p / (1.0 + el.e * std::cos(el.nu));
+    const double a = el.p / (1.0 - el.e * el.e);
+    EXPECT_NEAR(evaluate_function(kFnRadius, o.in), R, 1e-6);
+    EXPECT_NEAR(evaluate_function(kFnInertialVelocity, o.in), std::sqrt(kMu * (2.0 / R - 1.0 / a)), 1e-8);
+    EXPECT_NEAR(evaluate_function(kFnFlightPathAngle, o.in),
+                std::atan(el.e * std::sin(el.nu) / (1.0 + el.e * std::cos(el.nu))), 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnEnergy, o.in), -kMu / a, 1e-6);
+    EXPECT_NEAR(evaluate_function(kFnAngularMomentum, o.in), std::sqrt(kMu * el.p), 1e-3);
+    EXPECT_NEAR(evaluate_function(kFnInclination, o.in), el.i, 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnLineOfNodes, o.in), wrap_2pi(el.raan + std::numbers::pi), 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnSemiLatusRectum, o.in), el.p, 1e-5);
+    EXPECT_NEAR(evaluate_function(kFnEccentricity, o.in), el.e, 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnTrueAnomaly, o.in), el.nu, 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnArgumentOfPerigee, o.in), el.argp, 1e-12);
+
+    // Spherical quantities straight from the E components.
+    const Vector3d& r = o.r_E;
+    const Vector3d& v = o.v_E;
+    const Vector3d up = r.normalized();
+    const Vector3d east = Vector3d(0, 1, 0).cross(up).normalized();
+    const Vector3d south = east.cross(up);
+    EXPECT_NEAR(evaluate_function(kFnInertialLongitude, o.in), std::atan2(r.x(), r.z()), 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnColatitude, o.in), std::acos(up.y()), 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnInertialHeading, o.in), std::atan2(v.dot(east), v.dot(south)), 1e-12);
+    // cos i = sin β sin θ (Appendix G's inclination relation).
+    const double beta = evaluate_function(kFnInertialHeading, o.in);
+    const double theta = evaluate_function(kFnColatitude, o.in);
+    EXPECT_NEAR(std::cos(el.i), std::sin(beta) * std::sin(theta), 1e-12);
+}
+
+// A due-east launch: heading 90° east from south, descending node 90° east of the site
+// (Figure 9-13's DES. NODE ≈ 90.03° for the sample).
+TEST(Functions, DueEastConventions) {
+    const FlightResult fr = flight_frame(28.5, 90.0);
+    const Vector3d site(0, 6.4e6, 0);                       // up the plumbline, in the launch meridian
+    const Vector3d v_P = dcm(fr) * Vector3d(7800.0, 0, 0);  // E's X: east at the site
+    const FunctionInputs in = inputs_for(fr, site, v_P, 1.0);
+    EXPECT_NEAR(evaluate_function(kFnInertialHeading, in), 90.0 * kDeg, 1e-9);
+    EXPECT_NEAR(evaluate_function(kFnLineOfNodes, in), 90.0 * kDeg, 1e-6);
+    EXPECT_NEAR(evaluate_function(kFnInertialLongitude, in), 0.0, 1e-12);
+    EXPECT_NEAR(evaluate_function(kFnFlightPathAngle, in), 0.0, 1e-12);
+}
+
+// Central-difference check of every analytic gradient.
+void check_partials(const FunctionInputs& base, int code, const char* where) {
+    const auto analytic = function_state_partials(code, base);
+    double fd[7];
+    const double h[7] = {1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3, 1.0};
+    for (int j = 0; j < 7; ++j) {
+        FunctionInputs plus = base, minus = base;
+        auto component = [j](FunctionInputs& in) -> double& {
+            if (j < 3) return in.state.position_m[j];
+            if (j < 6) return in.state.velocity_m_s[j - 3];
+            return in.state.mass_kg;
+        };
+        component(plus) += h[j];
+        component(minus) -= h[j];
+        fd[j] = function_error(code, evaluate_function(code, plus), evaluate_function(code, minus)) / (2.0 * h[j]);
+    }
+    const double norm_r = std::hypot(analytic[0], analytic[1], analytic[2]);
+    const double norm_v = std::hypot(analytic[3], analytic[4], analytic[5]);
+    for (int j = 0; j < 7; ++j) {
+        const double scale = j < 3 ? norm_r : j < 6 ? norm_v : std::abs(analytic[6]);
+        EXPECT_NEAR(analytic[j], fd[j], 1e-6 * scale + 1e-14)
+            << where << ": code " << code << " (" << function_name(code) << "), component " << j;
+    }
+    EXPECT_GT(norm_r + norm_v + std::abs(analytic[6]), 0.0) << where << ": code " << code;
+}
+
+TEST(Functions, AppendixGPartialsMatchCentralDifferences) {
+    TestOrbit o;
+    for (int code : {2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17}) check_partials(o.in, code, "inclined orbit");
+
+    // The sample's nominal injection state (Figure 9-24 INJECTION block): plumbline
+    // position/velocity, launch at 28.661059° geodetic latitude, azimuth 90°. The printed
+    // X13-Y is garbled (|r| = 6 473 504 m against R = 6 470 762.7 m printed), so the radius
+    // is not compared; VSUBI, INCL and NODS are.
+    const FlightResult fr = flight_frame(28.661059, 90.0);
+    const FunctionInputs inj = inputs_for(fr, Vector3d(1694701.7, 6247718.1, 15902.878),
+                                          Vector3d(7604.9415, -2050.0558, -7.2926285), 167709.0);
+    EXPECT_NEAR(evaluate_function(kFnInertialVelocity, inj), 7876.4152, 0.01);   // VSUBI
+    EXPECT_NEAR(evaluate_function(kFnInclination, inj) / kDeg, 28.511294, 1e-3);  // INCL
+    EXPECT_NEAR(evaluate_function(kFnLineOfNodes, inj) / kDeg, 90.030522, 1e-3);  // NODS
+    for (int code : {2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17}) check_partials(inj, code, "sample injection");
+}
+
+TEST(Functions, MassPartialsAndPayoffWithoutPayloadInputs) {
+    TestOrbit o;
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnPayload, o.in), 30000.0);  // no payload inputs: the mass
+    const auto p = function_state_partials(kFnPayload, o.in);
+    for (int j = 0; j < 6; ++j) EXPECT_EQ(p[j], 0.0);
+    EXPECT_EQ(p[6], 1.0);
+    EXPECT_TRUE(state_partials_cover_burn_time(kFnPayload, o.in));
+
+    PayloadSettings ps;
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnPayload, [&] { auto in = o.in; in.payload = &ps; return in; }()), 30000.0);
+
+    // With the Appendix D chain: derivative with respect to the cutoff mass only.
+    ps.fpr_fraction = 0.01;
+    ps.orbiter_isp_s = 450.65;
+    ps.tank_scale = 0.04931;
+    ps.oms_delta_v_m_s = 304.8;
+    ps.oms_isp_s = 326.0;
+    ps.constant_orbiter_mass_kg = 10000.0;
+    FunctionInputs in = o.in;
+    in.payload = &ps;
+    in.payload_flight.propellant_burned_kg = 100000.0;
+    in.payload_flight.characteristic_velocity_m_s = 9122.0;
+    check_partials(in, kFnPayload, "payload chain");
+    EXPECT_FALSE(state_partials_cover_burn_time(kFnPayload, in));
+}
+
+TEST(Functions, BurnTimeMaxQAndFlybackRange) {
+    TestOrbit o;
+    FlightResult fr = o.fr;
+    fr.max_dynamic_pressure_Pa = 31000.0;
+    FunctionInputs in = o.in;
+    in.flight = &fr;
+    in.state.time_s = 530.0;
+    in.liftoff_time_s = 2.5;
+    in.state.liquid_mass_flow_kg_s = 1100.0;
+    in.flyback_range_m = 250000.0;
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnTotalBurnTime, in), 527.5);
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnMaxDynamicPressure, in), 31000.0);
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnFlybackRange, in), 250000.0);
+    // ∂T/∂m = 1/ṁ: one more second of burn is −1100 kg of mass.
+    const auto pt = function_state_partials(kFnTotalBurnTime, in);
+    EXPECT_DOUBLE_EQ(pt[6], -1.0 / 1100.0);
+    for (int j = 0; j < 6; ++j) EXPECT_EQ(pt[j], 0.0);
+    for (int code : {kFnMaxDynamicPressure, kFnFlybackRange})
+        for (double d : function_state_partials(code, in)) EXPECT_EQ(d, 0.0);
+}
+
+TEST(Functions, MakeInputsPicksTerminalAndIntermediateStates) {
+    CaseSettings cs;
+    cs.events.resize(3);
+    cs.events[2].stage = 2;
+    cs.launch.time_s = 1.0;
+    cs.optimization = OptimizationSettings{};
+    FlightResult fr = flight_frame(28.5, 90.0);
+    fr.final_point.time_s = 500.0;
+    fr.final_point.mass_kg = 100.0;
+    fr.event_end_points.resize(3);
+    fr.event_start_points.resize(3);
+    for (int k = 0; k < 3; ++k) {
+        fr.event_end_points[k].time_s = 100.0 * (k + 1);
+        fr.event_end_points[k].mass_kg = 1000.0 - 100.0 * k;
+        fr.event_start_points[k].mass_kg = 1000.0 - 100.0 * k + 1.0;
+    }
+    const FunctionInputs term = make_function_inputs(cs, fr);
+    EXPECT_EQ(term.state.time_s, 500.0);
+    EXPECT_EQ(term.liftoff_time_s, 1.0);
+    EXPECT_EQ(term.flight, &fr);
+    EXPECT_THROW(make_function_inputs(cs, fr, FunctionSite::Intermediate), std::invalid_argument);
+    EXPECT_EQ(term.payload, &cs.payload);
+    cs.optimization->intermediate_event = 2;
+    const FunctionInputs mid = make_function_inputs(cs, fr, FunctionSite::Intermediate);
+    EXPECT_EQ(mid.state.time_s, 200.0);
+    EXPECT_EQ(mid.payload, nullptr);  // code 1 at NVRST is the mass there
+    EXPECT_EQ(evaluate_function(kFnPayload, mid), 900.0);
+    cs.optimization->intermediate_event = 4;
+    EXPECT_THROW(make_function_inputs(cs, fr, FunctionSite::Intermediate), std::invalid_argument);
+}
+
+}  // namespace
