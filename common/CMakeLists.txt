@@ -11,8 +11,17 @@ add_custom_command(
           -DSYMBOL=case_schema_text -P ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
   DEPENDS ${RAGMOP_SCHEMA_JSON} ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
   COMMENT "Embedding case.schema.json")
+# The trade-study schema (issue 6), embedded the same way.
+set(RAGMOP_STUDY_SCHEMA_JSON ${PROJECT_SOURCE_DIR}/configs/schema/study.schema.json)
+set(RAGMOP_STUDY_SCHEMA_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/study_schema_text.cpp)
+add_custom_command(
+  OUTPUT ${RAGMOP_STUDY_SCHEMA_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${RAGMOP_STUDY_SCHEMA_JSON} -DOUTPUT=${RAGMOP_STUDY_SCHEMA_CPP}
+          -DSYMBOL=study_schema_text -P ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
+  DEPENDS ${RAGMOP_STUDY_SCHEMA_JSON} ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
+  COMMENT "Embedding study.schema.json")
 
-add_library(ragmop_core STATIC ${RAGMOP_CORE_SOURCES} ${RAGMOP_SCHEMA_CPP})
+add_library(ragmop_core STATIC ${RAGMOP_CORE_SOURCES} ${RAGMOP_SCHEMA_CPP} ${RAGMOP_STUDY_SCHEMA_CPP})
 target_include_directories(ragmop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ragmop_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads

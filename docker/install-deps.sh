@@ -17,6 +17,8 @@ PACKAGES=(
   libbenchmark-dev         # bench/
   libsqlite3-dev sqlite3   # coordinator store
   iproute2                 # network namespaces for multi-host service tests
+  gnuplot-nox              # plots: ragmop plot / report.html (svg, pngcairo terminals)
+  chromium                 # tests/browser: report.html rendered headless
 )
 
 missing=()

@@ -17,5 +17,14 @@ foreach(script ${RAGMOP_CLI_TESTS})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# Browser tests: the HTML report rendered by headless Chromium; exit 77 = skipped
+# (no /usr/bin/chromium).
+file(GLOB RAGMOP_BROWSER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.sh)
+foreach(script ${RAGMOP_BROWSER_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME browser.${name} COMMAND bash ${script} $<TARGET_FILE:ragmop> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(browser.${name} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()
+
 # Service tests (coordinator and worker processes over loopback DDS).
 add_subdirectory(service)

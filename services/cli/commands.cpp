@@ -9,6 +9,8 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/core/units.hpp"
+#include "ragmop/report/progress_display.hpp"
+#include "ragmop/optimizer/case_problem.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/printout.hpp"
 #include "ragmop/io/summary_json.hpp"
@@ -129,10 +131,20 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
         return 2;
     }
     try {
-        auto evaluator = make_local_evaluator(settings, workers);
+        // On a terminal a live display (iteration, step kind, a bar for the batch in
+        // flight, payoff, worst error); off a terminal one plain line per iteration.
+        report::ProgressDisplay display(std::cout, CaseProblem(settings).problem().payoff_unit);
+        auto evaluator = make_local_evaluator(settings, workers, [&](int done, int total) {
+            display.batch_progress(done, total);
+        });
         RunOptions options;
         if (!out_dir.empty()) options.out_dir = out_dir;
         options.print_text = !quiet;
+        options.print_progress = false;
+        options.on_progress = [&](const ProgressLine& line) {
+            display.update(line);
+            return true;
+        };
         const RunReport report = run_case(doc, *evaluator, options);
         const auto& s = report.summary;
         std::cerr << "ragmop run: " << s.value("status", std::string("?")) << ": " << s.value("message", std::string())

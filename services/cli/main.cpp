@@ -12,6 +12,8 @@
 #include "cmd_service.hpp"
 #include "commands.hpp"
 #include "cmd_import.hpp"
+#include "cmd_report.hpp"
+#include "cmd_study.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"RAGMOP: rocket ascent trajectory optimizer (NASA MSFC 1972, rebuilt)"};
@@ -35,11 +37,29 @@ int main(int argc, char** argv) {
     run->add_option("--workers", workers, "worker slots (default two per core)")->check(CLI::NonNegativeNumber);
     run->add_flag("--quiet", quiet, "print only the progress lines");
 
+    std::string study_path;
+    auto* study = app.add_subcommand("study", "run a trade study (base case + variations) on the embedded default");
+    study->add_option("STUDY", study_path, "study JSON file (configs/schema/study.schema.json)")->required();
+    study->add_option("--out", out_dir, "write study.csv, study.json, plots and one folder per case here "
+                                        "(default out/STUDY-NAME)");
+    study->add_option("--workers", workers, "shared worker slots (default two per core)")
+        ->check(CLI::NonNegativeNumber);
+
     std::string deck_path;
     int import_case = 0;
     auto* import = app.add_subcommand("import", "convert a legacy $INPUT ... $END namelist deck to case JSON on stdout");
     import->add_option("DECK", deck_path, "namelist deck (manual 9.4.2)")->required();
     import->add_option("--case", import_case, "import the N-th $INPUT case (default 1)")->check(CLI::PositiveNumber);
+
+    std::string run_dir, plot_x, plot_y, plot_format = "svg", plot_out;
+    auto* report = app.add_subcommand("report", "BOPTBL tables (tables.txt, table-NN.csv) and report.html of a run folder");
+    report->add_option("DIR", run_dir, "a run's --out folder")->required();
+    auto* plot = app.add_subcommand("plot", "plot trajectory.csv variables against another (gnuplot)");
+    plot->add_option("DIR", run_dir, "a run's --out folder")->required();
+    plot->add_option("--x", plot_x, "x variable (a trajectory.csv column, e.g. time_s)")->required();
+    plot->add_option("--y", plot_y, "y variable(s), comma-separated")->required();
+    plot->add_option("--format", plot_format, "svg (default) or png");
+    plot->add_option("--out", plot_out, "output file (default DIR/plot-Y-vs-X.FORMAT)");
 
     ragmop::cli::ServiceCommands service_commands(app);  // submit, watch, workers, cases
 
@@ -54,6 +74,9 @@ int main(int argc, char** argv) {
     if (*validate) return ragmop::cli::run_validate(case_path);
     if (*simulate) return ragmop::cli::run_simulate(case_path, out_dir, quiet);
     if (*import) return ragmop::cli::run_import(deck_path, import_case);
+    if (*report) return ragmop::cli::run_report(run_dir);
+    if (*plot) return ragmop::cli::run_plot(run_dir, plot_x, plot_y, plot_format, plot_out);
     if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet);
+    if (*study) return ragmop::cli::run_study_command(study_path, out_dir, workers);
     return 2;
 }

@@ -29,6 +29,9 @@ Injection inject(const Vehicle& v, const FlightParameters& p) {
 
 void check_case(const std::string& file) {
     CaseSettings cs = load_case_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + file);
+    // Tolerances mean something only for the variable-step integrator (a fixed-step RK4
+    // case would show no "noise" at all).
+    cs.integrator.kind = IntegratorKind::Adams;
     const Vehicle nominal(cs);
     CaseSettings tight = cs;
     tight.integrator.relative_tolerance /= 10;

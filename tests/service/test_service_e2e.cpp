@@ -43,7 +43,7 @@ nlohmann::json read_json(const fs::path& p) {
 // The embedded reference, computed once per test binary run.
 const nlohmann::json& embedded_summary() {
     static nlohmann::json summary = [] {
-        const auto dir = scratch("embedded");
+        const auto dir = scratch("embedded-" + std::to_string(getpid()));
         Process run({bin("ragmop"), "run", kCase, "--out", (dir / "out").string(), "--quiet"}, (dir / "run.log").string());
         run.wait();
         return read_json(dir / "out" / "summary.json");

@@ -197,8 +197,8 @@ TEST(Optimizer, TighterPconToleranceGivesTheOptimumTightly) {
     const OptimizationResult r = Optimizer(o).run(p, ev);
     ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
     expect_curved_optimum(r, 1e-4);
-    // φ* plus what the remaining constraint error (≤ END) is worth, λ END ≈ 3.5e-5 END.
-    EXPECT_NEAR(r.payoff, curved(curved_optimum()).payoff, 1e-7);
+    // φ* plus what the remaining constraint error (≤ END) is worth: λ END ≈ 3.5e-5.
+    EXPECT_NEAR(r.payoff, curved(curved_optimum()).payoff, 4e-5);
 }
 
 TEST(Optimizer, MinimisationUsesTheSameLogic) {
@@ -314,6 +314,39 @@ TEST(Optimizer, PerturbationRunsFailingTwiceIsInfeasible) {
     EXPECT_EQ(r.counters.trajectories, 1 + 3 + 1);
 }
 
+TEST(Optimizer, PerturbationRunFailingOnceIsRetriedAtHalfTheStep) {
+    const OptimizationProblem p = curved_problem();
+    const double x1_perturbed = p.parameters[1].initial + p.parameters[1].perturbation;
+    const OptimizationResult r = solve(p, [&](const std::vector<double>& x) {
+        if (x[1] == x1_perturbed) return EvaluationResult{false, "fell back", 0.0, {}, std::nullopt};
+        return curved(x);
+    });
+    ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
+    ASSERT_FALSE(r.updates.empty());
+    const InfluenceCoefficients& first = r.updates.front().influence;
+    EXPECT_EQ(first.perturbations[0], p.parameters[0].perturbation);
+    EXPECT_EQ(first.perturbations[1], 0.5 * p.parameters[1].perturbation);
+    EXPECT_NEAR(first.partials(1, 1), 4.0 * p.parameters[1].initial, 1e-3);  // ∂ψ/∂x1 = 4 x1
+    EXPECT_EQ(r.history[1].trajectories, 1 + 3 + 1 + 2);  // nominal, 3 + 1 retry, E2 trial + update
+}
+
+TEST(Optimizer, FailedRestorationTrialIsHalved) {
+    // One slot: evaluations come in program order. #1 nominal, #2-4 forward perturbations,
+    // #5 the E2 = 0.1 trial (fails), #6 the trial at E2 = 0.05, then the update.
+    const OptimizationProblem p = curved_problem();
+    std::atomic<int> calls{0};
+    const OptimizationResult r = solve(
+        p,
+        [&](const std::vector<double>& x) {
+            if (++calls == 5) return EvaluationResult{false, "tumbled", 0.0, {}, std::nullopt};
+            return curved(x);
+        },
+        1);
+    ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
+    EXPECT_EQ(r.history[1].kind, StepKind::RestorationScaled);
+    EXPECT_EQ(r.history[1].trajectories, 1 + 3 + 2 + 1);
+}
+
 TEST(Optimizer, UnreachableConstraintIsInfeasible) {
     OptimizationProblem p = curved_problem();
     p.constraints[0].target = -1.0;  // x0² + 2x1² + x2² = -1 has no solution
@@ -373,12 +406,22 @@ TEST(Optimizer, ProgressCallbackCanAbort) {
     EXPECT_EQ(r.history.size(), 3u);
 }
 
-TEST(Optimizer, MaxIterationsIsReported) {
+TEST(Optimizer, MaxIterationsIsReportedWithTheLastFeasiblePoint) {
     OptimizationProblem p = curved_problem();
     p.max_iterations = 2;
     const OptimizationResult r = solve(p, curved);
     EXPECT_EQ(r.status, OptimizationStatus::MaxIterations);
     EXPECT_EQ(r.counters.iterations, 2);
+    // Stopped after a QY step that left the constraint: the result is the point before.
+    p.max_iterations = 5;
+    const OptimizationResult s = solve(p, curved);
+    ASSERT_EQ(s.status, OptimizationStatus::MaxIterations);
+    ASSERT_GT(s.history.back().worst_constraint_error, 1.0) << "the test needs an infeasible last point";
+    EXPECT_LE(std::abs(s.constraint_errors[0]), kEnd2);
+    EXPECT_NE(s.message.find("last point that met every constraint"), std::string::npos) << s.message;
+    bool found = false;
+    for (const auto& rec : s.history) found = found || rec.parameters == s.parameters;
+    EXPECT_TRUE(found);
 }
 
 TEST(Optimizer, InvalidProblemThrowsAtTheBoundary) {
@@ -400,7 +443,6 @@ TEST(Optimizer, InvalidProblemThrowsAtTheBoundary) {
 TEST(Optimizer, AnalyticLastBurnPartialsReplacePerturbationRuns) {
     OptimizationProblem p = curved_problem();
     p.last_burn_time_parameter = 2;
-    int x2_perturbed = 0;
     const OptimizationResult r = solve(
         p,
         [&](const std::vector<double>& x) {
@@ -409,22 +451,21 @@ TEST(Optimizer, AnalyticLastBurnPartialsReplacePerturbationRuns) {
             return e;
         },
         1);
-    (void)x2_perturbed;
     ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
     ASSERT_TRUE(r.influence);
     EXPECT_TRUE(r.influence->analytic[2]);
     EXPECT_FALSE(r.influence->analytic[0]);
+    EXPECT_EQ(r.history[1].trajectories, 1 + 2 + 2);  // nominal, X0 and X1 only, E2 trial + update
+    EXPECT_EQ(r.updates.front().influence.partials(2, 1), 2.0 * p.parameters[2].initial);
     expect_curved_optimum(r, kCurvedTolerance);
 }
 
-// §3.3.2 / Figure 9-25: the search starts where the test parameter (the last burn time)
-// changes by its minimum significant change, 0.01 s for the 1 s perturbation, and grows
-// QY by doubling.
+// §3.3.2 / Figure 9-25: the search starts where the test parameter (here the only, so
+// the last, burn time) changes by its minimum significant change — 1 % of its
+// perturbation, as TAUT(5) moves 0.01 s for the manual's 1 s — and grows QY by doubling.
 TEST(Optimizer, QySearchStartsAtTheMinimumSignificantChangeAndDoubles) {
     OptimizationProblem p = curved_problem();
     p.parameters[0].kind = ParameterKind::BurnTime;
-    p.parameters[0].perturbation = 1e-4;
-    p.parameters[0].min_significant_change = 1e-5;
     const OptimizationResult r = solve(p, curved);
     ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
     const QySearchReport* s = nullptr;
@@ -434,8 +475,9 @@ TEST(Optimizer, QySearchStartsAtTheMinimumSignificantChangeAndDoubles) {
             break;
         }
     ASSERT_NE(s, nullptr);
-    EXPECT_NEAR(std::abs(s->steps[0].qy * s->direction[0]), 1e-5, 1e-18);
+    EXPECT_NEAR(std::abs(s->steps[0].qy * s->direction[0]), 0.01 * p.parameters[0].perturbation, 1e-18);
     EXPECT_EQ(s->steps[0].nsrch, 2);  // the base point is NSRCH 1
+    EXPECT_TRUE(s->qy_limit);         // the test parameter is monitored (2 % of its value)
     if (s->steps[1].kind == SearchStepKind::Trial) {
         EXPECT_DOUBLE_EQ(s->steps[1].qy, 2.0 * s->steps[0].qy);
     }

@@ -16,6 +16,7 @@
 #include "ragmop/optimizer/kdb.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 #include "ragmop/optimizer/report.hpp"
+#include "ragmop/report/html_report.hpp"
 
 namespace ragmop {
 
@@ -82,7 +83,15 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     RunReport report;
     report.summary = run_summary(cp, result, flight, wall);
     report.exit_code = result.status == optimizer::OptimizationStatus::Converged ? 0 : 1;
-    if (options.out_dir) write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
+    if (options.out_dir) {
+        write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
+        if (report.exit_code == 0) {
+            // The self-contained HTML report of a converged case (plots need gnuplot; a
+            // missing plot is a warning, the report is written regardless).
+            const auto html = report::write_report_html(*options.out_dir);
+            for (const auto& w : html.warnings) text << "report.html: plot not drawn: " << w << "\n";
+        }
+    }
     return report;
 }
 

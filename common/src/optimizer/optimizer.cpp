@@ -116,6 +116,9 @@ private:
         beta_ = std::move(beta);
         base_ = std::move(r);
         errors_ = detail::constraint_errors(p_, base_);
+        if (within_end(errors_)) {
+            feasible_ = Feasible{beta_, base_, errors_, counters_.iterations};
+        }
     }
 
     double worst(const std::vector<double>& e) const {
@@ -175,6 +178,14 @@ private:
         result_.payoff = base_.payoff;
         result_.constraints = base_.constraints;
         result_.constraint_errors = errors_;
+        if (status != OptimizationStatus::Converged && feasible_ && !within_end(errors_)) {
+            result_.parameters = feasible_->beta;
+            result_.payoff = feasible_->result.payoff;
+            result_.constraints = feasible_->result.constraints;
+            result_.constraint_errors = feasible_->errors;
+            result_.message += "; the result is the last point that met every constraint (iteration " +
+                               std::to_string(feasible_->iteration) + ")";
+        }
         counters_.evaluations = runner_.evaluations();
         result_.counters = counters_;
         if (last_eq_) {
@@ -246,7 +257,8 @@ private:
             restoration(eq, report);
     }
 
-    // §3.3.5: normalised until a QY search has completed, then DFP after each search.
+    // §3.3.5: normalised until a QY search has completed, then DFP after each search
+    // that ended at a fitted minimum (see optimizer.hpp, step 3).
     WeightingSource update_weighting(const InfluenceCoefficients& influence) {
         std::vector<double> weights;
         for (const auto& ps : p_.parameters) weights.push_back(ps.weight);
@@ -261,7 +273,7 @@ private:
             normalise();
             return WeightingSource::Reinitialised;
         }
-        if (searches_completed_ == 0) {
+        if (searches_completed_ == 0 || o_.weighting_update == WeightingUpdate::Normalised) {
             normalise();
             return WeightingSource::Normalised;
         }
@@ -349,9 +361,9 @@ private:
         const std::vector<double> dpar = difference(new_beta, start_beta);
         const bool betcon = o_.converge_after_search_restoration && after_search_ && pcon_small(eq) && trivial(dpar);
         const double worst_before = worst(errors_);
-        accept(new_beta, std::move(r));
         ++counters_.iterations;
         ++counters_.restoration_steps;
+        accept(new_beta, std::move(r));
         const bool converged = betcon && within_end(errors_);
 
         report.iteration = counters_.iterations;
@@ -422,8 +434,8 @@ private:
         }
 
         const bool betcon = pcon_small(eq) && trivial(report.dpar);
-        accept(s.beta, std::move(s.result));
         ++counters_.iterations;
+        accept(s.beta, std::move(s.result));
         const bool converged = betcon && within_end(errors_);
         report.iteration = counters_.iterations;
         report.betcon = converged;
@@ -465,6 +477,14 @@ private:
     std::vector<double> search_start_beta_, search_start_gradient_;
     std::optional<InfluenceCoefficients> cached_influence_;
     std::optional<UpdateEquations> last_eq_;
+
+    struct Feasible {
+        std::vector<double> beta;
+        EvaluationResult result;
+        std::vector<double> errors;
+        int iteration = 0;
+    };
+    std::optional<Feasible> feasible_;
 
     std::optional<double> stall_reference_;
     int stall_count_ = 0;

@@ -5,6 +5,7 @@
 // blind to its evaluator — gives the same bits as the distributed path.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "ragmop/optimizer/evaluator.hpp"
@@ -12,7 +13,11 @@
 
 namespace ragmop {
 
+// Called from worker threads as each trajectory of a batch finishes (done of total).
+using BatchProgress = std::function<void(int done, int total)>;
+
 // slots <= 0: two per core. Throws what CaseProblem throws for a case it cannot pose.
-std::unique_ptr<optimizer::Evaluator> make_local_evaluator(const CaseSettings& settings, int slots = 0);
+std::unique_ptr<optimizer::Evaluator> make_local_evaluator(const CaseSettings& settings, int slots = 0,
+                                                           BatchProgress on_batch_progress = {});
 
 }  // namespace ragmop

@@ -8,9 +8,16 @@
 //     last-burn-time column comes from the evaluator's Appendix G partials when it
 //     supplies them. A failed perturbation run is retried once at half the perturbation.
 //  3. H (§3.3.5): the log10 normalisation at every update until the first QY search is
-//     complete; after each completed search, at the next update, the DFP update with
-//     Δβ and Δ(Dφ/Dβ) between the search's start and the new point — or, once more than
-//     n - m updates have been made, a re-initialisation by normalisation.
+//     complete; after each completed search, at the next update (the manual: "using
+//     the updated weighting matrix, the restoration step is again performed"), the DFP
+//     update with Δβ and Δ(DJ/Dβ) between the search's start and the new point, both
+//     total derivatives formed with the same H (J = ±φ, the minimised index, so that
+//     the curvature Δβᵀ Δg is positive) — or, once n - m updates have been made, a
+//     re-initialisation by normalisation. Safeguard beyond the manual: only a search
+//     that ended at a fitted, bracketed minimum feeds DFP; after one stopped by a limit,
+//     a failure or no descent H is left as it is (that step is not a line-search step,
+//     and on the reconstructed cases such updates cost the next searches their
+//     descent). See also WeightingUpdate.
 //  4. ANEWCH (§6.3.11): I_ψψ = ψ'ᵀ H ψ', GNU = -(φ'ᵀ H ψ') I_ψψ⁻¹, the total derivative
 //     Dφ/Dβ = φ' + ψ' GNU, Pcon_i = (Dφ/Dβ_i) / Pscale_i (Pscale_i the largest absolute
 //     term of that sum, §3.3.6).
@@ -33,7 +40,8 @@
 //       - a trial whose constraint errors are excessive (radius > 1000 m, others > 50
 //         END) ends the search without a fit at that trial's QY (the manual's "current
 //         value"), or at the previous QY if the index rose there as well;
-//       - a failed trial (ok = false) is an index of +∞: growth stops at the previous QY;
+//       - a failed trial (ok = false) is an index of +∞: growth stops at the previous QY
+//         (a failed first trial is handled as one that did not improve, below);
 //       - minimum passed with three points (the base QY = 0 counts, as NSRCH = 1 in
 //         Figure 9-25): quadratic fit, its QY flown, then cubic fits; with four or more
 //         points: cubic fit through the most recent four; then the fitted point is
@@ -82,6 +90,13 @@
 
 namespace ragmop::optimizer {
 
+// Dfp: the manual's §3.3.5 (normalisation, then DFP updates). Normalised: the log10
+// normalisation recomputed at every update, never DFP — on the reconstructed two-stage
+// demo the DFP matrix built from finite-difference total derivatives along curved
+// constraints costs the following searches their descent (25 instead of ~85
+// iterations); on the §9.5 sample both converge in under 10.
+enum class WeightingUpdate { Dfp, Normalised };
+
 struct OptimizerOptions {
     double pcon_tolerance = 0.025;               // §3.3.6
     double scaled_restoration_factor = 50.0;     // §3.3.1: scale when |ψ_i| > 50 END_i
@@ -97,6 +112,7 @@ struct OptimizerOptions {
     // Test convergence also on the restoration steps that follow a completed search
     // (Figure 9-26 passes BETCON there); false: only at the end of a QY search.
     bool converge_after_search_restoration = true;
+    WeightingUpdate weighting_update = WeightingUpdate::Dfp;
     double singular_tolerance = 1e-12;           // λmin/λmax of I_ψψ scaled to unit diagonal
 };
 
@@ -198,7 +214,10 @@ struct OptimizationCounters {
 struct OptimizationResult {
     OptimizationStatus status = OptimizationStatus::EvaluationFailed;
     std::string message;
-    std::vector<double> parameters;          // best known point: final, else last flown
+    // The final point when converged; otherwise the most recent flown point whose
+    // constraints were all within END (usable as the next nominal), or the last point
+    // flown if none was. `history` always ends with the last point flown.
+    std::vector<double> parameters;
     double payoff = 0.0;
     std::vector<double> constraints;         // values
     std::vector<double> constraint_errors;   // value - target

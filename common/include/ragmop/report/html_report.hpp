@@ -1,0 +1,58 @@
+// The HTML report of a finished run (issue 7): one self-contained file, DIR/report.html
+// (inline CSS and SVG, no script, no external resource, opens from the file system),
+// holding the summary tables, the standard plots with events and limits marked, the
+// convergence history and the MKS BØPTBL tables.
+//
+// Callers: `ragmop report DIR`, and `run` for a converged case (write_report_html); the
+// coordinator's live view and the study report can reuse standard_plots /
+// convergence_plots (Plot values, render with render_plot) and summary_tables_html.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ragmop/report/csv_table.hpp"
+#include "ragmop/report/plot.hpp"
+
+namespace ragmop::report {
+
+// What a run folder holds (interfaces.md). Only trajectory.csv is required.
+struct RunFolder {
+    std::filesystem::path dir;
+    nlohmann::json summary = nlohmann::json::object();    // summary.json
+    nlohmann::json case_doc = nlohmann::json::object();   // converged-case.json
+    CsvTable trajectory;                                  // trajectory.csv
+    std::optional<CsvTable> iterations;                   // iterations.csv
+};
+
+// Throws std::runtime_error naming the file that is missing or malformed.
+RunFolder load_run_folder(const std::filesystem::path& dir);
+
+// Altitude, velocities, flight-path angles, q, qα/qβ (with ±control.q_alpha_limit_Pa_deg
+// when finite), α/β, axial acceleration (with each thrust event's g_limit.value_g), thrust
+// and mass, attitude angles, gimbal angles, ground track; events marked on each.
+std::vector<Plot> standard_plots(const RunFolder& run);
+// Payoff and worst |ψ−target|/END per iteration, one marker per step kind (nominal,
+// restoration, optimization, final). Empty when there is no iterations.csv.
+std::vector<Plot> convergence_plots(const CsvTable& iterations);
+
+// The summary tables (status, payoff, constraints with targets and errors, parameters,
+// weights, injection orbit, events, extremes, losses, counters) as an HTML fragment.
+std::string summary_tables_html(const nlohmann::json& summary);
+
+struct HtmlReport {
+    std::string html;
+    int plots = 0;                      // <svg> elements in html
+    std::vector<std::string> warnings;  // plots that could not be drawn (e.g. no gnuplot)
+};
+HtmlReport render_report_html(const RunFolder& run);
+
+// Renders dir's report into dir/report.html. A plot gnuplot cannot draw is replaced by
+// a note and listed in warnings; throws std::runtime_error only when the folder cannot
+// be read or the file cannot be written.
+HtmlReport write_report_html(const std::filesystem::path& dir);
+
+}  // namespace ragmop::report

@@ -1,0 +1,388 @@
+#include "ragmop/study/study.hpp"
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+
+namespace ragmop::generated {
+extern const std::string_view study_schema_text;
+}
+
+namespace ragmop::study {
+
+namespace {
+
+using nlohmann::json;
+using Issues = std::vector<ValidationIssue>;
+
+constexpr std::size_t kMaxCases = 10000;
+
+std::string escape_token(std::string_view s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+struct CompiledSchema {
+    json doc;
+    valijson::Schema schema;
+    CompiledSchema() : doc(json::parse(generated::study_schema_text)) {
+        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+        valijson::adapters::NlohmannJsonAdapter adapter(doc);
+        parser.populateSchema(adapter, schema);
+    }
+};
+
+const CompiledSchema& compiled_schema() {
+    static const CompiledSchema instance;
+    return instance;
+}
+
+std::string short_value(const json& v) {
+    std::string s = v.dump();
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+void schema_issues(const json& doc, Issues& out) {
+    valijson::Validator validator(valijson::Validator::kStrongTypes);
+    valijson::ValidationResults results;
+    valijson::adapters::NlohmannJsonAdapter adapter(doc);
+    if (validator.validate(compiled_schema().schema, adapter, &results)) return;
+    valijson::ValidationResults::Error e;
+    while (results.popError(e)) {
+        const std::string& d = e.description;
+        if (d.rfind("Failed to validate", 0) == 0 || d.rfind("Cannot validate", 0) == 0) continue;
+        std::string pointer;
+        for (std::size_t i = 1; i < e.context.size(); ++i) {
+            const std::string& c = e.context[i];
+            pointer += "/" + escape_token(c.size() >= 2 ? c.substr(1, c.size() - 2) : c);
+        }
+        std::string message = d;
+        if (d.rfind("Missing required property '", 0) == 0) {
+            const std::string key = d.substr(27, d.rfind('\'') - 27);
+            pointer += "/" + escape_token(key);
+            message = "missing required key '" + key + "'";
+        } else if (d.rfind("Object contains a property that could not be validated", 0) == 0) {
+            continue;  // all_unknown_keys names each unknown key
+        } else if (d.rfind("Failed to match regex", 0) == 0 || d.rfind("String does not match", 0) == 0) {
+            message = "must match the pattern of its kind: a name is letters, digits, '_', '.', '-'; a pointer starts "
+                      "with '/'";
+        }
+        try {
+            const json& v = doc.at(json::json_pointer(pointer));
+            if (!v.is_object() && !v.is_array() && message.find("(got") == std::string::npos)
+                message += " (got " + short_value(v) + ")";
+        } catch (const std::exception&) {
+        }
+        out.push_back({pointer, message});
+    }
+}
+
+void unknown_keys(const json& object, const std::set<std::string>& allowed, const std::string& pointer, Issues& out) {
+    if (!object.is_object()) return;
+    for (const auto& [key, value] : object.items()) {
+        if (allowed.count(key)) continue;
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        out.push_back({pointer + "/" + escape_token(key), "unknown key '" + key + "'; allowed keys: " + list});
+    }
+}
+
+void all_unknown_keys(const json& doc, Issues& out) {
+    if (!doc.is_object()) return;
+    unknown_keys(doc, {"schema_version", "name", "description", "base", "warm_start", "variations"}, "", out);
+    const auto v = doc.find("variations");
+    if (v == doc.end() || !v->is_array()) return;
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        const json& var = (*v)[i];
+        const std::string p = "/variations/" + std::to_string(i);
+        unknown_keys(var, {"name", "pointer", "values", "range", "grid"}, p, out);
+        if (var.is_object() && var.contains("range"))
+            unknown_keys(var["range"], {"from", "to", "step"}, p + "/range", out);
+        if (!var.is_object() || !var.contains("grid") || !var["grid"].is_array()) continue;
+        for (std::size_t a = 0; a < var["grid"].size(); ++a) {
+            const json& axis = var["grid"][a];
+            const std::string ap = p + "/grid/" + std::to_string(a);
+            unknown_keys(axis, {"name", "pointer", "values", "range"}, ap, out);
+            if (axis.is_object() && axis.contains("range"))
+                unknown_keys(axis["range"], {"from", "to", "step"}, ap + "/range", out);
+        }
+    }
+}
+
+// Values of an axis object (a sweep variation or a grid axis); issues for what is wrong.
+std::vector<json> axis_values(const json& axis, const std::string& pointer, Issues& out) {
+    const bool has_values = axis.contains("values"), has_range = axis.contains("range");
+    if (has_values == has_range) {
+        out.push_back({pointer, has_values ? "give either 'values' or 'range', not both"
+                                           : "missing 'values' or 'range' (the values the pointer takes)"});
+        return {};
+    }
+    if (has_values) {
+        if (!axis["values"].is_array()) return {};
+        return std::vector<json>(axis["values"].begin(), axis["values"].end());
+    }
+    const json& r = axis["range"];
+    if (!r.is_object() || !r.contains("from") || !r.contains("to") || !r.contains("step")) return {};
+    if (!r["from"].is_number() || !r["to"].is_number() || !r["step"].is_number()) return {};
+    const double from = r["from"].get<double>(), to = r["to"].get<double>(), step = r["step"].get<double>();
+    if (!(step > 0.0)) return {};  // the schema reports it
+    if (to < from) {
+        out.push_back({pointer + "/range/to", "must be >= from " + r["from"].dump() + " (got " + r["to"].dump() + ")"});
+        return {};
+    }
+    const double count = std::floor((to - from) / step + 1e-9) + 1.0;
+    if (count > 1000.0) {
+        out.push_back({pointer + "/range/step", "gives " + std::to_string(static_cast<long long>(count)) +
+                                                    " values; at most 1000 per axis"});
+        return {};
+    }
+    const bool integral = r["from"].is_number_integer() && r["step"].is_number_integer();
+    std::vector<json> values;
+    for (long long k = 0; k < static_cast<long long>(count); ++k) {
+        if (integral) values.emplace_back(r["from"].get<long long>() + k * r["step"].get<long long>());
+        else values.emplace_back(from + static_cast<double>(k) * step);
+    }
+    return values;
+}
+
+void check_pointer(const json& base, const std::string& pointer, const std::string& at, Issues& out) {
+    json::json_pointer p;
+    try {
+        p = json::json_pointer(pointer);
+    } catch (const std::exception& e) {
+        out.push_back({at, "not a valid JSON pointer (" + std::string(e.what()) + ")"});
+        return;
+    }
+    if (p.empty()) {
+        out.push_back({at, "must name a value inside the case, not the whole case"});
+        return;
+    }
+    if (!base.is_object()) return;
+    if (base.contains(p)) return;
+    const json::json_pointer parent = p.parent_pointer();
+    if (!base.contains(parent) || !(base.at(parent).is_object() || base.at(parent).is_array()))
+        out.push_back({at, "'" + parent.to_string() + "' does not exist in the base case (got pointer " + pointer +
+                               ")"});
+    else if (base.at(parent).is_array() && p.back() != "-" &&
+             std::to_string(base.at(parent).size()) != p.back())
+        out.push_back({at, "index past the end of '" + parent.to_string() + "' (" +
+                               std::to_string(base.at(parent).size()) + " entries)"});
+}
+
+std::string pad(std::size_t k, std::size_t n) {
+    const std::size_t width = std::max<std::size_t>(2, std::to_string(n).size());
+    std::string s = std::to_string(k);
+    return std::string(width > s.size() ? width - s.size() : 0, '0') + s;
+}
+
+// Loads the base; issues under /base.
+json load_base(const json& doc, const std::filesystem::path& base_dir, std::string& source, Issues& out) {
+    const auto b = doc.find("base");
+    if (b == doc.end()) return json();
+    if (b->is_object()) {
+        source = "inline";
+        for (const auto& issue : validate_case(*b)) out.push_back({"/base" + issue.pointer, issue.message});
+        return *b;
+    }
+    if (!b->is_string()) return json();
+    const std::filesystem::path path = base_dir / b->get<std::string>();
+    source = path.lexically_normal().string();
+    json base;
+    try {
+        base = read_json_file(source);
+    } catch (const CaseError& e) {
+        for (const auto& issue : e.issues()) out.push_back({"/base", issue.message});
+        return json();
+    }
+    for (const auto& issue : validate_case(base)) out.push_back({"/base", source + ": " + format_issue(issue)});
+    return base;
+}
+
+Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out) {
+    Study s;
+    if (!doc.is_object()) {
+        out.push_back({"", "a study must be a JSON object (configs/schema/study.schema.json)"});
+        return s;
+    }
+    schema_issues(doc, out);
+    all_unknown_keys(doc, out);
+    s.name = doc.value("name", std::string());
+    if (doc.contains("description") && doc["description"].is_string()) s.description = doc["description"];
+    if (doc.contains("warm_start") && doc["warm_start"].is_boolean()) s.warm_start = doc["warm_start"];
+    const std::size_t base_issue_count = out.size();
+    s.base = load_base(doc, base_dir, s.base_source, out);
+    const bool base_ok = out.size() == base_issue_count && s.base.is_object();
+    if (s.base.is_object() && !s.base.contains("optimization"))
+        out.push_back({"/base", "the base case has no optimization block (parameters, payoff, constraints); a study "
+                                "optimises every case"});
+
+    // Variations and their axes.
+    std::set<std::string> variation_names, axis_names;
+    std::vector<bool> expandable;  // per variation: its axes are sound enough to generate cases
+    const auto vars = doc.find("variations");
+    if (vars == doc.end() || !vars->is_array()) return s;
+    for (std::size_t i = 0; i < vars->size(); ++i) {
+        const json& var = (*vars)[i];
+        const std::string vp = "/variations/" + std::to_string(i);
+        const std::size_t issues_before = out.size();
+        if (!var.is_object() || !var.contains("name") || !var["name"].is_string()) continue;
+        StudyVariation v;
+        v.name = var["name"];
+        if (!variation_names.insert(v.name).second)
+            out.push_back({vp + "/name", "variation name '" + v.name + "' is used twice; names must be unique"});
+        std::vector<std::pair<const json*, std::string>> axis_nodes;
+        if (var.contains("grid")) {
+            v.grid = true;
+            if (var.contains("pointer") || var.contains("values") || var.contains("range"))
+                out.push_back({vp, "a grid variation takes its pointers and values in 'grid'; remove 'pointer', "
+                                   "'values' and 'range'"});
+            if (var["grid"].is_array())
+                for (std::size_t a = 0; a < var["grid"].size(); ++a)
+                    axis_nodes.emplace_back(&var["grid"][a], vp + "/grid/" + std::to_string(a));
+        } else {
+            if (!var.contains("pointer")) out.push_back({vp + "/pointer", "missing required key 'pointer' (or a 'grid')"});
+            axis_nodes.emplace_back(&var, vp);
+        }
+        for (const auto& [node, ap] : axis_nodes) {
+            if (!node->is_object()) continue;
+            StudyAxis axis;
+            axis.study_pointer = ap;
+            axis.name = v.grid ? node->value("name", std::string()) : v.name;
+            if (!node->contains("pointer") || !(*node)["pointer"].is_string()) continue;
+            axis.pointer = (*node)["pointer"];
+            if (!axis.name.empty() && !axis_names.insert(axis.name).second)
+                out.push_back({ap + "/name", "swept variable name '" + axis.name +
+                                                 "' is used twice; it names a CSV column and a plot, so it must be "
+                                                 "unique in the study"});
+            check_pointer(s.base, axis.pointer, ap + "/pointer", out);
+            axis.values = axis_values(*node, ap, out);
+            for (const auto& other : v.axes)
+                if (other.pointer == axis.pointer)
+                    out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already swept by axis '" +
+                                                        other.name + "' of this grid"});
+            v.axes.push_back(std::move(axis));
+        }
+        bool well_formed = !v.axes.empty();
+        for (const auto& a : v.axes) well_formed = well_formed && !a.values.empty() && !a.name.empty();
+        for (std::size_t k = issues_before; k < out.size(); ++k)
+            if (out[k].pointer.rfind(vp, 0) == 0) well_formed = false;
+        expandable.push_back(well_formed);
+        s.variations.push_back(std::move(v));
+    }
+    if (!base_ok) return s;  // generated cases would repeat the base's problems
+
+    // Expansion.
+    std::size_t total = 0;
+    for (const auto& v : s.variations) {
+        std::size_t n = v.axes.empty() ? 0 : 1;
+        for (const auto& a : v.axes) n *= a.values.size();
+        total += n;
+    }
+    if (total > kMaxCases) {
+        out.push_back({"/variations", "expands to " + std::to_string(total) + " cases; at most " +
+                                          std::to_string(kMaxCases)});
+        return s;
+    }
+
+    std::set<std::tuple<std::string, std::string, std::string>> seen;
+    for (std::size_t vi = 0; vi < s.variations.size(); ++vi) {
+        const StudyVariation& v = s.variations[vi];
+        if (!expandable[vi]) continue;  // its own problems are reported; its cases would only repeat them
+        std::size_t n = 1;
+        for (const auto& a : v.axes) n *= a.values.size();
+        std::map<std::vector<std::size_t>, int> last_of_chain;
+        for (std::size_t k = 0; k < n; ++k) {
+            StudyCase c;
+            c.variation = vi;
+            c.id = v.name + "-" + pad(k + 1, n);
+            c.value_index.assign(v.axes.size(), 0);
+            std::size_t rest = k;
+            for (std::size_t a = v.axes.size(); a-- > 0;) {  // last axis fastest
+                c.value_index[a] = rest % v.axes[a].values.size();
+                rest /= v.axes[a].values.size();
+            }
+            c.doc = s.base;
+            c.values = json::object();
+            for (std::size_t a = 0; a < v.axes.size(); ++a) {
+                const json& value = v.axes[a].values[c.value_index[a]];
+                c.doc[json::json_pointer(v.axes[a].pointer)] = value;
+                c.values[v.axes[a].name] = value;
+            }
+            if (c.doc.contains("name") && c.doc["name"].is_string())
+                c.doc["name"] = c.doc["name"].get<std::string>() + " / " + s.name + " " + c.id;
+            for (const auto& issue : validate_case(c.doc)) {
+                std::string at = "/variations/" + std::to_string(vi);
+                for (std::size_t a = 0; a < v.axes.size(); ++a) {
+                    const std::string& p = v.axes[a].pointer;
+                    if (issue.pointer == p || issue.pointer.rfind(p + "/", 0) == 0) {
+                        const json& node = doc["variations"][vi];
+                        const json& axis_node = v.grid ? node["grid"][a] : node;
+                        at = v.axes[a].study_pointer + (axis_node.contains("values")
+                                                            ? "/values/" + std::to_string(c.value_index[a])
+                                                            : std::string("/range"));
+                        break;
+                    }
+                }
+                if (!seen.emplace(at, issue.pointer, issue.message).second) continue;
+                out.push_back({at, "case " + c.id + " " + c.values.dump() + ": " + format_issue(issue)});
+            }
+            // Chains: everything but the last axis fixed; the predecessor is the case
+            // before this one along the last axis.
+            if (s.warm_start && !v.axes.empty()) {
+                const std::vector<std::size_t> key(c.value_index.begin(), c.value_index.end() - 1);
+                const int index = static_cast<int>(s.cases.size());
+                if (auto it = last_of_chain.find(key); it != last_of_chain.end()) c.previous = it->second;
+                last_of_chain[key] = index;
+            }
+            s.cases.push_back(std::move(c));
+        }
+    }
+    // Chain membership from the predecessor links, in case order.
+    s.chains.clear();
+    std::vector<int> chain_of(s.cases.size(), -1);
+    for (std::size_t i = 0; i < s.cases.size(); ++i) {
+        const int prev = s.cases[i].previous;
+        if (prev < 0) {
+            chain_of[i] = static_cast<int>(s.chains.size());
+            s.chains.push_back({i});
+        } else {
+            chain_of[i] = chain_of[static_cast<std::size_t>(prev)];
+            s.chains[static_cast<std::size_t>(chain_of[i])].push_back(i);
+        }
+    }
+    return s;
+}
+
+}  // namespace
+
+std::vector<ValidationIssue> validate_study(const json& doc, const std::filesystem::path& base_dir) {
+    Issues out;
+    expand(doc, base_dir, out);
+    return out;
+}
+
+Study study_from_json(const json& doc, const std::filesystem::path& base_dir) {
+    Issues out;
+    Study s = expand(doc, base_dir, out);
+    if (!out.empty()) throw CaseError(std::move(out));
+    return s;
+}
+
+Study load_study_file(const std::string& path) {
+    const json doc = read_json_file(path);
+    return study_from_json(doc, std::filesystem::path(path).parent_path());
+}
+
+}  // namespace ragmop::study

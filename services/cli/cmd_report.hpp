@@ -1,0 +1,21 @@
+// `ragmop report DIR` and `ragmop plot DIR --x VAR --y VAR[,VAR...]` (interfaces.md,
+// issue 7): the BØPTBL tables, the HTML report and any-against-any plots of a finished
+// run's folder. See ragmop/report/*.hpp for the content.
+#pragma once
+
+#include <string>
+
+namespace ragmop::cli {
+
+// Writes DIR/tables.txt, DIR/table-01.csv ... table-15.csv and DIR/report.html; prints
+// the files written. 0 on success, 1 when a plot could not be drawn (report still
+// written, with a note), 2 when DIR is not a readable run folder.
+int run_report(const std::string& dir);
+
+// y_list: comma-separated trajectory.csv column names. format "svg" or "png"; out_file
+// default DIR/plot-Y1[-Y2...]-vs-X.FORMAT. Exit 2 for an unknown column (listing the
+// accepted names) or format, 1 when gnuplot fails, 0 otherwise.
+int run_plot(const std::string& dir, const std::string& x, const std::string& y_list, const std::string& format,
+             const std::string& out_file);
+
+}  // namespace ragmop::cli

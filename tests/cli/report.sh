@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# `ragmop report DIR` / `ragmop plot DIR --x VAR --y VAR[,VAR...]` contract
+# (interfaces.md, issue 7): exit codes and the files written, on a run of the §9.5
+# sample (about a second).
+# Usage: bash report.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+
+ragmop=${1:?usage: report.sh PATH_TO_ragmop SOURCE_DIR}
+source_dir=${2:?usage: report.sh PATH_TO_ragmop SOURCE_DIR}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+"$ragmop" run "$source_dir/configs/cases/shuttle-1972-sample.json" --out "$work/r" --quiet >"$work/run.out" 2>&1 \
+    || fail "run of the sample failed: $(tail -3 "$work/run.out")"
+
+# --- report: tables and HTML ------------------------------------------------------------
+"$ragmop" report "$work/r" >"$work/out" 2>"$work/err"
+rc=$?
+if command -v gnuplot >/dev/null; then
+    [ "$rc" -eq 0 ] || fail "report: exit $rc, expected 0; stderr: $(cat "$work/err")"
+else
+    echo "note: gnuplot missing, report exit $rc (plots replaced by notes)"
+fi
+[ -s "$work/r/tables.txt" ] || fail "report wrote no tables.txt"
+for n in $(seq -w 1 15); do
+    [ -s "$work/r/table-$n.csv" ] || fail "report wrote no table-$n.csv"
+done
+for n in $(seq 1 15); do
+    grep -q "^TABLE NO. $n\b" "$work/r/tables.txt" || fail "tables.txt has no TABLE NO. $n"
+done
+grep -q '^LIFT-OFF ' "$work/r/tables.txt" || fail "tables.txt has no LIFT-OFF row"
+grep -q '^INJECTION ' "$work/r/tables.txt" || fail "tables.txt has no INJECTION row"
+head -1 "$work/r/table-01.csv" | grep -qx 'event,TIME \[s\],R \[m\],VI \[m/s\],GAMMA-I \[deg\],LAT-GD \[deg\],LONG \[deg\],AZI \[deg\]' \
+    || fail "table-01.csv header: $(head -1 "$work/r/table-01.csv")"
+head -1 "$work/r/table-08.csv" | grep -q 'R \[ft\],VI \[ft/s\]' || fail "table-08.csv is not in English units"
+rows=$(($(wc -l <"$work/r/trajectory.csv") - 1))
+[ "$(($(wc -l <"$work/r/table-04.csv") - 1))" -eq "$rows" ] || fail "table-04.csv does not have one row per trajectory row ($rows)"
+[ -s "$work/r/report.html" ] || fail "report wrote no report.html"
+if command -v gnuplot >/dev/null; then
+    svgs=$(grep -o '<svg' "$work/r/report.html" | wc -l)
+    [ "$svgs" -eq 13 ] || fail "report.html has $svgs <svg> elements, expected 13"
+fi
+
+# --- report: usage errors ----------------------------------------------------------------
+"$ragmop" report "$work/nowhere" >/dev/null 2>"$work/err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "report of a missing folder: exit $rc, expected 2"
+[ "$(wc -l <"$work/err")" -eq 1 ] || fail "report of a missing folder: expected one line, got: $(cat "$work/err")"
+
+# --- plot -------------------------------------------------------------------------------
+if command -v gnuplot >/dev/null; then
+    "$ragmop" plot "$work/r" --x time_s --y altitude_m >"$work/out" 2>"$work/err"
+    rc=$?
+    [ "$rc" -eq 0 ] || fail "plot svg: exit $rc; $(cat "$work/err")"
+    svg="$work/r/plot-altitude_m-vs-time_s.svg"
+    [ "$(cat "$work/out")" = "$svg" ] || fail "plot printed '$(cat "$work/out")', expected $svg"
+    grep -q '<svg' "$svg" 2>/dev/null || fail "plot wrote no SVG at $svg"
+
+    "$ragmop" plot "$work/r" --x longitude_deg --y geodetic_latitude_deg,impact_latitude_deg --format png \
+        --out "$work/track.png" >/dev/null 2>"$work/err"
+    rc=$?
+    [ "$rc" -eq 0 ] || fail "plot png: exit $rc; $(cat "$work/err")"
+    [ "$(head -c 4 "$work/track.png" | tail -c 3)" = "PNG" ] || fail "plot --format png did not write a PNG"
+fi
+
+"$ragmop" plot "$work/r" --x time_s --y altitude_m,no_such_var >/dev/null 2>"$work/err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "plot of an unknown variable: exit $rc, expected 2"
+grep -q "unknown variable 'no_such_var'" "$work/err" || fail "unknown variable not named: $(cat "$work/err")"
+grep -q 'accepted names: time_s, thrust_event, range_m' "$work/err" || fail "accepted names not listed: $(cat "$work/err")"
+grep -q 'q_alpha_Pa_deg' "$work/err" || fail "accepted names incomplete: $(cat "$work/err")"
+
+"$ragmop" plot "$work/r" --x nope --y altitude_m >/dev/null 2>"$work/err"
+[ $? -eq 2 ] || fail "plot of an unknown x: expected exit 2"
+"$ragmop" plot "$work/r" --x time_s --y altitude_m --format jpg >/dev/null 2>"$work/err"
+[ $? -eq 2 ] || fail "plot --format jpg: expected exit 2"
+"$ragmop" plot "$work/nowhere" --x time_s --y altitude_m >/dev/null 2>"$work/err"
+[ $? -eq 2 ] || fail "plot of a missing folder: expected exit 2"
+"$ragmop" plot "$work/r" --y altitude_m >/dev/null 2>&1
+[ $? -eq 2 ] || fail "plot without --x: expected exit 2"
+
+if [ "$failures" -gt 0 ]; then
+    echo "$failures failure(s)" >&2
+    exit 1
+fi
+echo "report.sh: all checks passed"
