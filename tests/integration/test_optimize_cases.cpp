@@ -106,3 +106,19 @@ TEST(OptimizeCases, BitIdenticalForAnyNumberOfSlots) {
         EXPECT_EQ(other.summary["counters"]["trajectories"], one.summary["counters"]["trajectories"]);
     }
 }
+
+// A vacuum two-stage vehicle (the demo without its aerodynamics) reaches the orbit it
+// must: the 200 km circular orbit's V, γ and R, each within its END.
+TEST(OptimizeCases, VacuumTwoStageReachesItsOrbit) {
+    nlohmann::json doc = case_doc("two-stage-demo.json");
+    for (auto& stage : doc["stages"]) {
+        stage.erase("aero");
+        stage.erase("base_force");
+    }
+    const RunReport r = optimise(doc, 2);
+    ASSERT_EQ(r.summary["status"], "converged") << r.summary["message"];
+    expect_constraints_met(r.summary);
+    // Without drag the same vehicle carries more to orbit than with it.
+    const RunReport with_air = optimise(case_doc("two-stage-demo.json"), 2);
+    EXPECT_GT(r.summary["payoff"]["value"].get<double>(), with_air.summary["payoff"]["value"].get<double>());
+}

@@ -19,7 +19,7 @@
 // grows with the number of workers; with partitions DDS matches each job writer to one
 // worker's reader and sends nothing to the others. Cost: one writer per worker and a
 // discovery round-trip before the first job (the coordinator waits for the match).
-// Measured in bench/bench_dds.cpp (BM_JobRouting/*).
+// Chosen on that reasoning; the filter variant has not been built or measured.
 //
 // Writers of keyed topics auto-dispose their instances when deleted (a worker that
 // exits cleanly disposes its status; a killed one loses liveliness).
