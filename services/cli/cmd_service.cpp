@@ -14,6 +14,8 @@
 #include <sstream>
 #include <thread>
 
+#include "ragmop/app/run_case.hpp"
+#include "ragmop/report/progress_display.hpp"
 #include "ragmop/transport/domain.hpp"
 #include "ragmop/transport/error.hpp"
 #include "ragmop/transport/topics.hpp"
@@ -53,11 +55,28 @@ std::optional<tp::CaseResult> follow(tp::Domain& domain, const std::string& case
     waiter.attach(progress.condition());
     waiter.attach(results.condition());
     std::map<std::string, std::pair<int, std::string>> last;  // per case: last printed (iteration, kind)
+    // One case followed on a terminal: the live display of `ragmop run`; otherwise (all
+    // cases, or output to a pipe or file) one plain line per iteration.
+    std::optional<report::ProgressDisplay> display;
+    if (!case_id.empty() && &out == &std::cout && isatty(STDOUT_FILENO)) display.emplace(std::cout, "", true);
     for (;;) {
         waiter.wait(1000ms);
         for (const auto& s : progress.take()) {
             if (!s.valid || (!case_id.empty() && s.data.case_id != case_id)) continue;
-            out << format_progress(s.data) << std::endl;
+            if (display) {
+                ProgressLine line;
+                line.iteration = s.data.iteration;
+                line.step_kind = s.data.step_kind;
+                line.payoff = s.data.payoff;
+                line.worst_error_in_end = s.data.worst_error_in_end;
+                line.max_pcon = s.data.max_pcon;
+                line.qy = s.data.qy;
+                line.e2 = s.data.e2;
+                line.trajectories = static_cast<long>(s.data.trajectories);
+                display->update(line);
+            } else {
+                out << format_progress(s.data) << std::endl;
+            }
         }
         for (const auto& s : results.take()) {
             if (!s.valid) continue;
@@ -66,7 +85,10 @@ std::optional<tp::CaseResult> follow(tp::Domain& domain, const std::string& case
                     << std::endl;
                 continue;
             }
-            if (s.data.case_id == case_id) return s.data;
+            if (s.data.case_id == case_id) {
+                if (display) display->finish();
+                return s.data;
+            }
         }
     }
 }
