@@ -3,6 +3,7 @@
 // summary errors, so only its leaf errors are kept and each is re-worded from the schema
 // node at the error's pointer.
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/optimizer/kdb.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -1468,15 +1469,8 @@ std::optional<int> kdb_parameter_code(std::string_view name) {
 }
 
 std::string kdb_parameter_name(int kdb) {
-    auto indexed = [](const char* table, int k) { return std::string(table) + "(" + std::to_string(k) + ")"; };
-    if (kdb >= 1 && kdb <= 10) return indexed("TAUT", kdb);
-    if (kdb == 11) return "W01";
-    if (kdb == 12) return "AZ";
-    if (kdb >= 13 && kdb <= 16) return indexed("CPTBL", kdb - 11);
-    if (kdb >= 17 && kdb <= 18) return indexed("CYTBL", kdb - 15);
-    if (kdb >= 19 && kdb <= 21) return indexed("CPOTBL", kdb - 18);
-    if (kdb >= 22 && kdb <= 23) return indexed("CYOTBL", kdb - 21);
-    return "";
+    // One table of Table 9-2 names: optimizer/kdb.
+    return kdb >= 1 && kdb <= 23 ? kdb_parameter(kdb).name : std::string();
 }
 
 std::string format_issue(const ValidationIssue& issue) {
