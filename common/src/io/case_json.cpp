@@ -4,6 +4,7 @@
 // node at the error's pointer.
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/optimizer/kdb.hpp"
+#include "json_schema.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -42,18 +43,8 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // ---------------------------------------------------------------- pointers
 
-std::string escape_segment(std::string_view s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
-
 std::string child(const std::string& pointer, std::string_view key) {
-    return pointer + "/" + escape_segment(key);
+    return pointer + "/" + detail::escape_pointer_token(key);
 }
 std::string child(const std::string& pointer, std::size_t index) {
     return pointer + "/" + std::to_string(index);
@@ -174,18 +165,10 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 // ---------------------------------------------------------------- schema
 
-struct CompiledSchema {
-    json doc;
-    valijson::Schema schema;
-    CompiledSchema() : doc(json::parse(generated::case_schema_text)) {
-        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-        valijson::adapters::NlohmannJsonAdapter adapter(doc);
-        parser.populateSchema(adapter, schema);
-    }
-};
+using detail::CompiledSchema;
 
 const CompiledSchema& compiled_schema() {
-    static const CompiledSchema instance;
+    static const CompiledSchema instance(generated::case_schema_text);
     return instance;
 }
 

@@ -5,9 +5,7 @@
 #include <set>
 #include <tuple>
 
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
-#include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
+#include "../io/json_schema.hpp"
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
 
@@ -24,28 +22,11 @@ using Issues = std::vector<ValidationIssue>;
 
 constexpr std::size_t kMaxCases = 10000;
 
-std::string escape_token(std::string_view s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
-
-struct CompiledSchema {
-    json doc;
-    valijson::Schema schema;
-    CompiledSchema() : doc(json::parse(generated::study_schema_text)) {
-        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-        valijson::adapters::NlohmannJsonAdapter adapter(doc);
-        parser.populateSchema(adapter, schema);
-    }
-};
+using detail::CompiledSchema;
+using detail::escape_pointer_token;
 
 const CompiledSchema& compiled_schema() {
-    static const CompiledSchema instance;
+    static const CompiledSchema instance(generated::study_schema_text);
     return instance;
 }
 
@@ -66,12 +47,12 @@ void schema_issues(const json& doc, Issues& out) {
         std::string pointer;
         for (std::size_t i = 1; i < e.context.size(); ++i) {
             const std::string& c = e.context[i];
-            pointer += "/" + escape_token(c.size() >= 2 ? c.substr(1, c.size() - 2) : c);
+            pointer += "/" + escape_pointer_token(c.size() >= 2 ? c.substr(1, c.size() - 2) : c);
         }
         std::string message = d;
         if (d.rfind("Missing required property '", 0) == 0) {
             const std::string key = d.substr(27, d.rfind('\'') - 27);
-            pointer += "/" + escape_token(key);
+            pointer += "/" + escape_pointer_token(key);
             message = "missing required key '" + key + "'";
         } else if (d.rfind("Object contains a property that could not be validated", 0) == 0) {
             continue;  // all_unknown_keys names each unknown key
@@ -95,7 +76,7 @@ void unknown_keys(const json& object, const std::set<std::string>& allowed, cons
         if (allowed.count(key)) continue;
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        out.push_back({pointer + "/" + escape_token(key), "unknown key '" + key + "'; allowed keys: " + list});
+        out.push_back({pointer + "/" + escape_pointer_token(key), "unknown key '" + key + "'; allowed keys: " + list});
     }
 }
 
