@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "ragmop/app/run_case.hpp"
+#include "ragmop/io/case_json.hpp"
 #include "ragmop/report/progress_display.hpp"
 #include "ragmop/transport/domain.hpp"
 #include "ragmop/transport/error.hpp"
@@ -45,24 +46,61 @@ std::string format_progress(const tp::Progress& p) {
     return line;
 }
 
-// Follows one case (or every case when case_id is empty) until its CaseResult arrives;
-// prints progress lines on `out`. Returns the result (nullopt if following all cases
-// and interrupted by the deadline).
-std::optional<tp::CaseResult> follow(tp::Domain& domain, const std::string& case_id, std::ostream& out) {
+bool is_member_of(const std::string& case_id, const std::string& study_id) {
+    return case_id.size() > study_id.size() + 1 && case_id.compare(0, study_id.size(), study_id) == 0 &&
+           case_id[study_id.size()] == '.';
+}
+
+struct Outcome {
+    std::optional<tp::CaseResult> case_result;    // the followed id was a case
+    std::optional<tp::StudyResult> study_result;  // the followed id was a study
+    int exit_code() const { return case_result ? case_result->exit_code : study_result->exit_code; }
+    std::string status() const {
+        if (case_result) return case_result->status;
+        const auto table = nlohmann::json::parse(study_result->study_json, nullptr, false);
+        if (table.is_object() && table.contains("counters"))
+            return std::to_string(table["counters"].value("converged", 0)) + " of " +
+                   std::to_string(table["counters"].value("cases", 0)) + " cases converged";
+        return table.is_object() ? table.value("message", std::string("failed")) : std::string("failed");
+    }
+};
+
+// Follows one case or study (id), or every case when id is empty, until its result
+// arrives; prints progress lines on `out` (for a study: every member case's lines, each
+// member's end and the study's count). Returns nullopt only when following everything.
+std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::ostream& out) {
     tp::Reader<tp::Progress> progress(domain);
     tp::Reader<tp::CaseResult> results(domain);
+    tp::Reader<tp::StudyStatus> study_statuses(domain);
+    tp::Reader<tp::StudyResult> study_results(domain);
     tp::Waiter waiter(domain);
     waiter.attach(progress.condition());
     waiter.attach(results.condition());
-    std::map<std::string, std::pair<int, std::string>> last;  // per case: last printed (iteration, kind)
+    waiter.attach(study_statuses.condition());
+    waiter.attach(study_results.condition());
     // One case followed on a terminal: the live display of `ragmop run`; otherwise (all
-    // cases, or output to a pipe or file) one plain line per iteration.
+    // cases, a study, or output to a pipe or file) one plain line per iteration.
     std::optional<report::ProgressDisplay> display;
-    if (!case_id.empty() && &out == &std::cout && isatty(STDOUT_FILENO)) display.emplace(std::cout, "", true);
-    for (;;) {
+    bool is_study = false;
+    const bool tty = !id.empty() && &out == &std::cout && isatty(STDOUT_FILENO);
+    auto wanted = [&](const std::string& case_id) {
+        return id.empty() || case_id == id || is_member_of(case_id, id);
+    };
+    std::optional<Outcome> outcome;
+    while (!outcome) {
         waiter.wait(1000ms);
+        // Study statuses first: they tell whether the id is a study before its lines arrive.
+        for (const auto& s : study_statuses.take()) {
+            if (!s.valid || s.data.study_id != id) continue;
+            is_study = true;
+            if (display) display->finish(), display.reset();
+            out << id << "  study " << s.data.state << ": " << s.data.finished << " of " << s.data.cases
+                << " cases ended, " << s.data.converged << " converged" << std::endl;
+        }
         for (const auto& s : progress.take()) {
-            if (!s.valid || (!case_id.empty() && s.data.case_id != case_id)) continue;
+            if (!s.valid || !wanted(s.data.case_id)) continue;
+            if (is_member_of(s.data.case_id, id)) is_study = true;
+            if (tty && !is_study && !display) display.emplace(std::cout, "", true);
             if (display) {
                 ProgressLine line;
                 line.iteration = s.data.iteration;
@@ -79,48 +117,109 @@ std::optional<tp::CaseResult> follow(tp::Domain& domain, const std::string& case
             }
         }
         for (const auto& s : results.take()) {
-            if (!s.valid) continue;
-            if (case_id.empty()) {
-                out << s.data.case_id << "  ended: " << s.data.status << " (exit code " << s.data.exit_code << ")"
-                    << std::endl;
-                continue;
-            }
-            if (s.data.case_id == case_id) {
+            if (!s.valid || !wanted(s.data.case_id)) continue;
+            if (!id.empty() && s.data.case_id == id) {
                 if (display) display->finish();
-                return s.data;
+                outcome = Outcome{s.data, std::nullopt};
+                break;
             }
+            out << s.data.case_id << "  ended: " << s.data.status << " (exit code " << s.data.exit_code << ")"
+                << std::endl;
+        }
+        for (const auto& s : study_results.take()) {
+            if (!outcome && s.valid && !id.empty() && s.data.study_id == id) outcome = Outcome{std::nullopt, s.data};
         }
     }
+    return outcome;
 }
 
-int write_summary(const tp::CaseResult& r, const std::string& out_dir) {
+// Writes a finished case's summary.json, or a study's study.json, study.csv and each
+// member's DIR/<case>/summary.json (collected from the coordinator's results).
+int write_outcome(tp::Domain& domain, const Outcome& o, const std::string& out_dir, double listen_s) {
     if (out_dir.empty()) return 0;
+    namespace fs = std::filesystem;
     std::error_code ec;
-    std::filesystem::create_directories(out_dir, ec);
-    std::ofstream f(std::filesystem::path(out_dir) / "summary.json");
-    f << r.summary_json << "\n";
-    if (!f) {
-        std::cerr << "cannot write " << out_dir << "/summary.json; check the directory is writable\n";
-        return 2;
+    fs::create_directories(out_dir, ec);
+    auto write = [&](const fs::path& path, const std::string& text) {
+        fs::create_directories(path.parent_path(), ec);
+        std::ofstream f(path, std::ios::binary);
+        f << text;
+        if (text.empty() || text.back() != '\n') f << "\n";
+        if (!f) {
+            std::cerr << "ragmop: cannot write " << path.string() << "; check the directory is writable\n";
+            return false;
+        }
+        return true;
+    };
+    if (o.case_result) return write(fs::path(out_dir) / "summary.json", o.case_result->summary_json) ? 0 : 2;
+    const tp::StudyResult& r = *o.study_result;
+    if (!write(fs::path(out_dir) / "study.json", r.study_json)) return 2;
+    if (!r.study_csv.empty() && !write(fs::path(out_dir) / "study.csv", r.study_csv)) return 2;
+    // The members' summaries (transient-local CaseResult instances of the coordinator).
+    const auto table = nlohmann::json::parse(r.study_json, nullptr, false);
+    std::map<std::string, std::string> wanted;  // member id -> case folder
+    if (table.is_object())
+        for (const auto& row : table.value("cases", nlohmann::json::array()))
+            wanted[r.study_id + "." + row.value("case", std::string())] = row.value("case", std::string());
+    tp::Reader<tp::CaseResult> results(domain);
+    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(listen_s * 1000));
+    std::size_t written = 0;
+    while (written < wanted.size() && Clock::now() < end) {
+        std::this_thread::sleep_for(50ms);
+        for (const auto& s : results.take()) {
+            auto it = wanted.find(s.data.case_id);
+            if (!s.valid || it == wanted.end()) continue;
+            if (!write(fs::path(out_dir) / it->second / "summary.json", s.data.summary_json)) return 2;
+            wanted.erase(it);
+        }
     }
+    if (!wanted.empty())
+        std::cerr << "ragmop: " << wanted.size() << " member summaries did not arrive within " << listen_s
+                  << " s; study.json has every case's row\n";
     return 0;
+}
+
+// A study file as the coordinator needs it: a "base" given as a path is read (relative
+// to the study file) and inlined, since the coordinator may run on another machine.
+// Returns false after printing the problem.
+bool inline_study_base(nlohmann::json& doc, const std::string& study_path) {
+    if (!doc.contains("base") || !doc["base"].is_string()) return true;
+    const auto path = std::filesystem::path(study_path).parent_path() / doc["base"].get<std::string>();
+    try {
+        doc["base"] = read_json_file(path.string());
+    } catch (const CaseError& e) {
+        for (const auto& issue : e.issues()) std::cerr << "/base: " << issue.message << "\n";
+        std::cerr << "ragmop: the study's base case " << path.string() << " cannot be read; fix /base\n";
+        return false;
+    }
+    return true;
 }
 
 }  // namespace
 
 ServiceCommands::ServiceCommands(CLI::App& app) {
-    submit_ = app.add_subcommand("submit", "send a case to a running ragmop-coordinator; prints the case id");
-    submit_->add_option("CASE", args_.case_path, "case JSON file")->required();
-    submit_->add_flag("--wait", args_.wait, "follow the case to its end (exit code as `run`)");
-    submit_->add_option("--out", args_.out_dir, "with --wait: write summary.json here");
+    submit_ = app.add_subcommand("submit",
+                                 "send a case or a trade study to a running ragmop-coordinator; prints its id");
+    submit_->add_option("CASE", args_.case_path, "case JSON file, or a study JSON file (one with \"variations\")")
+        ->required();
+    submit_->add_flag("--wait", args_.wait, "follow it to its end (exit code as `run` / `study`)");
+    submit_->add_option("--out", args_.out_dir,
+                        "with --wait: write summary.json (a case) or study.json, study.csv and each case's "
+                        "summary.json (a study) here");
     submit_->add_option("--timeout", args_.timeout_s, "seconds to wait for a coordinator's reply (default 30)");
-    watch_ = app.add_subcommand("watch", "live progress of one case (until it ends) or of all cases");
-    watch_->add_option("CASE-ID", args_.case_id, "case id printed by submit (default: every case)");
+    watch_ = app.add_subcommand("watch", "live progress of one case or study (until it ends) or of all cases");
+    watch_->add_option("CASE-ID", args_.case_id, "case or study id printed by submit (default: every case)");
     workers_ = app.add_subcommand("workers", "list the workers announcing themselves");
     workers_->add_option("--listen", args_.listen_s, "seconds to collect announcements (default 2)");
     cases_ = app.add_subcommand("cases", "list the coordinator's cases and their state");
     cases_->add_option("--listen", args_.listen_s, "seconds to collect announcements (default 2)");
-    for (auto* sub : {submit_, watch_, workers_, cases_})
+    studies_ = app.add_subcommand("studies", "list the coordinator's trade studies and their state");
+    studies_->add_option("--listen", args_.listen_s, "seconds to collect announcements (default 2)");
+    fetch_ = app.add_subcommand("fetch", "write a finished case's or study's results from the coordinator's store");
+    fetch_->add_option("ID", args_.case_id, "case or study id")->required();
+    fetch_->add_option("--out", args_.out_dir, "folder to write (default: ./ID)");
+    fetch_->add_option("--listen", args_.listen_s, "seconds to wait for the coordinator (default 2)");
+    for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_})
         sub->add_option("--dds-config", args_.dds_config, "Cyclone DDS XML configuration (default: loopback only)")
             ->check(CLI::ExistingFile);
 }
@@ -131,6 +230,8 @@ int ServiceCommands::run_selected() const {
         if (*watch_) return run_watch(args_);
         if (*workers_) return run_workers(args_);
         if (*cases_) return run_cases(args_);
+        if (*studies_) return run_studies(args_);
+        if (*fetch_) return run_fetch(args_);
     } catch (const tp::TransportError& e) {
         std::cerr << "ragmop: DDS: " << e.what() << "; check --dds-config / CYCLONEDDS_URI\n";
         return 1;
@@ -146,11 +247,21 @@ int run_submit(const ServiceCommandArgs& args) {
     }
     std::stringstream text;
     text << in.rdbuf();
+    // A study (top-level "variations") travels with its base inline; a case travels as
+    // written (the coordinator reports its JSON errors like `ragmop validate`).
+    std::string payload = text.str();
+    {
+        auto doc = nlohmann::json::parse(payload, nullptr, false);
+        if (doc.is_object() && doc.contains("variations")) {
+            if (!inline_study_base(doc, args.case_path)) return 2;
+            payload = doc.dump(2);
+        }
+    }
 
     tp::Domain domain({args.dds_config});
     tp::Reader<tp::CaseReply> replies(domain);
     tp::Writer<tp::CaseRequest> requests(domain);
-    const tp::CaseRequest rq{client_id(), "1", text.str()};
+    const tp::CaseRequest rq{client_id(), "1", payload};
     const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.timeout_s * 1000));
     while (requests.matched_readers() == 0) {
         if (Clock::now() > deadline) {
@@ -182,20 +293,66 @@ int run_submit(const ServiceCommandArgs& args) {
         return 2;
     }
     std::cout << reply->case_id << std::endl;
+    if (reply->kind == "study")
+        std::cerr << "study " << reply->case_id << ": " << reply->members.size() << " cases ("
+                  << (reply->members.empty() ? std::string() : reply->members.front() + " ...") << ")\n";
     if (!args.wait) return 0;
     const auto result = follow(domain, reply->case_id, std::cerr);
     if (!result) return 1;
-    std::cerr << reply->case_id << ": " << result->status << "\n";
-    if (const int rc = write_summary(*result, args.out_dir); rc != 0) return rc;
-    return result->exit_code;
+    std::cerr << reply->case_id << ": " << result->status() << "\n";
+    if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0); rc != 0) return rc;
+    return result->exit_code();
 }
 
 int run_watch(const ServiceCommandArgs& args) {
     tp::Domain domain({args.dds_config});
     const auto result = follow(domain, args.case_id, std::cout);
     if (!result) return 0;
-    std::cout << result->case_id << "  ended: " << result->status << " (exit code " << result->exit_code << ")"
+    std::cout << args.case_id << "  ended: " << result->status() << " (exit code " << result->exit_code() << ")"
               << std::endl;
+    return 0;
+}
+
+int run_fetch(const ServiceCommandArgs& args) {
+    tp::Domain domain({args.dds_config});
+    tp::Reader<tp::CaseResult> results(domain);
+    tp::Reader<tp::StudyResult> study_results(domain);
+    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
+    std::optional<Outcome> found;
+    while (!found && Clock::now() < end) {
+        std::this_thread::sleep_for(50ms);
+        for (const auto& s : results.take())
+            if (s.valid && s.data.case_id == args.case_id) found = Outcome{s.data, std::nullopt};
+        for (const auto& s : study_results.take())
+            if (s.valid && s.data.study_id == args.case_id) found = Outcome{std::nullopt, s.data};
+    }
+    if (!found) {
+        std::cerr << "ragmop fetch: no finished case or study '" << args.case_id << "' announced within "
+                  << args.listen_s << " s; `ragmop cases` and `ragmop studies` list the ids (a running one has no "
+                  << "result yet: `ragmop watch " << args.case_id << "`)\n";
+        return 1;
+    }
+    const std::string out_dir = args.out_dir.empty() ? args.case_id : args.out_dir;
+    if (const int rc = write_outcome(domain, *found, out_dir, args.listen_s); rc != 0) return rc;
+    std::cerr << args.case_id << ": " << found->status() << "; written to " << out_dir << "\n";
+    return 0;
+}
+
+int run_studies(const ServiceCommandArgs& args) {
+    tp::Domain domain({args.dds_config});
+    tp::Reader<tp::StudyStatus> reader(domain);
+    std::map<std::string, tp::StudyStatus> seen;
+    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
+    while (Clock::now() < end) {
+        std::this_thread::sleep_for(100ms);
+        for (auto& s : reader.take())
+            if (s.valid) seen[s.data.study_id] = s.data;
+    }
+    std::printf("%-32s %-24s %-9s %6s %6s %9s  %s\n", "STUDY", "NAME", "STATE", "CASES", "ENDED", "CONVERGED", "NOTE");
+    for (const auto& [id, st] : seen)
+        std::printf("%-32s %-24s %-9s %6d %6d %9d  %s\n", id.c_str(), st.name.c_str(), st.state.c_str(), st.cases,
+                    st.finished, st.converged, st.message.c_str());
+    std::printf("%zu stud%s\n", seen.size(), seen.size() == 1 ? "y" : "ies");
     return 0;
 }
 

@@ -1,4 +1,4 @@
-// `ragmop submit | watch | workers | cases`: clients of a running ragmop-coordinator
+// `ragmop submit | watch | workers | cases | studies | fetch`: clients of a running ragmop-coordinator
 // over DDS (interfaces.md). They use the same DDS configuration rules as the services
 // (--dds-config FILE, else CYCLONEDDS_URI, else loopback only).
 #pragma once
@@ -31,11 +31,15 @@ private:
     CLI::App* watch_ = nullptr;
     CLI::App* workers_ = nullptr;
     CLI::App* cases_ = nullptr;
+    CLI::App* studies_ = nullptr;
+    CLI::App* fetch_ = nullptr;
 };
 
 int run_submit(const ServiceCommandArgs& args);
 int run_watch(const ServiceCommandArgs& args);
 int run_workers(const ServiceCommandArgs& args);
 int run_cases(const ServiceCommandArgs& args);
+int run_studies(const ServiceCommandArgs& args);
+int run_fetch(const ServiceCommandArgs& args);
 
 }  // namespace ragmop::cli

@@ -3,7 +3,9 @@
 // DDS domain id so that ctest -j cannot mix their traffic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <cstdlib>
 #include <set>
 #include <thread>
@@ -180,4 +182,45 @@ TEST(Broker, WorkerJoiningMidBatchIsUsed) {
     std::size_t by_j2 = 0;
     for (const auto& x : r) by_j2 += x.worker_id == "j2";
     EXPECT_GT(by_j2, 0u) << "the late worker was used";
+}
+
+// Fairness between groups (issue 6: "shares it fairly between studies"): a study of three
+// cases and a lone case on one slot get alternate jobs, so the lone case is done after
+// about twice its own work, not after all four cases' (per-case round-robin would give
+// the study three turns out of four).
+TEST(Broker, SharesTheSlotsFairlyBetweenAStudyAndALoneCase) {
+    use_domain(145);
+    const auto dir = scratch("broker-fair");
+    auto w1 = start_worker(dir, "f1", 1, 20);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    for (const char* c : {"s.a", "s.b", "s.c", "lone"}) defs.write({c, "h", "{}"});
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_for_slots(broker, 1, 20s));
+    std::atomic<int> order{0};
+    std::vector<int> lone_seen, study_seen;
+    std::mutex m;
+    auto run = [&](const std::string& case_id, const std::string& group, std::vector<int>& seen, int offset) {
+        const auto batch = make_batch(10, offset);
+        const auto r = broker.run_batch(case_id, "h", batch, [&](std::size_t, const tp::JobResult&) {
+            const int k = order.fetch_add(1);
+            std::lock_guard<std::mutex> lock(m);
+            seen.push_back(k);
+        }, group);
+        check_results(batch, r);
+    };
+    std::vector<std::thread> threads;
+    threads.emplace_back([&] { run("s.a", "s", study_seen, 0); });
+    threads.emplace_back([&] { run("s.b", "s", study_seen, 100); });
+    threads.emplace_back([&] { run("s.c", "s", study_seen, 200); });
+    threads.emplace_back([&] { run("lone", "", lone_seen, 300); });
+    for (auto& t : threads) t.join();
+    ASSERT_EQ(lone_seen.size(), 10u);
+    ASSERT_EQ(study_seen.size(), 30u);
+    const int lone_done = *std::max_element(lone_seen.begin(), lone_seen.end());
+    const auto study_before = std::count_if(study_seen.begin(), study_seen.end(), [&](int k) { return k < lone_done; });
+    // Alternating: 9-10 study jobs before the lone case's last; allow a few for the
+    // batches that were queued before the others arrived.
+    EXPECT_LE(study_before, 14) << "the lone case waited for " << study_before << " study jobs";
+    EXPECT_GE(study_before, 6) << "the study was starved";
 }

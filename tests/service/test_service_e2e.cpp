@@ -299,3 +299,118 @@ TEST(Service, MultiHostOverNetworkNamespaces) {
     EXPECT_NE(clog.find("worker w2 joined"), std::string::npos) << clog;
     for (auto& w : s.workers) EXPECT_NE(w->log().find("slots"), std::string::npos);
 }
+
+// ---- Trade studies through the coordinator (issue 6) ----
+
+namespace {
+
+const std::string kStudy = std::string(RAGMOP_SOURCE_DIR) + "/configs/studies/demo-grid.json";
+
+// `ragmop study` of the demo grid on the embedded default: the reference table.
+fs::path embedded_study(const fs::path& dir) {
+    Process run({bin("ragmop"), "study", kStudy, "--out", (dir / "embedded").string()}, (dir / "study.log").string());
+    EXPECT_TRUE(run.wait_for(180s)) << run.log();
+    EXPECT_EQ(run.wait(), 0) << run.log();
+    return dir / "embedded";
+}
+
+// Same rows (every field but the wall time), and every member's summary identical.
+void expect_same_study(const fs::path& got_dir, const fs::path& want_dir, const std::string& what) {
+    const auto got = read_json(got_dir / "study.json"), want = read_json(want_dir / "study.json");
+    ASSERT_EQ(got.at("cases").size(), want.at("cases").size()) << what;
+    EXPECT_EQ(got.at("variations"), want.at("variations")) << what;
+    EXPECT_EQ(got.at("counters").at("converged"), want.at("counters").at("converged")) << what;
+    EXPECT_EQ(got.at("counters").at("trajectories"), want.at("counters").at("trajectories")) << what;
+    for (std::size_t i = 0; i < want["cases"].size(); ++i) {
+        auto g = got["cases"][i], w = want["cases"][i];
+        g.erase("wall_time_s");
+        w.erase("wall_time_s");
+        EXPECT_EQ(g, w) << what << ": row " << i;
+        const std::string c = w.at("case").get<std::string>();
+        expect_identical(read_json(got_dir / c / "summary.json"), read_json(want_dir / c / "summary.json"),
+                         what + ": " + c);
+    }
+}
+
+}  // namespace
+
+// A study submitted to the coordinator with two workers gives the embedded table; it is
+// listed, and after a coordinator restart it can be fetched again from the store.
+TEST(Service, StudyThroughTheCoordinatorGivesTheEmbeddedTableAndIsKept) {
+    use_domain(165);
+    Services s{scratch("e2e-study")};
+    const fs::path want = embedded_study(s.dir);
+    s.start_coordinator();
+    s.start_worker(2);
+    s.start_worker(2);
+    const auto out = s.dir / "submitted";
+    std::string log;
+    ASSERT_EQ(s.ragmop({"submit", kStudy, "--wait", "--out", out.string()}, "submit", &log), 0) << log;
+    const std::string id = first_line(log);
+    EXPECT_EQ(id, "demo-grid-1") << log;
+    EXPECT_NE(log.find(id + ".weight-azimuth-03  it "), std::string::npos) << "per-case progress lines\n" << log;
+    EXPECT_NE(log.find("study finished: 6 of 6 cases ended, 6 converged"), std::string::npos) << log;
+    expect_same_study(out, want, "submitted");
+    // The coordinator's own copy of the outputs, as `ragmop study --out` writes them.
+    expect_same_study(s.dir / "results" / id, want, "coordinator results folder");
+    EXPECT_TRUE(fs::exists(s.dir / "results" / id / "study.csv"));
+
+    std::string listing;
+    EXPECT_EQ(s.ragmop({"studies"}, "studies", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-grid +finished +6 +6 +6"))) << listing;
+    EXPECT_EQ(s.ragmop({"cases"}, "cases", &listing), 0);
+    EXPECT_NE(listing.find(id + ".weight-azimuth-06"), std::string::npos) << listing;
+
+    // Kept in the store: a new coordinator process announces it again.
+    s.coordinator->kill(SIGTERM);
+    ASSERT_TRUE(s.coordinator->wait_for(20s));
+    s.start_coordinator({}, "coordinator-2.log");
+    const auto fetched = s.dir / "fetched";
+    EXPECT_EQ(s.ragmop({"fetch", id, "--out", fetched.string(), "--listen", "20"}, "fetch", &log), 0) << log;
+    expect_same_study(fetched, want, "fetched after a restart");
+    std::ifstream a(fetched / "study.csv"), b(out / "study.csv");
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str());
+    EXPECT_EQ(s.ragmop({"fetch", "no-such-study-9", "--listen", "1"}, "fetch-unknown", &log), 1) << log;
+    EXPECT_NE(log.find("ragmop studies"), std::string::npos) << log;
+}
+
+// Coordinator SIGKILLed in the middle of a study: the restarted one resumes the study
+// from its store (replaying the flown trajectories) and the table is the embedded one.
+TEST(Service, StudyResumesAfterACoordinatorRestart) {
+    use_domain(166);
+    Services s{scratch("e2e-study-restart")};
+    const fs::path want = embedded_study(s.dir);
+    s.start_coordinator();
+    s.start_worker(2, 5);
+    s.start_worker(2, 5);
+    const auto out = s.dir / "submitted";
+    Process submit({bin("ragmop"), "submit", kStudy, "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
+    ASSERT_TRUE(wait_for_text(submit, "ended: converged", 120s)) << submit.log();
+    s.coordinator->kill(SIGKILL);
+    s.coordinator->wait();
+    s.start_coordinator({}, "coordinator-2.log");
+    ASSERT_TRUE(submit.wait_for(150s)) << submit.log();
+    EXPECT_EQ(submit.wait(), 0) << submit.log();
+    expect_same_study(out, want, "after a restart mid-study");
+    const std::string log = s.coordinator->log();
+    EXPECT_NE(log.find("resuming study demo-grid-1"), std::string::npos) << log;
+    EXPECT_TRUE(std::regex_search(log, std::regex("[1-9][0-9]* replayed from the store"))) << log;
+}
+
+// A study the coordinator cannot run is rejected with the study's pointers.
+TEST(Service, InvalidStudyIsRejectedWithPointers) {
+    use_domain(167);
+    Services s{scratch("e2e-study-reject")};
+    s.start_coordinator();
+    auto doc = read_json(kStudy);
+    doc["base"] = kCase;  // absolute: `submit` inlines it
+    doc["variations"][0]["grid"][0]["pointer"] = "/launch/no_such_key";
+    std::ofstream(s.dir / "bad-study.json") << doc.dump(2);
+    std::string log;
+    EXPECT_EQ(s.ragmop({"submit", (s.dir / "bad-study.json").string()}, "submit-bad", &log), 2) << log;
+    EXPECT_NE(log.find("/variations/0/grid/0"), std::string::npos) << log;
+    EXPECT_NE(log.find("rejected"), std::string::npos) << log;
+}

@@ -63,11 +63,12 @@ struct Attempt {
 };
 
 Attempt attempt(const StudyCase& c, const json& doc, const EvaluatorFactory& factory,
-                const std::optional<std::filesystem::path>& dir) {
+                const std::optional<std::filesystem::path>& dir, const StudyOptions& study_options, bool warm) {
     Attempt a;
     try {
+        if (study_options.on_case_start) study_options.on_case_start(c, warm);
         const CaseSettings settings = case_from_json(doc);
-        auto evaluator = factory(c, settings);
+        auto evaluator = factory(c, doc, settings);
         if (!evaluator) throw std::runtime_error("the evaluator factory returned no evaluator");
         std::ostringstream sink;
         RunOptions options;
@@ -75,6 +76,8 @@ Attempt attempt(const StudyCase& c, const json& doc, const EvaluatorFactory& fac
         options.print_text = false;
         options.print_progress = false;
         options.text = &sink;
+        if (study_options.on_progress)
+            options.on_progress = [&](const ProgressLine& line) { return study_options.on_progress(c, line); };
         const RunReport r = run_case(doc, *evaluator, options);
         a.exit_code = r.exit_code;
         a.summary = r.summary;
@@ -323,17 +326,17 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
             Attempt a;
             if (study.warm_start && last_converged) {
                 row.nominal = last_converged_id;
-                a = attempt(c, warm_document(study, c, *last_converged), factory, dir);
+                a = attempt(c, warm_document(study, c, *last_converged), factory, dir, options, true);
                 row.trajectories_total += a.trajectories;
                 if (a.exit_code != 0) {
                     // Retried once from the base nominal; the warm start's failure stays in the row.
                     row.warm_start_failure = "warm start from " + last_converged_id + ": " + a.status + ": " + a.message;
                     row.nominal = "base";
-                    a = attempt(c, c.doc, factory, dir);
+                    a = attempt(c, c.doc, factory, dir, options, false);
                     row.trajectories_total += a.trajectories;
                 }
             } else {
-                a = attempt(c, c.doc, factory, dir);
+                a = attempt(c, c.doc, factory, dir, options, false);
                 row.trajectories_total += a.trajectories;
             }
             row.exit_code = a.exit_code;
@@ -346,6 +349,7 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
                 last_converged = &row.summary;
                 last_converged_id = c.id;
             }
+            if (options.on_case_finished) options.on_case_finished(c, row);
             std::lock_guard<std::mutex> lock(log_mutex);
             ++finished;
             if (options.log) {
@@ -416,7 +420,8 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
 
 StudyReport run_study(const Study& study, SharedPool& pool, const StudyOptions& options) {
     return run_study(
-        study, [&pool](const StudyCase&, const CaseSettings& settings) { return pool.make_case_evaluator(settings); },
+        study,
+        [&pool](const StudyCase&, const json&, const CaseSettings& settings) { return pool.make_case_evaluator(settings); },
         options);
 }
 

@@ -33,6 +33,7 @@ struct JobRecord {
 
 struct CaseQueue {
     std::string case_id;
+    std::string group;  // the study (or the lone case) it belongs to
     std::deque<std::uint64_t> pending;  // job ids, front first
     std::vector<std::pair<std::size_t, JobResult>> arrived;
     std::condition_variable cv;
@@ -68,7 +69,9 @@ struct JobBroker::Impl {
     std::uint64_t next_job = 1;
     std::map<std::uint64_t, JobRecord> jobs;
     std::map<std::string, WorkerEntry> workers;
-    std::list<CaseQueue*> rotation;  // cases with work, round-robin order
+    std::list<CaseQueue*> rotation;  // cases with work, round-robin order within a group
+    std::list<std::string> groups;   // groups with work, round-robin order
+    std::map<std::string, int> group_batches;  // batches in flight per group
     BrokerCounters counters;
     std::thread thread;
 
@@ -171,13 +174,15 @@ struct JobBroker::Impl {
                 }
             }
             if (!best) return;
-            // Next case in rotation with a pending job.
+            // Next group in rotation with a pending job, then its next case in rotation.
             CaseQueue* q = nullptr;
-            for (std::size_t k = 0; k < rotation.size(); ++k) {
-                CaseQueue* c = rotation.front();
-                rotation.splice(rotation.end(), rotation, rotation.begin());
-                if (!c->pending.empty()) {
-                    q = c;
+            for (std::size_t g = 0; g < groups.size() && !q; ++g) {
+                const std::string group = groups.front();
+                groups.splice(groups.end(), groups, groups.begin());
+                for (auto it = rotation.begin(); it != rotation.end(); ++it) {
+                    if ((*it)->group != group || (*it)->pending.empty()) continue;
+                    q = *it;
+                    rotation.splice(rotation.end(), rotation, it);
                     break;
                 }
             }
@@ -239,11 +244,13 @@ void JobBroker::stop() {
 
 std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const std::string& hash,
                                             const std::vector<std::vector<double>>& batch,
-                                            const std::function<void(std::size_t, const JobResult&)>& on_result) {
+                                            const std::function<void(std::size_t, const JobResult&)>& on_result,
+                                            const std::string& group) {
     std::vector<JobResult> results(batch.size());
     if (batch.empty()) return results;
     CaseQueue queue;
     queue.case_id = case_id;
+    queue.group = group.empty() ? case_id : group;
     std::vector<std::uint64_t> ids;
     std::unique_lock<std::mutex> lock(impl_->mutex);
     if (impl_->stopping) throw BrokerStopped();
@@ -258,10 +265,15 @@ std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const st
         ids.push_back(id);
     }
     impl_->rotation.push_back(&queue);
+    if (impl_->group_batches[queue.group]++ == 0) impl_->groups.push_back(queue.group);
     impl_->waiter.trigger();
     std::size_t remaining = batch.size();
     auto leave = [&] {
         impl_->rotation.remove(&queue);
+        if (--impl_->group_batches[queue.group] == 0) {
+            impl_->group_batches.erase(queue.group);
+            impl_->groups.remove(queue.group);
+        }
         for (auto id : ids) {
             auto it = impl_->jobs.find(id);
             if (it == impl_->jobs.end()) continue;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <fstream>
 #include <list>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -11,6 +12,8 @@
 #include "ragmop/coordinator/dds_evaluator.hpp"
 #include "ragmop/coordinator/store.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/study/run_study.hpp"
+#include "ragmop/study/study.hpp"
 #include "ragmop/transport/topics.hpp"
 
 namespace ragmop::coordinator {
@@ -18,6 +21,54 @@ namespace ragmop::coordinator {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 namespace tp = transport;
+
+namespace {
+
+// A study member's evaluator: publishes the case definition of its attempt for the
+// workers and disposes it when the attempt ends.
+class MemberEvaluator final : public optimizer::Evaluator {
+public:
+    struct Counts {
+        std::atomic<long> flown{0}, replayed{0};
+    };
+    MemberEvaluator(tp::Writer<tp::CaseDefinition>& definitions, tp::CaseDefinition definition, JobBroker& broker,
+                    Store& store, const std::string& group, Counts& counts)
+        : definitions_(definitions),
+          counts_(counts),
+          definition_(std::move(definition)),
+          evaluator_(broker, &store, definition_.case_id, definition_.content_hash,
+                     definition_.case_id + "@" + definition_.content_hash, group) {
+        definitions_.write(definition_);
+    }
+    ~MemberEvaluator() override {
+        counts_.flown += evaluator_.flown();
+        counts_.replayed += evaluator_.replayed();
+        try {
+            definitions_.dispose({definition_.case_id, definition_.content_hash, ""});
+        } catch (const std::exception&) {
+            // The participant is going away; workers drop the definition with it.
+        }
+    }
+    std::vector<optimizer::EvaluationResult> evaluate(const std::vector<std::vector<double>>& batch) override {
+        return evaluator_.evaluate(batch);
+    }
+    int slots() const override { return evaluator_.slots(); }
+
+private:
+    tp::Writer<tp::CaseDefinition>& definitions_;
+    Counts& counts_;
+    tp::CaseDefinition definition_;
+    DdsEvaluator evaluator_;
+};
+
+double summary_payoff(const nlohmann::json& summary) {
+    if (summary.is_object() && summary.contains("payoff") && summary["payoff"].is_object() &&
+        summary["payoff"].value("value", nlohmann::json()).is_number())
+        return summary["payoff"]["value"].get<double>();
+    return 0.0;
+}
+
+}  // namespace
 
 struct Coordinator::Impl {
     tp::Domain& domain;
@@ -30,6 +81,8 @@ struct Coordinator::Impl {
     tp::Writer<tp::Progress> progress;
     tp::Writer<tp::CaseStatus> statuses;
     tp::Writer<tp::CaseResult> results;
+    tp::Writer<tp::StudyStatus> study_statuses;
+    tp::Writer<tp::StudyResult> study_results;
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
     std::mutex mutex;
@@ -43,7 +96,8 @@ struct Coordinator::Impl {
 
     Impl(tp::Domain& d, CoordinatorOptions o)
         : domain(d), options(std::move(o)), store(store_path(options)), broker(d, options.broker), requests(d),
-          replies(d), definitions(d), progress(d), statuses(d), results(d), waiter(d) {
+          replies(d), definitions(d), progress(d), statuses(d), results(d), study_statuses(d), study_results(d),
+          waiter(d) {
         waiter.attach(requests.condition());
     }
 
@@ -71,6 +125,10 @@ struct Coordinator::Impl {
             reject(rq, std::move(lines));
             return;
         }
+        if (doc.is_object() && doc.contains("variations")) {
+            on_study_request(rq, doc);
+            return;
+        }
         std::vector<std::string> lines;
         for (const auto& issue : validate_case(doc)) lines.push_back(format_issue(issue));
         if (lines.empty() && (!doc.is_object() || !doc.contains("optimization")))
@@ -87,6 +145,134 @@ struct Coordinator::Impl {
         replies.write({rq.client_id, rq.request_id, true, id, {}});
         statuses.write({id, name, "queued", 0, 0.0, ""});
         start_case(id, name, hash, rq.case_json);
+    }
+
+    // A trade study (a document with "variations"): validated like `ragmop study` does,
+    // its base inline (`ragmop submit` inlines a base given as a path: the coordinator
+    // may run on another machine).
+    void on_study_request(const tp::CaseRequest& rq, const nlohmann::json& doc) {
+        std::vector<std::string> lines;
+        if (doc.contains("base") && doc["base"].is_string()) {
+            lines.push_back(format_issue({"/base", "a study sent to the coordinator must carry its base case inline "
+                                                   "(an object); `ragmop submit` inlines a base given as a path"}));
+        } else {
+            for (const auto& issue : study::validate_study(doc, ".")) lines.push_back(format_issue(issue));
+        }
+        if (!lines.empty()) {
+            reject(rq, std::move(lines));
+            return;
+        }
+        const study::Study s = study::study_from_json(doc, ".");
+        const std::string hash = tp::content_hash(rq.case_json);
+        const std::string id = store.add_study(s.name, hash, rq.case_json, rq.client_id, rq.request_id);
+        log("accepted study " + id + " (" + std::to_string(s.cases.size()) + " cases, hash " + hash + ") from " +
+            rq.client_id);
+        replies.write({rq.client_id, rq.request_id, true, id, {}, "study", member_ids(id, s)});
+        study_statuses.write({id, s.name, "queued", static_cast<std::int32_t>(s.cases.size()), 0, 0, ""});
+        start_study(id, rq.case_json);
+    }
+
+    static std::string member_id(const std::string& study_id, const study::StudyCase& c) {
+        return study_id + "." + c.id;
+    }
+    static std::vector<std::string> member_ids(const std::string& study_id, const study::Study& s) {
+        std::vector<std::string> ids;
+        for (const auto& c : s.cases) ids.push_back(member_id(study_id, c));
+        return ids;
+    }
+
+    void start_study(std::string id, std::string text) {
+        std::lock_guard<std::mutex> lock(mutex);
+        case_threads.emplace_back([this, id, text] {
+            try {
+                run_study_one(id, text);
+            } catch (const std::exception& e) {
+                log("study " + id + ": " + e.what());
+                if (!stopping) {
+                    store.finish_study(id, "failed", 2, "", "", e.what());
+                    study_statuses.write({id, "", "failed", 0, 0, 0, e.what()});
+                    study_results.write({id, 2, nlohmann::json{{"status", "failed"}, {"message", e.what()}}.dump(2), ""});
+                }
+            }
+        });
+    }
+
+    // Every member case runs through run_study (the code `ragmop study` uses) on the
+    // workers; each attempt's vectors are stored under "<member>@<hash>", so a restarted
+    // coordinator replays the whole study bit for bit and flies only what is missing.
+    void run_study_one(const std::string& id, const std::string& text) {
+        const study::Study s = study::study_from_json(parse_json_text(text, "study " + id), ".");
+        const std::int32_t total = static_cast<std::int32_t>(s.cases.size());
+        store.set_study_state(id, "running");
+        study_statuses.write({id, s.name, "running", total, 0, 0, ""});
+        std::mutex member_mutex;
+        std::map<std::string, int> sequences;  // progress records per member, across its attempts
+        std::int32_t finished = 0, converged = 0;
+        MemberEvaluator::Counts counts;
+
+        study::StudyOptions so;
+        so.out_dir = options.results_dir / id;
+        so.log = options.log;
+        so.on_case_start = [&](const study::StudyCase& c, bool warm) {
+            if (stopping) return;
+            statuses.write({member_id(id, c), c.id, "running", 0, 0.0, warm ? "warm start" : "", id});
+        };
+        so.on_progress = [&](const study::StudyCase& c, const ProgressLine& p) {
+            if (stopping) return false;
+            const std::string mid = member_id(id, c);
+            int seq;
+            {
+                std::lock_guard<std::mutex> lock(member_mutex);
+                seq = sequences[mid]++;
+            }
+            store.put_iteration(mid, {seq, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy,
+                                      p.e2, p.trajectories});
+            progress.write({mid, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
+                            p.trajectories});
+            statuses.write({mid, c.id, "running", p.iteration, p.payoff, p.step_kind, id});
+            return true;
+        };
+        so.on_case_finished = [&](const study::StudyCase& c, const study::StudyRow& row) {
+            if (stopping) return;
+            const std::string mid = member_id(id, c);
+            const std::string summary = row.summary.is_null()
+                                            ? nlohmann::json{{"status", row.status}, {"message", row.reason}}.dump(2)
+                                            : row.summary.dump(2);
+            const bool ran = !row.summary.is_null();
+            store.finish(mid, ran ? "finished" : "failed", row.exit_code, summary, row.status);
+            const int iteration = ran && row.summary.contains("counters")
+                                      ? row.summary["counters"].value("iterations", 0)
+                                      : 0;
+            statuses.write({mid, c.id, ran ? "finished" : "failed", iteration, summary_payoff(row.summary), row.status, id});
+            results.write({mid, row.exit_code, row.status, summary});
+            std::lock_guard<std::mutex> lock(member_mutex);
+            ++finished;
+            if (row.exit_code == 0) ++converged;
+            study_statuses.write({id, s.name, "running", total, finished, converged, ""});
+        };
+        const study::EvaluatorFactory factory = [&](const study::StudyCase& c, const nlohmann::json& doc,
+                                                    const CaseSettings&) -> std::unique_ptr<optimizer::Evaluator> {
+            if (stopping) throw BrokerStopped();
+            const std::string mid = member_id(id, c);
+            const std::string case_text = doc.dump();
+            const std::string hash = tp::content_hash(case_text);
+            store.put_study_case(id, mid, c.id, hash, case_text);
+            return std::make_unique<MemberEvaluator>(definitions, tp::CaseDefinition{mid, hash, case_text}, broker,
+                                                     store, id, counts);
+        };
+        const study::StudyReport report = study::run_study(s, factory, so);
+        if (stopping) {
+            log("study " + id + " interrupted; it resumes when the coordinator restarts");
+            return;
+        }
+        const std::string table = report.table.dump(2);
+        const std::string csv = study::study_csv(s, report);
+        const std::string message = std::to_string(converged) + " of " + std::to_string(total) + " converged";
+        store.finish_study(id, "finished", report.exit_code, table, csv, message);
+        study_statuses.write({id, s.name, "finished", total, finished, converged, message});
+        study_results.write({id, report.exit_code, table, csv});
+        log("study " + id + " finished: " + message + " (" + std::to_string(counts.flown.load()) + " jobs flown, " +
+            std::to_string(counts.replayed.load()) + " replayed from the store)");
     }
 
     void start_case(std::string id, std::string name, std::string hash, std::string text) {
@@ -166,11 +352,32 @@ struct Coordinator::Impl {
     void resume_and_announce() {
         for (const auto& c : store.cases()) {
             if (c.state == "finished" || c.state == "failed") {
-                statuses.write({c.case_id, c.name, c.state, c.iteration, c.payoff, c.message});
+                statuses.write({c.case_id, c.name, c.state, c.iteration, c.payoff, c.message, c.study_id});
                 results.write({c.case_id, c.exit_code, c.state == "failed" ? "failed" : c.message,
                                c.summary_json.empty() ? "{}" : c.summary_json});
-            } else {
+            } else if (c.study_id.empty()) {
                 start_case(c.case_id, c.name, c.content_hash, c.case_json);
+            }
+            // An unfinished member case resumes with its study.
+        }
+        for (const auto& st : store.studies()) {
+            if (st.state == "finished" || st.state == "failed") {
+                std::int32_t total = 0, converged = 0;
+                if (!st.table_json.empty()) {
+                    const auto table = nlohmann::json::parse(st.table_json, nullptr, false);
+                    if (table.is_object() && table.contains("counters")) {
+                        total = table["counters"].value("cases", 0);
+                        converged = table["counters"].value("converged", 0);
+                    }
+                }
+                study_statuses.write({st.study_id, st.name, st.state, total, total, converged, st.message});
+                study_results.write({st.study_id, st.exit_code,
+                                     st.table_json.empty() ? nlohmann::json{{"status", st.state}, {"message", st.message}}.dump(2)
+                                                           : st.table_json,
+                                     st.table_csv});
+            } else {
+                log("resuming study " + st.study_id);
+                start_study(st.study_id, st.study_json);
             }
         }
     }

@@ -73,6 +73,11 @@ long long double_to_bits(double d) {
 struct Store::Impl {
     sqlite3* db = nullptr;
     std::mutex mutex;
+    // The next number of the sequence case and study ids share (caller holds mutex).
+    long long next_sequence() {
+        Statement st(db, "SELECT MAX(COALESCE((SELECT MAX(seq) FROM cases), 0), COALESCE((SELECT MAX(seq) FROM studies), 0)) + 1");
+        return st.step(db) ? st.col_int(0) : 1;
+    }
     void exec(const char* sql) {
         char* err = nullptr;
         if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
@@ -101,7 +106,18 @@ Store::Store(const std::string& path) : impl_(std::make_unique<Impl>()) {
         " payoff INTEGER, worst_error_in_end INTEGER, max_pcon INTEGER, qy INTEGER, e2 INTEGER,"
         " trajectories INTEGER, PRIMARY KEY(case_id, seq));"
         "CREATE TABLE IF NOT EXISTS results(case_id TEXT, parameters BLOB, ok INTEGER, failure TEXT,"
-        " payoff INTEGER, constraints BLOB, last_burn_partials BLOB, PRIMARY KEY(case_id, parameters));");
+        " payoff INTEGER, constraints BLOB, last_burn_partials BLOB, PRIMARY KEY(case_id, parameters));"
+        "CREATE TABLE IF NOT EXISTS studies(seq INTEGER UNIQUE NOT NULL, study_id TEXT PRIMARY KEY, name TEXT,"
+        " content_hash TEXT, study_json TEXT, state TEXT, message TEXT, exit_code INTEGER, table_json TEXT,"
+        " table_csv TEXT, created TEXT DEFAULT CURRENT_TIMESTAMP, finished TEXT);");
+    // Stores written before trade studies reached the coordinator lack cases.study_id.
+    bool has_study_column = false;
+    {
+        Statement st(impl_->db, "PRAGMA table_info(cases)");
+        while (st.step(impl_->db))
+            if (st.col_text(1) == "study_id") has_study_column = true;
+    }
+    if (!has_study_column) impl_->exec("ALTER TABLE cases ADD COLUMN study_id TEXT NOT NULL DEFAULT ''");
 }
 
 Store::~Store() { sqlite3_close(impl_->db); }
@@ -114,19 +130,21 @@ std::optional<std::string> Store::find_request(const std::string& client_id, con
     return std::nullopt;
 }
 
-std::string Store::add_case(const std::string& name, const std::string& hash, const std::string& case_json,
-                            const std::string& client_id, const std::string& request_id) {
+namespace {
+std::string id_stem(const std::string& name, const char* fallback) {
     std::string clean;
     for (char c : name) clean += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-    if (clean.empty()) clean = "case";
+    return clean.empty() ? std::string(fallback) : clean;
+}
+}  // namespace
+
+std::string Store::add_case(const std::string& name, const std::string& hash, const std::string& case_json,
+                            const std::string& client_id, const std::string& request_id) {
+    const std::string clean = id_stem(name, "case");
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->exec("BEGIN IMMEDIATE");
     try {
-        long long next = 1;
-        {
-            Statement st(impl_->db, "SELECT COALESCE(MAX(seq), 0) + 1 FROM cases");
-            if (st.step(impl_->db)) next = st.col_int(0);
-        }
+        const long long next = impl_->next_sequence();
         const std::string id = clean + "-" + std::to_string(next);
         {
             Statement st(impl_->db,
@@ -195,7 +213,7 @@ std::vector<CaseRecord> Store::cases() {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db,
                  "SELECT c.case_id, c.name, c.content_hash, c.case_json, c.state, c.message, c.exit_code,"
-                 " c.summary_json, (SELECT i.iteration FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC"
+                 " c.summary_json, c.study_id, (SELECT i.iteration FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC"
                  " LIMIT 1), (SELECT i.payoff FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC LIMIT 1)"
                  " FROM cases c ORDER BY c.seq");
     std::vector<CaseRecord> out;
@@ -209,11 +227,98 @@ std::vector<CaseRecord> Store::cases() {
         r.message = st.col_text(5);
         r.exit_code = static_cast<int>(st.col_int(6));
         r.summary_json = st.col_text(7);
-        r.iteration = static_cast<int>(st.col_int(8));
-        if (!st.col_null(9)) r.payoff = bits_to_double(st.col_int(9));
+        r.study_id = st.col_text(8);
+        r.iteration = static_cast<int>(st.col_int(9));
+        if (!st.col_null(10)) r.payoff = bits_to_double(st.col_int(10));
         out.push_back(std::move(r));
     }
     return out;
+}
+
+std::string Store::add_study(const std::string& name, const std::string& hash, const std::string& study_json,
+                             const std::string& client_id, const std::string& request_id) {
+    const std::string clean = id_stem(name, "study");
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->exec("BEGIN IMMEDIATE");
+    try {
+        const long long next = impl_->next_sequence();
+        const std::string id = clean + "-" + std::to_string(next);
+        {
+            Statement st(impl_->db,
+                         "INSERT INTO studies(seq, study_id, name, content_hash, study_json, state, message, exit_code)"
+                         " VALUES(?1, ?2, ?3, ?4, ?5, 'queued', '', 0)");
+            st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, study_json).step(impl_->db);
+        }
+        {
+            Statement st(impl_->db, "INSERT OR REPLACE INTO requests VALUES(?1, ?2, ?3)");
+            st.text(1, client_id).text(2, request_id).text(3, id).step(impl_->db);
+        }
+        impl_->exec("COMMIT");
+        return id;
+    } catch (...) {
+        impl_->exec("ROLLBACK");
+        throw;
+    }
+}
+
+namespace {
+constexpr const char* kStudyColumns =
+    "SELECT study_id, name, content_hash, study_json, state, message, exit_code, table_json, table_csv FROM studies";
+StudyRecord study_row(const Statement& st) {
+    StudyRecord r;
+    r.study_id = st.col_text(0);
+    r.name = st.col_text(1);
+    r.content_hash = st.col_text(2);
+    r.study_json = st.col_text(3);
+    r.state = st.col_text(4);
+    r.message = st.col_text(5);
+    r.exit_code = static_cast<int>(st.col_int(6));
+    r.table_json = st.col_text(7);
+    r.table_csv = st.col_text(8);
+    return r;
+}
+}  // namespace
+
+std::optional<StudyRecord> Store::find_study(const std::string& study_id) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, (std::string(kStudyColumns) + " WHERE study_id=?1").c_str());
+    st.text(1, study_id);
+    if (st.step(impl_->db)) return study_row(st);
+    return std::nullopt;
+}
+
+std::vector<StudyRecord> Store::studies() {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, (std::string(kStudyColumns) + " ORDER BY seq").c_str());
+    std::vector<StudyRecord> out;
+    while (st.step(impl_->db)) out.push_back(study_row(st));
+    return out;
+}
+
+void Store::set_study_state(const std::string& study_id, const std::string& state, const std::string& message) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "UPDATE studies SET state=?2, message=?3 WHERE study_id=?1");
+    st.text(1, study_id).text(2, state).text(3, message).step(impl_->db);
+}
+
+void Store::finish_study(const std::string& study_id, const std::string& state, int exit_code,
+                         const std::string& table_json, const std::string& table_csv, const std::string& message) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db,
+                 "UPDATE studies SET state=?2, exit_code=?3, table_json=?4, table_csv=?5, message=?6,"
+                 " finished=CURRENT_TIMESTAMP WHERE study_id=?1");
+    st.text(1, study_id).text(2, state).integer(3, exit_code).text(4, table_json).text(5, table_csv).text(6, message);
+    st.step(impl_->db);
+}
+
+void Store::put_study_case(const std::string& study_id, const std::string& case_id, const std::string& name,
+                           const std::string& hash, const std::string& case_json) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db,
+                 "INSERT INTO cases(case_id, name, content_hash, case_json, state, message, exit_code, study_id)"
+                 " VALUES(?1, ?2, ?3, ?4, 'running', '', 0, ?5) ON CONFLICT(case_id) DO UPDATE SET"
+                 " content_hash=excluded.content_hash, case_json=excluded.case_json, state='running'");
+    st.text(1, case_id).text(2, name).text(3, hash).text(4, case_json).text(5, study_id).step(impl_->db);
 }
 
 std::optional<optimizer::EvaluationResult> Store::find_result(const std::string& case_id, const std::vector<double>& p) {

@@ -32,6 +32,8 @@ TopicQos Codec<WorkerStatus>::qos() { return {true, 1, 1, true}; }
 TopicQos Codec<Progress>::qos() { return {true, 8, 64, false}; }
 TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<CaseResult>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<StudyStatus>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<StudyResult>::qos() { return {true, 1, 1, false}; }
 
 // ---- conversions ----
 void Codec<CaseRequest>::to_c(const CaseRequest& m, C& c, Scratch&) {
@@ -51,10 +53,18 @@ void Codec<CaseReply>::to_c(const CaseReply& m, C& c, Scratch& s) {
     c.messages._maximum = c.messages._length = static_cast<uint32_t>(s.strings.size());
     c.messages._buffer = s.strings.data();
     c.messages._release = false;
+    c.kind = borrow(m.kind);
+    s.more_strings.clear();
+    for (const auto& id : m.members) s.more_strings.push_back(borrow(id));
+    c.members._maximum = c.members._length = static_cast<uint32_t>(s.more_strings.size());
+    c.members._buffer = s.more_strings.data();
+    c.members._release = false;
 }
 CaseReply Codec<CaseReply>::from_c(const C& c) {
-    CaseReply m{copy(c.client_id), copy(c.request_id), c.accepted, copy(c.case_id), {}};
+    CaseReply m{copy(c.client_id), copy(c.request_id), c.accepted, copy(c.case_id), {}, copy(c.kind), {}};
     for (uint32_t i = 0; i < c.messages._length; ++i) m.messages.push_back(copy(c.messages._buffer[i]));
+    for (uint32_t i = 0; i < c.members._length; ++i) m.members.push_back(copy(c.members._buffer[i]));
+    if (m.kind.empty()) m.kind = "case";  // from a writer that predates the field
     return m;
 }
 
@@ -144,9 +154,10 @@ void Codec<CaseStatus>::to_c(const CaseStatus& m, C& c, Scratch&) {
     c.iteration = m.iteration;
     c.payoff = m.payoff;
     c.message = borrow(m.message);
+    c.study_id = borrow(m.study_id);
 }
 CaseStatus Codec<CaseStatus>::from_c(const C& c) {
-    return {copy(c.case_id), copy(c.name), copy(c.state), c.iteration, c.payoff, copy(c.message)};
+    return {copy(c.case_id), copy(c.name), copy(c.state), c.iteration, c.payoff, copy(c.message), copy(c.study_id)};
 }
 
 void Codec<CaseResult>::to_c(const CaseResult& m, C& c, Scratch&) {
@@ -157,6 +168,29 @@ void Codec<CaseResult>::to_c(const CaseResult& m, C& c, Scratch&) {
 }
 CaseResult Codec<CaseResult>::from_c(const C& c) {
     return {copy(c.case_id), c.exit_code, copy(c.status), copy(c.summary_json)};
+}
+
+void Codec<StudyStatus>::to_c(const StudyStatus& m, C& c, Scratch&) {
+    c.study_id = borrow(m.study_id);
+    c.name = borrow(m.name);
+    c.state = borrow(m.state);
+    c.cases = m.cases;
+    c.finished = m.finished;
+    c.converged = m.converged;
+    c.message = borrow(m.message);
+}
+StudyStatus Codec<StudyStatus>::from_c(const C& c) {
+    return {copy(c.study_id), copy(c.name), copy(c.state), c.cases, c.finished, c.converged, copy(c.message)};
+}
+
+void Codec<StudyResult>::to_c(const StudyResult& m, C& c, Scratch&) {
+    c.study_id = borrow(m.study_id);
+    c.exit_code = m.exit_code;
+    c.study_json = borrow(m.study_json);
+    c.study_csv = borrow(m.study_csv);
+}
+StudyResult Codec<StudyResult>::from_c(const C& c) {
+    return {copy(c.study_id), c.exit_code, copy(c.study_json), copy(c.study_csv)};
 }
 
 }  // namespace ragmop::transport::detail

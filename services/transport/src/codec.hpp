@@ -21,6 +21,7 @@ struct TopicQos {
 // Pointers the C sample borrows beyond the message itself (sequences of strings).
 struct Scratch {
     std::vector<char*> strings;
+    std::vector<char*> more_strings;
 };
 
 template <class M>
@@ -46,6 +47,8 @@ RAGMOP_CODEC(WorkerStatus)
 RAGMOP_CODEC(Progress)
 RAGMOP_CODEC(CaseStatus)
 RAGMOP_CODEC(CaseResult)
+RAGMOP_CODEC(StudyStatus)
+RAGMOP_CODEC(StudyResult)
 #undef RAGMOP_CODEC
 
 }  // namespace ragmop::transport::detail

@@ -165,6 +165,8 @@ RAGMOP_INSTANTIATE(WorkerStatus)
 RAGMOP_INSTANTIATE(Progress)
 RAGMOP_INSTANTIATE(CaseStatus)
 RAGMOP_INSTANTIATE(CaseResult)
+RAGMOP_INSTANTIATE(StudyStatus)
+RAGMOP_INSTANTIATE(StudyResult)
 #undef RAGMOP_INSTANTIATE
 
 }  // namespace ragmop::transport

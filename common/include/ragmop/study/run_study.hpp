@@ -25,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ragmop/app/run_case.hpp"
 #include "ragmop/optimizer/evaluator.hpp"
 #include "ragmop/study/shared_pool.hpp"
 #include "ragmop/study/study.hpp"
@@ -32,16 +33,25 @@
 
 namespace ragmop::study {
 
-// One evaluator per case attempt; called from the case's thread. May throw (the case
-// then fails with the exception's message).
-using EvaluatorFactory =
-    std::function<std::unique_ptr<optimizer::Evaluator>(const StudyCase& study_case, const CaseSettings& settings)>;
+// One evaluator per case attempt; called from the case's thread with the case document
+// of that attempt (the base nominal, or the warm start's) and its settings. May throw
+// (the attempt then fails with the exception's message).
+using EvaluatorFactory = std::function<std::unique_ptr<optimizer::Evaluator>(
+    const StudyCase& study_case, const nlohmann::json& doc, const CaseSettings& settings)>;
+
+struct StudyRow;
 
 struct StudyOptions {
     std::optional<std::filesystem::path> out_dir;  // write study.csv, study.json, case folders, plots here
     std::ostream* log = nullptr;                   // one line per finished case and the warnings (nullptr: none)
     int max_concurrent_chains = 0;                 // <= 0: every chain at once
     bool plots = true;                             // gnuplot payoff plots (needs out_dir)
+    // Called on the case's thread once per optimizer iteration of every attempt (the
+    // progress line of run_case); returning false interrupts that attempt.
+    std::function<bool(const StudyCase&, const ProgressLine&)> on_progress;
+    // Called on the case's thread when an attempt starts and when a case has its row.
+    std::function<void(const StudyCase&, bool warm)> on_case_start;
+    std::function<void(const StudyCase&, const StudyRow&)> on_case_finished;
 };
 
 struct StudyRow {

@@ -7,7 +7,9 @@
 //  - Addressing: each worker gets its own Job writer in the partition
 //    "ragmop.worker.<id>" (topics.hpp); credits are used only once that writer has
 //    matched the worker's reader, so no job is sent into the void.
-//  - Fairness: cases waiting for results are served round-robin, one job per turn.
+//  - Fairness: two-level round-robin, one job per turn: over the groups with work (a
+//    trade study is one group, a lone case its own), then over that group's cases, so
+//    a study of twelve cases and a lone case each get half of the pool.
 //  - Faults: a worker whose status instance stops being alive (liveliness lost after
 //    the 3 s lease, e.g. SIGKILL, or disposed on a clean exit) loses its jobs; a job in
 //    flight longer than the job timeout is taken back too. Either way the job is queued
@@ -66,10 +68,12 @@ public:
     // returns them in batch order. on_result(k, result) runs on the calling thread as
     // each result arrives (in arrival order: for persistence, not for decisions).
     // Throws BrokerStopped when stop() is called meanwhile. Thread-safe: one call per
-    // case at a time, any number of cases at once.
+    // case at a time, any number of cases at once. group: the fairness group (the study
+    // id for a study's member case; empty: the case is its own group).
     std::vector<transport::JobResult> run_batch(
         const std::string& case_id, const std::string& content_hash, const std::vector<std::vector<double>>& batch,
-        const std::function<void(std::size_t, const transport::JobResult&)>& on_result = {});
+        const std::function<void(std::size_t, const transport::JobResult&)>& on_result = {},
+        const std::string& group = "");
 
     void stop();
     int total_slots() const;  // of the workers known now (at least 1)

@@ -29,6 +29,15 @@ struct CaseRecord {
     std::string summary_json;
     int iteration = 0;
     double payoff = 0.0;
+    std::string study_id;  // the study a member case belongs to; empty for a lone case
+};
+
+struct StudyRecord {
+    std::string study_id, name, content_hash, study_json;
+    std::string state;  // queued | running | finished | failed
+    std::string message;
+    int exit_code = 0;
+    std::string table_json, table_csv;  // study.json and study.csv once finished
 };
 
 struct IterationRecord {
@@ -58,6 +67,19 @@ public:
     void put_iteration(const std::string& case_id, const IterationRecord& record);
     std::vector<IterationRecord> iterations(const std::string& case_id);
     std::vector<CaseRecord> cases();
+
+    // Trade studies. Ids come from the same sequence as case ids, so they never clash.
+    std::string add_study(const std::string& name, const std::string& content_hash, const std::string& study_json,
+                          const std::string& client_id, const std::string& request_id);
+    std::optional<StudyRecord> find_study(const std::string& study_id);
+    std::vector<StudyRecord> studies();
+    void set_study_state(const std::string& study_id, const std::string& state, const std::string& message = "");
+    void finish_study(const std::string& study_id, const std::string& state, int exit_code,
+                      const std::string& table_json, const std::string& table_csv, const std::string& message);
+    // A member case of a study (state running); an existing row gets the new document
+    // (a warm-started attempt and its retry from the base nominal differ in the nominal).
+    void put_study_case(const std::string& study_id, const std::string& case_id, const std::string& name,
+                        const std::string& content_hash, const std::string& case_json);
 
     std::optional<optimizer::EvaluationResult> find_result(const std::string& case_id, const std::vector<double>& p);
     void put_result(const std::string& case_id, const std::vector<double>& p, const optimizer::EvaluationResult& r);

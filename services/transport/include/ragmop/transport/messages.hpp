@@ -20,6 +20,8 @@ struct CaseReply {
     bool accepted = false;
     std::string case_id;
     std::vector<std::string> messages;  // "POINTER: message" lines when rejected
+    std::string kind = "case";          // "case" or "study"
+    std::vector<std::string> members;   // a study's member case ids, in study order
 };
 
 struct CaseDefinition {
@@ -77,6 +79,7 @@ struct CaseStatus {
     std::int32_t iteration = 0;
     double payoff = 0.0;
     std::string message;
+    std::string study_id;  // empty for a lone case
 };
 
 struct CaseResult {
@@ -84,6 +87,20 @@ struct CaseResult {
     std::int32_t exit_code = 0;
     std::string status;
     std::string summary_json;
+};
+
+struct StudyStatus {
+    std::string study_id;  // key
+    std::string name;
+    std::string state;  // queued | running | finished | failed
+    std::int32_t cases = 0, finished = 0, converged = 0;
+    std::string message;
+};
+
+struct StudyResult {
+    std::string study_id;  // key
+    std::int32_t exit_code = 0;
+    std::string study_json, study_csv;
 };
 
 // FNV-1a 64 of text, as 16 lower-case hex digits (CaseDefinition::content_hash).

@@ -13,6 +13,8 @@
 // | ragmop_Progress        | TRANSIENT_LOCAL | KEEP_LAST 8 / KEEP_LAST 64| a late watcher sees the last lines |
 // | ragmop_CaseStatus      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop cases`                 |
 // | ragmop_CaseResult      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `submit --wait` after the end still gets it |
+// | ragmop_StudyStatus     | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop studies`               |
+// | ragmop_StudyResult     | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop fetch`: every stored study, republished at start |
 //
 // Job addressing: a per-worker PARTITION rather than a worker key plus a reader-side
 // filter. With a filter every worker receives (and drops) every job, so network traffic
