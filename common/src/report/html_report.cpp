@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "ragmop/report/boptbl.hpp"
+#include "ragmop/report/convergence_plot.hpp"
 
 namespace ragmop::report {
 namespace {
@@ -189,58 +190,14 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
 }
 
 std::vector<Plot> convergence_plots(const CsvTable& iterations) {
-    if (!iterations.find("iteration") || !iterations.find("step_kind")) return {};
-    const std::size_t kind_col = iterations.index("step_kind");
-    const std::vector<double> iter = iterations.numbers("iteration");
-    struct Kind {
-        const char* prefix;
-        const char* title;
-        int point_type;
-        const char* colour;
-    };
-    static const Kind kinds[] = {{"nominal", "nominal", 5, "#444444"},
-                                 {"restoration", "restoration", 7, "#1f77b4"},
-                                 {"optimization", "optimization (QY search)", 9, "#ff7f0e"},
-                                 {"final", "final", 13, "#2ca02c"}};
-    std::vector<Plot> plots;
-    const std::pair<const char*, const char*> quantities[] = {{"payoff", "Payoff per iteration"},
-                                                              {"worst_error_in_end", "Worst constraint error per iteration"}};
-    for (const auto& [column, title] : quantities) {
-        if (!iterations.find(column)) continue;
-        Plot p;
-        p.title = title;
-        p.x_label = "iteration";
-        p.y_label = std::string(column) == "payoff" ? "payoff" : "worst |psi - target| / END";
-        p.log_y = std::string(column) != "payoff";
-        p.height_px = 380;
-        const std::vector<double> y = iterations.numbers(column);
-        PlotSeries path;
-        path.title = "path";
-        path.colour = "#bbbbbb";
-        for (std::size_t r = 0; r < y.size(); ++r) {
-            if (p.log_y && !(y[r] > 0)) continue;
-            path.x.push_back(iter[r]);
-            path.y.push_back(y[r]);
-        }
-        p.series.push_back(std::move(path));
-        for (const Kind& k : kinds) {
-            PlotSeries s;
-            s.title = k.title;
-            s.style = PlotSeries::Style::Points;
-            s.point_type = k.point_type;
-            s.colour = k.colour;
-            for (std::size_t r = 0; r < y.size(); ++r) {
-                if (iterations.text(r, kind_col).rfind(k.prefix, 0) != 0) continue;
-                if (p.log_y && !(y[r] > 0)) continue;
-                s.x.push_back(iter[r]);
-                s.y.push_back(y[r]);
-            }
-            if (!s.x.empty()) p.series.push_back(std::move(s));
-        }
-        plots.push_back(std::move(p));
-    }
-    return plots;
+    const auto points = convergence_points(iterations);
+    if (points.empty()) return {};
+    return convergence_plots(points);
 }
+
+std::string html_escape(const std::string& s) { return escape(s); }
+
+const char* report_css() { return css; }
 
 std::string summary_tables_html(const json& s) {
     fmt::memory_buffer buf;

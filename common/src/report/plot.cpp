@@ -152,6 +152,7 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
     for (const auto& s : plot.series) any_y2 = any_y2 || s.right_axis;
     if (any_y2) fmt::format_to(it, "set y2label {}\nset y2tics\nset ytics nomirror\n", quoted(plot.y2_label));
     if (plot.log_y) fmt::format_to(it, "set logscale y\n");
+    if (plot.log_y2 && any_y2) fmt::format_to(it, "set logscale y2\n");
     int tag = 1;
     for (const auto& m : plot.markers) {
         if (m.at_point) {
@@ -173,6 +174,7 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
         std::string with;
         switch (s.style) {
             case PlotSeries::Style::Lines: with = "lines lw 1.5"; break;
+            case PlotSeries::Style::Dashed: with = "lines lw 1.5 dt 2"; break;
             case PlotSeries::Style::Points: with = fmt::format("points pt {} ps 1.0", s.point_type); break;
             case PlotSeries::Style::LinesPoints: with = fmt::format("linespoints pt {} ps 0.8 lw 1.2", s.point_type); break;
             case PlotSeries::Style::Limit: with = "lines lw 1.5 dt 2"; break;

@@ -36,12 +36,18 @@ RunFolder load_run_folder(const std::filesystem::path& dir);
 // and mass, attitude angles, gimbal angles, ground track; events marked on each.
 std::vector<Plot> standard_plots(const RunFolder& run);
 // Payoff and worst |ψ−target|/END per iteration, one marker per step kind (nominal,
-// restoration, optimization, final). Empty when there is no iterations.csv.
+// restoration, optimization, final): convergence_plot.hpp on the rows of iterations.csv.
+// Empty when the table lacks the iteration or step_kind column.
 std::vector<Plot> convergence_plots(const CsvTable& iterations);
 
 // The summary tables (status, payoff, constraints with targets and errors, parameters,
 // weights, injection orbit, events, extremes, losses, counters) as an HTML fragment.
 std::string summary_tables_html(const nlohmann::json& summary);
+
+// &, <, >, " as entities: text and attribute values of the HTML pages.
+std::string html_escape(const std::string& s);
+// The style sheet of report.html, shared by the study report and the live view.
+const char* report_css();
 
 struct HtmlReport {
     std::string html;

@@ -18,7 +18,7 @@ enum class PlotFormat { Svg, Png };
 struct PlotSeries {
     std::string title;
     std::vector<double> x, y;   // same length; non-finite values break the line
-    enum class Style { Lines, Points, LinesPoints, Limit } style = Style::Lines;
+    enum class Style { Lines, Dashed, Points, LinesPoints, Limit } style = Style::Lines;
     int point_type = 7;         // gnuplot point type (7 filled circle, 5 filled square, 9 triangle)
     std::string colour;         // "" = gnuplot's default cycle, else e.g. "#c00000"
     bool right_axis = false;    // on y2 (its own scale)
@@ -38,6 +38,7 @@ struct Plot {
     std::vector<PlotSeries> series;
     std::vector<PlotMarker> markers;
     bool log_y = false;
+    bool log_y2 = false;  // the right axis (series with right_axis) on a log scale
     int width_px = 900, height_px = 480;
 };
 
