@@ -38,6 +38,19 @@ json sweep_study(const std::string& pointer, const json& values, bool warm) {
 
 double payoff(const study::StudyRow& row) { return row.summary["payoff"]["value"].get<double>(); }
 
+std::string read_text(const std::filesystem::path& p) {
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+    return n;
+}
+
 }  // namespace
 
 // The shipped demo grid. The demo's payoff is the payload, which without payload inputs
@@ -90,6 +103,16 @@ TEST(Study, DemoGridTwoByThreeConvergesWithPayloadRisingWithLiftoffWeight) {
         EXPECT_TRUE(std::filesystem::exists(dir / "payoff-vs-liftoff_mass_kg.svg"));
         EXPECT_TRUE(std::filesystem::exists(dir / "payoff-vs-azimuth_deg.svg"));
         EXPECT_TRUE(std::filesystem::exists(dir / "payoff-vs-azimuth_deg.png"));
+    }
+    // report.html (issue 7): one row per case, both payoff plots inline.
+    const std::string html = read_text(dir / "report.html");
+    EXPECT_EQ(count(html, "<tr class=\"case\">"), 6u);
+    for (const auto& row : r.rows) EXPECT_NE(html.find(">" + row.id + "<"), std::string::npos) << row.id;
+    EXPECT_EQ(count(html, ">converged</td>"), 6u);
+    if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+        EXPECT_EQ(count(html, "<svg"), 2u);
+        EXPECT_NE(html.find("id=\"plot-liftoff_mass_kg\""), std::string::npos);
+        EXPECT_NE(html.find("id=\"plot-azimuth_deg\""), std::string::npos);
     }
 }
 
@@ -181,5 +204,10 @@ TEST(Study, ImpossibleCaseIsReportedWhileTheOthersFinish) {
     std::stringstream text;
     text << csv.rdbuf();
     EXPECT_NE(text.str().find(r.rows[1].status), std::string::npos);
+    // The report is written for an unconverged study too: every row, with status.
+    const std::string html = read_text(dir / "report.html");
+    EXPECT_EQ(count(html, "<tr class=\"case\">"), 3u);
+    EXPECT_NE(html.find(">" + r.rows[1].status + "</td>"), std::string::npos);
+    EXPECT_NE(html.find("2 of 3"), std::string::npos);
     std::cout << "impossible case: " << r.rows[1].status << ": " << r.rows[1].reason << "\n";
 }

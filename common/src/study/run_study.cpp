@@ -18,6 +18,7 @@
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/optimizer/kdb.hpp"
+#include "ragmop/report/study_report.hpp"
 
 namespace ragmop::study {
 
@@ -226,8 +227,8 @@ void write_plots(const Study& study, const StudyReport& report, const std::files
             const std::string script =
                 fmt::format("set encoding utf8\nset termoption noenhanced\nset grid\nset key outside right\n"
                             "set title '{}: {} vs {}'\nset xlabel '{} ({})'\nset ylabel '{}'\n"
-                            "set terminal svg size 900,540 dynamic\nset output '{}.svg'\nplot {}\n"
-                            "set terminal pngcairo size 900,540\nset output '{}.png'\nreplot\nunset output\n",
+                            "set terminal svg size 900,540 dynamic noenhanced\nset output '{}.svg'\nplot {}\n"
+                            "set terminal pngcairo size 900,540 noenhanced\nset output '{}.png'\nreplot\nunset output\n",
                             study.name, payoff_label, axis.name, axis.name, axis.pointer, payoff_label, base, plot,
                             base);
             write_text(dir / (base + ".gp"), script);
@@ -408,6 +409,14 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
         write_text(*options.out_dir / "study.json", report.table.dump(2) + "\n");
         write_text(*options.out_dir / "study.csv", study_csv(study, report));
         if (options.plots) write_plots(study, report, *options.out_dir, report.warnings);
+        // After the plots: report.html embeds the payoff-vs-<axis>.svg files.
+        try {
+            const auto html = ragmop::report::write_study_report_html(*options.out_dir, report.table);
+            if (options.plots)
+                for (const auto& w : html.warnings) report.warnings.push_back("report.html: " + w);
+        } catch (const std::exception& e) {
+            report.warnings.push_back(std::string("report.html not written: ") + e.what());
+        }
     }
     if (options.log)
         for (const auto& w : report.warnings) *options.log << "warning: " << w << "\n";

@@ -11,8 +11,9 @@
 // Outputs (interfaces.md): DIR/study.csv and DIR/study.json (one row per case: the
 // varied values, status and reason, payoff, each constraint's error and trade factor,
 // iterations, trajectories, wall time, the nominal used), DIR/<case id>/ with the run
-// outputs of run_case, and DIR/payoff-vs-<swept variable>.{svg,png} drawn by gnuplot
-// (skipped with a warning when gnuplot is missing).
+// outputs of run_case, DIR/payoff-vs-<swept variable>.{svg,png} drawn by gnuplot
+// (skipped with a warning when gnuplot is missing), and DIR/report.html (report/
+// study_report.hpp: the plots inline and the case table), written for every study.
 #pragma once
 
 #include <filesystem>

@@ -1,0 +1,170 @@
+#include "ragmop/report/study_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "ragmop/report/html_report.hpp"
+#include "ragmop/report/plot.hpp"
+
+namespace ragmop::report {
+namespace {
+
+using nlohmann::json;
+
+std::string cell(const json& v) {
+    if (v.is_null()) return "&ndash;";
+    if (v.is_number_float()) return html_escape(fmt::format("{:.8g}", v.get<double>()));
+    if (v.is_string()) return html_escape(v.get<std::string>());
+    return html_escape(v.dump());
+}
+
+std::string text_of(const json& obj, const char* key) {
+    return obj.is_object() && obj.contains(key) && obj[key].is_string() ? obj[key].get<std::string>() : std::string();
+}
+
+std::string read_text(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+struct ConstraintColumn {
+    std::string name, unit;
+    bool operator==(const ConstraintColumn&) const = default;
+};
+
+}  // namespace
+
+StudyHtmlReport render_study_report_html(const json& table, const std::filesystem::path& dir) {
+    StudyHtmlReport report;
+    fmt::memory_buffer buf;
+    auto it = std::back_inserter(buf);
+    const std::string name = text_of(table, "name").empty() ? "study" : text_of(table, "name");
+    const json cases = table.value("cases", json::array());
+    const json variations = table.value("variations", json::array());
+    const json counters = table.value("counters", json::object());
+
+    fmt::format_to(it,
+                   "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>RAGMOP study: {}</title>\n"
+                   "<style>{}\nbody{{max-width:none}}figure,p{{max-width:1100px}}table#cases td{{white-space:nowrap}}"
+                   "table#cases td.reason{{white-space:normal;min-width:20em;max-width:32em;text-align:left}}"
+                   "</style></head>\n<body>\n"
+                   "<h1>RAGMOP study: {}</h1>\n",
+                   html_escape(name), report_css(), html_escape(name));
+    if (!text_of(table, "description").empty())
+        fmt::format_to(it, "<p>{}</p>\n", html_escape(text_of(table, "description")));
+    const long n_cases = counters.value("cases", static_cast<long>(cases.size()));
+    const long n_converged = counters.value("converged", 0L);
+    fmt::format_to(it, "<p class=\"status\">Converged: <b class=\"{}\">{} of {}</b> cases</p>\n",
+                   n_converged == n_cases ? "ok" : "bad", n_converged, n_cases);
+
+    // --- counters and the study's axes ----------------------------------------------------
+    fmt::format_to(it, "<h2>Study</h2>\n<table id=\"counters\"><caption>Counters</caption>\n");
+    fmt::format_to(it, "<tr><th>base case</th><td>{}</td></tr>\n", cell(table.value("base", json())));
+    fmt::format_to(it, "<tr><th>warm start</th><td>{}</td></tr>\n", cell(table.value("warm_start", json())));
+    for (const auto& [key, value] : counters.items())
+        fmt::format_to(it, "<tr><th>{}</th><td>{}</td></tr>\n", html_escape(key), cell(value));
+    fmt::format_to(it, "</table>\n<table id=\"axes\"><caption>Swept variables</caption>\n"
+                       "<tr><th>variation</th><th>variable</th><th>case pointer</th><th>values</th></tr>\n");
+    std::vector<std::string> axis_names;
+    for (const json& v : variations)
+        for (const json& a : v.value("axes", json::array())) {
+            axis_names.push_back(text_of(a, "name"));
+            std::string values;
+            for (const json& x : a.value("values", json::array())) values += (values.empty() ? "" : ", ") + cell(x);
+            fmt::format_to(it, "<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                           html_escape(text_of(v, "name")), v.value("grid", false) ? " (grid)" : "",
+                           html_escape(text_of(a, "name")), html_escape(text_of(a, "pointer")), values);
+        }
+    fmt::format_to(it, "</table>\n");
+
+    // --- the payoff plots ---------------------------------------------------------------------
+    fmt::format_to(it, "<h2>Payoff against each swept variable</h2>\n");
+    int index = 0;
+    for (const std::string& axis : axis_names) {
+        const auto svg_path = dir / ("payoff-vs-" + axis + ".svg");
+        std::error_code ec;
+        const std::string svg = std::filesystem::is_regular_file(svg_path, ec) ? read_text(svg_path) : std::string();
+        if (svg.find("<svg") == std::string::npos) {
+            const std::string why = "no plot of payoff against " + axis +
+                                    " (drawn from converged cases with numeric values, and only when gnuplot is "
+                                    "installed)";
+            report.warnings.push_back(why);
+            fmt::format_to(it, "<p class=\"warn\">{}</p>\n", html_escape(why));
+            continue;
+        }
+        fmt::format_to(it, "<figure id=\"plot-{}\">{}<figcaption>payoff-vs-{}.svg</figcaption></figure>\n",
+                       html_escape(axis), inline_svg(svg, fmt::format("s{}-", index++)), html_escape(axis));
+        ++report.plots;
+    }
+
+    // --- the case table -----------------------------------------------------------------------
+    std::vector<ConstraintColumn> constraints;
+    std::string payoff_name, payoff_unit;
+    for (const json& row : cases) {
+        if (row.contains("payoff") && row["payoff"].is_object() && payoff_name.empty()) {
+            payoff_name = text_of(row["payoff"], "name");
+            payoff_unit = text_of(row["payoff"], "unit");
+        }
+        for (const json& c : row.value("constraints", json::array())) {
+            const ConstraintColumn col{text_of(c, "name"), text_of(c, "unit")};
+            if (std::find(constraints.begin(), constraints.end(), col) == constraints.end()) constraints.push_back(col);
+        }
+    }
+    fmt::format_to(it, "<h2>Cases</h2>\n<table id=\"cases\" class=\"num\"><tr><th>case</th>");
+    for (const auto& a : axis_names) fmt::format_to(it, "<th>{}</th>", html_escape(a));
+    fmt::format_to(it, "<th>status</th><th>reason</th><th>{} [{}]</th>",
+                   html_escape(payoff_name.empty() ? "payoff" : payoff_name), html_escape(payoff_unit));
+    for (const auto& c : constraints)
+        fmt::format_to(it, "<th>error {} [{}]</th>", html_escape(c.name), html_escape(c.unit));
+    fmt::format_to(it, "<th>iterations</th><th>trajectories</th><th>all attempts</th><th>nominal</th></tr>\n");
+    for (const json& row : cases) {
+        const std::string id = text_of(row, "case"), status = text_of(row, "status");
+        std::string link = html_escape(id);
+        std::error_code ec;
+        if (!id.empty() && id.find('/') == std::string::npos && id != "." && id != ".." &&
+            std::filesystem::is_regular_file(dir / id / "report.html", ec))
+            link = fmt::format("<a href=\"{}/report.html\">{}</a>", html_escape(id), html_escape(id));
+        fmt::format_to(it, "<tr class=\"case\"><td>{}</td>", link);
+        const json values = row.value("values", json::object());
+        for (const auto& a : axis_names) fmt::format_to(it, "<td>{}</td>", cell(values.value(a, json())));
+        fmt::format_to(it, "<td class=\"{}\">{}</td><td class=\"reason\">{}</td>",
+                       status == "converged" ? "ok" : "bad", html_escape(status), html_escape(text_of(row, "reason")));
+        fmt::format_to(it, "<td>{}</td>",
+                       row.contains("payoff") && row["payoff"].is_object() ? cell(row["payoff"].value("value", json()))
+                                                                            : cell(json()));
+        for (const auto& col : constraints) {
+            json err;
+            for (const json& c : row.value("constraints", json::array()))
+                if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit) err = c.value("error", json());
+            fmt::format_to(it, "<td>{}</td>", cell(err));
+        }
+        fmt::format_to(it, "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(row.value("iterations", json())),
+                       cell(row.value("trajectories", json())), cell(row.value("trajectories_total", json())),
+                       cell(row.value("nominal", json())));
+        ++report.rows;
+    }
+    fmt::format_to(it, "</table>\n</body></html>\n");
+    report.html = fmt::to_string(buf);
+    return report;
+}
+
+StudyHtmlReport write_study_report_html(const std::filesystem::path& dir, const json& study_table) {
+    StudyHtmlReport report = render_study_report_html(study_table, dir);
+    const auto path = dir / "report.html";
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot open " + path.string() + " for writing");
+    f << report.html;
+    f.flush();
+    if (!f) throw std::runtime_error("writing " + path.string() + " failed");
+    return report;
+}
+
+}  // namespace ragmop::report

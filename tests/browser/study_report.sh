@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Opens a trade study's report.html (issue 7: payoff against each swept variable, the
+# table of cases with their status) in headless Chromium from the file system, for the
+# shipped demo grid: every payoff plot present inline (<svg> elements in the dumped DOM,
+# one per payoff-vs-*.svg the study drew), one table row per case of study.csv, no
+# console errors or failed loads, and a screenshot that is not a single colour. Skips
+# (exit 77) when /usr/bin/chromium or gnuplot is missing; docker/install-deps.sh
+# installs both.
+# Usage: bash study_report.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+
+ragmop=${1:?usage: study_report.sh PATH_TO_ragmop SOURCE_DIR}
+source_dir=${2:?usage: study_report.sh PATH_TO_ragmop SOURCE_DIR}
+chromium=${CHROMIUM:-/usr/bin/chromium}
+
+if [ ! -x "$chromium" ]; then
+    echo "SKIP: $chromium not found; install Debian's chromium package (docker/install-deps.sh does)"
+    exit 77
+fi
+if ! command -v gnuplot >/dev/null; then
+    echo "SKIP: gnuplot not found; install gnuplot-nox (docker/install-deps.sh does)"
+    exit 77
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+"$ragmop" study "$source_dir/configs/studies/demo-grid.json" --out "$work/s" --workers 2 >"$work/study.out" 2>&1 \
+    || { echo "FAIL: ragmop study of the demo grid failed: $(tail -3 "$work/study.out")" >&2; exit 1; }
+[ -s "$work/s/report.html" ] || { echo "FAIL: no report.html in the study folder" >&2; exit 1; }
+plots=$(ls "$work/s"/payoff-vs-*.svg 2>/dev/null | wc -l)
+cases=$(($(wc -l <"$work/s/study.csv") - 1))
+[ "$plots" -eq 2 ] || fail "the demo grid drew $plots payoff plots, expected 2 (liftoff_mass_kg, azimuth_deg)"
+url="file://$work/s/report.html"
+
+browse() {  # browse OUTPUT_STDOUT OUTPUT_STDERR ARGS...
+    local out=$1 err=$2
+    shift 2
+    timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+        --disable-background-networking --disable-component-update --disable-sync --disable-dev-shm-usage \
+        --user-data-dir="$(mktemp -d -p "$work")" --enable-logging=stderr --v=0 "$@" >"$out" 2>"$err"
+}
+
+# --- the DOM: every payoff plot inline, one row per case, no console errors ----------------
+browse "$work/dom.html" "$work/dom.err" --dump-dom "$url" || fail "chromium --dump-dom exited $?: $(tail -5 "$work/dom.err")"
+svgs=$(grep -o '<svg' "$work/dom.html" | wc -l)
+[ "$svgs" -eq "$plots" ] || fail "dumped DOM has $svgs <svg> elements, expected $plots"
+for f in "$work/s"/payoff-vs-*.svg; do
+    axis=$(basename "$f" .svg)
+    axis=${axis#payoff-vs-}
+    grep -q "id=\"plot-$axis\"" "$work/dom.html" || fail "no figure for the payoff against $axis"
+done
+rows=$(grep -o '<tr class="case">' "$work/dom.html" | wc -l)
+[ "$rows" -eq "$cases" ] || fail "the case table has $rows rows, study.csv has $cases"
+[ "$cases" -eq 6 ] || fail "study.csv has $cases cases, expected the demo grid's 6"
+while IFS=, read -r id _; do
+    grep -q ">$id<" "$work/dom.html" || fail "case $id not in the table"
+done < <(tail -n +2 "$work/s/study.csv")
+if grep -E 'CONSOLE|Uncaught|console\(' "$work/dom.err" | grep -qv 'source: chrome'; then
+    fail "console messages: $(grep -E 'CONSOLE|Uncaught' "$work/dom.err" | head -5)"
+fi
+if grep -E 'ERR_FILE_NOT_FOUND|net::ERR' "$work/dom.err" | grep -q .; then
+    fail "failed loads: $(grep -E 'net::ERR' "$work/dom.err" | head -3)"
+fi
+# Self-contained: no src= or stylesheet link to another file (links to case reports are fine).
+if grep -Eo '<(img|script|link|object|iframe)[^>]*' "$work/s/report.html" | grep -q .; then
+    fail "report.html references external resources: $(grep -Eo '<(img|script|link|object|iframe)[^>]*' "$work/s/report.html" | head -3)"
+fi
+
+# --- the screenshot: not blank -----------------------------------------------------------
+browse "$work/shot.out" "$work/shot.err" --screenshot="$work/shot.png" --window-size=1200,2000 "$url" \
+    || fail "chromium --screenshot exited $?: $(tail -5 "$work/shot.err")"
+if [ -s "$work/shot.png" ]; then
+    python3 "$(dirname "$0")/screenshot_check.py" "$work/shot.png" 1200 2000 || fail "screenshot check failed"
+else
+    fail "no screenshot written: $(tail -5 "$work/shot.err")"
+fi
+
+if [ "$failures" -gt 0 ]; then
+    echo "$failures failure(s)" >&2
+    exit 1
+fi
+echo "browser/study_report.sh: $svgs payoff plots inline, $rows case rows, no console errors, screenshot not blank"
