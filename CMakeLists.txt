@@ -26,6 +26,11 @@ find_package(valijson REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# cpp-httplib (the coordinator's live view, its service test) is a compiled library in
+# Debian: pkg-config gives the CPPHTTPLIB_* defines it was built with, so the header and
+# the library agree. GLOBAL: tests/service links it too.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 add_subdirectory(common)
 add_subdirectory(services)

@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev  # unit and integration tests
   libbenchmark-dev         # bench/
   libsqlite3-dev sqlite3   # coordinator store
+  libcpp-httplib-dev       # coordinator live view: HTTP server on 127.0.0.1 (and its test's client)
   iproute2                 # network namespaces for multi-host service tests
   gnuplot-nox              # plots: ragmop plot / report.html (svg, pngcairo terminals)
   chromium                 # tests/browser: report.html rendered headless

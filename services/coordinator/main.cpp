@@ -1,12 +1,20 @@
 // ragmop-coordinator [--results DIR] [--dds-config FILE] [--store FILE.sqlite]
+//                    [--http-port N] [--http-bind ADDR] [--no-http]
 // (architecture.md §5). Exits cleanly on SIGINT/SIGTERM; unfinished cases resume at
-// the next start with the same store.
+// the next start with the same store. The live view (live_view.hpp) serves on
+// http://127.0.0.1:8470/ by default; its URL is printed and written to
+// RESULTS/live-view.url. A port that cannot be bound is a warning: DDS keeps serving.
 #include <CLI/CLI.hpp>
+#include <arpa/inet.h>
 
 #include <atomic>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "ragmop/coordinator/coordinator.hpp"
+#include "ragmop/coordinator/live_view.hpp"
 #include "ragmop/transport/domain.hpp"
 #include "ragmop/transport/shutdown.hpp"
 
@@ -20,6 +28,22 @@ int main(int argc, char** argv) {
     app.add_option("--store", store, "SQLite store (default: RESULTS/coordinator.sqlite)");
     app.add_option("--job-timeout", job_timeout_s, "seconds before a job in flight is sent to another worker (default 120)")
         ->check(CLI::PositiveNumber);
+    int http_port = 8470;
+    std::string http_bind = "127.0.0.1";
+    bool no_http = false;
+    auto* port_opt = app.add_option("--http-port", http_port,
+                                    "live view port on --http-bind (default 8470; 0: any free port)")
+                         ->check(CLI::Range(0, 65535));
+    auto* bind_opt =
+        app.add_option("--http-bind", http_bind, "live view address, a numeric IPv4/IPv6 address (default 127.0.0.1)")
+            ->check(CLI::Validator(
+                [](std::string& a) {
+                    unsigned char buf[sizeof(struct in6_addr)];
+                    if (inet_pton(AF_INET, a.c_str(), buf) == 1 || inet_pton(AF_INET6, a.c_str(), buf) == 1) return std::string();
+                    return "'" + a + "' is not a numeric IPv4 or IPv6 address (e.g. 127.0.0.1)";
+                },
+                "ADDR"));
+    app.add_flag("--no-http", no_http, "no live view web page")->excludes(port_opt)->excludes(bind_opt);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -35,6 +59,29 @@ int main(int argc, char** argv) {
         options.broker.log = &std::cerr;
         options.log = &std::cerr;
         ragmop::coordinator::Coordinator coordinator(domain, options);
+        // After the coordinator (it reads its store), so destroyed before it.
+        std::unique_ptr<ragmop::coordinator::LiveView> live_view;
+        const std::filesystem::path url_file = std::filesystem::path(results) / "live-view.url";
+        if (!no_http) {
+            std::error_code ec;
+            std::filesystem::remove(url_file, ec);  // a stale URL from an earlier run
+            try {
+                live_view = std::make_unique<ragmop::coordinator::LiveView>(
+                    domain, coordinator.store(), ragmop::coordinator::LiveViewOptions{http_bind, http_port, &std::cerr});
+                std::filesystem::create_directories(results);
+                {
+                    std::ofstream f(url_file.string() + ".tmp", std::ios::trunc);
+                    f << live_view->url() << "\n";
+                }
+                std::filesystem::rename(url_file.string() + ".tmp", url_file);  // readers never see half a URL
+                std::cerr << "ragmop-coordinator: live view at " << live_view->url() << std::endl;
+            } catch (const ragmop::coordinator::LiveViewError& e) {
+                std::cerr << "ragmop-coordinator: warning: live view not started: " << e.what()
+                          << "; choose another port with --http-port N (0: any free port) or turn it off with "
+                             "--no-http. Serving DDS without it."
+                          << std::endl;
+            }
+        }
         static std::atomic<ragmop::coordinator::Coordinator*> running{nullptr};
         running = &coordinator;
         signals.start([](int) {
@@ -44,6 +91,11 @@ int main(int argc, char** argv) {
                   << ", configuration " << ragmop::transport::describe_config({config}) << std::endl;
         coordinator.run();
         running = nullptr;
+        if (live_view) {
+            live_view.reset();
+            std::error_code ec;
+            std::filesystem::remove(url_file, ec);  // nothing serves it any more
+        }
         std::cerr << "ragmop-coordinator: stopped" << std::endl;
     } catch (const std::exception& e) {
         std::cerr << "ragmop-coordinator: " << e.what() << std::endl;

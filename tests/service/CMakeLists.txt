@@ -3,7 +3,8 @@
 # apart. Shell scripts: one CTest each, with a TIMEOUT.
 file(GLOB RAGMOP_SERVICE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(ragmop_service_tests ${RAGMOP_SERVICE_TEST_SOURCES})
-target_link_libraries(ragmop_service_tests PRIVATE ragmop_coordinator_lib ragmop_worker_lib GTest::gtest GTest::gtest_main)
+target_link_libraries(ragmop_service_tests PRIVATE ragmop_coordinator_lib ragmop_worker_lib GTest::gtest GTest::gtest_main
+  PkgConfig::CPPHTTPLIB)  # test_live_view.cpp: httplib::Client
 target_compile_definitions(ragmop_service_tests PRIVATE
   RAGMOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RAGMOP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(ragmop_service_tests ragmop-worker ragmop-coordinator)

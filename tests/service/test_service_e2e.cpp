@@ -68,7 +68,9 @@ struct Services {
 
     void start_coordinator(std::vector<std::string> extra = {}, const std::string& log = "coordinator.log") {
         std::vector<std::string> argv = prefix;
-        argv.insert(argv.end(), {bin("ragmop-coordinator"), "--results", (dir / "results").string()});
+        // --http-port 0: the live view on a free port, so coordinators of tests run in
+        // parallel (ctest -j) never collide on the default 8470.
+        argv.insert(argv.end(), {bin("ragmop-coordinator"), "--results", (dir / "results").string(), "--http-port", "0"});
         argv.insert(argv.end(), extra.begin(), extra.end());
         coordinator = std::make_unique<Process>(argv, (dir / log).string());
     }

@@ -202,6 +202,8 @@ void Coordinator::run() {
         if (t.joinable()) t.join();
 }
 
+Store& Coordinator::store() { return impl_->store; }
+
 void Coordinator::stop() {
     impl_->stopping = true;
     impl_->broker.stop();

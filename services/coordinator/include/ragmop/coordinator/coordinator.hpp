@@ -23,6 +23,8 @@ struct CoordinatorOptions {
     std::ostream* log = nullptr;
 };
 
+class Store;
+
 class Coordinator {
 public:
     Coordinator(transport::Domain& domain, CoordinatorOptions options);
@@ -32,6 +34,7 @@ public:
 
     void run();   // serves until stop()
     void stop();  // any thread; unfinished cases stay "running" in the store
+    Store& store();  // the case store, for readers beside the coordinator (live_view.hpp)
 
 private:
     struct Impl;

@@ -1,0 +1,67 @@
+// The coordinator's live web page (issue 7): a small HTTP server, bound to 127.0.0.1 by
+// default, listing the cases and showing each case's convergence plot as iterations
+// arrive on the progress topic.
+//
+// LiveView keeps its own picture of the cases in memory: seeded from the store at start
+// (Store::cases, Store::iterations: finished cases keep their history across restarts),
+// then fed by its own Progress and CaseStatus readers on one thread. The HTTP server
+// (cpp-httplib) runs on other threads and only copies that picture under a short lock,
+// so a slow or stuck HTTP client never holds up the DDS side.
+//
+// Routes:
+//   GET /                             the page: case table, the selected case's plot
+//                                     (?case=ID; default the latest case); a few lines
+//                                     of script re-fetch /api/cases every 1.5 s and
+//                                     reload the plot when the case has new iterations
+//   GET /api/cases                    JSON list, one object per case
+//   GET /api/cases/ID                 the same object plus "history" (every progress record)
+//   GET /cases/ID/convergence.svg     payoff and worst |ψ−target|/END (log) per iteration,
+//                                     drawn by gnuplot (report/convergence_plot.hpp),
+//                                     cached per (case, number of records)
+// An unknown id is a 404 with a message; ids are only looked up in the in-memory map,
+// never used as paths.
+//
+// A progress record repeats one already held when its trajectory count is not above
+// the last one's (the count grows with every record of a run): that drops the store's
+// records replayed by a resumed case and the transient-local re-delivery of the last
+// lines.
+#pragma once
+
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "ragmop/coordinator/store.hpp"
+#include "ragmop/transport/domain.hpp"
+
+namespace ragmop::coordinator {
+
+struct LiveViewOptions {
+    std::string bind = "127.0.0.1";  // network rule: loopback unless asked otherwise
+    int port = 8470;                 // 0: the OS picks a free port (see LiveView::port)
+    std::ostream* log = nullptr;
+};
+
+struct LiveViewError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+class LiveView {
+public:
+    // Seeds from the store, subscribes, binds and starts serving. Throws LiveViewError
+    // when bind:port cannot be bound (in use, not a local address).
+    LiveView(transport::Domain& domain, Store& store, LiveViewOptions options);
+    ~LiveView();  // stops the server and the reader thread
+    LiveView(const LiveView&) = delete;
+    LiveView& operator=(const LiveView&) = delete;
+
+    int port() const;         // the bound port (the OS's choice for port 0)
+    std::string url() const;  // "http://127.0.0.1:PORT/"
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ragmop::coordinator

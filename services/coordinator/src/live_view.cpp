@@ -1,0 +1,428 @@
+#include "ragmop/coordinator/live_view.hpp"
+
+#include <httplib.h>
+#include <sys/socket.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "ragmop/report/convergence_plot.hpp"
+#include "ragmop/report/html_report.hpp"
+#include "ragmop/report/plot.hpp"
+#include "ragmop/transport/topics.hpp"
+
+namespace ragmop::coordinator {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+namespace tp = transport;
+
+namespace {
+
+struct CaseView {
+    std::string id, name, state, message;
+    long order = 0;  // listing order: the store's, then first seen
+    int status_iteration = 0;
+    double status_payoff = NAN;
+    std::vector<IterationRecord> history;
+};
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json case_json(const CaseView& c) {
+    json j = {{"id", c.id},          {"name", c.name},          {"state", c.state},
+              {"message", c.message}, {"records", c.history.size()}};
+    if (c.history.empty()) {
+        j["iteration"] = c.status_iteration;
+        j["payoff"] = number(c.status_payoff);
+        j["worst_error_in_end"] = nullptr;
+        j["step_kind"] = nullptr;
+        j["trajectories"] = 0;
+    } else {
+        const IterationRecord& last = c.history.back();
+        j["iteration"] = last.iteration;
+        j["payoff"] = number(last.payoff);
+        j["worst_error_in_end"] = number(last.worst_error_in_end);
+        j["step_kind"] = last.step_kind;
+        j["trajectories"] = last.trajectories;
+    }
+    return j;
+}
+
+json history_json(const CaseView& c) {
+    json j = case_json(c);
+    json h = json::array();
+    for (const auto& r : c.history)
+        h.push_back({{"sequence", r.sequence},
+                     {"iteration", r.iteration},
+                     {"step_kind", r.step_kind},
+                     {"payoff", number(r.payoff)},
+                     {"worst_error_in_end", number(r.worst_error_in_end)},
+                     {"max_pcon", number(r.max_pcon)},
+                     {"qy", number(r.qy)},
+                     {"e2", number(r.e2)},
+                     {"trajectories", r.trajectories}});
+    j["history"] = std::move(h);
+    return j;
+}
+
+// JSON text safe inside a <script> element.
+std::string script_json(const json& j) {
+    std::string s = j.dump();
+    std::string out;
+    for (char c : s) out += c == '<' ? std::string("\\u003c") : std::string(1, c);
+    return out;
+}
+
+std::string format_cell(const json& v) {
+    if (v.is_null()) return "&ndash;";
+    if (v.is_number_float()) return report::html_escape(fmt::format("{:.8g}", v.get<double>()));
+    if (v.is_string()) return report::html_escape(v.get<std::string>());
+    return report::html_escape(v.dump());
+}
+
+constexpr const char* page_css = R"(
+table#cases td,table#cases th{white-space:nowrap}tr.sel td{background:#eef4ff}
+img#plot{max-width:100%;border:1px solid #eee;background:#fff}#updated{color:#666;font-size:.85em})";
+
+// The refresh: re-fetch the list, rebuild the table body with textContent only (no
+// HTML from the server is parsed), reload the plot when the selected case has new
+// records. A failed fetch (coordinator stopped) leaves the last view in place.
+constexpr const char* page_script = R"(
+const columns = ["id", "name", "state", "iteration", "payoff", "worst_error_in_end", "step_kind", "trajectories", "message"];
+function text(v) {
+  if (v === null || v === undefined) return "\u2013";
+  if (typeof v === "number" && !Number.isInteger(v)) return v.toPrecision(8);
+  return String(v);
+}
+async function refresh() {
+  let cases;
+  try {
+    const r = await fetch("/api/cases", {cache: "no-store"});
+    if (!r.ok) return;
+    cases = await r.json();
+  } catch (e) {
+    document.getElementById("updated").textContent = "coordinator not answering; showing the last state";
+    return;
+  }
+  if (selected === "" && cases.length > 0) { location.reload(); return; }
+  const rows = cases.map(c => {
+    const tr = document.createElement("tr");
+    if (c.id === selected) tr.className = "sel";
+    for (const k of columns) {
+      const td = document.createElement("td");
+      if (k === "id") {
+        const a = document.createElement("a");
+        a.href = "/?case=" + encodeURIComponent(c.id);
+        a.textContent = c.id;
+        td.appendChild(a);
+      } else {
+        td.textContent = text(c[k]);
+      }
+      tr.appendChild(td);
+    }
+    return tr;
+  });
+  document.querySelector("#cases tbody").replaceChildren(...rows);
+  const c = cases.find(x => x.id === selected);
+  if (c && c.records > 0 && c.records !== shown) {
+    shown = c.records;
+    const img = document.getElementById("plot");
+    img.src = "/cases/" + encodeURIComponent(selected) + "/convergence.svg?n=" + shown;
+    img.hidden = false;
+  }
+  document.getElementById("updated").textContent = "updated " + new Date().toLocaleTimeString();
+}
+setInterval(refresh, 1500);
+)";
+
+}  // namespace
+
+struct LiveView::Impl {
+    LiveViewOptions options;
+    tp::Reader<tp::Progress> progress;
+    tp::Reader<tp::CaseStatus> statuses;
+    tp::Waiter waiter;
+    std::atomic<bool> stopping{false};
+
+    std::mutex mutex;  // guards cases and next_order
+    std::map<std::string, CaseView> cases;
+    long next_order = 0;
+
+    std::mutex svg_mutex;  // guards svg_cache
+    std::map<std::string, std::pair<std::size_t, std::string>> svg_cache;  // id -> (records, svg)
+
+    httplib::Server server;
+    int port = 0;
+    std::thread dds_thread, http_thread;
+
+    Impl(tp::Domain& d, LiveViewOptions o) : options(std::move(o)), progress(d), statuses(d), waiter(d) {
+        waiter.attach(progress.condition());
+        waiter.attach(statuses.condition());
+    }
+
+    void log(const std::string& line) {
+        if (options.log) *options.log << "live view: " << line << std::endl;
+    }
+
+    CaseView& entry(const std::string& id) {  // mutex held
+        auto [it, added] = cases.try_emplace(id);
+        if (added) {
+            it->second.id = id;
+            it->second.state = "running";
+            it->second.order = next_order++;
+        }
+        return it->second;
+    }
+
+    void seed(Store& store) {
+        for (const CaseRecord& c : store.cases()) {
+            std::vector<IterationRecord> history = store.iterations(c.case_id);
+            std::lock_guard<std::mutex> lock(mutex);
+            CaseView& v = entry(c.case_id);
+            v.name = c.name;
+            v.state = c.state;
+            v.message = c.message;
+            v.status_iteration = c.iteration;
+            v.status_payoff = c.payoff;
+            v.history = std::move(history);
+        }
+    }
+
+    void on_progress(const tp::Progress& p) {
+        std::lock_guard<std::mutex> lock(mutex);
+        CaseView& c = entry(p.case_id);
+        if (!c.history.empty() && p.trajectories <= c.history.back().trajectories) return;
+        c.history.push_back({static_cast<int>(c.history.size()), p.iteration, p.step_kind, p.payoff,
+                             p.worst_error_in_end, p.max_pcon, p.qy, p.e2, static_cast<long>(p.trajectories)});
+    }
+
+    void on_status(const tp::CaseStatus& s) {
+        std::lock_guard<std::mutex> lock(mutex);
+        CaseView& c = entry(s.case_id);
+        if (!s.name.empty()) c.name = s.name;
+        c.state = s.state;
+        c.message = s.message;
+        c.status_iteration = s.iteration;
+        c.status_payoff = s.payoff;
+    }
+
+    void dds_loop() {
+        while (!stopping) {
+            waiter.wait(500ms);
+            try {
+                for (auto& s : progress.take())
+                    if (s.valid) on_progress(s.data);
+                for (auto& s : statuses.take())
+                    if (s.valid) on_status(s.data);
+            } catch (const std::exception& e) {
+                log(std::string("reading the topics: ") + e.what());
+            }
+        }
+    }
+
+    std::optional<CaseView> snapshot(const std::string& id) {
+        std::lock_guard<std::mutex> lock(mutex);
+        const auto it = cases.find(id);
+        if (it == cases.end()) return std::nullopt;
+        return it->second;
+    }
+
+    json list_json() {
+        std::lock_guard<std::mutex> lock(mutex);
+        std::vector<const CaseView*> ordered;
+        for (const auto& [id, c] : cases) ordered.push_back(&c);
+        std::sort(ordered.begin(), ordered.end(), [](const CaseView* a, const CaseView* b) { return a->order < b->order; });
+        json list = json::array();
+        for (const CaseView* c : ordered) list.push_back(case_json(*c));
+        return list;
+    }
+
+    static void not_found(httplib::Response& res, const std::string& id, bool as_json) {
+        const std::string message = "unknown case id '" + id + "' (GET /api/cases lists the cases)";
+        res.status = 404;
+        if (as_json) res.set_content(json{{"error", message}}.dump() + "\n", "application/json");
+        else res.set_content(message + "\n", "text/plain; charset=utf-8");
+    }
+
+    std::string render_svg(const CaseView& c) {
+        {
+            std::lock_guard<std::mutex> lock(svg_mutex);
+            const auto it = svg_cache.find(c.id);
+            if (it != svg_cache.end() && it->second.first == c.history.size()) return it->second.second;
+        }
+        std::vector<report::ConvergencePoint> points;
+        for (const auto& r : c.history)
+            points.push_back({static_cast<double>(r.iteration), r.step_kind, r.payoff, r.worst_error_in_end});
+        const std::string title =
+            "Convergence of " + c.id + (c.name.empty() ? "" : " (" + c.name + ")") + ": " + c.state;
+        std::string svg = report::render_plot(report::convergence_overview_plot(points, title), report::PlotFormat::Svg);
+        std::lock_guard<std::mutex> lock(svg_mutex);
+        svg_cache[c.id] = {c.history.size(), svg};
+        return svg;
+    }
+
+    std::string page(const std::string& requested) {
+        const json list = list_json();
+        std::string selected;
+        for (const auto& c : list)
+            if (c["id"] == requested) selected = requested;
+        if (selected.empty() && !list.empty()) {
+            selected = list.back()["id"].get<std::string>();
+            for (const auto& c : list)
+                if (c["state"] == "running") selected = c["id"].get<std::string>();
+        }
+        std::size_t records = 0;
+        fmt::memory_buffer buf;
+        auto it = std::back_inserter(buf);
+        fmt::format_to(it,
+                       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+                       "<title>RAGMOP coordinator: live view</title>\n<style>{}{}</style></head>\n<body>\n"
+                       "<h1>RAGMOP coordinator: live view</h1>\n<h2>Cases</h2>\n"
+                       "<table id=\"cases\" class=\"num\"><thead><tr><th>case</th><th>name</th><th>state</th>"
+                       "<th>iteration</th><th>payoff</th><th>worst error / END</th><th>step</th>"
+                       "<th>trajectories</th><th>message</th></tr></thead><tbody>\n",
+                       report::report_css(), page_css);
+        for (const auto& c : list) {
+            const std::string id = c["id"].get<std::string>();
+            if (id == selected) records = c["records"].get<std::size_t>();
+            fmt::format_to(it, "<tr{}><td><a href=\"/?case={}\">{}</a></td>", id == selected ? " class=\"sel\"" : "",
+                           report::html_escape(httplib::detail::encode_query_param(id)), report::html_escape(id));
+            for (const char* k : {"name", "state", "iteration", "payoff", "worst_error_in_end", "step_kind",
+                                  "trajectories", "message"})
+                fmt::format_to(it, "<td>{}</td>", format_cell(c[k]));
+            fmt::format_to(it, "</tr>\n");
+        }
+        fmt::format_to(it, "</tbody></table>\n");
+        if (list.empty()) fmt::format_to(it, "<p>No cases yet: submit one with <code>ragmop submit CASE.json</code>.</p>\n");
+        if (!selected.empty()) {
+            fmt::format_to(it,
+                           "<h2>Convergence history: {}</h2>\n<p>Payoff (solid line, filled markers) and worst "
+                           "constraint error / END (dashed line, open markers, log scale) per iteration; the marker "
+                           "shape shows the step: restoration or optimization (QY search).</p>\n<img id=\"plot\" width=\"900\" alt=\"convergence plot of {}\""
+                           " src=\"/cases/{}/convergence.svg?n={}\"{}>\n",
+                           report::html_escape(selected), report::html_escape(selected),
+                           report::html_escape(httplib::detail::encode_query_param(selected)), records,
+                           records == 0 ? " hidden" : "");
+        }
+        fmt::format_to(it, "<p id=\"updated\"></p>\n<script>\nconst selected = {};\nlet shown = {};\n{}</script>\n"
+                           "</body></html>\n",
+                       script_json(selected), records, page_script);
+        return fmt::to_string(buf);
+    }
+
+    void routes() {
+        server.Get("/", [this](const httplib::Request& req, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-store");
+            res.set_content(page(req.has_param("case") ? req.get_param_value("case") : ""), "text/html; charset=utf-8");
+        });
+        server.Get("/api/cases", [this](const httplib::Request&, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-store");
+            res.set_content(list_json().dump() + "\n", "application/json");
+        });
+        server.Get(R"(/api/cases/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+            const std::string id = req.matches[1];
+            const auto c = snapshot(id);
+            if (!c) return not_found(res, id, true);
+            res.set_header("Cache-Control", "no-store");
+            res.set_content(history_json(*c).dump() + "\n", "application/json");
+        });
+        server.Get(R"(/cases/([^/]+)/convergence\.svg)", [this](const httplib::Request& req, httplib::Response& res) {
+            const std::string id = req.matches[1];
+            const auto c = snapshot(id);
+            if (!c) return not_found(res, id, false);
+            if (c->history.empty()) {
+                res.status = 404;
+                res.set_content("case '" + id + "' has no iterations yet\n", "text/plain; charset=utf-8");
+                return;
+            }
+            try {
+                res.set_content(render_svg(*c), "image/svg+xml");
+            } catch (const report::PlotError& e) {
+                res.status = 500;
+                res.set_content(std::string("convergence plot not drawn: ") + e.what() + "\n",
+                                "text/plain; charset=utf-8");
+            }
+        });
+        server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req,
+                                                                         httplib::Response& res) {
+            if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+            res.set_content(fmt::format("{} {}: not found; this server has /, /api/cases, /api/cases/ID and "
+                                        "/cases/ID/convergence.svg\n",
+                                        res.status, req.path),
+                            "text/plain; charset=utf-8");
+            return httplib::Server::HandlerResponse::Handled;
+        }));
+        server.set_exception_handler([this](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+            std::string what = "unknown error";
+            try {
+                std::rethrow_exception(ep);
+            } catch (const std::exception& e) {
+                what = e.what();
+            } catch (...) {
+            }
+            log(req.path + ": " + what);
+            res.status = 500;
+            res.set_content("internal error: " + what + "\n", "text/plain; charset=utf-8");
+        });
+    }
+};
+
+LiveView::LiveView(tp::Domain& domain, Store& store, LiveViewOptions options)
+    : impl_(std::make_unique<Impl>(domain, std::move(options))) {
+    Impl& m = *impl_;
+    if (m.options.port < 0 || m.options.port > 65535)
+        throw LiveViewError("port " + std::to_string(m.options.port) + " is outside 0..65535");
+    m.seed(store);
+    m.routes();
+    // Two coordinators must not share a port silently: SO_REUSEADDR only (cpp-httplib's
+    // default adds SO_REUSEPORT, which would let a second server bind the same port).
+    m.server.set_socket_options([](socket_t sock) {
+        int yes = 1;
+        setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
+    m.server.new_task_queue = [] { return new httplib::ThreadPool(4); };
+    m.server.set_keep_alive_timeout(2);
+    m.server.set_read_timeout(5, 0);
+    m.server.set_write_timeout(5, 0);
+    if (m.options.port == 0) {
+        m.port = m.server.bind_to_any_port(m.options.bind);
+        if (m.port <= 0) m.port = 0;
+    } else if (m.server.bind_to_port(m.options.bind, m.options.port)) {
+        m.port = m.options.port;
+    }
+    if (m.port == 0)
+        throw LiveViewError("cannot listen on " + m.options.bind + ":" + std::to_string(m.options.port) +
+                            " (port in use, or not an address of this host)");
+    m.dds_thread = std::thread([&m] { m.dds_loop(); });
+    m.http_thread = std::thread([&m] { m.server.listen_after_bind(); });
+}
+
+LiveView::~LiveView() {
+    Impl& m = *impl_;
+    m.stopping = true;
+    m.waiter.trigger();
+    m.server.stop();
+    if (m.http_thread.joinable()) m.http_thread.join();
+    if (m.dds_thread.joinable()) m.dds_thread.join();
+}
+
+int LiveView::port() const { return impl_->port; }
+
+std::string LiveView::url() const {
+    const std::string& host = impl_->options.bind;
+    const bool v6 = host.find(':') != std::string::npos;
+    return "http://" + (v6 ? "[" + host + "]" : host) + ":" + std::to_string(impl_->port) + "/";
+}
+
+}  // namespace ragmop::coordinator
