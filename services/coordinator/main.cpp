@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
             std::filesystem::remove(url_file, ec);  // a stale URL from an earlier run
             try {
                 live_view = std::make_unique<ragmop::coordinator::LiveView>(
-                    domain, coordinator.store(), ragmop::coordinator::LiveViewOptions{http_bind, http_port, &std::cerr});
+                    domain, coordinator.store(), ragmop::coordinator::LiveViewOptions{http_bind, http_port, &std::cerr, results});
                 std::filesystem::create_directories(results);
                 {
                     std::ofstream f(url_file.string() + ".tmp", std::ios::trunc);

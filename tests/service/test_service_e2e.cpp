@@ -14,6 +14,8 @@
 #include <regex>
 #include <sstream>
 
+#include <httplib.h>
+
 #include "process.hpp"
 
 using namespace std::chrono_literals;
@@ -356,6 +358,32 @@ TEST(Service, StudyThroughTheCoordinatorGivesTheEmbeddedTableAndIsKept) {
     // The coordinator's own copy of the outputs, as `ragmop study --out` writes them.
     expect_same_study(s.dir / "results" / id, want, "coordinator results folder");
     EXPECT_TRUE(fs::exists(s.dir / "results" / id / "study.csv"));
+
+    // The live view lists the study and serves its report (issue 7).
+    {
+        std::ifstream url_file(s.dir / "results" / "live-view.url");
+        std::string url;
+        std::getline(url_file, url);
+        std::smatch m;
+        ASSERT_TRUE(std::regex_search(url, m, std::regex(R"(^http://127\.0\.0\.1:([0-9]+)/$)"))) << url;
+        httplib::Client web("127.0.0.1", std::stoi(m[1]));
+        web.set_read_timeout(20, 0);
+        auto studies = web.Get("/api/studies");
+        ASSERT_TRUE(studies);
+        const auto list = nlohmann::json::parse(studies->body);
+        ASSERT_EQ(list.size(), 1u) << studies->body;
+        EXPECT_EQ(list[0].at("id"), id);
+        EXPECT_EQ(list[0].at("state"), "finished");
+        EXPECT_EQ(list[0].at("converged"), 6);
+        auto report = web.Get("/studies/" + id + "/report.html");
+        ASSERT_TRUE(report);
+        EXPECT_EQ(report->status, 200);
+        EXPECT_NE(report->body.find("weight-azimuth-06"), std::string::npos);
+        EXPECT_EQ(web.Get("/studies/no-such-study/report.html")->status, 404);
+        auto page = web.Get("/");
+        ASSERT_TRUE(page);
+        EXPECT_NE(page->body.find("/studies/" + id + "/report.html"), std::string::npos);
+    }
 
     std::string listing;
     EXPECT_EQ(s.ragmop({"studies"}, "studies", &listing), 0);

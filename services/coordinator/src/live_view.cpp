@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <fstream>
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -37,6 +39,18 @@ struct CaseView {
     double status_payoff = NAN;
     std::vector<IterationRecord> history;
 };
+
+struct StudyView {
+    std::string id, name, state, message;
+    long order = 0;
+    int cases = 0, finished = 0, converged = 0;
+};
+
+json study_json(const StudyView& s) {
+    return {{"id", s.id},           {"name", s.name},         {"state", s.state},         {"cases", s.cases},
+            {"finished", s.finished}, {"converged", s.converged}, {"message", s.message},
+            {"report", s.state == "finished" ? json("/studies/" + s.id + "/report.html") : json(nullptr)}};
+}
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -153,11 +167,13 @@ struct LiveView::Impl {
     LiveViewOptions options;
     tp::Reader<tp::Progress> progress;
     tp::Reader<tp::CaseStatus> statuses;
+    tp::Reader<tp::StudyStatus> study_statuses;
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
 
     std::mutex mutex;  // guards cases and next_order
     std::map<std::string, CaseView> cases;
+    std::map<std::string, StudyView> studies;
     long next_order = 0;
 
     std::mutex svg_mutex;  // guards svg_cache
@@ -167,9 +183,11 @@ struct LiveView::Impl {
     int port = 0;
     std::thread dds_thread, http_thread;
 
-    Impl(tp::Domain& d, LiveViewOptions o) : options(std::move(o)), progress(d), statuses(d), waiter(d) {
+    Impl(tp::Domain& d, LiveViewOptions o)
+        : options(std::move(o)), progress(d), statuses(d), study_statuses(d), waiter(d) {
         waiter.attach(progress.condition());
         waiter.attach(statuses.condition());
+        waiter.attach(study_statuses.condition());
     }
 
     void log(const std::string& line) {
@@ -186,7 +204,44 @@ struct LiveView::Impl {
         return it->second;
     }
 
+    StudyView& study_entry(const std::string& id) {  // mutex held
+        auto [it, added] = studies.try_emplace(id);
+        if (added) {
+            it->second.id = id;
+            it->second.order = next_order++;
+        }
+        return it->second;
+    }
+
+    void on_study_status(const tp::StudyStatus& s) {
+        std::lock_guard<std::mutex> lock(mutex);
+        StudyView& v = study_entry(s.study_id);
+        if (!s.name.empty()) v.name = s.name;
+        v.state = s.state;
+        v.message = s.message;
+        v.cases = s.cases;
+        v.finished = s.finished;
+        v.converged = s.converged;
+    }
+
+    json studies_json() {
+        std::lock_guard<std::mutex> lock(mutex);
+        std::vector<const StudyView*> ordered;
+        for (const auto& [id, st] : studies) ordered.push_back(&st);
+        std::sort(ordered.begin(), ordered.end(), [](const StudyView* a, const StudyView* b) { return a->order < b->order; });
+        json list = json::array();
+        for (const StudyView* st : ordered) list.push_back(study_json(*st));
+        return list;
+    }
+
     void seed(Store& store) {
+        for (const StudyRecord& st : store.studies()) {
+            std::lock_guard<std::mutex> lock(mutex);
+            StudyView& v = study_entry(st.study_id);
+            v.name = st.name;
+            v.state = st.state;
+            v.message = st.message;
+        }
         for (const CaseRecord& c : store.cases()) {
             std::vector<IterationRecord> history = store.iterations(c.case_id);
             std::lock_guard<std::mutex> lock(mutex);
@@ -228,6 +283,8 @@ struct LiveView::Impl {
                     if (s.valid) on_progress(s.data);
                 for (auto& s : statuses.take())
                     if (s.valid) on_status(s.data);
+                for (auto& s : study_statuses.take())
+                    if (s.valid) on_study_status(s.data);
             } catch (const std::exception& e) {
                 log(std::string("reading the topics: ") + e.what());
             }
@@ -307,6 +364,25 @@ struct LiveView::Impl {
             fmt::format_to(it, "</tr>\n");
         }
         fmt::format_to(it, "</tbody></table>\n");
+        const json study_list = studies_json();
+        if (!study_list.empty()) {
+            fmt::format_to(it, "<h2>Studies</h2>\n<table id=\"studies\" class=\"num\"><thead><tr><th>study</th>"
+                               "<th>name</th><th>state</th><th>cases</th><th>ended</th><th>converged</th>"
+                               "<th>report</th><th>message</th></tr></thead><tbody>\n");
+            for (const auto& st : study_list) {
+                const std::string sid = st["id"].get<std::string>();
+                fmt::format_to(it, "<tr><td>{}</td>", report::html_escape(sid));
+                for (const char* k : {"name", "state", "cases", "finished", "converged"})
+                    fmt::format_to(it, "<td>{}</td>", format_cell(st[k]));
+                if (st["report"].is_string())
+                    fmt::format_to(it, "<td><a href=\"/studies/{}/report.html\">report.html</a></td>",
+                                   report::html_escape(httplib::detail::encode_query_param(sid)));
+                else
+                    fmt::format_to(it, "<td>{}</td>", format_cell(nullptr));
+                fmt::format_to(it, "<td>{}</td></tr>\n", format_cell(st["message"]));
+            }
+            fmt::format_to(it, "</tbody></table>\n");
+        }
         if (list.empty()) fmt::format_to(it, "<p>No cases yet: submit one with <code>ragmop submit CASE.json</code>.</p>\n");
         if (!selected.empty()) {
             fmt::format_to(it,
@@ -328,6 +404,33 @@ struct LiveView::Impl {
         server.Get("/", [this](const httplib::Request& req, httplib::Response& res) {
             res.set_header("Cache-Control", "no-store");
             res.set_content(page(req.has_param("case") ? req.get_param_value("case") : ""), "text/html; charset=utf-8");
+        });
+        server.Get("/api/studies", [this](const httplib::Request&, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-store");
+            res.set_content(studies_json().dump() + "\n", "application/json");
+        });
+        server.Get(R"(/studies/([^/]+)/report\.html)", [this](const httplib::Request& req, httplib::Response& res) {
+            const std::string id = req.matches[1];
+            bool finished = false;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                const auto it = studies.find(id);  // only known ids reach the file system
+                finished = it != studies.end() && it->second.state == "finished";
+            }
+            std::string html;
+            if (finished && !options.results_dir.empty()) {
+                std::ifstream f(options.results_dir / id / "report.html", std::ios::binary);
+                std::stringstream ss;
+                ss << f.rdbuf();
+                html = ss.str();
+            }
+            if (html.empty()) {
+                res.status = 404;
+                res.set_content("no report for study '" + id + "' (unknown, not finished, or its folder was removed; "
+                                "GET /api/studies lists the studies)\n", "text/plain; charset=utf-8");
+                return;
+            }
+            res.set_content(html, "text/html; charset=utf-8");
         });
         server.Get("/api/cases", [this](const httplib::Request&, httplib::Response& res) {
             res.set_header("Cache-Control", "no-store");

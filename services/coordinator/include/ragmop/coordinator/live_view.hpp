@@ -18,6 +18,8 @@
 //   GET /cases/ID/convergence.svg     payoff and worst |ψ−target|/END (log) per iteration,
 //                                     drawn by gnuplot (report/convergence_plot.hpp),
 //                                     cached per (case, number of records)
+//   GET /api/studies                  JSON list of the trade studies (StudyStatus topic)
+//   GET /studies/ID/report.html       a finished study's report (RESULTS/ID/report.html)
 // An unknown id is a 404 with a message; ids are only looked up in the in-memory map,
 // never used as paths.
 //
@@ -27,6 +29,7 @@
 // lines.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -41,6 +44,7 @@ struct LiveViewOptions {
     std::string bind = "127.0.0.1";  // network rule: loopback unless asked otherwise
     int port = 8470;                 // 0: the OS picks a free port (see LiveView::port)
     std::ostream* log = nullptr;
+    std::filesystem::path results_dir;  // where study reports are (empty: not served)
 };
 
 struct LiveViewError : std::runtime_error {
