@@ -2,10 +2,12 @@
 // RAGMOP_DDS_DOMAIN is set):
 //  - BM_JobRoundTrip: one trivial job through the broker to one worker process and back.
 //  - BM_JobThroughput/W: batches of 512 trivial jobs over W worker processes x 2 slots.
-//  - BM_OptimisationEmbedded/N vs BM_OptimisationDds/N: wall time of the two-stage demo
-//    optimisation by `ragmop run --workers N` vs `ragmop submit --wait` to a running
-//    coordinator with N one-slot worker processes (process start-up of the client
-//    included in both).
+//  - BM_OptimisationEmbedded/N/C vs BM_OptimisationDds/N/C: wall time of an optimisation
+//    by `ragmop run --workers N` vs `ragmop submit --wait` to a running coordinator with
+//    N one-slot worker processes (process start-up of the client included in both);
+//    C = 0 the two-stage demo (~85 iterations of cheap RK4 trajectories: the overhead
+//    per batch dominates), C = 1 the manual's §9.5 shuttle sample (5 iterations, 64
+//    trajectories of ~6 ms).
 // Run: build/bin/ragmop_bench --benchmark_filter='BM_Job|BM_Optimisation'
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
@@ -104,32 +106,41 @@ void BM_JobThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_JobThroughput)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const std::string kCase = std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json";
+const std::string kCases[] = {std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json",
+                              std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/shuttle-1972-sample.json"};
 
 void BM_OptimisationEmbedded(benchmark::State& state) {
     const auto out = std::filesystem::temp_directory_path() / "ragmop-bench-embedded";
     for (auto _ : state) {
-        Child run({bin("ragmop"), "run", kCase, "--workers", std::to_string(state.range(0)), "--quiet", "--out",
+        Child run({bin("ragmop"), "run", kCases[state.range(1)], "--workers", std::to_string(state.range(0)), "--quiet", "--out",
                    out.string()});
         run.wait();
     }
 }
-BENCHMARK(BM_OptimisationEmbedded)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OptimisationEmbedded)
+    ->ArgsProduct({{1, 2, 4}, {0, 1}})
+    ->ArgNames({"N", "case"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_OptimisationDds(benchmark::State& state) {
     use_bench_domain();
     const auto dir = std::filesystem::temp_directory_path() / "ragmop-bench-dds";
     std::filesystem::remove_all(dir);
-    Child coordinator({bin("ragmop-coordinator"), "--results", (dir / "results").string()});
+    Child coordinator({bin("ragmop-coordinator"), "--results", (dir / "results").string(), "--no-http"});
     std::vector<std::unique_ptr<Child>> workers;
     for (int k = 0; k < state.range(0); ++k)
         workers.push_back(std::make_unique<Child>(std::vector<std::string>{bin("ragmop-worker"), "--slots", "1"}));
     std::this_thread::sleep_for(1500ms);  // discovery
     for (auto _ : state) {
-        Child submit({bin("ragmop"), "submit", kCase, "--wait", "--out", (dir / "out").string()});
+        Child submit({bin("ragmop"), "submit", kCases[state.range(1)], "--wait", "--out", (dir / "out").string()});
         submit.wait();
     }
 }
-BENCHMARK(BM_OptimisationDds)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OptimisationDds)
+    ->ArgsProduct({{1, 2, 4}, {0, 1}})
+    ->ArgNames({"N", "case"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

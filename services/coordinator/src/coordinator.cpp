@@ -213,22 +213,33 @@ struct Coordinator::Impl {
         study::StudyOptions so;
         so.out_dir = options.results_dir / id;
         so.log = options.log;
+        // Trajectory counts on the progress topic are the member's total over its attempts
+        // (a warm start and its retry from the base nominal), so they only grow.
+        std::map<std::string, long> flown_before, flown_last;
         so.on_case_start = [&](const study::StudyCase& c, bool warm) {
             if (stopping) return;
-            statuses.write({member_id(id, c), c.id, "running", 0, 0.0, warm ? "warm start" : "", id});
+            const std::string mid = member_id(id, c);
+            {
+                std::lock_guard<std::mutex> lock(member_mutex);
+                flown_before[mid] = flown_last[mid];
+            }
+            statuses.write({mid, c.id, "running", 0, 0.0, warm ? "warm start" : "", id});
         };
         so.on_progress = [&](const study::StudyCase& c, const ProgressLine& p) {
             if (stopping) return false;
             const std::string mid = member_id(id, c);
             int seq;
+            long trajectories;
             {
                 std::lock_guard<std::mutex> lock(member_mutex);
                 seq = sequences[mid]++;
+                trajectories = flown_before[mid] + p.trajectories;
+                flown_last[mid] = trajectories;
             }
             store.put_iteration(mid, {seq, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy,
-                                      p.e2, p.trajectories});
+                                      p.e2, trajectories});
             progress.write({mid, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
-                            p.trajectories});
+                            trajectories});
             statuses.write({mid, c.id, "running", p.iteration, p.payoff, p.step_kind, id});
             return true;
         };
