@@ -135,6 +135,15 @@ struct JobBroker::Impl {
             if (r.session != session || it == jobs.end() || it->second.job.attempt != r.attempt ||
                 it->second.worker.empty()) {
                 ++counters.ignored;
+                // Another session's results are its business; ours are late or duplicated
+                // (a hung worker that woke up, a re-dispatched job answered twice).
+                if (r.session == session) {
+                    const std::string why = it == jobs.end()          ? "job already answered or case over"
+                                            : it->second.worker.empty() ? "job queued for re-dispatch"
+                                                                        : "live attempt is " + std::to_string(it->second.job.attempt);
+                    log("stale result ignored: job " + std::to_string(r.job_id) + " attempt " +
+                        std::to_string(r.attempt) + " from worker " + r.worker_id + " (" + why + ")");
+                }
                 continue;
             }
             auto w = workers.find(it->second.worker);

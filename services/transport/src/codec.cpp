@@ -32,6 +32,7 @@ TopicQos Codec<WorkerStatus>::qos() { return {true, 1, 1, true}; }
 TopicQos Codec<Progress>::qos() { return {true, 8, 64, false}; }
 TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<CaseResult>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<AddressedJob>::qos() { return Codec<Job>::qos(); }
 
 // ---- conversions ----
 void Codec<CaseRequest>::to_c(const CaseRequest& m, C& c, Scratch&) {
@@ -157,6 +158,20 @@ void Codec<CaseResult>::to_c(const CaseResult& m, C& c, Scratch&) {
 }
 CaseResult Codec<CaseResult>::from_c(const C& c) {
     return {copy(c.case_id), c.exit_code, copy(c.status), copy(c.summary_json)};
+}
+
+void Codec<AddressedJob>::to_c(const AddressedJob& m, C& c, Scratch&) {
+    c.worker_id = borrow(m.worker_id);
+    c.session = m.job.session;
+    c.job_id = m.job.job_id;
+    c.attempt = m.job.attempt;
+    c.case_id = borrow(m.job.case_id);
+    c.content_hash = borrow(m.job.content_hash);
+    c.parameters = borrow(m.job.parameters);
+}
+AddressedJob Codec<AddressedJob>::from_c(const C& c) {
+    return {copy(c.worker_id),
+            {c.session, c.job_id, c.attempt, copy(c.case_id), copy(c.content_hash), copy(c.parameters)}};
 }
 
 }  // namespace ragmop::transport::detail

@@ -18,6 +18,9 @@ struct TopicQos {
     bool liveliness = false;  // AUTOMATIC, 3 s lease
 };
 
+// Sets reliability, durability, history and liveliness of a row (topics.cpp).
+void apply_qos(const TopicQos& row, bool writer, dds_qos_t* q);
+
 // Pointers the C sample borrows beyond the message itself (sequences of strings).
 struct Scratch {
     std::vector<char*> strings;
@@ -46,6 +49,7 @@ RAGMOP_CODEC(WorkerStatus)
 RAGMOP_CODEC(Progress)
 RAGMOP_CODEC(CaseStatus)
 RAGMOP_CODEC(CaseResult)
+RAGMOP_CODEC(AddressedJob)
 #undef RAGMOP_CODEC
 
 }  // namespace ragmop::transport::detail

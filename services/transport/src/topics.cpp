@@ -5,16 +5,13 @@
 
 namespace ragmop::transport {
 
-using detail::check;
-using detail::Codec;
-using detail::Entity;
-using detail::Qos;
+namespace detail {
 
 namespace {
-
 constexpr dds_duration_t kLivelinessLease = DDS_SECS(3);
+}  // namespace
 
-void apply(const detail::TopicQos& row, bool writer, dds_qos_t* q) {
+void apply_qos(const TopicQos& row, bool writer, dds_qos_t* q) {
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
     dds_qset_durability(q, row.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
     const int depth = writer ? row.writer_depth : row.reader_depth;
@@ -24,6 +21,15 @@ void apply(const detail::TopicQos& row, bool writer, dds_qos_t* q) {
         dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
     if (row.liveliness) dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, kLivelinessLease);
 }
+
+}  // namespace detail
+
+using detail::check;
+using detail::Codec;
+using detail::Entity;
+using detail::Qos;
+
+namespace {
 
 // Publisher or subscriber in the partition, or nothing (the participant's default).
 Entity make_scope(dds_entity_t participant, const std::string& partition, bool publisher) {
@@ -55,7 +61,7 @@ Writer<M>::Writer(Domain& domain, const std::string& partition) : impl_(std::mak
     const dds_entity_t topic = domain.impl().topic(Codec<M>::topic(), Codec<M>::descriptor());
     impl_->scope = make_scope(domain.participant(), partition, true);
     Qos q;
-    apply(Codec<M>::qos(), true, q.get());
+    detail::apply_qos(Codec<M>::qos(), true, q.get());
     const dds_entity_t parent = impl_->scope.get() > 0 ? impl_->scope.get() : domain.participant();
     impl_->writer = Entity(check(dds_create_writer(parent, topic, q.get(), nullptr),
                                  std::string("creating writer for ") + Codec<M>::topic()));
@@ -105,7 +111,7 @@ Reader<M>::Reader(Domain& domain, const std::string& partition) : impl_(std::mak
     const dds_entity_t topic = domain.impl().topic(Codec<M>::topic(), Codec<M>::descriptor());
     impl_->scope = make_scope(domain.participant(), partition, false);
     Qos q;
-    apply(Codec<M>::qos(), false, q.get());
+    detail::apply_qos(Codec<M>::qos(), false, q.get());
     const dds_entity_t parent = impl_->scope.get() > 0 ? impl_->scope.get() : domain.participant();
     impl_->reader = Entity(check(dds_create_reader(parent, topic, q.get(), nullptr),
                                  std::string("creating reader for ") + Codec<M>::topic()));
@@ -165,6 +171,7 @@ RAGMOP_INSTANTIATE(WorkerStatus)
 RAGMOP_INSTANTIATE(Progress)
 RAGMOP_INSTANTIATE(CaseStatus)
 RAGMOP_INSTANTIATE(CaseResult)
+RAGMOP_INSTANTIATE(AddressedJob)
 #undef RAGMOP_INSTANTIATE
 
 }  // namespace ragmop::transport

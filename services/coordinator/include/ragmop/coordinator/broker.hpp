@@ -12,8 +12,9 @@
 //    the 3 s lease, e.g. SIGKILL, or disposed on a clean exit) loses its jobs; a job in
 //    flight longer than the job timeout is taken back too. Either way the job is queued
 //    again at the front of its case's queue with attempt + 1. A result is accepted only
-//    for the live (session, job, attempt): duplicates and late answers are counted and
-//    dropped.
+//    for the live (session, job, attempt): duplicates and late answers are counted,
+//    logged ("stale result ignored: job J attempt A from worker W (why)"; another
+//    coordinator session's results only counted) and dropped.
 // Results are returned to each case in job order, so the optimizer's decisions never
 // depend on which worker answered or when.
 #pragma once

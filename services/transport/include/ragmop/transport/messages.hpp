@@ -86,6 +86,13 @@ struct CaseResult {
     std::string summary_json;
 };
 
+// Routing alternative (bench/bench_routing.cpp only; the service uses Job in a
+// per-worker partition): a job keyed by its addressee.
+struct AddressedJob {
+    std::string worker_id;  // key
+    Job job;
+};
+
 // FNV-1a 64 of text, as 16 lower-case hex digits (CaseDefinition::content_hash).
 std::string content_hash(const std::string& text);
 

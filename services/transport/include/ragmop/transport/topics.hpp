@@ -13,13 +13,20 @@
 // | ragmop_Progress        | TRANSIENT_LOCAL | KEEP_LAST 8 / KEEP_LAST 64| a late watcher sees the last lines |
 // | ragmop_CaseStatus      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop cases`                 |
 // | ragmop_CaseResult      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `submit --wait` after the end still gets it |
+// | ragmop_AddressedJob    | VOLATILE        | KEEP_ALL / KEEP_ALL       | bench only: key worker_id + reader topic filter (below) |
 //
 // Job addressing: a per-worker PARTITION rather than a worker key plus a reader-side
-// filter. With a filter every worker receives (and drops) every job, so network traffic
-// grows with the number of workers; with partitions DDS matches each job writer to one
-// worker's reader and sends nothing to the others. Cost: one writer per worker and a
-// discovery round-trip before the first job (the coordinator waits for the match).
-// Chosen on that reasoning; the filter variant has not been built or measured.
+// filter. Measured (bench/bench_routing.cpp; ragmop_bench --benchmark_filter=Routing,
+// three runs, 2-core VM, Cyclone 0.10.2): with a keyed topic and a topic filter
+// (transport/addressed_job.hpp) the writer matches every worker and sends each job to
+// all N; N-1 of them are deserialised and dropped by the filter in the other worker
+// processes. With partitions the job writer matches one reader and nothing reaches the
+// others. Medians with N worker processes on loopback, partition vs filter:
+//   round trip (one job + result):  N=1  89 vs 102 us   N=8  183 vs 277 us
+//   throughput (512-job batches):   N=1  48 vs  51 kjobs/s   N=8  34 vs 9.4 kjobs/s
+// Equal at one worker, the filter falls behind from two on, so partitions stay. Cost:
+// one writer per worker and a discovery round-trip before the first job (the
+// coordinator waits for the match).
 //
 // Writers of keyed topics auto-dispose their instances when deleted (a worker that
 // exits cleanly disposes its status; a killed one loses liveliness).

@@ -1,0 +1,124 @@
+// Service-test helpers shared by the end-to-end tests: paths of the built programs, a
+// scratch directory per test, the DDS domain of a test, the embedded `ragmop run`
+// reference and the bit-for-bit comparison with it, and a coordinator-plus-workers set
+// of processes (Services) that stops them on destruction.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "process.hpp"
+
+namespace ragmop::test {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+inline const std::string kCase = std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json";
+
+inline std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
+
+inline fs::path scratch(const std::string& name) {
+    auto p = fs::path(RAGMOP_BINARY_DIR) / "service-test-scratch" / name;
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+inline void use_domain(int id) { setenv("RAGMOP_DDS_DOMAIN", std::to_string(id).c_str(), 1); }
+
+inline nlohmann::json read_json(const fs::path& p) {
+    std::ifstream f(p);
+    return nlohmann::json::parse(f);
+}
+
+// The embedded reference, computed once per test binary run.
+inline const nlohmann::json& embedded_summary() {
+    static nlohmann::json summary = [] {
+        const auto dir = scratch("embedded-" + std::to_string(getpid()));
+        Process run({bin("ragmop"), "run", kCase, "--out", (dir / "out").string(), "--quiet"}, (dir / "run.log").string());
+        const int rc = run.wait();
+        if (!fs::exists(dir / "out" / "summary.json"))
+            throw std::runtime_error("the embedded reference `ragmop run` wrote no summary.json (exit code " +
+                                     std::to_string(rc) + "):\n" + run.log());
+        return read_json(dir / "out" / "summary.json");
+    }();
+    return summary;
+}
+
+inline void expect_identical(const nlohmann::json& got, const nlohmann::json& want, const std::string& what) {
+    ASSERT_TRUE(got.is_object()) << what;
+    EXPECT_EQ(got.at("status"), want.at("status")) << what;
+    EXPECT_EQ(got.at("payoff"), want.at("payoff")) << what;
+    EXPECT_EQ(got.at("parameters"), want.at("parameters")) << what;
+    EXPECT_EQ(got.at("constraints"), want.at("constraints")) << what;
+}
+
+struct Services {
+    explicit Services(fs::path d) : dir(std::move(d)) {}
+    fs::path dir;
+    std::unique_ptr<Process> coordinator;
+    std::vector<std::unique_ptr<Process>> workers;
+    std::vector<std::string> prefix;  // e.g. {"ip", "netns", "exec", "ns"}
+
+    void start_coordinator(std::vector<std::string> extra = {}, const std::string& log = "coordinator.log") {
+        std::vector<std::string> argv = prefix;
+        argv.insert(argv.end(), {bin("ragmop-coordinator"), "--results", (dir / "results").string()});
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        coordinator = std::make_unique<Process>(argv, (dir / log).string());
+    }
+    Process& start_worker(int slots, int slow_ms = 0, std::vector<std::string> pre = {},
+                          std::vector<std::string> extra = {}) {
+        const std::string id = "w" + std::to_string(workers.size() + 1);
+        std::vector<std::string> argv = pre.empty() ? prefix : pre;
+        argv.insert(argv.end(), {bin("ragmop-worker"), "--slots", std::to_string(slots), "--id", id});
+        if (slow_ms > 0) argv.insert(argv.end(), {"--test-slow-ms", std::to_string(slow_ms)});
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        workers.push_back(std::make_unique<Process>(argv, (dir / (id + ".log")).string()));
+        return *workers.back();
+    }
+    // `ragmop ARGS...`; returns the exit code; output in dir/NAME.log.
+    int ragmop(const std::vector<std::string>& args, const std::string& name, std::string* output = nullptr) {
+        std::vector<std::string> argv = prefix;
+        argv.push_back(bin("ragmop"));
+        argv.insert(argv.end(), args.begin(), args.end());
+        Process p(argv, (dir / (name + ".log")).string());
+        if (!p.wait_for(120s)) {
+            ADD_FAILURE() << "ragmop " << args.front() << " did not finish";
+            return -1;
+        }
+        if (output) *output = p.log();
+        return p.wait();
+    }
+    ~Services() {
+        for (auto& w : workers) w->kill(SIGTERM);
+        if (coordinator) coordinator->kill(SIGTERM);
+        for (auto& w : workers) w->wait_for(10s);
+        if (coordinator) coordinator->wait_for(10s);
+    }
+};
+
+inline bool wait_for_text(Process& p, const std::string& text, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (p.log().find(text) != std::string::npos) return true;
+        if (!p.running()) return p.log().find(text) != std::string::npos;
+        std::this_thread::sleep_for(10ms);
+    }
+    return false;
+}
+
+inline std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+
+}  // namespace ragmop::test
