@@ -1,4 +1,4 @@
-// DDS service benchmarks (loopback only; each run uses DDS domain 171 unless
+// DDS service benchmarks (loopback only; each run uses DDS domain 201 unless
 // RAGMOP_DDS_DOMAIN is set):
 //  - BM_JobRoundTrip: one trivial job through the broker to one worker process and back.
 //  - BM_JobThroughput/W: batches of 512 trivial jobs over W worker processes x 2 slots.
@@ -63,7 +63,7 @@ struct Child {
     }
 };
 
-void use_bench_domain() { setenv("RAGMOP_DDS_DOMAIN", "171", 0); }
+void use_bench_domain() { setenv("RAGMOP_DDS_DOMAIN", "201", 0); }
 
 struct Pool {
     std::vector<std::unique_ptr<Child>> workers;

@@ -108,12 +108,12 @@ struct Coordinator::Impl {
     void reject(const tp::CaseRequest& rq, std::vector<std::string> messages) {
         log("rejected request " + rq.request_id + " from " + rq.client_id + ": " + std::to_string(messages.size()) +
             " problem(s)");
-        replies.write({rq.client_id, rq.request_id, false, "", std::move(messages)});
+        replies.write({rq.client_id, rq.request_id, false, "", std::move(messages), "case", {}});
     }
 
     void on_request(const tp::CaseRequest& rq) {
         if (auto known = store.find_request(rq.client_id, rq.request_id)) {
-            replies.write({rq.client_id, rq.request_id, true, *known, {}});
+            replies.write({rq.client_id, rq.request_id, true, *known, {}, store.find_study(*known) ? "study" : "case", {}});
             return;
         }
         nlohmann::json doc;
@@ -142,8 +142,8 @@ struct Coordinator::Impl {
         const std::string hash = tp::content_hash(rq.case_json);
         const std::string id = store.add_case(name, hash, rq.case_json, rq.client_id, rq.request_id);
         log("accepted case " + id + " (hash " + hash + ") from " + rq.client_id);
-        replies.write({rq.client_id, rq.request_id, true, id, {}});
-        statuses.write({id, name, "queued", 0, 0.0, ""});
+        replies.write({rq.client_id, rq.request_id, true, id, {}, "case", {}});
+        statuses.write({id, name, "queued", 0, 0.0, "", ""});
         start_case(id, name, hash, rq.case_json);
     }
 
@@ -305,7 +305,7 @@ struct Coordinator::Impl {
         if (already > 0) log("resuming case " + id + ": " + std::to_string(already) + " stored results to replay");
         definitions.write({id, hash, text});
         store.set_state(id, "running");
-        statuses.write({id, name, "running", 0, 0.0, ""});
+        statuses.write({id, name, "running", 0, 0.0, "", ""});
 
         DdsEvaluator evaluator(broker, &store, id, hash);
         std::ofstream printout(out / "printout.txt");
@@ -319,7 +319,7 @@ struct Coordinator::Impl {
                                      p.qy, p.e2, p.trajectories});
             progress.write({id, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
                             p.trajectories});
-            statuses.write({id, name, "running", p.iteration, p.payoff, p.step_kind});
+            statuses.write({id, name, "running", p.iteration, p.payoff, p.step_kind, ""});
             return !stopping.load();
         };
         RunReport report;
@@ -338,7 +338,7 @@ struct Coordinator::Impl {
         definitions.dispose({id, hash, ""});
         if (!failure.empty()) {
             store.finish(id, "failed", 2, "", failure);
-            statuses.write({id, name, "failed", 0, 0.0, failure});
+            statuses.write({id, name, "failed", 0, 0.0, failure, ""});
             results.write({id, 2, "failed", nlohmann::json{{"status", "failed"}, {"message", failure}}.dump(2)});
             log("case " + id + " failed: " + failure);
             return;
@@ -356,7 +356,7 @@ struct Coordinator::Impl {
             report.summary["payoff"].value("value", nlohmann::json()).is_number())
             payoff = report.summary["payoff"]["value"].get<double>();
         const auto its = store.iterations(id);
-        statuses.write({id, name, "finished", its.empty() ? 0 : its.back().iteration, payoff, status});
+        statuses.write({id, name, "finished", its.empty() ? 0 : its.back().iteration, payoff, status, ""});
         results.write({id, report.exit_code, status, summary});
     }
 

@@ -34,6 +34,7 @@ TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<CaseResult>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<StudyStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<StudyResult>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<AddressedJob>::qos() { return Codec<Job>::qos(); }
 
 // ---- conversions ----
 void Codec<CaseRequest>::to_c(const CaseRequest& m, C& c, Scratch&) {
@@ -191,6 +192,20 @@ void Codec<StudyResult>::to_c(const StudyResult& m, C& c, Scratch&) {
 }
 StudyResult Codec<StudyResult>::from_c(const C& c) {
     return {copy(c.study_id), c.exit_code, copy(c.study_json), copy(c.study_csv)};
+}
+
+void Codec<AddressedJob>::to_c(const AddressedJob& m, C& c, Scratch&) {
+    c.worker_id = borrow(m.worker_id);
+    c.session = m.job.session;
+    c.job_id = m.job.job_id;
+    c.attempt = m.job.attempt;
+    c.case_id = borrow(m.job.case_id);
+    c.content_hash = borrow(m.job.content_hash);
+    c.parameters = borrow(m.job.parameters);
+}
+AddressedJob Codec<AddressedJob>::from_c(const C& c) {
+    return {copy(c.worker_id),
+            {c.session, c.job_id, c.attempt, copy(c.case_id), copy(c.content_hash), copy(c.parameters)}};
 }
 
 }  // namespace ragmop::transport::detail
