@@ -7,7 +7,9 @@
 //    N one-slot worker processes (process start-up of the client included in both);
 //    C = 0 the two-stage demo (~85 iterations of cheap RK4 trajectories: the overhead
 //    per batch dominates), C = 1 the manual's §9.5 shuttle sample (5 iterations, 64
-//    trajectories of ~6 ms).
+//    trajectories of ~6 ms). The wall time includes writing the outputs and report.html
+//    (gnuplot); the optimisation_ms counter is summary.json's wall_time_s, the
+//    optimisation alone, which is where the DDS overhead shows.
 // Run: build/bin/ragmop_bench --benchmark_filter='BM_Job|BM_Optimisation'
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
@@ -16,6 +18,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -109,13 +114,25 @@ BENCHMARK(BM_JobThroughput)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecon
 const std::string kCases[] = {std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json",
                               std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/shuttle-1972-sample.json"};
 
+// summary.json's counters.wall_time_s: the optimisation and the final trajectory,
+// without process start-up, discovery or writing the output files and report.
+double optimisation_seconds(const std::filesystem::path& summary) {
+    std::ifstream f(summary);
+    const auto j = nlohmann::json::parse(f, nullptr, false);
+    if (!j.is_object() || !j.contains("counters")) return NAN;
+    return j["counters"].value("wall_time_s", NAN);
+}
+
 void BM_OptimisationEmbedded(benchmark::State& state) {
     const auto out = std::filesystem::temp_directory_path() / "ragmop-bench-embedded";
+    double optimisation = 0.0;
     for (auto _ : state) {
         Child run({bin("ragmop"), "run", kCases[state.range(1)], "--workers", std::to_string(state.range(0)), "--quiet", "--out",
                    out.string()});
         run.wait();
+        optimisation += optimisation_seconds(out / "summary.json");
     }
+    state.counters["optimisation_ms"] = 1000.0 * optimisation / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_OptimisationEmbedded)
     ->ArgsProduct({{1, 2, 4}, {0, 1}})
@@ -132,10 +149,13 @@ void BM_OptimisationDds(benchmark::State& state) {
     for (int k = 0; k < state.range(0); ++k)
         workers.push_back(std::make_unique<Child>(std::vector<std::string>{bin("ragmop-worker"), "--slots", "1"}));
     std::this_thread::sleep_for(1500ms);  // discovery
+    double optimisation = 0.0;
     for (auto _ : state) {
         Child submit({bin("ragmop"), "submit", kCases[state.range(1)], "--wait", "--out", (dir / "out").string()});
         submit.wait();
+        optimisation += optimisation_seconds(dir / "out" / "summary.json");
     }
+    state.counters["optimisation_ms"] = 1000.0 * optimisation / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_OptimisationDds)
     ->ArgsProduct({{1, 2, 4}, {0, 1}})
