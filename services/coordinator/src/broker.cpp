@@ -171,7 +171,9 @@ struct JobBroker::Impl {
 
     void dispatch() {
         for (auto& [id, w] : workers)
-            if (!w.matched && w.writer->matched_readers() > 0) w.matched = true;
+            if (!w.matched && w.writer->matched_readers() > 0 && w.status.job_writers > 0 &&
+                w.status.result_readers > 0)
+                w.matched = true;
         for (;;) {
             WorkerEntry* best = nullptr;
             std::string best_id;

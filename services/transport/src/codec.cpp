@@ -127,9 +127,12 @@ void Codec<WorkerStatus>::to_c(const WorkerStatus& m, C& c, Scratch&) {
     c.free_slots = m.free_slots;
     c.jobs_received = m.jobs_received;
     c.jobs_done = m.jobs_done;
+    c.job_writers = m.job_writers;
+    c.result_readers = m.result_readers;
 }
 WorkerStatus Codec<WorkerStatus>::from_c(const C& c) {
-    return {copy(c.worker_id), copy(c.host), c.pid, c.slots, c.free_slots, c.jobs_received, c.jobs_done};
+    return {copy(c.worker_id), copy(c.host),   c.pid,         c.slots,         c.free_slots,
+            c.jobs_received,   c.jobs_done,    c.job_writers, c.result_readers};
 }
 
 void Codec<Progress>::to_c(const Progress& m, C& c, Scratch&) {

@@ -80,6 +80,8 @@ struct Worker::Impl {
         s.free_slots = std::max(0, options.slots - busy - static_cast<int>(ready.size() + waiting_count));
         s.jobs_received = received;
         s.jobs_done = done;
+        s.job_writers = jobs.matched_writers();
+        s.result_readers = results.matched_readers();
         return s;
     }
 
@@ -206,11 +208,18 @@ void Worker::run() {
     for (int k = 0; k < impl_->options.slots; ++k) impl_->slots.emplace_back([this, k] { impl_->slot_loop(k); });
     auto last = std::chrono::steady_clock::now();
     impl_->announce();
+    int job_writers = 0, result_readers = 0;
     while (!impl_->stopping) {
-        impl_->waiter.wait(1000ms);
+        // Until a coordinator's job writer and result reader are matched, look (and
+        // announce the change) every 50 ms: the coordinator sends nothing before that.
+        impl_->waiter.wait(job_writers > 0 && result_readers > 0 ? 1000ms : 50ms);
         if (impl_->stopping) break;
         impl_->on_definitions();
-        const bool changed = impl_->on_jobs();
+        bool changed = impl_->on_jobs();
+        const int jw = impl_->jobs.matched_writers(), rr = impl_->results.matched_readers();
+        if (jw != job_writers || rr != result_readers) changed = true;
+        job_writers = jw;
+        result_readers = rr;
         const auto now = std::chrono::steady_clock::now();
         if (changed || now - last >= 1s) {
             impl_->announce();

@@ -6,7 +6,11 @@
 //    more than that.
 //  - Addressing: each worker gets its own Job writer in the partition
 //    "ragmop.worker.<id>" (topics.hpp); credits are used only once that writer has
-//    matched the worker's reader, so no job is sent into the void.
+//    matched the worker's reader AND the worker's status says its side is matched too
+//    (job writers and result readers > 0). A volatile reader that matches a writer
+//    after the writer matched it may miss what was written in between (seen once in
+//    ~100 set-ups of bench_routing before it had this handshake), which only the job
+//    deadline would recover; with the handshake no job is sent into the void.
 //  - Fairness: two-level round-robin, one job per turn: over the groups with work (a
 //    trade study is one group, a lone case its own), then over that group's cases, so
 //    a study of twelve cases and a lone case each get half of the pool.

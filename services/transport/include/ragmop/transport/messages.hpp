@@ -58,6 +58,10 @@ struct WorkerStatus {
     std::int32_t free_slots = 0;
     std::uint64_t jobs_received = 0;
     std::uint64_t jobs_done = 0;
+    // Its side of the job and result matches: a coordinator sends jobs only once both
+    // directions are matched from the worker's side too (see broker.hpp).
+    std::int32_t job_writers = 0;
+    std::int32_t result_readers = 0;
 };
 
 struct Progress {
