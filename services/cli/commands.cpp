@@ -9,6 +9,7 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/core/units.hpp"
+#include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/progress_display.hpp"
 #include "ragmop/optimizer/case_problem.hpp"
 #include "ragmop/io/case_json.hpp"
@@ -114,7 +115,11 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
     return 0;
 }
 
-int run_optimize(const std::string& case_path, const std::string& out_dir, int workers, bool quiet) {
+int run_optimize(const std::string& case_path, const std::string& out_dir, int workers, bool quiet, bool tables) {
+    if (tables && out_dir.empty()) {
+        std::cerr << "ragmop run: --tables writes DIR/tables.txt and DIR/table-NN.csv: pass --out DIR as well\n";
+        return 2;
+    }
     nlohmann::json doc;
     CaseSettings settings;
     try {
@@ -149,6 +154,12 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
         const auto& s = report.summary;
         std::cerr << "ragmop run: " << s.value("status", std::string("?")) << ": " << s.value("message", std::string())
                   << "\n";
+        if (tables) {
+            // BOPTBL (manual §9.3.2) of the final trajectory, as `ragmop report` writes them.
+            report::write_boptbl_files(out_dir);
+            std::cerr << "ragmop run: BOPTBL tables in " << (std::filesystem::path(out_dir) / "tables.txt").string()
+                      << " and table-01.csv ... table-15.csv\n";
+        }
         return report.exit_code;
     } catch (const CaseError& e) {
         for (const auto& issue : e.issues()) std::cerr << format_issue(issue) << "\n";

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
     run->add_option("--out", out_dir, "write summary.json, trajectory.csv, iterations.csv, converged-case.json here");
     run->add_option("--workers", workers, "worker slots (default two per core)")->check(CLI::NonNegativeNumber);
     run->add_flag("--quiet", quiet, "print only the progress lines");
+    bool tables = false;
+    run->add_flag("--tables", tables, "also write the BOPTBL tables (DIR/tables.txt, DIR/table-NN.csv; needs --out)");
 
     std::string study_path;
     auto* study = app.add_subcommand("study", "run a trade study (base case + variations) on the embedded default");
@@ -76,7 +78,7 @@ int main(int argc, char** argv) {
     if (*import) return ragmop::cli::run_import(deck_path, import_case);
     if (*report) return ragmop::cli::run_report(run_dir);
     if (*plot) return ragmop::cli::run_plot(run_dir, plot_x, plot_y, plot_format, plot_out);
-    if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet);
+    if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet, tables);
     if (*study) return ragmop::cli::run_study_command(study_path, out_dir, workers);
     return 2;
 }

@@ -47,6 +47,18 @@ if command -v gnuplot >/dev/null; then
     [ "$svgs" -eq 13 ] || fail "report.html has $svgs <svg> elements, expected 13"
 fi
 
+# --- run --tables: the same tables at the end of the run ---------------------------------
+"$ragmop" run "$source_dir/configs/cases/shuttle-1972-sample.json" --out "$work/r2" --quiet --tables >"$work/run2.out" 2>&1 \
+    || fail "run --tables of the sample failed: $(tail -3 "$work/run2.out")"
+cmp -s "$work/r/tables.txt" "$work/r2/tables.txt" || fail "run --tables wrote other tables than ragmop report"
+for n in $(seq -w 1 15); do
+    cmp -s "$work/r/table-$n.csv" "$work/r2/table-$n.csv" || fail "run --tables: table-$n.csv differs from ragmop report's"
+done
+"$ragmop" run "$source_dir/configs/cases/shuttle-1972-sample.json" --tables >/dev/null 2>"$work/err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "run --tables without --out: exit $rc, expected 2"
+grep -q -- "--out" "$work/err" || fail "run --tables without --out does not name --out: $(cat "$work/err")"
+
 # --- report: usage errors ----------------------------------------------------------------
 "$ragmop" report "$work/nowhere" >/dev/null 2>"$work/err"
 rc=$?
