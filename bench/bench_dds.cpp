@@ -11,6 +11,16 @@
 //    (gnuplot); the optimisation_ms counter is summary.json's wall_time_s, the
 //    optimisation alone, which is where the DDS overhead shows.
 // Run: build/bin/ragmop_bench --benchmark_filter='BM_Job|BM_Optimisation'
+//
+// Figures, 2026-12-13, 2-core shared VM, `--benchmark_filter=BM_Optimisation
+// --benchmark_min_time=2` on a quiet machine; optimisation_ms DDS / embedded (ratio):
+//   sample (case:1)  N=1 381 / 287 (1.33)   N=2 276 / 195 (1.41)   N=4 287 / 188 (1.53)
+//   demo   (case:0)  N=1 655 / 367 (1.78)   N=2 775 / 267 (2.90)   N=4 624 / 238 (2.62)
+//   process wall time, sample: DDS 897 / 936 / 924 ms, embedded 835 / 668 / 668 ms.
+// The demo's ~85 iterations of sub-millisecond trajectories make the per-batch round trip
+// dominate; the sample's 6 ms trajectories hide most of it. N=4 oversubscribes 2 cores.
+// Earlier (load ~5): job round trip 0.68 ms; trivial jobs/s 1.2k / 5.3k / 10.5k with
+// 1 / 2 / 4 two-slot workers.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <signal.h>
