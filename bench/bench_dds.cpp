@@ -19,8 +19,9 @@
 //   process wall time, sample: DDS 897 / 936 / 924 ms, embedded 835 / 668 / 668 ms.
 // The demo's ~85 iterations of sub-millisecond trajectories make the per-batch round trip
 // dominate; the sample's 6 ms trajectories hide most of it. N=4 oversubscribes 2 cores.
-// Earlier (load ~5): job round trip 0.68 ms; trivial jobs/s 1.2k / 5.3k / 10.5k with
-// 1 / 2 / 4 two-slot workers.
+// `--benchmark_filter=BM_Job`, load ~1.4: job round trip 130 us; trivial jobs/s 9.9k /
+// 4.6k / 11.2k with 1 / 2 / 4 two-slot workers (the 2-worker figure varies most from
+// run to run; under load ~5 it was 0.68 ms and 1.2k / 5.3k / 10.5k).
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <signal.h>
