@@ -195,6 +195,27 @@ bool inline_study_base(nlohmann::json& doc, const std::string& study_path) {
     return true;
 }
 
+// The latest sample of every instance announced on M's topic within --listen seconds,
+// by key. drop_ended: an instance that is disposed or has lost its writers is left out
+// (a worker that exited); otherwise its last sample stays (a finished case).
+template <class M>
+std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::*key, bool drop_ended) {
+    tp::Domain domain({args.dds_config});
+    tp::Reader<M> reader(domain);
+    std::map<std::string, M> seen;
+    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
+    while (Clock::now() < end) {
+        std::this_thread::sleep_for(100ms);
+        for (auto& s : reader.take()) {
+            if (s.valid && (!drop_ended || s.state == tp::InstanceState::Alive))
+                seen[s.data.*key] = s.data;
+            else if (!s.valid && drop_ended)
+                seen.erase(s.data.*key);
+        }
+    }
+    return seen;
+}
+
 }  // namespace
 
 ServiceCommands::ServiceCommands(CLI::App& app) {
@@ -339,15 +360,7 @@ int run_fetch(const ServiceCommandArgs& args) {
 }
 
 int run_studies(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
-    tp::Reader<tp::StudyStatus> reader(domain);
-    std::map<std::string, tp::StudyStatus> seen;
-    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
-    while (Clock::now() < end) {
-        std::this_thread::sleep_for(100ms);
-        for (auto& s : reader.take())
-            if (s.valid) seen[s.data.study_id] = s.data;
-    }
+    const auto seen = collect<tp::StudyStatus>(args, &tp::StudyStatus::study_id, false);
     std::printf("%-32s %-24s %-9s %6s %6s %9s  %s\n", "STUDY", "NAME", "STATE", "CASES", "ENDED", "CONVERGED", "NOTE");
     for (const auto& [id, st] : seen)
         std::printf("%-32s %-24s %-9s %6d %6d %9d  %s\n", id.c_str(), st.name.c_str(), st.state.c_str(), st.cases,
@@ -357,19 +370,7 @@ int run_studies(const ServiceCommandArgs& args) {
 }
 
 int run_workers(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
-    tp::Reader<tp::WorkerStatus> reader(domain);
-    std::map<std::string, tp::WorkerStatus> seen;
-    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
-    while (Clock::now() < end) {
-        std::this_thread::sleep_for(100ms);
-        for (auto& s : reader.take()) {
-            if (s.valid && s.state == tp::InstanceState::Alive)
-                seen[s.data.worker_id] = s.data;
-            else if (!s.valid)
-                seen.erase(s.data.worker_id);
-        }
-    }
+    const auto seen = collect<tp::WorkerStatus>(args, &tp::WorkerStatus::worker_id, true);
     std::printf("%-36s %-20s %8s %6s %6s %10s\n", "WORKER", "HOST", "PID", "SLOTS", "FREE", "JOBS-DONE");
     for (const auto& [id, w] : seen)
         std::printf("%-36s %-20s %8d %6d %6d %10llu\n", id.c_str(), w.host.c_str(), w.pid, w.slots, w.free_slots,
@@ -379,15 +380,7 @@ int run_workers(const ServiceCommandArgs& args) {
 }
 
 int run_cases(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
-    tp::Reader<tp::CaseStatus> reader(domain);
-    std::map<std::string, tp::CaseStatus> seen;
-    const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
-    while (Clock::now() < end) {
-        std::this_thread::sleep_for(100ms);
-        for (auto& s : reader.take())
-            if (s.valid) seen[s.data.case_id] = s.data;
-    }
+    const auto seen = collect<tp::CaseStatus>(args, &tp::CaseStatus::case_id, false);
     std::printf("%-32s %-24s %-9s %5s %14s  %s\n", "CASE", "NAME", "STATE", "ITER", "PAYOFF", "NOTE");
     for (const auto& [id, c] : seen)
         std::printf("%-32s %-24s %-9s %5d %14.6g  %s\n", id.c_str(), c.name.c_str(), c.state.c_str(), c.iteration,

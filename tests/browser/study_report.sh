@@ -11,24 +11,9 @@ set -u
 
 ragmop=${1:?usage: study_report.sh PATH_TO_ragmop SOURCE_DIR}
 source_dir=${2:?usage: study_report.sh PATH_TO_ragmop SOURCE_DIR}
-chromium=${CHROMIUM:-/usr/bin/chromium}
 
-if [ ! -x "$chromium" ]; then
-    echo "SKIP: $chromium not found; install Debian's chromium package (docker/install-deps.sh does)"
-    exit 77
-fi
-if ! command -v gnuplot >/dev/null; then
-    echo "SKIP: gnuplot not found; install gnuplot-nox (docker/install-deps.sh does)"
-    exit 77
-fi
-
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 
 "$ragmop" study "$source_dir/configs/studies/demo-grid.json" --out "$work/s" --workers 2 >"$work/study.out" 2>&1 \
     || { echo "FAIL: ragmop study of the demo grid failed: $(tail -3 "$work/study.out")" >&2; exit 1; }
@@ -37,14 +22,6 @@ plots=$(ls "$work/s"/payoff-vs-*.svg 2>/dev/null | wc -l)
 cases=$(($(wc -l <"$work/s/study.csv") - 1))
 [ "$plots" -eq 2 ] || fail "the demo grid drew $plots payoff plots, expected 2 (liftoff_mass_kg, azimuth_deg)"
 url="file://$work/s/report.html"
-
-browse() {  # browse OUTPUT_STDOUT OUTPUT_STDERR ARGS...
-    local out=$1 err=$2
-    shift 2
-    timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
-        --disable-background-networking --disable-component-update --disable-sync --disable-dev-shm-usage \
-        --user-data-dir="$(mktemp -d -p "$work")" --enable-logging=stderr --v=0 "$@" >"$out" 2>"$err"
-}
 
 # --- the DOM: every payoff plot inline, one row per case, no console errors ----------------
 browse "$work/dom.html" "$work/dom.err" --dump-dom "$url" || fail "chromium --dump-dom exited $?: $(tail -5 "$work/dom.err")"
@@ -61,28 +38,13 @@ rows=$(grep -o '<tr class="case">' "$work/dom.html" | wc -l)
 while IFS=, read -r id _; do
     grep -q ">$id<" "$work/dom.html" || fail "case $id not in the table"
 done < <(tail -n +2 "$work/s/study.csv")
-if grep -E 'CONSOLE|Uncaught|console\(' "$work/dom.err" | grep -qv 'source: chrome'; then
-    fail "console messages: $(grep -E 'CONSOLE|Uncaught' "$work/dom.err" | head -5)"
-fi
-if grep -E 'ERR_FILE_NOT_FOUND|net::ERR' "$work/dom.err" | grep -q .; then
-    fail "failed loads: $(grep -E 'net::ERR' "$work/dom.err" | head -3)"
-fi
+check_console "$work/dom.err"
 # Self-contained: no src= or stylesheet link to another file (links to case reports are fine).
 if grep -Eo '<(img|script|link|object|iframe)[^>]*' "$work/s/report.html" | grep -q .; then
     fail "report.html references external resources: $(grep -Eo '<(img|script|link|object|iframe)[^>]*' "$work/s/report.html" | head -3)"
 fi
 
 # --- the screenshot: not blank -----------------------------------------------------------
-browse "$work/shot.out" "$work/shot.err" --screenshot="$work/shot.png" --window-size=1200,2000 "$url" \
-    || fail "chromium --screenshot exited $?: $(tail -5 "$work/shot.err")"
-if [ -s "$work/shot.png" ]; then
-    python3 "$(dirname "$0")/screenshot_check.py" "$work/shot.png" 1200 2000 || fail "screenshot check failed"
-else
-    fail "no screenshot written: $(tail -5 "$work/shot.err")"
-fi
+check_screenshot "$url" 1200 2000
 
-if [ "$failures" -gt 0 ]; then
-    echo "$failures failure(s)" >&2
-    exit 1
-fi
-echo "browser/study_report.sh: $svgs payoff plots inline, $rows case rows, no console errors, screenshot not blank"
+finish "browser/study_report.sh: $svgs payoff plots inline, $rows case rows, no console errors, screenshot not blank"

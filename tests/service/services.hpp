@@ -123,6 +123,21 @@ inline bool wait_for_text(Process& p, const std::string& text, std::chrono::seco
     return false;
 }
 
+// The port of RESULTS/live-view.url once the coordinator has written it (0 on timeout
+// or when the coordinator exits first).
+inline int wait_for_port(const fs::path& url_file, Process& coordinator, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    const std::string prefix = "http://127.0.0.1:";
+    while (std::chrono::steady_clock::now() < end && coordinator.running()) {
+        std::ifstream f(url_file);
+        std::string url;
+        if (f && std::getline(f, url) && url.rfind(prefix, 0) == 0 && url.back() == '/')
+            return std::atoi(url.c_str() + prefix.size());
+        std::this_thread::sleep_for(20ms);
+    }
+    return 0;
+}
+
 inline std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
 
 

@@ -16,51 +16,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "process.hpp"
+#include "services.hpp"
 
 using namespace std::chrono_literals;
-namespace fs = std::filesystem;
 using nlohmann::json;
-using ragmop::test::Process;
+using namespace ragmop::test;
 
 namespace {
-
-const std::string kCase = std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json";
-
-std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
-
-fs::path scratch(const std::string& name) {
-    auto p = fs::path(RAGMOP_BINARY_DIR) / "service-test-scratch" / name;
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-}
-
-void use_domain(int id) { setenv("RAGMOP_DDS_DOMAIN", std::to_string(id).c_str(), 1); }
-
-bool wait_for_text(Process& p, const std::string& text, std::chrono::seconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-        if (p.log().find(text) != std::string::npos) return true;
-        if (!p.running()) return p.log().find(text) != std::string::npos;
-        std::this_thread::sleep_for(20ms);
-    }
-    return false;
-}
-
-// The port of RESULTS/live-view.url once the coordinator has written it (0 on timeout).
-int wait_for_port(const fs::path& url_file, Process& coordinator, std::chrono::seconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    const std::string prefix = "http://127.0.0.1:";
-    while (std::chrono::steady_clock::now() < end && coordinator.running()) {
-        std::ifstream f(url_file);
-        std::string url;
-        if (f && std::getline(f, url) && url.rfind(prefix, 0) == 0 && url.back() == '/')
-            return std::atoi(url.c_str() + prefix.size());
-        std::this_thread::sleep_for(20ms);
-    }
-    return 0;
-}
 
 std::unique_ptr<httplib::Client> client(int port) {
     auto c = std::make_unique<httplib::Client>("127.0.0.1", port);

@@ -261,12 +261,9 @@ TEST(Service, StudyThroughTheCoordinatorGivesTheEmbeddedTableAndIsKept) {
 
     // The live view lists the study and serves its report (issue 7).
     {
-        std::ifstream url_file(s.dir / "results" / "live-view.url");
-        std::string url;
-        std::getline(url_file, url);
-        std::smatch m;
-        ASSERT_TRUE(std::regex_search(url, m, std::regex(R"(^http://127\.0\.0\.1:([0-9]+)/$)"))) << url;
-        httplib::Client web("127.0.0.1", std::stoi(m[1]));
+        const int port = wait_for_port(s.dir / "results" / "live-view.url", *s.coordinator, 10s);
+        ASSERT_GT(port, 0) << "no live-view.url\n" << s.coordinator->log();
+        httplib::Client web("127.0.0.1", port);
         web.set_read_timeout(20, 0);
         auto studies = web.Get("/api/studies");
         ASSERT_TRUE(studies);

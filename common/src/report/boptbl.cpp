@@ -1,3 +1,4 @@
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/report/boptbl.hpp"
 
 #include <algorithm>
@@ -271,16 +272,6 @@ std::string boptbl_definitions_csv() {
     return out;
 }
 
-namespace {
-void write_text(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open " + path.string() + " for writing");
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error("writing " + path.string() + " failed");
-}
-}  // namespace
-
 void write_boptbl_files(const std::filesystem::path& dir) {
     const CsvTable trajectory = read_csv_file(dir / "trajectory.csv");
     BoptblHeading heading;
@@ -294,9 +285,9 @@ void write_boptbl_files(const std::filesystem::path& dir) {
     } catch (const std::out_of_range& e) {
         throw std::runtime_error((dir / "trajectory.csv").string() + ": " + e.what());
     }
-    write_text(dir / "tables.txt", boptbl_text(tables, heading));
-    for (const auto& t : tables) write_text(dir / fmt::format("table-{:02d}.csv", t.number), boptbl_csv(t));
-    write_text(dir / "table-15.csv", boptbl_definitions_csv());
+    write_text_file(dir / "tables.txt", boptbl_text(tables, heading));
+    for (const auto& t : tables) write_text_file(dir / fmt::format("table-{:02d}.csv", t.number), boptbl_csv(t));
+    write_text_file(dir / "table-15.csv", boptbl_definitions_csv());
 }
 
 }  // namespace ragmop::report

@@ -1,3 +1,4 @@
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/report/html_report.hpp"
 
 #include <cmath>
@@ -297,12 +298,7 @@ HtmlReport render_report_html(const RunFolder& run) {
 
 HtmlReport write_report_html(const std::filesystem::path& dir) {
     HtmlReport report = render_report_html(load_run_folder(dir));
-    const auto path = dir / "report.html";
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open " + path.string() + " for writing");
-    f << report.html;
-    f.flush();
-    if (!f) throw std::runtime_error("writing " + path.string() + " failed");
+    write_text_file(dir / "report.html", report.html);
     return report;
 }
 

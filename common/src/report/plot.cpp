@@ -1,3 +1,4 @@
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/report/plot.hpp"
 
 #include <fcntl.h>
@@ -36,13 +37,6 @@ std::string quoted(const std::string& s) {
 
 void replace_all(std::string& s, const std::string& from, const std::string& to) {
     for (std::size_t pos = 0; (pos = s.find(from, pos)) != std::string::npos; pos += to.size()) s.replace(pos, from.size(), to);
-}
-
-std::string read_file(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
 }
 
 // A private temporary folder removed on scope exit.
@@ -215,11 +209,11 @@ std::string render_plot(const Plot& plot, PlotFormat format) {
     int status = 0;
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
-    std::string message = read_file(err);
+    std::string message = read_text_file(err);
     while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw PlotError("gnuplot failed: " + (message.empty() ? std::string("no message") : message));
-    std::string out = read_file(output);
+    std::string out = read_text_file(output);
     if (out.empty()) throw PlotError("gnuplot wrote no output: " + message);
     return out;
 }

@@ -1,3 +1,4 @@
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/report/study_report.hpp"
 
 #include <algorithm>
@@ -26,13 +27,6 @@ std::string cell(const json& v) {
 
 std::string text_of(const json& obj, const char* key) {
     return obj.is_object() && obj.contains(key) && obj[key].is_string() ? obj[key].get<std::string>() : std::string();
-}
-
-std::string read_text(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
 }
 
 struct ConstraintColumn {
@@ -91,7 +85,7 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
     for (const std::string& axis : axis_names) {
         const auto svg_path = dir / ("payoff-vs-" + axis + ".svg");
         std::error_code ec;
-        const std::string svg = std::filesystem::is_regular_file(svg_path, ec) ? read_text(svg_path) : std::string();
+        const std::string svg = std::filesystem::is_regular_file(svg_path, ec) ? read_text_file(svg_path) : std::string();
         if (svg.find("<svg") == std::string::npos) {
             const std::string why = "no plot of payoff against " + axis +
                                     " (drawn from converged cases with numeric values, and only when gnuplot is "
@@ -158,12 +152,7 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
 
 StudyHtmlReport write_study_report_html(const std::filesystem::path& dir, const json& study_table) {
     StudyHtmlReport report = render_study_report_html(study_table, dir);
-    const auto path = dir / "report.html";
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open " + path.string() + " for writing");
-    f << report.html;
-    f.flush();
-    if (!f) throw std::runtime_error("writing " + path.string() + " failed");
+    write_text_file(dir / "report.html", report.html);
     return report;
 }
 

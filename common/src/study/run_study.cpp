@@ -1,3 +1,4 @@
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/study/run_study.hpp"
 
 #include <algorithm>
@@ -168,12 +169,6 @@ std::string shell_quote(const std::string& s) {
     return out + "'";
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream f(path, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + path.string());
-}
-
 // payoff-vs-<axis>.{dat,gp,svg,png}: converged cases of the axis's variation, one line per
 // combination of the variation's other axes.
 void write_plots(const Study& study, const StudyReport& report, const std::filesystem::path& dir,
@@ -226,7 +221,7 @@ void write_plots(const Study& study, const StudyReport& report, const std::files
                                     index, titles[key]);
                 ++index;
             }
-            write_text(dir / (base + ".dat"), data);
+            write_text_file(dir / (base + ".dat"), data);
             const std::string script =
                 fmt::format("set encoding utf8\nset termoption noenhanced\nset grid\nset key outside right\n"
                             "set title '{}: {} vs {}'\nset xlabel '{} ({})'\nset ylabel '{}'\n"
@@ -234,7 +229,7 @@ void write_plots(const Study& study, const StudyReport& report, const std::files
                             "set terminal pngcairo size 900,540 noenhanced\nset output '{}.png'\nreplot\nunset output\n",
                             study.name, payoff_label, axis.name, axis.name, axis.pointer, payoff_label, base, plot,
                             base);
-            write_text(dir / (base + ".gp"), script);
+            write_text_file(dir / (base + ".gp"), script);
             const std::string command =
                 "cd " + shell_quote(dir.string()) + " && gnuplot " + shell_quote(base + ".gp") + " 2>" +
                 shell_quote(base + ".gnuplot.log");
@@ -410,8 +405,8 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
 
     if (options.out_dir) {
         std::filesystem::create_directories(*options.out_dir);
-        write_text(*options.out_dir / "study.json", report.table.dump(2) + "\n");
-        write_text(*options.out_dir / "study.csv", study_csv(study, report));
+        write_text_file(*options.out_dir / "study.json", report.table.dump(2) + "\n");
+        write_text_file(*options.out_dir / "study.csv", study_csv(study, report));
         if (options.plots) write_plots(study, report, *options.out_dir, report.warnings);
         // After the plots: report.html embeds the payoff-vs-<axis>.svg files.
         try {

@@ -351,10 +351,7 @@ struct Coordinator::Impl {
             std::to_string(evaluator.replayed()) + " replayed from the store; broker totals: " +
             std::to_string(counters.dispatched) + " dispatched, " + std::to_string(counters.redispatched) +
             " re-dispatched, " + std::to_string(counters.ignored) + " stale results ignored)");
-        double payoff = 0.0;
-        if (report.summary.contains("payoff") && report.summary["payoff"].is_object() &&
-            report.summary["payoff"].value("value", nlohmann::json()).is_number())
-            payoff = report.summary["payoff"]["value"].get<double>();
+        const double payoff = summary_payoff(report.summary);
         const auto its = store.iterations(id);
         statuses.write({id, name, "finished", its.empty() ? 0 : its.back().iteration, payoff, status, ""});
         results.write({id, report.exit_code, status, summary});

@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <fstream>
-#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -18,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/report/convergence_plot.hpp"
 #include "ragmop/report/html_report.hpp"
 #include "ragmop/report/plot.hpp"
@@ -32,7 +31,8 @@ namespace tp = transport;
 namespace {
 
 struct CaseView {
-    std::string id, name, state, message;
+    std::string id, name, message;
+    std::string state = "running";  // until a status says otherwise
     std::string study;  // the study of a member case ("" for a lone case)
     long order = 0;  // listing order: the store's, then first seen
     int status_iteration = 0;
@@ -194,23 +194,29 @@ struct LiveView::Impl {
         if (options.log) *options.log << "live view: " << line << std::endl;
     }
 
-    CaseView& entry(const std::string& id) {  // mutex held
-        auto [it, added] = cases.try_emplace(id);
+    // The view of id in `views`, added (in listing order) when new. Mutex held.
+    template <class View>
+    View& entry_in(std::map<std::string, View>& views, const std::string& id) {
+        auto [it, added] = views.try_emplace(id);
         if (added) {
             it->second.id = id;
-            it->second.state = "running";
             it->second.order = next_order++;
         }
         return it->second;
     }
+    CaseView& entry(const std::string& id) { return entry_in(cases, id); }
+    StudyView& study_entry(const std::string& id) { return entry_in(studies, id); }
 
-    StudyView& study_entry(const std::string& id) {  // mutex held
-        auto [it, added] = studies.try_emplace(id);
-        if (added) {
-            it->second.id = id;
-            it->second.order = next_order++;
-        }
-        return it->second;
+    // Every view of `views` in listing order, as JSON. Takes the mutex.
+    template <class View>
+    json ordered_json(const std::map<std::string, View>& views, json (*to_json)(const View&)) {
+        std::lock_guard<std::mutex> lock(mutex);
+        std::vector<const View*> ordered;
+        for (const auto& [id, v] : views) ordered.push_back(&v);
+        std::sort(ordered.begin(), ordered.end(), [](const View* a, const View* b) { return a->order < b->order; });
+        json list = json::array();
+        for (const View* v : ordered) list.push_back(to_json(*v));
+        return list;
     }
 
     void on_study_status(const tp::StudyStatus& s) {
@@ -224,15 +230,7 @@ struct LiveView::Impl {
         v.converged = s.converged;
     }
 
-    json studies_json() {
-        std::lock_guard<std::mutex> lock(mutex);
-        std::vector<const StudyView*> ordered;
-        for (const auto& [id, st] : studies) ordered.push_back(&st);
-        std::sort(ordered.begin(), ordered.end(), [](const StudyView* a, const StudyView* b) { return a->order < b->order; });
-        json list = json::array();
-        for (const StudyView* st : ordered) list.push_back(study_json(*st));
-        return list;
-    }
+    json studies_json() { return ordered_json(studies, &study_json); }
 
     void seed(Store& store) {
         for (const StudyRecord& st : store.studies()) {
@@ -298,15 +296,7 @@ struct LiveView::Impl {
         return it->second;
     }
 
-    json list_json() {
-        std::lock_guard<std::mutex> lock(mutex);
-        std::vector<const CaseView*> ordered;
-        for (const auto& [id, c] : cases) ordered.push_back(&c);
-        std::sort(ordered.begin(), ordered.end(), [](const CaseView* a, const CaseView* b) { return a->order < b->order; });
-        json list = json::array();
-        for (const CaseView* c : ordered) list.push_back(case_json(*c));
-        return list;
-    }
+    json list_json() { return ordered_json(cases, &case_json); }
 
     static void not_found(httplib::Response& res, const std::string& id, bool as_json) {
         const std::string message = "unknown case id '" + id + "' (GET /api/cases lists the cases)";
@@ -418,12 +408,8 @@ struct LiveView::Impl {
                 finished = it != studies.end() && it->second.state == "finished";
             }
             std::string html;
-            if (finished && !options.results_dir.empty()) {
-                std::ifstream f(options.results_dir / id / "report.html", std::ios::binary);
-                std::stringstream ss;
-                ss << f.rdbuf();
-                html = ss.str();
-            }
+            if (finished && !options.results_dir.empty())
+                html = read_text_file(options.results_dir / id / "report.html");
             if (html.empty()) {
                 res.status = 404;
                 res.set_content("no report for study '" + id + "' (unknown, not finished, or its folder was removed; "

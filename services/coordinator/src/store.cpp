@@ -68,6 +68,13 @@ long long double_to_bits(double d) {
     return b;
 }
 
+// A case or study id stem: the name reduced to [A-Za-z0-9_-].
+std::string id_stem(const std::string& name, const char* fallback) {
+    std::string clean;
+    for (char c : name) clean += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+    return clean.empty() ? std::string(fallback) : clean;
+}
+
 }  // namespace
 
 struct Store::Impl {
@@ -77,6 +84,35 @@ struct Store::Impl {
     long long next_sequence() {
         Statement st(db, "SELECT MAX(COALESCE((SELECT MAX(seq) FROM cases), 0), COALESCE((SELECT MAX(seq) FROM studies), 0)) + 1");
         return st.step(db) ? st.col_int(0) : 1;
+    }
+    // A new case or study (state queued) with the request that created it, in one
+    // transaction; its id is "<stem>-<next number of the shared sequence>". Caller does
+    // not hold mutex. table, id_column and text_column are this file's constants.
+    std::string add_submission(const char* table, const char* id_column, const char* text_column,
+                               const std::string& stem, const std::string& name, const std::string& hash,
+                               const std::string& text, const std::string& client_id, const std::string& request_id) {
+        std::lock_guard<std::mutex> lock(mutex);
+        exec("BEGIN IMMEDIATE");
+        try {
+            const long long next = next_sequence();
+            const std::string id = stem + "-" + std::to_string(next);
+            {
+                const std::string sql = std::string("INSERT INTO ") + table + "(seq, " + id_column +
+                                        ", name, content_hash, " + text_column +
+                                        ", state, message, exit_code) VALUES(?1, ?2, ?3, ?4, ?5, 'queued', '', 0)";
+                Statement st(db, sql.c_str());
+                st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, text).step(db);
+            }
+            {
+                Statement st(db, "INSERT OR REPLACE INTO requests VALUES(?1, ?2, ?3)");
+                st.text(1, client_id).text(2, request_id).text(3, id).step(db);
+            }
+            exec("COMMIT");
+            return id;
+        } catch (...) {
+            exec("ROLLBACK");
+            throw;
+        }
     }
     void exec(const char* sql) {
         char* err = nullptr;
@@ -130,38 +166,10 @@ std::optional<std::string> Store::find_request(const std::string& client_id, con
     return std::nullopt;
 }
 
-namespace {
-std::string id_stem(const std::string& name, const char* fallback) {
-    std::string clean;
-    for (char c : name) clean += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-    return clean.empty() ? std::string(fallback) : clean;
-}
-}  // namespace
-
 std::string Store::add_case(const std::string& name, const std::string& hash, const std::string& case_json,
                             const std::string& client_id, const std::string& request_id) {
-    const std::string clean = id_stem(name, "case");
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    impl_->exec("BEGIN IMMEDIATE");
-    try {
-        const long long next = impl_->next_sequence();
-        const std::string id = clean + "-" + std::to_string(next);
-        {
-            Statement st(impl_->db,
-                         "INSERT INTO cases(seq, case_id, name, content_hash, case_json, state, message, exit_code)"
-                         " VALUES(?1, ?2, ?3, ?4, ?5, 'queued', '', 0)");
-            st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, case_json).step(impl_->db);
-        }
-        {
-            Statement st(impl_->db, "INSERT OR REPLACE INTO requests VALUES(?1, ?2, ?3)");
-            st.text(1, client_id).text(2, request_id).text(3, id).step(impl_->db);
-        }
-        impl_->exec("COMMIT");
-        return id;
-    } catch (...) {
-        impl_->exec("ROLLBACK");
-        throw;
-    }
+    return impl_->add_submission("cases", "case_id", "case_json", id_stem(name, "case"), name, hash, case_json,
+                                 client_id, request_id);
 }
 
 void Store::set_state(const std::string& case_id, const std::string& state, const std::string& message) {
@@ -237,28 +245,8 @@ std::vector<CaseRecord> Store::cases() {
 
 std::string Store::add_study(const std::string& name, const std::string& hash, const std::string& study_json,
                              const std::string& client_id, const std::string& request_id) {
-    const std::string clean = id_stem(name, "study");
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    impl_->exec("BEGIN IMMEDIATE");
-    try {
-        const long long next = impl_->next_sequence();
-        const std::string id = clean + "-" + std::to_string(next);
-        {
-            Statement st(impl_->db,
-                         "INSERT INTO studies(seq, study_id, name, content_hash, study_json, state, message, exit_code)"
-                         " VALUES(?1, ?2, ?3, ?4, ?5, 'queued', '', 0)");
-            st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, study_json).step(impl_->db);
-        }
-        {
-            Statement st(impl_->db, "INSERT OR REPLACE INTO requests VALUES(?1, ?2, ?3)");
-            st.text(1, client_id).text(2, request_id).text(3, id).step(impl_->db);
-        }
-        impl_->exec("COMMIT");
-        return id;
-    } catch (...) {
-        impl_->exec("ROLLBACK");
-        throw;
-    }
+    return impl_->add_submission("studies", "study_id", "study_json", id_stem(name, "study"), name, hash, study_json,
+                                 client_id, request_id);
 }
 
 namespace {
