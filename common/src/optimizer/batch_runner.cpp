@@ -72,7 +72,7 @@ EvaluationResult BatchRunner::run_one(const std::vector<double>& parameters) {
 std::vector<double> constraint_errors(const OptimizationProblem& problem, const EvaluationResult& result) {
     std::vector<double> e(problem.constraints.size(), 0.0);
     for (std::size_t i = 0; i < e.size() && i < result.constraints.size(); ++i)
-        e[i] = result.constraints[i] - problem.constraints[i].target;
+        e[i] = constraint_error(problem.constraints[i], result.constraints[i]);
     return e;
 }
 

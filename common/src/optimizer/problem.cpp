@@ -21,6 +21,33 @@ const char* to_string(ParameterKind kind) {
     return "generic";
 }
 
+const char* to_string(ConstraintSense sense) {
+    switch (sense) {
+        case ConstraintSense::Equal: return "equal";
+        case ConstraintSense::AtMost: return "at_most";
+        case ConstraintSense::AtLeast: return "at_least";
+        case ConstraintSense::Range: return "range";
+    }
+    return "equal";
+}
+
+double parameter_scale(const ParameterSpec& p) { return p.scale ? *p.scale : std::abs(p.perturbation); }
+
+bool is_inequality(const ConstraintSpec& c) { return c.sense != ConstraintSense::Equal; }
+
+double constraint_error(const ConstraintSpec& c, double value) {
+    switch (c.sense) {
+        case ConstraintSense::Equal: return value - c.target;
+        case ConstraintSense::AtMost: return value > *c.upper ? value - *c.upper : 0.0;
+        case ConstraintSense::AtLeast: return value < *c.lower ? value - *c.lower : 0.0;
+        case ConstraintSense::Range:
+            if (value > *c.upper) return value - *c.upper;
+            if (value < *c.lower) return value - *c.lower;
+            return 0.0;
+    }
+    return value - c.target;
+}
+
 namespace {
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
@@ -49,11 +76,29 @@ void validate(const OptimizationProblem& problem) {
         check_override(problems, where, p.min_significant_change, "min_significant_change");
         check_override(problems, where, p.trivial_change, "trivial_change");
         check_override(problems, where, p.max_search_change, "max_search_change");
+        check_override(problems, where, p.scale, "scale");
+        if (p.lower && !std::isfinite(*p.lower)) problems << "  " << where << ": lower bound is not finite\n";
+        if (p.upper && !std::isfinite(*p.upper)) problems << "  " << where << ": upper bound is not finite\n";
+        if (p.lower && p.upper && !(*p.lower < *p.upper))
+            problems << "  " << where << ": lower bound must be below the upper bound\n";
+        if (p.lower && std::isfinite(p.initial) && p.initial < *p.lower)
+            problems << "  " << where << ": initial value is below the lower bound\n";
+        if (p.upper && std::isfinite(p.initial) && p.initial > *p.upper)
+            problems << "  " << where << ": initial value is above the upper bound\n";
     }
     for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
         const ConstraintSpec& c = problem.constraints[i];
         const std::string where = "constraint " + std::to_string(i) + " (" + c.name + ")";
-        if (!std::isfinite(c.target)) problems << "  " << where << ": target is not finite\n";
+        const bool needs_lower = c.sense == ConstraintSense::AtLeast || c.sense == ConstraintSense::Range;
+        const bool needs_upper = c.sense == ConstraintSense::AtMost || c.sense == ConstraintSense::Range;
+        if (c.sense == ConstraintSense::Equal && !std::isfinite(c.target))
+            problems << "  " << where << ": target is not finite\n";
+        if (needs_lower && !(c.lower && std::isfinite(*c.lower)))
+            problems << "  " << where << ": a finite lower bound is required\n";
+        if (needs_upper && !(c.upper && std::isfinite(*c.upper)))
+            problems << "  " << where << ": a finite upper bound is required\n";
+        if (c.sense == ConstraintSense::Range && c.lower && c.upper && !(*c.lower < *c.upper))
+            problems << "  " << where << ": lower bound must be below the upper bound\n";
         if (!positive_finite(c.tolerance)) problems << "  " << where << ": tolerance (END) must be > 0\n";
         check_override(problems, where, c.max_search_error, "max_search_error");
     }

@@ -97,6 +97,18 @@ namespace ragmop::optimizer {
 // iterations); on the §9.5 sample both converge in under 10.
 enum class WeightingUpdate { Dfp, Normalised };
 
+// optimization.method (issue 11): the manual's gradient projection (§3.3) or SQP. Both
+// take the same OptimizationProblem, fly their gradients as the same parallel batch of
+// perturbation runs and return the same OptimizationResult.
+enum class Method { GradientProjection, Sqp };
+const char* to_string(Method method);  // "gradient_projection" | "sqp"
+
+// What "converged" means (issue 11). FirstOrder (the default): the projected (reduced)
+// gradient of the payoff in the scaled parameters below optimality_tolerance with every
+// constraint within END. Pcon: the manual's §3.3.6 test (kept to reproduce its figures).
+enum class ConvergenceTest { FirstOrder, Pcon };
+const char* to_string(ConvergenceTest test);  // "first_order" | "pcon"
+
 struct OptimizerOptions {
     double pcon_tolerance = 0.025;               // §3.3.6
     double scaled_restoration_factor = 50.0;     // §3.3.1: scale when |ψ_i| > 50 END_i
@@ -114,6 +126,11 @@ struct OptimizerOptions {
     bool converge_after_search_restoration = true;
     WeightingUpdate weighting_update = WeightingUpdate::Dfp;
     double singular_tolerance = 1e-12;           // λmin/λmax of I_ψψ scaled to unit diagonal
+    Method method = Method::GradientProjection;
+    ConvergenceTest convergence_test = ConvergenceTest::FirstOrder;
+    // FirstOrder: largest |reduced gradient| in the scaled parameters, relative to
+    // max(|payoff|, 1) (see Optimality::measure).
+    double optimality_tolerance = 1e-6;
 };
 
 enum class StepKind { Nominal, Restoration, RestorationScaled, Optimization, Final };
@@ -211,6 +228,26 @@ struct OptimizationCounters {
     int evaluations = 0;       // everything flown, discarded ladder trials included
 };
 
+// First-order optimality at the returned point (summary.json "optimality").
+struct Optimality {
+    Method method = Method::GradientProjection;
+    ConvergenceTest test = ConvergenceTest::FirstOrder;
+    // max_j |r_j| / max(|φ|, 1), r the reduced gradient of J = σφ in the scaled
+    // parameters x_j = β_j / parameter_scale_j after the active constraints' and
+    // bounds' multipliers are taken out (least squares, inequality signs enforced).
+    double measure = 0.0;
+    double tolerance = 0.0;
+    // Payoff still available to first order at the end (payoff unit, >= 0): the gain a
+    // step along the reduced gradient with the method's curvature estimate predicts.
+    double predicted_gain = 0.0;
+    // d(optimal φ)/d(bound or target) per constraint (payoff unit per constraint unit),
+    // 0 for an inactive inequality; the trade factors.
+    std::vector<double> multipliers;
+    std::vector<bool> active;                 // per constraint
+    std::vector<double> bound_multipliers;    // per parameter (payoff unit per parameter unit), 0 when free
+    std::vector<int> active_bounds;           // per parameter: -1 at lower, +1 at upper, 0 free
+};
+
 struct OptimizationResult {
     OptimizationStatus status = OptimizationStatus::EvaluationFailed;
     std::string message;
@@ -232,6 +269,7 @@ struct OptimizationResult {
     std::vector<double> total_derivative;    // Dφ/Dβ of the last update
     std::vector<double> pcon;
     std::vector<UpdateReport> updates;
+    std::optional<Optimality> optimality;    // at `parameters` when their gradient is known
 };
 
 class Optimizer {
@@ -244,5 +282,9 @@ public:
 private:
     OptimizerOptions options_;
 };
+
+// The method options.method names: Optimizer (gradient projection) or the SQP method.
+OptimizationResult optimize(const OptimizationProblem& problem, Evaluator& evaluator,
+                            const OptimizerOptions& options, const ProgressCallback& progress = {});
 
 }  // namespace ragmop::optimizer

@@ -45,18 +45,46 @@ struct ParameterSpec {
     std::optional<double> min_significant_change = std::nullopt;
     std::optional<double> trivial_change = std::nullopt;
     std::optional<double> max_search_change = std::nullopt;
+
+    // Bounds on the parameter (issue 11), in `unit`; absent = unbounded on that side.
+    // The optimizer never flies a point outside them.
+    std::optional<double> lower = std::nullopt;
+    std::optional<double> upper = std::nullopt;
+    // Scale s_j of the scaled parameter x_j = β_j / s_j in which the first-order
+    // optimality measure is formed (issue 11). Absent: |perturbation|.
+    std::optional<double> scale = std::nullopt;
 };
+
+// parameter_scale(p): p.scale, else |p.perturbation|.
+double parameter_scale(const ParameterSpec& p);
+
+// How a constraint's value is required (issue 11). Equal: value = target (the manual's
+// PSIREQ/PSIRST). AtMost: value <= upper. AtLeast: value >= lower. Range: lower <= value
+// <= upper. The tolerance END applies to the violation in every case.
+enum class ConstraintSense { Equal, AtMost, AtLeast, Range };
+const char* to_string(ConstraintSense sense);  // "equal" | "at_most" | "at_least" | "range"
 
 struct ConstraintSpec {
     std::string name;
     std::string unit;
     int code = 0;            // KCDPHI/KCDRES code of Table 9-1 (carried, not interpreted)
-    double target = 0.0;
-    double tolerance = 0.0;  // END_i of §3.3.1, > 0: |value - target| <= END is "met"
+    double target = 0.0;     // Equal only
+    double tolerance = 0.0;  // END_i of §3.3.1, > 0: |constraint_error| <= END is "met"
+    ConstraintSense sense = ConstraintSense::Equal;
+    std::optional<double> lower = std::nullopt;  // AtLeast, Range
+    std::optional<double> upper = std::nullopt;  // AtMost, Range
     bool is_radius = false;  // the radius of §5.5's 1000 m QY-search limit (metres)
     // Override of the QY-search "excessive constraint error" limit on |value - target|.
     std::optional<double> max_search_error = std::nullopt;
 };
+
+// The signed error of a constraint value: value - target for Equal; for an inequality
+// 0 inside its bounds, value - upper above, value - lower below. Every "constraint
+// error" the optimizer records, prints and tests against END is this number.
+double constraint_error(const ConstraintSpec& c, double value);
+
+// True for AtMost / AtLeast / Range.
+bool is_inequality(const ConstraintSpec& c);
 
 struct OptimizationProblem {
     std::vector<ParameterSpec> parameters;
