@@ -11,7 +11,7 @@
 #include "ragmop/core/units.hpp"
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/progress_display.hpp"
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/printout.hpp"
 #include "ragmop/io/summary_json.hpp"

@@ -1,6 +1,7 @@
 // Case JSON layer: presets of manual Section IX (Tables 9-9..9-11, §9.2), unit
 // conversion, and reporting of every problem at once with its JSON pointer.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>

@@ -2,6 +2,7 @@
 // (loading, unit conversion, Table 9-1/9-2 codes) and every consistency rule they bring,
 // each checked by its pointer and message.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <numbers>

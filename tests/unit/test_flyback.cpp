@@ -1,6 +1,7 @@
 // Appendix E flyback: TRIVLP range lookup (nodes, linearity between them, linear
 // extrapolation) and the Breguet fuel equation.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <numbers>

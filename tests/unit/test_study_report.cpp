@@ -3,6 +3,7 @@
 // plots pasted inline (drawn by gnuplot through render_plot, as run_study's are), notes
 // for axes without a plot, escaping. And the live view's one-plot convergence history.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>

@@ -3,7 +3,7 @@
 #include <atomic>
 #include <vector>
 
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 
 namespace ragmop {
 

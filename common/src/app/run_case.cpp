@@ -12,7 +12,7 @@
 #include "ragmop/io/run_outputs.hpp"
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 #include "ragmop/optimizer/report.hpp"

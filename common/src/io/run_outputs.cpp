@@ -1,4 +1,5 @@
 #include "ragmop/io/run_outputs.hpp"
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fmt/format.h>

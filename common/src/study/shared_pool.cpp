@@ -7,7 +7,7 @@
 #include <string>
 #include <thread>
 
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
 
 namespace ragmop::study {

@@ -1,10 +1,11 @@
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "ragmop/io/case_json.hpp"
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/worker/worker.hpp"
 

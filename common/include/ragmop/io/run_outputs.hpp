@@ -6,9 +6,9 @@
 
 #include <filesystem>
 #include <iosfwd>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 
 namespace ragmop {

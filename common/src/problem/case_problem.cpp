@@ -1,4 +1,4 @@
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 
 #include <cmath>
 #include <stdexcept>

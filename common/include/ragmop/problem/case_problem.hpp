@@ -1,5 +1,6 @@
 // A RAGMOP case as an optimisation problem: the bridge between the generic optimizer
-// (parameters, payoff, constraints) and the trajectory engine.
+// (parameters, payoff, constraints) and the trajectory engine. It lives in problem/, the
+// layer above both optimizer/ and evaluation/ (the optimizer itself sees only Evaluator).
 //
 // Built once from the case settings (the vehicle is built here, once). It maps the
 // optimizer's parameter vector (Table 9-2 KDB parameters, in the manual's units: s, kg,
