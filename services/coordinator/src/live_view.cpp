@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -21,6 +22,16 @@
 #include "ragmop/report/html_report.hpp"
 #include "ragmop/report/plot.hpp"
 #include "ragmop/transport/topics.hpp"
+
+// The page's style and script, embedded at build time byte for byte from
+// services/coordinator/assets/ (common/embed_text.cmake). The script is the refresh:
+// re-fetch the list, rebuild the table body with textContent only (no HTML from the
+// server is parsed), reload the plot when the selected case has new records. A failed
+// fetch (coordinator stopped) leaves the last view in place.
+namespace ragmop::generated {
+extern const std::string_view live_view_css;
+extern const std::string_view live_view_js;
+}  // namespace ragmop::generated
 
 namespace ragmop::coordinator {
 
@@ -105,61 +116,6 @@ std::string format_cell(const json& v) {
     if (v.is_string()) return report::html_escape(v.get<std::string>());
     return report::html_escape(v.dump());
 }
-
-constexpr const char* page_css = R"(
-table#cases td,table#cases th{white-space:nowrap}tr.sel td{background:#eef4ff}
-img#plot{max-width:100%;border:1px solid #eee;background:#fff}#updated{color:#666;font-size:.85em})";
-
-// The refresh: re-fetch the list, rebuild the table body with textContent only (no
-// HTML from the server is parsed), reload the plot when the selected case has new
-// records. A failed fetch (coordinator stopped) leaves the last view in place.
-constexpr const char* page_script = R"(
-const columns = ["id", "name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind", "trajectories", "message"];
-function text(v) {
-  if (v === null || v === undefined) return "\u2013";
-  if (typeof v === "number" && !Number.isInteger(v)) return v.toPrecision(8);
-  return String(v);
-}
-async function refresh() {
-  let cases;
-  try {
-    const r = await fetch("/api/cases", {cache: "no-store"});
-    if (!r.ok) return;
-    cases = await r.json();
-  } catch (e) {
-    document.getElementById("updated").textContent = "coordinator not answering; showing the last state";
-    return;
-  }
-  if (selected === "" && cases.length > 0) { location.reload(); return; }
-  const rows = cases.map(c => {
-    const tr = document.createElement("tr");
-    if (c.id === selected) tr.className = "sel";
-    for (const k of columns) {
-      const td = document.createElement("td");
-      if (k === "id") {
-        const a = document.createElement("a");
-        a.href = "/?case=" + encodeURIComponent(c.id);
-        a.textContent = c.id;
-        td.appendChild(a);
-      } else {
-        td.textContent = text(c[k]);
-      }
-      tr.appendChild(td);
-    }
-    return tr;
-  });
-  document.querySelector("#cases tbody").replaceChildren(...rows);
-  const c = cases.find(x => x.id === selected);
-  if (c && c.records > 0 && c.records !== shown) {
-    shown = c.records;
-    const img = document.getElementById("plot");
-    img.src = "/cases/" + encodeURIComponent(selected) + "/convergence.svg?n=" + shown;
-    img.hidden = false;
-  }
-  document.getElementById("updated").textContent = "updated " + new Date().toLocaleTimeString();
-}
-setInterval(refresh, 1500);
-)";
 
 }  // namespace
 
@@ -342,7 +298,7 @@ struct LiveView::Impl {
                        "<table id=\"cases\" class=\"num\"><thead><tr><th>case</th><th>name</th><th>study</th><th>state</th>"
                        "<th>iteration</th><th>payoff</th><th>worst error / END</th><th>step</th>"
                        "<th>trajectories</th><th>message</th></tr></thead><tbody>\n",
-                       report::report_css(), page_css);
+                       report::report_css(), generated::live_view_css);
         for (const auto& c : list) {
             const std::string id = c["id"].get<std::string>();
             if (id == selected) records = c["records"].get<std::size_t>();
@@ -386,7 +342,7 @@ struct LiveView::Impl {
         }
         fmt::format_to(it, "<p id=\"updated\"></p>\n<script>\nconst selected = {};\nlet shown = {};\n{}</script>\n"
                            "</body></html>\n",
-                       script_json(selected), records, page_script);
+                       script_json(selected), records, generated::live_view_js);
         return fmt::to_string(buf);
     }
 

@@ -5,56 +5,80 @@
 #include <cctype>
 #include <cstring>
 #include <mutex>
+#include <memory>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace ragmop::coordinator {
 
 namespace {
 
-struct Statement {
-    sqlite3_stmt* s = nullptr;
-    Statement(sqlite3* db, const char* sql) {
-        if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK)
-            throw std::runtime_error(std::string("store: ") + sqlite3_errmsg(db) + " in: " + sql);
+// The open database: the handle (closed on every path out, including a constructor
+// that throws) and the path every StoreError names.
+struct Connection {
+    struct Close {
+        void operator()(sqlite3* db) const { sqlite3_close(db); }
+    };
+    std::string path;
+    std::unique_ptr<sqlite3, Close> handle;
+
+    sqlite3* get() const { return handle.get(); }
+    [[noreturn]] void fail(const std::string& what) const {
+        throw StoreError(path, what + ": " + sqlite3_errmsg(get()));
     }
-    ~Statement() { sqlite3_finalize(s); }
-    Statement(const Statement&) = delete;
-    Statement& operator=(const Statement&) = delete;
+};
+
+// One prepared statement; every bind and step return code is checked.
+class Statement {
+public:
+    Statement(const Connection& db, const char* sql) : db_(db) {
+        sqlite3_stmt* raw = nullptr;
+        if (sqlite3_prepare_v2(db.get(), sql, -1, &raw, nullptr) != SQLITE_OK) db.fail(std::string("in: ") + sql);
+        s_.reset(raw);
+    }
     Statement& text(int i, const std::string& v) {
-        sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-        return *this;
+        return bound(i, sqlite3_bind_text(s_.get(), i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
     }
-    Statement& integer(int i, long long v) {
-        sqlite3_bind_int64(s, i, v);
-        return *this;
-    }
+    Statement& integer(int i, long long v) { return bound(i, sqlite3_bind_int64(s_.get(), i, v)); }
     Statement& blob(int i, const std::vector<double>& v) {
-        sqlite3_bind_blob(s, i, v.data(), static_cast<int>(v.size() * sizeof(double)), SQLITE_TRANSIENT);
-        return *this;
+        return bound(i, sqlite3_bind_blob(s_.get(), i, v.data(), static_cast<int>(v.size() * sizeof(double)),
+                                          SQLITE_TRANSIENT));
     }
-    Statement& null(int i) {
-        sqlite3_bind_null(s, i);
-        return *this;
-    }
-    bool step(sqlite3* db) {
-        const int rc = sqlite3_step(s);
+    Statement& null(int i) { return bound(i, sqlite3_bind_null(s_.get(), i)); }
+    // true: a row is ready; false: done.
+    bool step() {
+        const int rc = sqlite3_step(s_.get());
         if (rc == SQLITE_ROW) return true;
         if (rc == SQLITE_DONE) return false;
-        throw std::runtime_error(std::string("store: ") + sqlite3_errmsg(db));
+        db_.fail(std::string("in: ") + sqlite3_sql(s_.get()));
     }
     std::string col_text(int i) const {
-        const auto* p = sqlite3_column_text(s, i);
-        return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s, i)))
+        const auto* p = sqlite3_column_text(s_.get(), i);
+        return p ? std::string(reinterpret_cast<const char*>(p),
+                               static_cast<std::size_t>(sqlite3_column_bytes(s_.get(), i)))
                  : std::string();
     }
-    long long col_int(int i) const { return sqlite3_column_int64(s, i); }
+    long long col_int(int i) const { return sqlite3_column_int64(s_.get(), i); }
     std::vector<double> col_doubles(int i) const {
-        const auto n = static_cast<std::size_t>(sqlite3_column_bytes(s, i)) / sizeof(double);
+        const auto n = static_cast<std::size_t>(sqlite3_column_bytes(s_.get(), i)) / sizeof(double);
         std::vector<double> v(n);
-        if (n) std::memcpy(v.data(), sqlite3_column_blob(s, i), n * sizeof(double));
+        if (n) std::memcpy(v.data(), sqlite3_column_blob(s_.get(), i), n * sizeof(double));
         return v;
     }
-    bool col_null(int i) const { return sqlite3_column_type(s, i) == SQLITE_NULL; }
+    bool col_null(int i) const { return sqlite3_column_type(s_.get(), i) == SQLITE_NULL; }
+
+private:
+    struct Finalize {
+        void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+    };
+    Statement& bound(int i, int rc) {
+        if (rc != SQLITE_OK)
+            db_.fail("binding parameter " + std::to_string(i) + " in: " + sqlite3_sql(s_.get()));
+        return *this;
+    }
+    const Connection& db_;
+    std::unique_ptr<sqlite3_stmt, Finalize> s_;
 };
 
 double bits_to_double(long long bits) {
@@ -78,12 +102,12 @@ std::string id_stem(const std::string& name, const char* fallback) {
 }  // namespace
 
 struct Store::Impl {
-    sqlite3* db = nullptr;
+    Connection db;
     std::mutex mutex;
     // The next number of the sequence case and study ids share (caller holds mutex).
     long long next_sequence() {
         Statement st(db, "SELECT MAX(COALESCE((SELECT MAX(seq) FROM cases), 0), COALESCE((SELECT MAX(seq) FROM studies), 0)) + 1");
-        return st.step(db) ? st.col_int(0) : 1;
+        return st.step() ? st.col_int(0) : 1;
     }
     // A new case or study (state queued) with the request that created it, in one
     // transaction; its id is "<stem>-<next number of the shared sequence>". Caller does
@@ -101,11 +125,11 @@ struct Store::Impl {
                                         ", name, content_hash, " + text_column +
                                         ", state, message, exit_code) VALUES(?1, ?2, ?3, ?4, ?5, 'queued', '', 0)";
                 Statement st(db, sql.c_str());
-                st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, text).step(db);
+                st.integer(1, next).text(2, id).text(3, name).text(4, hash).text(5, text).step();
             }
             {
                 Statement st(db, "INSERT OR REPLACE INTO requests VALUES(?1, ?2, ?3)");
-                st.text(1, client_id).text(2, request_id).text(3, id).step(db);
+                st.text(1, client_id).text(2, request_id).text(3, id).step();
             }
             exec("COMMIT");
             return id;
@@ -116,21 +140,25 @@ struct Store::Impl {
     }
     void exec(const char* sql) {
         char* err = nullptr;
-        if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+        if (sqlite3_exec(db.get(), sql, nullptr, nullptr, &err) != SQLITE_OK) {
             std::string msg = err ? err : "unknown error";
             sqlite3_free(err);
-            throw std::runtime_error("store: " + msg);
+            throw StoreError(db.path, msg);
         }
     }
 };
 
+StoreError::StoreError(std::string path, const std::string& what)
+    : std::runtime_error("store " + path + ": " + what), path_(std::move(path)) {}
+
 Store::Store(const std::string& path) : impl_(std::make_unique<Impl>()) {
-    if (sqlite3_open(path.c_str(), &impl_->db) != SQLITE_OK) {
-        std::string msg = impl_->db ? sqlite3_errmsg(impl_->db) : "out of memory";
-        sqlite3_close(impl_->db);
-        throw std::runtime_error("cannot open store " + path + ": " + msg);
-    }
-    sqlite3_busy_timeout(impl_->db, 5000);
+    impl_->db.path = path;
+    sqlite3* raw = nullptr;
+    const int rc = sqlite3_open(path.c_str(), &raw);
+    impl_->db.handle.reset(raw);  // sqlite3_open gives a handle to close even when it fails
+    if (rc != SQLITE_OK)
+        throw StoreError(path, std::string("cannot open: ") + (raw ? sqlite3_errmsg(raw) : "out of memory"));
+    sqlite3_busy_timeout(impl_->db.get(), 5000);
     impl_->exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
     impl_->exec(
         "CREATE TABLE IF NOT EXISTS cases(seq INTEGER PRIMARY KEY AUTOINCREMENT, case_id TEXT UNIQUE NOT NULL,"
@@ -150,19 +178,19 @@ Store::Store(const std::string& path) : impl_(std::make_unique<Impl>()) {
     bool has_study_column = false;
     {
         Statement st(impl_->db, "PRAGMA table_info(cases)");
-        while (st.step(impl_->db))
+        while (st.step())
             if (st.col_text(1) == "study_id") has_study_column = true;
     }
     if (!has_study_column) impl_->exec("ALTER TABLE cases ADD COLUMN study_id TEXT NOT NULL DEFAULT ''");
 }
 
-Store::~Store() { sqlite3_close(impl_->db); }
+Store::~Store() = default;
 
 std::optional<std::string> Store::find_request(const std::string& client_id, const std::string& request_id) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db, "SELECT case_id FROM requests WHERE client_id=?1 AND request_id=?2");
     st.text(1, client_id).text(2, request_id);
-    if (st.step(impl_->db)) return st.col_text(0);
+    if (st.step()) return st.col_text(0);
     return std::nullopt;
 }
 
@@ -175,7 +203,7 @@ std::string Store::add_case(const std::string& name, const std::string& hash, co
 void Store::set_state(const std::string& case_id, const std::string& state, const std::string& message) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db, "UPDATE cases SET state=?2, message=?3 WHERE case_id=?1");
-    st.text(1, case_id).text(2, state).text(3, message).step(impl_->db);
+    st.text(1, case_id).text(2, state).text(3, message).step();
 }
 
 void Store::finish(const std::string& case_id, const std::string& state, int exit_code,
@@ -184,7 +212,7 @@ void Store::finish(const std::string& case_id, const std::string& state, int exi
     Statement st(impl_->db,
                  "UPDATE cases SET state=?2, exit_code=?3, summary_json=?4, message=?5, finished=CURRENT_TIMESTAMP"
                  " WHERE case_id=?1");
-    st.text(1, case_id).text(2, state).integer(3, exit_code).text(4, summary_json).text(5, message).step(impl_->db);
+    st.text(1, case_id).text(2, state).integer(3, exit_code).text(4, summary_json).text(5, message).step();
 }
 
 void Store::put_iteration(const std::string& case_id, const IterationRecord& r) {
@@ -193,7 +221,7 @@ void Store::put_iteration(const std::string& case_id, const IterationRecord& r) 
     st.text(1, case_id).integer(2, r.sequence).integer(3, r.iteration).text(4, r.step_kind);
     st.integer(5, double_to_bits(r.payoff)).integer(6, double_to_bits(r.worst_error_in_end));
     st.integer(7, double_to_bits(r.max_pcon)).integer(8, double_to_bits(r.qy)).integer(9, double_to_bits(r.e2));
-    st.integer(10, r.trajectories).step(impl_->db);
+    st.integer(10, r.trajectories).step();
 }
 
 std::vector<IterationRecord> Store::iterations(const std::string& case_id) {
@@ -201,7 +229,7 @@ std::vector<IterationRecord> Store::iterations(const std::string& case_id) {
     Statement st(impl_->db, "SELECT * FROM iterations WHERE case_id=?1 ORDER BY seq");
     st.text(1, case_id);
     std::vector<IterationRecord> out;
-    while (st.step(impl_->db)) {
+    while (st.step()) {
         IterationRecord r;
         r.sequence = static_cast<int>(st.col_int(1));
         r.iteration = static_cast<int>(st.col_int(2));
@@ -225,7 +253,7 @@ std::vector<CaseRecord> Store::cases() {
                  " LIMIT 1), (SELECT i.payoff FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC LIMIT 1)"
                  " FROM cases c ORDER BY c.seq");
     std::vector<CaseRecord> out;
-    while (st.step(impl_->db)) {
+    while (st.step()) {
         CaseRecord r;
         r.case_id = st.col_text(0);
         r.name = st.col_text(1);
@@ -271,7 +299,7 @@ std::optional<StudyRecord> Store::find_study(const std::string& study_id) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db, (std::string(kStudyColumns) + " WHERE study_id=?1").c_str());
     st.text(1, study_id);
-    if (st.step(impl_->db)) return study_row(st);
+    if (st.step()) return study_row(st);
     return std::nullopt;
 }
 
@@ -279,14 +307,14 @@ std::vector<StudyRecord> Store::studies() {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db, (std::string(kStudyColumns) + " ORDER BY seq").c_str());
     std::vector<StudyRecord> out;
-    while (st.step(impl_->db)) out.push_back(study_row(st));
+    while (st.step()) out.push_back(study_row(st));
     return out;
 }
 
 void Store::set_study_state(const std::string& study_id, const std::string& state, const std::string& message) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db, "UPDATE studies SET state=?2, message=?3 WHERE study_id=?1");
-    st.text(1, study_id).text(2, state).text(3, message).step(impl_->db);
+    st.text(1, study_id).text(2, state).text(3, message).step();
 }
 
 void Store::finish_study(const std::string& study_id, const std::string& state, int exit_code,
@@ -296,7 +324,7 @@ void Store::finish_study(const std::string& study_id, const std::string& state, 
                  "UPDATE studies SET state=?2, exit_code=?3, table_json=?4, table_csv=?5, message=?6,"
                  " finished=CURRENT_TIMESTAMP WHERE study_id=?1");
     st.text(1, study_id).text(2, state).integer(3, exit_code).text(4, table_json).text(5, table_csv).text(6, message);
-    st.step(impl_->db);
+    st.step();
 }
 
 void Store::put_study_case(const std::string& study_id, const std::string& case_id, const std::string& name,
@@ -306,7 +334,7 @@ void Store::put_study_case(const std::string& study_id, const std::string& case_
                  "INSERT INTO cases(case_id, name, content_hash, case_json, state, message, exit_code, study_id)"
                  " VALUES(?1, ?2, ?3, ?4, 'running', '', 0, ?5) ON CONFLICT(case_id) DO UPDATE SET"
                  " content_hash=excluded.content_hash, case_json=excluded.case_json, state='running'");
-    st.text(1, case_id).text(2, name).text(3, hash).text(4, case_json).text(5, study_id).step(impl_->db);
+    st.text(1, case_id).text(2, name).text(3, hash).text(4, case_json).text(5, study_id).step();
 }
 
 std::optional<optimizer::EvaluationResult> Store::find_result(const std::string& case_id, const std::vector<double>& p) {
@@ -315,7 +343,7 @@ std::optional<optimizer::EvaluationResult> Store::find_result(const std::string&
                  "SELECT ok, failure, payoff, constraints, last_burn_partials FROM results"
                  " WHERE case_id=?1 AND parameters=?2");
     st.text(1, case_id).blob(2, p);
-    if (!st.step(impl_->db)) return std::nullopt;
+    if (!st.step()) return std::nullopt;
     optimizer::EvaluationResult r;
     r.ok = st.col_int(0) != 0;
     r.failure = st.col_text(1);
@@ -334,14 +362,14 @@ void Store::put_result(const std::string& case_id, const std::vector<double>& p,
         st.blob(7, *r.last_burn_partials);
     else
         st.null(7);
-    st.step(impl_->db);
+    st.step();
 }
 
 long Store::result_count(const std::string& case_id) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     Statement st(impl_->db, "SELECT COUNT(*) FROM results WHERE case_id=?1");
     st.text(1, case_id);
-    return st.step(impl_->db) ? static_cast<long>(st.col_int(0)) : 0;
+    return st.step() ? static_cast<long>(st.col_int(0)) : 0;
 }
 
 }  // namespace ragmop::coordinator

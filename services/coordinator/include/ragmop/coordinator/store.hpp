@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,18 @@ struct IterationRecord {
     long trajectories = 0;
 };
 
+// Every failure of the store (open, prepare, bind, step, exec): the message names the
+// database file and carries SQLite's own text.
+class StoreError : public std::runtime_error {
+public:
+    StoreError(std::string path, const std::string& what);
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+};
+
+// Throws StoreError.
 class Store {
 public:
     explicit Store(const std::string& path);  // creates the file and tables if needed

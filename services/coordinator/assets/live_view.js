@@ -1,0 +1,46 @@
+
+const columns = ["id", "name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind", "trajectories", "message"];
+function text(v) {
+  if (v === null || v === undefined) return "\u2013";
+  if (typeof v === "number" && !Number.isInteger(v)) return v.toPrecision(8);
+  return String(v);
+}
+async function refresh() {
+  let cases;
+  try {
+    const r = await fetch("/api/cases", {cache: "no-store"});
+    if (!r.ok) return;
+    cases = await r.json();
+  } catch (e) {
+    document.getElementById("updated").textContent = "coordinator not answering; showing the last state";
+    return;
+  }
+  if (selected === "" && cases.length > 0) { location.reload(); return; }
+  const rows = cases.map(c => {
+    const tr = document.createElement("tr");
+    if (c.id === selected) tr.className = "sel";
+    for (const k of columns) {
+      const td = document.createElement("td");
+      if (k === "id") {
+        const a = document.createElement("a");
+        a.href = "/?case=" + encodeURIComponent(c.id);
+        a.textContent = c.id;
+        td.appendChild(a);
+      } else {
+        td.textContent = text(c[k]);
+      }
+      tr.appendChild(td);
+    }
+    return tr;
+  });
+  document.querySelector("#cases tbody").replaceChildren(...rows);
+  const c = cases.find(x => x.id === selected);
+  if (c && c.records > 0 && c.records !== shown) {
+    shown = c.records;
+    const img = document.getElementById("plot");
+    img.src = "/cases/" + encodeURIComponent(selected) + "/convergence.svg?n=" + shown;
+    img.hidden = false;
+  }
+  document.getElementById("updated").textContent = "updated " + new Date().toLocaleTimeString();
+}
+setInterval(refresh, 1500);
