@@ -131,6 +131,10 @@ struct OptimizerOptions {
     // FirstOrder: largest |reduced gradient| in the scaled parameters, relative to
     // max(|payoff|, 1) (see Optimality::measure).
     double optimality_tolerance = 1e-6;
+    // Never worse than what was seen (issue 11): once every constraint has been met, no
+    // step is accepted whose worst END-normalised error exceeds this (QY trials beyond it
+    // are failed trials, restoration steps beyond it are halved). 0 disables the guard.
+    double feasibility_guard = 10.0;
 };
 
 enum class StepKind { Nominal, Restoration, RestorationScaled, Optimization, Final };
@@ -246,6 +250,9 @@ struct Optimality {
     std::vector<bool> active;                 // per constraint
     std::vector<double> bound_multipliers;    // per parameter (payoff unit per parameter unit), 0 when free
     std::vector<int> active_bounds;           // per parameter: -1 at lower, +1 at upper, 0 free
+    // max_i |constraint_error_i| / END_i at the point, and whether that is <= 1.
+    double worst_constraint_error = 0.0;
+    bool constraints_met = false;
 };
 
 struct OptimizationResult {

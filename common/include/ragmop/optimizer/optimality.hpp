@@ -1,0 +1,74 @@
+// The first-order optimality measure shared by both methods (issue 11): "converged"
+// means the KKT conditions hold to a tolerance, not that the last step was small.
+//
+// At a point β with payoff φ, constraint values c and partials (∂φ/∂β, ∂c/∂β, problem
+// units, as InfluenceCoefficients::partials), the minimised index is J = σφ (σ = -1
+// when maximising). Everything is formed in the scaled parameters x_j = β_j / s_j
+// (s_j = parameter_scale), so that a gradient component is "payoff per typical change
+// of that parameter" and components of different units compare:
+//   g_j = σ ∂φ/∂β_j · s_j,   a_ij = ∂c_i/∂β_j · s_j.
+//
+// Active set (a working set, as an active-set method builds it):
+//  - every Equal constraint;
+//  - an inequality whose value is within END of a bound, or beyond it (violated), on
+//    the side of that bound (a Range: the nearer bound);
+//  - a parameter on one of its bounds (within bound_tolerance()).
+// Multipliers ν by least squares, min ‖g + A ν‖ over the active constraint columns, on
+// the free parameters' rows only (a bound-active parameter's row is taken out by its
+// bound multiplier μ_j = -(g + Aν)_j). Signs (KKT for min J): an inequality active at
+// its upper bound needs ν ≥ 0, at its lower bound ν ≤ 0; a parameter at its upper bound
+// needs μ ≥ 0, at its lower bound μ ≤ 0. The one with the largest wrong-sign gradient
+// contribution (|ν_i|·‖a_i‖, or |μ_j|) leaves the active set and the solve is repeated;
+// a violated inequality (|error| > END) is never released (it must be restored). Ties
+// break on the lower index, so the result is deterministic.
+//
+// The reduced gradient r = g + Aν on the free rows (0 on bound-active rows) gives
+//   measure = max_j |r_j| / max(|φ|, 1).
+// Trade factors: d(optimal φ)/d(target or bound)_i = -σ ν_i (payoff unit per constraint
+// unit), the same sign convention as OptimizationResult::trade_factors = -σ GNU; for a
+// parameter bound, -σ μ_j / s_j (payoff unit per parameter unit).
+//
+// Predicted gain: with an inverse-Hessian estimate H of J in problem units (n × n), the
+// decrease of the quadratic model at its constrained minimum on the active set,
+//   ½ gβᵀ (H_F − H_F A (Aᵀ H_F A)⁺ Aᵀ H_F) gβ,
+// H_F being H with the bound-active rows and columns zeroed (gβ, A in problem units).
+// It is reported in payoff units, ≥ 0 (a negative value — H not positive definite on
+// the active set — is reported as 0). Without H the gain is unknown and reported as 0.
+#pragma once
+
+#include <vector>
+
+#include "ragmop/optimizer/matrix.hpp"
+#include "ragmop/optimizer/optimizer.hpp"
+#include "ragmop/optimizer/problem.hpp"
+
+namespace ragmop::optimizer {
+
+// Side of a constraint's bound that is active at `value`: 0 for Equal (always active),
+// +1 at/above the upper bound (within END), -1 at/below the lower bound, nullopt when an
+// inequality is inactive (further than END inside its bounds).
+std::optional<int> constraint_active_side(const ConstraintSpec& c, double value);
+
+// A parameter is "on" a bound when within this distance of it (parameter unit):
+// 1e-6 of its scale — the optimizer clips steps to the bounds exactly, so this only
+// absorbs rounding.
+double bound_tolerance(const ParameterSpec& p);
+
+// -1 on (or below) its lower bound, +1 on (or above) its upper bound, 0 free.
+int parameter_bound_side(const ParameterSpec& p, double value);
+
+struct OptimalityInput {
+    const OptimizationProblem& problem;
+    const std::vector<double>& parameters;         // β, n
+    double payoff = 0.0;                           // φ
+    const std::vector<double>& constraint_values;  // c, m (values, not errors)
+    const DenseMatrix& partials;                   // n × (1 + m)
+    double sigma = -1.0;                           // J = σφ is minimised
+    const DenseMatrix* inverse_hessian = nullptr;  // n × n, problem units; optional
+};
+
+// Fills every field of Optimality except method, test and tolerance (the caller's).
+// Throws std::invalid_argument when the sizes do not match the problem.
+Optimality first_order_optimality(const OptimalityInput& input);
+
+}  // namespace ragmop::optimizer

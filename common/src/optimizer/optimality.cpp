@@ -1,0 +1,201 @@
+#include "ragmop/optimizer/optimality.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ragmop::optimizer {
+
+namespace {
+
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct ActiveConstraint {
+    int index = 0;
+    int side = 0;  // 0 Equal, +1 upper, -1 lower
+    bool releasable = false;
+};
+
+// Least-squares multipliers on the free rows: ν = argmin ‖g_F + A_F ν‖ (minimum norm).
+Eigen::VectorXd least_squares_multipliers(const Eigen::VectorXd& g, const Eigen::MatrixXd& a,
+                                          const std::vector<int>& free_rows) {
+    const auto rows = static_cast<Eigen::Index>(free_rows.size());
+    Eigen::VectorXd g_f(rows);
+    Eigen::MatrixXd a_f(rows, a.cols());
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        g_f(r) = g(free_rows[static_cast<std::size_t>(r)]);
+        a_f.row(r) = a.row(free_rows[static_cast<std::size_t>(r)]);
+    }
+    if (a.cols() == 0 || rows == 0) return Eigen::VectorXd::Zero(a.cols());
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(a_f);
+    return -cod.solve(g_f);
+}
+
+}  // namespace
+
+std::optional<int> constraint_active_side(const ConstraintSpec& c, double value) {
+    const double end = c.tolerance;
+    switch (c.sense) {
+        case ConstraintSense::Equal: return 0;
+        case ConstraintSense::AtMost:
+            if (value >= *c.upper - end) return 1;
+            return std::nullopt;
+        case ConstraintSense::AtLeast:
+            if (value <= *c.lower + end) return -1;
+            return std::nullopt;
+        case ConstraintSense::Range: {
+            const bool near_upper = value >= *c.upper - end;
+            const bool near_lower = value <= *c.lower + end;
+            if (!near_upper && !near_lower) return std::nullopt;
+            if (near_upper && near_lower) return (*c.upper - value) <= (value - *c.lower) ? 1 : -1;
+            return near_upper ? 1 : -1;
+        }
+    }
+    return 0;
+}
+
+double bound_tolerance(const ParameterSpec& p) { return 1e-6 * parameter_scale(p); }
+
+int parameter_bound_side(const ParameterSpec& p, double value) {
+    const double tol = bound_tolerance(p);
+    if (p.upper && value >= *p.upper - tol) return 1;
+    if (p.lower && value <= *p.lower + tol) return -1;
+    return 0;
+}
+
+Optimality first_order_optimality(const OptimalityInput& in) {
+    const auto& problem = in.problem;
+    const int n = static_cast<int>(problem.parameters.size());
+    const int m = static_cast<int>(problem.constraints.size());
+    if (static_cast<int>(in.parameters.size()) != n || static_cast<int>(in.constraint_values.size()) != m ||
+        in.partials.rows != n || in.partials.cols != 1 + m)
+        throw std::invalid_argument("first_order_optimality: sizes do not match the problem");
+    if (in.inverse_hessian && (in.inverse_hessian->rows != n || in.inverse_hessian->cols != n))
+        throw std::invalid_argument("first_order_optimality: inverse Hessian is not n x n");
+
+    Optimality out;
+    out.multipliers.assign(static_cast<std::size_t>(m), 0.0);
+    out.active.assign(static_cast<std::size_t>(m), false);
+    out.bound_multipliers.assign(static_cast<std::size_t>(n), 0.0);
+    out.active_bounds.assign(static_cast<std::size_t>(n), 0);
+
+    for (int i = 0; i < m; ++i) {
+        const auto& c = problem.constraints[static_cast<std::size_t>(i)];
+        const double e = constraint_error(c, in.constraint_values[static_cast<std::size_t>(i)]);
+        out.worst_constraint_error = std::max(out.worst_constraint_error, std::abs(e) / c.tolerance);
+    }
+    out.constraints_met = out.worst_constraint_error <= 1.0;
+
+    // Scaled gradient and constraint Jacobian (columns = constraints).
+    const Eigen::Map<const RowMat> partials(in.partials.values.data(), n, m + 1);
+    Eigen::VectorXd scale(n);
+    for (int j = 0; j < n; ++j) scale(j) = parameter_scale(problem.parameters[static_cast<std::size_t>(j)]);
+    const Eigen::VectorXd g = in.sigma * partials.col(0).cwiseProduct(scale);
+
+    std::vector<ActiveConstraint> working;
+    for (int i = 0; i < m; ++i) {
+        const auto& c = problem.constraints[static_cast<std::size_t>(i)];
+        const double value = in.constraint_values[static_cast<std::size_t>(i)];
+        const auto side = constraint_active_side(c, value);
+        if (!side) continue;
+        const bool met = std::abs(constraint_error(c, value)) <= c.tolerance;
+        working.push_back({i, *side, is_inequality(c) && met});
+    }
+    std::vector<int> bound_side(static_cast<std::size_t>(n), 0);
+    for (int j = 0; j < n; ++j)
+        bound_side[static_cast<std::size_t>(j)] =
+            parameter_bound_side(problem.parameters[static_cast<std::size_t>(j)], in.parameters[static_cast<std::size_t>(j)]);
+
+    const double noise = 1e-12 * std::max(g.cwiseAbs().maxCoeff(), 1e-300);
+    Eigen::VectorXd nu;
+    Eigen::VectorXd residual;
+    Eigen::MatrixXd a;
+    for (;;) {
+        const auto k = static_cast<Eigen::Index>(working.size());
+        a.resize(n, k);
+        for (Eigen::Index c = 0; c < k; ++c)
+            a.col(c) = partials.col(1 + working[static_cast<std::size_t>(c)].index).cwiseProduct(scale);
+        std::vector<int> free_rows;
+        for (int j = 0; j < n; ++j)
+            if (bound_side[static_cast<std::size_t>(j)] == 0) free_rows.push_back(j);
+        nu = least_squares_multipliers(g, a, free_rows);
+        residual = g + a * nu;  // on bound-active rows: -μ_j
+
+        // The most wrong-signed multiplier, constraints first then bounds (index order).
+        double worst = noise;
+        int release_constraint = -1, release_bound = -1;
+        for (Eigen::Index c = 0; c < k; ++c) {
+            const auto& w = working[static_cast<std::size_t>(c)];
+            if (!w.releasable) continue;
+            const double wrong = w.side > 0 ? -nu(c) : nu(c);  // > 0 when wrong-signed
+            const double size = wrong * a.col(c).norm();
+            if (wrong > 0.0 && size > worst) {
+                worst = size;
+                release_constraint = static_cast<int>(c);
+                release_bound = -1;
+            }
+        }
+        for (int j = 0; j < n; ++j) {
+            const int side = bound_side[static_cast<std::size_t>(j)];
+            if (side == 0) continue;
+            const double mu = -residual(j);
+            const double wrong = side > 0 ? -mu : mu;
+            if (wrong > worst) {
+                worst = wrong;
+                release_bound = j;
+                release_constraint = -1;
+            }
+        }
+        if (release_constraint >= 0)
+            working.erase(working.begin() + release_constraint);
+        else if (release_bound >= 0)
+            bound_side[static_cast<std::size_t>(release_bound)] = 0;
+        else
+            break;
+    }
+
+    double largest = 0.0;
+    for (int j = 0; j < n; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (bound_side[uj] == 0) {
+            largest = std::max(largest, std::abs(residual(j)));
+        } else {
+            out.active_bounds[uj] = bound_side[uj];
+            out.bound_multipliers[uj] = -in.sigma * (-residual(j)) / scale(j);
+        }
+    }
+    out.measure = largest / std::max(std::abs(in.payoff), 1.0);
+    for (std::size_t c = 0; c < working.size(); ++c) {
+        const auto i = static_cast<std::size_t>(working[c].index);
+        out.active[i] = true;
+        out.multipliers[i] = -in.sigma * nu(static_cast<Eigen::Index>(c));
+    }
+
+    if (in.inverse_hessian) {
+        const Eigen::Map<const RowMat> hm(in.inverse_hessian->values.data(), n, n);
+        Eigen::MatrixXd h = hm;
+        for (int j = 0; j < n; ++j)
+            if (bound_side[static_cast<std::size_t>(j)] != 0) {
+                h.row(j).setZero();
+                h.col(j).setZero();
+            }
+        const Eigen::VectorXd g_beta = in.sigma * partials.col(0);
+        Eigen::MatrixXd a_beta(n, static_cast<Eigen::Index>(working.size()));
+        for (std::size_t c = 0; c < working.size(); ++c)
+            a_beta.col(static_cast<Eigen::Index>(c)) = partials.col(1 + working[c].index);
+        const Eigen::VectorXd hg = h * g_beta;
+        double quad = g_beta.dot(hg);
+        if (a_beta.cols() > 0) {
+            const Eigen::MatrixXd ha = h * a_beta;
+            const Eigen::MatrixXd ipp = a_beta.transpose() * ha;
+            const Eigen::VectorXd atHg = a_beta.transpose() * hg;
+            const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(ipp);
+            quad -= atHg.dot(cod.solve(atHg));
+        }
+        out.predicted_gain = std::isfinite(quad) ? std::max(0.5 * quad, 0.0) : 0.0;
+    }
+    return out;
+}
+
+}  // namespace ragmop::optimizer
