@@ -192,6 +192,7 @@ TEST(Optimizer, NonlinearCurvedConstraintConverges) {
 TEST(Optimizer, TighterPconToleranceGivesTheOptimumTightly) {
     const OptimizationProblem p = curved_problem();
     OptimizerOptions o;
+    o.convergence_test = ConvergenceTest::Pcon;  // this test is about the manual's Pcon test
     o.pcon_tolerance = 1e-4;
     ThreadPoolEvaluator ev([](const std::vector<double>& x, int) { return curved(x); }, 4);
     const OptimizationResult r = Optimizer(o).run(p, ev);
@@ -412,13 +413,17 @@ TEST(Optimizer, MaxIterationsIsReportedWithTheLastFeasiblePoint) {
     const OptimizationResult r = solve(p, curved);
     EXPECT_EQ(r.status, OptimizationStatus::MaxIterations);
     EXPECT_EQ(r.counters.iterations, 2);
-    // Stopped after a QY step that left the constraint: the result is the point before.
-    p.max_iterations = 5;
-    const OptimizationResult s = solve(p, curved);
+    // Stopped after a QY step that left the constraint: the result is the best feasible
+    // point before it (issue 11). The first NMAX whose last point is infeasible is used.
+    OptimizationResult s;
+    for (p.max_iterations = 3; p.max_iterations <= 12; ++p.max_iterations) {
+        s = solve(p, curved);
+        if (s.history.back().worst_constraint_error > 1.0) break;
+    }
     ASSERT_EQ(s.status, OptimizationStatus::MaxIterations);
     ASSERT_GT(s.history.back().worst_constraint_error, 1.0) << "the test needs an infeasible last point";
     EXPECT_LE(std::abs(s.constraint_errors[0]), kEnd2);
-    EXPECT_NE(s.message.find("last point that met every constraint"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("best point that met every constraint"), std::string::npos) << s.message;
     bool found = false;
     for (const auto& rec : s.history) found = found || rec.parameters == s.parameters;
     EXPECT_TRUE(found);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -74,6 +75,26 @@ std::vector<double> constraint_errors(const OptimizationProblem& problem, const 
     for (std::size_t i = 0; i < e.size() && i < result.constraints.size(); ++i)
         e[i] = constraint_error(problem.constraints[i], result.constraints[i]);
     return e;
+}
+
+}  // namespace ragmop::optimizer::detail
+
+namespace ragmop::optimizer::detail {
+
+std::vector<double> clip_to_bounds(const OptimizationProblem& problem, std::vector<double> beta) {
+    for (std::size_t j = 0; j < beta.size() && j < problem.parameters.size(); ++j) {
+        const auto& p = problem.parameters[j];
+        if (p.lower && beta[j] < *p.lower) beta[j] = *p.lower;
+        if (p.upper && beta[j] > *p.upper) beta[j] = *p.upper;
+    }
+    return beta;
+}
+
+double worst_error(const OptimizationProblem& problem, const std::vector<double>& errors) {
+    double w = 0.0;
+    for (std::size_t i = 0; i < errors.size() && i < problem.constraints.size(); ++i)
+        w = std::max(w, std::abs(errors[i]) / problem.constraints[i].tolerance);
+    return w;
 }
 
 }  // namespace ragmop::optimizer::detail

@@ -1,4 +1,5 @@
 // BADLX (§3.3.4, §6.3.18).
+#include <cmath>
 #include <cstddef>
 
 #include "internal.hpp"
@@ -11,6 +12,32 @@ struct Job {
     int parameter;
     int side;  // +1 or -1
 };
+
+// The two offsets (hi > lo, one of them possibly 0 = the base run) of β_j's difference.
+// A perturbation that would leave the parameter's bounds (issue 11: nothing is flown
+// outside them) is mirrored: forward becomes backward at an upper bound, a central
+// difference becomes one-sided from the side that stays inside.
+struct Offsets {
+    double hi = 0.0, lo = 0.0;
+};
+
+Offsets offsets(const ParameterSpec& p, double value, double dj, bool central) {
+    const double d = std::abs(dj);
+    const bool up_ok = !p.upper || value + d <= *p.upper;
+    const bool down_ok = !p.lower || value - d >= *p.lower;
+    if (central) {
+        if (up_ok && down_ok) return {d, -d};
+        if (up_ok) return {d, 0.0};
+        if (down_ok) return {0.0, -d};
+        return {0.0, 0.0};
+    }
+    const double step = dj;  // the manual's signed forward step
+    const bool ok = step > 0 ? up_ok : down_ok;
+    if (ok) return step > 0 ? Offsets{step, 0.0} : Offsets{0.0, step};
+    if (step > 0 && down_ok) return {0.0, -d};
+    if (step < 0 && up_ok) return {d, 0.0};
+    return {0.0, 0.0};
+}
 
 }  // namespace
 
@@ -47,11 +74,13 @@ InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, cons
         std::vector<std::vector<double>> batch;
         for (int j : pending) {
             if (round == 1) ic.perturbations[static_cast<std::size_t>(j)] *= 0.5;
-            const double dj = ic.perturbations[static_cast<std::size_t>(j)];
+            const auto ju = static_cast<std::size_t>(j);
+            const Offsets off = offsets(problem.parameters[ju], beta[ju], ic.perturbations[ju], central);
             for (int side : {+1, -1}) {
-                if (side < 0 && !central) continue;
+                const double o = side > 0 ? off.hi : off.lo;
+                if (o == 0.0) continue;
                 std::vector<double> b = beta;
-                b[static_cast<std::size_t>(j)] += side * dj;
+                b[ju] += o;
                 jobs.push_back({j, side});
                 batch.push_back(std::move(b));
             }
@@ -77,10 +106,15 @@ InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, cons
                 retry.push_back(j);
                 continue;
             }
-            const double dj = ic.perturbations[ju];
-            const EvaluationResult& hi = *plus[ju];
-            const EvaluationResult& lo = central ? *minus[ju] : base;
-            const double span = central ? 2.0 * dj : dj;
+            const Offsets off = offsets(problem.parameters[ju], beta[ju], ic.perturbations[ju], central);
+            if (off.hi == off.lo) {
+                out.failure = "the bounds of " + problem.parameters[ju].name +
+                              " are closer than its perturbation: no influence coefficient can be flown inside them";
+                return out;
+            }
+            const EvaluationResult& hi = plus[ju] ? *plus[ju] : base;
+            const EvaluationResult& lo = minus[ju] ? *minus[ju] : base;
+            const double span = off.hi - off.lo;
             ic.partials(j, 0) = (hi.payoff - lo.payoff) / span;
             for (int i = 0; i < m; ++i)
                 ic.partials(j, 1 + i) =

@@ -3,6 +3,8 @@
 // equations) and the QY search.
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -74,6 +76,17 @@ struct SearchContext {
     const std::vector<double>& gnu;
     const std::vector<double>& direction;
     double totslp;
+    // Issue 11: a trial whose worst END-normalised error (over every constraint) exceeds
+    // this is not acceptable — it is handled as a failed trial (never chosen, growth
+    // stops before it). nullopt: the manual's search without the guard.
+    std::optional<double> error_guard = std::nullopt;
+    // With the guard: the restoration step dβ (§3.3.1 with E2 = 1 and the search start's
+    // influence coefficients and H) for a trial's constraint errors. A trial beyond the
+    // guard is corrected once by it (one more trajectory, no new derivatives — the
+    // projection back onto the constraints of a GRG-style search) before it counts as
+    // failed: along a curved constraint the straight QY line drifts by the square of
+    // the step, and the guard would otherwise cut every step short.
+    std::function<std::vector<double>(const std::vector<double>&)> correction = {};
 };
 
 struct SearchOutcome {
@@ -89,5 +102,11 @@ struct SearchOutcome {
 SearchOutcome qy_search(const SearchContext& context, BatchRunner& runner);
 
 std::vector<double> constraint_errors(const OptimizationProblem& problem, const EvaluationResult& result);
+
+// β clipped to the parameters' bounds (issue 11: nothing is flown outside them).
+std::vector<double> clip_to_bounds(const OptimizationProblem& problem, std::vector<double> beta);
+
+// max_i |error_i| / END_i.
+double worst_error(const OptimizationProblem& problem, const std::vector<double>& errors);
 
 }  // namespace ragmop::optimizer::detail

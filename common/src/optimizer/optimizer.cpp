@@ -6,8 +6,10 @@
 #include <cstddef>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "internal.hpp"
+#include "ragmop/optimizer/optimality.hpp"
 #include "ragmop/optimizer/step_fits.hpp"
 #include "ragmop/optimizer/weighting.hpp"
 
@@ -81,7 +83,12 @@ std::vector<double> difference(const std::vector<double>& a, const std::vector<d
     return r;
 }
 
-struct Finished {};  // unwinds Run::execute's loop once result_ is final
+// The bounds-fixed parameters and the active constraints of one update (issue 11; see
+// optimizer.hpp, "Inequalities and bounds").
+struct WorkingSet {
+    std::vector<int> constraints;  // indices into problem.constraints, ascending
+    std::vector<bool> fixed;       // per parameter: on a bound with the gradient pushing outward
+};
 
 class Run {
 public:
@@ -95,37 +102,45 @@ public:
           m_(static_cast<int>(problem.constraints.size())),
           sigma_(problem.maximize ? -1.0 : 1.0) {
         for (const auto& ps : p_.parameters) beta_.push_back(ps.initial);
+        beta_ = detail::clip_to_bounds(p_, std::move(beta_));
         old_pcon_.assign(static_cast<std::size_t>(n_), 0.0);
     }
 
+    // Each step returns true once result_ is final; the loop holds no other state.
     OptimizationResult execute() {
         try {
-            nominal();
-            for (;;) iterate();
-        } catch (const Finished&) {
+            if (!nominal())
+                while (!iterate()) {
+                }
         } catch (const detail::EvaluatorFailure& e) {
-            finish_without_throw(OptimizationStatus::EvaluationFailed, e.what());
+            finish(OptimizationStatus::EvaluationFailed, e.what());
         }
         return std::move(result_);
     }
 
 private:
+    bool first_order() const { return o_.convergence_test == ConvergenceTest::FirstOrder; }
+
+    // The 10 × END guard of issue 11 once the constraints have been met (0 disables it).
+    std::optional<double> guard() const {
+        if (!first_met_ || !(o_.feasibility_guard > 0.0)) return std::nullopt;
+        return o_.feasibility_guard;
+    }
+
     // ---- bookkeeping -------------------------------------------------------------------
 
     void accept(std::vector<double> beta, EvaluationResult r) {
         beta_ = std::move(beta);
         base_ = std::move(r);
         errors_ = detail::constraint_errors(p_, base_);
-        if (within_end(errors_)) {
-            feasible_ = Feasible{beta_, base_, errors_, counters_.iterations};
-        }
+        if (!within_end(errors_)) return;
+        first_met_ = true;
+        if (best_ && best_->beta == beta_) return;  // the same point flown again (final record)
+        if (!best_ || sigma_ * base_.payoff < sigma_ * best_->result.payoff)
+            best_ = Visited{beta_, base_, errors_, counters_.iterations, std::nullopt};
     }
 
-    double worst(const std::vector<double>& e) const {
-        double w = 0.0;
-        for (std::size_t i = 0; i < e.size(); ++i) w = std::max(w, std::abs(e[i]) / p_.constraints[i].tolerance);
-        return w;
-    }
+    double worst(const std::vector<double>& e) const { return detail::worst_error(p_, e); }
 
     bool within_end(const std::vector<double>& e) const {
         for (std::size_t i = 0; i < e.size(); ++i)
@@ -153,7 +168,8 @@ private:
         return true;
     }
 
-    void emit(StepKind kind, std::optional<double> pcon, double qy, double e2) {
+    // Returns true when the progress callback stopped the run (result_ then final).
+    bool emit(StepKind kind, std::optional<double> pcon, double qy, double e2) {
         ProgressRecord r;
         r.iteration = counters_.iterations;
         r.kind = kind;
@@ -167,24 +183,33 @@ private:
         r.constraint_errors = errors_;
         result_.history.push_back(r);
         if (progress_ && !progress_(r))
-            finish(OptimizationStatus::Aborted,
-                   "stopped by the progress callback after iteration " + std::to_string(counters_.iterations));
+            return finish(OptimizationStatus::Aborted,
+                          "stopped by the progress callback after iteration " + std::to_string(counters_.iterations));
+        return false;
     }
 
-    void finish_without_throw(OptimizationStatus status, std::string message) {
+    // The returned point: the best feasible point visited (issue 11, "never worse than
+    // what was seen"), else the last point flown. Always returns true.
+    bool finish(OptimizationStatus status, std::string message) {
         result_.status = status;
         result_.message = std::move(message);
         result_.parameters = beta_;
         result_.payoff = base_.payoff;
         result_.constraints = base_.constraints;
         result_.constraint_errors = errors_;
-        if (status != OptimizationStatus::Converged && feasible_ && !within_end(errors_)) {
-            result_.parameters = feasible_->beta;
-            result_.payoff = feasible_->result.payoff;
-            result_.constraints = feasible_->result.constraints;
-            result_.constraint_errors = feasible_->errors;
-            result_.message += "; the result is the last point that met every constraint (iteration " +
-                               std::to_string(feasible_->iteration) + ")";
+        result_.optimality.reset();
+        if (current_optimality_ && current_optimality_->first == beta_)
+            result_.optimality = current_optimality_->second;
+        const bool current_is_best = best_ && best_->beta == beta_;
+        if (best_ && !current_is_best &&
+            (!within_end(errors_) || sigma_ * best_->result.payoff < sigma_ * base_.payoff)) {
+            result_.parameters = best_->beta;
+            result_.payoff = best_->result.payoff;
+            result_.constraints = best_->result.constraints;
+            result_.constraint_errors = best_->errors;
+            result_.optimality = best_->optimality;
+            result_.message += "; the result is the best point that met every constraint (iteration " +
+                               std::to_string(best_->iteration) + ")";
         }
         counters_.evaluations = runner_.evaluations();
         result_.counters = counters_;
@@ -194,49 +219,133 @@ private:
             result_.total_derivative = scaled(last_eq_->total_derivative, sigma_);
             result_.pcon = scaled(last_eq_->pcon, sigma_);
         }
+        return true;
     }
 
-    [[noreturn]] void finish(OptimizationStatus status, std::string message) {
-        finish_without_throw(status, std::move(message));
-        throw Finished{};
+    // ---- working set and first-order optimality -------------------------------------
+
+    Optimality optimality_here(const InfluenceCoefficients& influence, const DenseMatrix* inverse_hessian) const {
+        Optimality opt = first_order_optimality(
+            {p_, beta_, base_.payoff, base_.constraints, influence.partials, sigma_, inverse_hessian});
+        opt.method = Method::GradientProjection;
+        opt.test = o_.convergence_test;
+        opt.tolerance = o_.optimality_tolerance;
+        return opt;
+    }
+
+    // Every Equal constraint, the inequalities and bounds that first_order_optimality
+    // keeps active (wrong-sign multipliers released). A problem of equalities only and
+    // no bounds keeps every constraint and fixes nothing: the manual's update exactly.
+    WorkingSet working_set(const Optimality& opt) const {
+        WorkingSet ws;
+        ws.fixed.assign(static_cast<std::size_t>(n_), false);
+        for (int i = 0; i < m_; ++i)
+            if (opt.active[static_cast<std::size_t>(i)] || !is_inequality(p_.constraints[static_cast<std::size_t>(i)]))
+                ws.constraints.push_back(i);
+        for (int j = 0; j < n_; ++j) ws.fixed[static_cast<std::size_t>(j)] = opt.active_bounds[static_cast<std::size_t>(j)] != 0;
+        return ws;
+    }
+
+    OptimizationProblem sub_problem(const WorkingSet& ws) const {
+        OptimizationProblem sub = p_;
+        sub.constraints.clear();
+        for (int i : ws.constraints) sub.constraints.push_back(p_.constraints[static_cast<std::size_t>(i)]);
+        return sub;
+    }
+
+    DenseMatrix sub_partials(const DenseMatrix& partials, const WorkingSet& ws) const {
+        DenseMatrix d(n_, 1 + static_cast<int>(ws.constraints.size()));
+        for (int j = 0; j < n_; ++j) {
+            d(j, 0) = partials(j, 0);
+            for (std::size_t k = 0; k < ws.constraints.size(); ++k)
+                d(j, 1 + static_cast<int>(k)) = partials(j, 1 + ws.constraints[k]);
+        }
+        return d;
+    }
+
+    std::vector<double> sub_errors(const WorkingSet& ws) const {
+        std::vector<double> e;
+        for (int i : ws.constraints) e.push_back(errors_[static_cast<std::size_t>(i)]);
+        return e;
+    }
+
+    // H with the fixed parameters' rows and columns zeroed: they do not move.
+    DenseMatrix effective_weighting(const WorkingSet& ws) const {
+        DenseMatrix h = h_;
+        for (int j = 0; j < n_; ++j)
+            if (ws.fixed[static_cast<std::size_t>(j)])
+                for (int k = 0; k < n_; ++k) h(j, k) = h(k, j) = 0.0;
+        return h;
+    }
+
+    // The update equations on the working set, with the per-constraint vectors expanded
+    // back to all m constraints (0 for a constraint left out).
+    UpdateEquations solve(const DenseMatrix& partials, const WorkingSet& ws, const DenseMatrix& h) const {
+        const auto k = ws.constraints.size();
+        if (k == static_cast<std::size_t>(m_))
+            return detail::solve_update_equations(p_, partials, h, errors_, sigma_, o_.singular_tolerance);
+        UpdateEquations eq = detail::solve_update_equations(sub_problem(ws), sub_partials(partials, ws), h,
+                                                            sub_errors(ws), sigma_, o_.singular_tolerance);
+        if (!eq.ok) return eq;
+        std::vector<double> gnu(static_cast<std::size_t>(m_), 0.0), wds(static_cast<std::size_t>(m_), 0.0);
+        DenseMatrix ipp(m_, m_);
+        for (std::size_t a = 0; a < k; ++a) {
+            gnu[static_cast<std::size_t>(ws.constraints[a])] = eq.gnu[a];
+            wds[static_cast<std::size_t>(ws.constraints[a])] = eq.wds[a];
+            for (std::size_t b = 0; b < k; ++b)
+                ipp(ws.constraints[a], ws.constraints[b]) = eq.i_psi_psi(static_cast<int>(a), static_cast<int>(b));
+        }
+        eq.gnu = std::move(gnu);
+        eq.wds = std::move(wds);
+        eq.i_psi_psi = std::move(ipp);
+        return eq;
     }
 
     // ---- the flow ----------------------------------------------------------------------
 
-    void nominal() {
+    bool nominal() {
         EvaluationResult r = runner_.run_one(beta_);
         ++counters_.trajectories;
         if (!r.ok) {
             base_.constraints.assign(static_cast<std::size_t>(m_), 0.0);
             errors_.assign(static_cast<std::size_t>(m_), 0.0);
-            finish(OptimizationStatus::EvaluationFailed, "the nominal trajectory failed: " + r.failure);
+            return finish(OptimizationStatus::EvaluationFailed, "the nominal trajectory failed: " + r.failure);
         }
         accept(beta_, std::move(r));
-        emit(StepKind::Nominal, std::nullopt, 0.0, 0.0);
+        return emit(StepKind::Nominal, std::nullopt, 0.0, 0.0);
     }
 
-    void iterate() {
+    bool iterate() {
         if (counters_.iterations >= p_.max_iterations)
-            finish(OptimizationStatus::MaxIterations,
-                   "no convergence within NMAX = " + std::to_string(p_.max_iterations) + " iterations; worst error " +
-                       number(worst(errors_)) + " END");
+            return finish(OptimizationStatus::MaxIterations,
+                          "no convergence within NMAX = " + std::to_string(p_.max_iterations) + " iterations; worst error " +
+                              number(worst(errors_)) + " END");
         const bool feasible = within_end(errors_);
 
         if (!cached_influence_) {
             auto io = detail::influence_coefficients(p_, beta_, base_, feasible, runner_);
             counters_.trajectories += io.consumed;
-            if (!io.ok) finish(OptimizationStatus::Infeasible, io.failure);
+            if (!io.ok) return finish(OptimizationStatus::Infeasible, io.failure);
             cached_influence_ = std::move(io.coefficients);
         }
         const InfluenceCoefficients influence = std::move(*cached_influence_);
         cached_influence_.reset();
         result_.influence = influence;
 
-        const WeightingSource source = update_weighting(influence);
-        UpdateEquations eq =
-            detail::solve_update_equations(p_, influence.partials, h_, errors_, sigma_, o_.singular_tolerance);
-        if (!eq.ok) finish(OptimizationStatus::Infeasible, eq.failure);
+        const WorkingSet ws = working_set(optimality_here(influence, nullptr));
+        const WeightingSource source = update_weighting(influence, ws);
+        const DenseMatrix h = effective_weighting(ws);
+        UpdateEquations eq = solve(influence.partials, ws, h);
+        if (!eq.ok) return finish(OptimizationStatus::Infeasible, eq.failure);
         last_eq_ = eq;
+
+        // First-order optimality here, the predicted gain with QY·H (the search's scale of
+        // H, the inverse-Hessian estimate along the last direction).
+        DenseMatrix curvature = h;
+        for (double& v : curvature.values) v *= last_qy_;
+        const Optimality opt = optimality_here(influence, last_qy_ > 0.0 ? &curvature : nullptr);
+        current_optimality_ = std::make_pair(beta_, opt);
+        if (best_ && best_->beta == beta_) best_->optimality = opt;
 
         UpdateReport report;
         report.influence = influence;
@@ -251,15 +360,21 @@ private:
         report.pscale = eq.pscale;
         old_pcon_ = report.new_pcon;
 
-        if (feasible)
-            optimization(eq, influence, report);
-        else
-            restoration(eq, report);
+        if (feasible && first_order() && opt.measure <= o_.optimality_tolerance) {
+            report.iteration = counters_.iterations;
+            report.kind = StepKind::Optimization;  // the converged point: no step taken
+            report.betcon = true;
+            result_.updates.push_back(report);
+            return final_evaluation("converged: first-order optimality " + number(opt.measure) + " <= " +
+                                    number(o_.optimality_tolerance) + " with every constraint within END");
+        }
+        if (feasible) return optimization(eq, influence, ws, report, opt);
+        return restoration(eq, report);
     }
 
     // §3.3.5: normalised until a QY search has completed, then DFP after each search
     // that ended at a fitted minimum (see optimizer.hpp, step 3).
-    WeightingSource update_weighting(const InfluenceCoefficients& influence) {
+    WeightingSource update_weighting(const InfluenceCoefficients& influence, const WorkingSet& ws) {
         std::vector<double> weights;
         for (const auto& ps : p_.parameters) weights.push_back(ps.weight);
         auto normalise = [&] {
@@ -284,8 +399,7 @@ private:
             return WeightingSource::Reinitialised;
         }
         // The new total derivative with the H of the search start, as the old one was.
-        UpdateEquations now =
-            detail::solve_update_equations(p_, influence.partials, h_, errors_, sigma_, o_.singular_tolerance);
+        const UpdateEquations now = solve(influence.partials, ws, effective_weighting(ws));
         if (!now.ok) return WeightingSource::DfpSkipped;  // the caller reports the singularity
         if (!dfp_update(h_, difference(beta_, search_start_beta_),
                         difference(now.total_derivative, search_start_gradient_)))
@@ -295,13 +409,22 @@ private:
         return WeightingSource::Dfp;
     }
 
-    void restoration(const UpdateEquations& eq, UpdateReport& report) {
+    bool restoration(const UpdateEquations& eq, UpdateReport& report) {
         const bool scaled_step = needs_scaling(errors_);
         const std::vector<double> start_beta = beta_;
         auto beta_at = [&](double e2) {
             std::vector<double> b = start_beta;
             for (std::size_t j = 0; j < b.size(); ++j) b[j] += e2 * eq.restoration[j];
-            return b;
+            return detail::clip_to_bounds(p_, std::move(b));
+        };
+        // A restoration result is usable if it flew and, once the constraints have been
+        // met, stays within the guard (issue 11).
+        const std::optional<double> limit = guard();
+        auto usable = [&](const EvaluationResult& r) {
+            return r.ok && (!limit || worst(detail::constraint_errors(p_, r)) <= *limit);
+        };
+        auto why_not = [&](const EvaluationResult& r) {
+            return r.ok ? "the constraint errors exceed " + number(*limit) + " END" : r.failure;
         };
         double e2 = 1.0;
         std::optional<EvaluationResult> reuse;
@@ -334,8 +457,8 @@ private:
                 trial *= 0.5;
             }
             if (!tr.ok)
-                finish(OptimizationStatus::Infeasible,
-                       "every restoration trial down to E2 = " + number(trial) + " failed: " + tr.failure);
+                return finish(OptimizationStatus::Infeasible,
+                              "every restoration trial down to E2 = " + number(trial) + " failed: " + tr.failure);
             const RestorationFit fit = restoration_scale_factor(p0, index(detail::constraint_errors(p_, tr)), trial,
                                                                 o_.e2_min, o_.e2_max);
             e2 = fit.e2;
@@ -350,16 +473,17 @@ private:
                 r = runner_.run_one(beta_at(e2));
                 ++counters_.trajectories;
             }
-            if (r.ok) break;
+            if (usable(r)) break;
             e2 *= 0.5;
         }
-        if (!r.ok)
-            finish(OptimizationStatus::Infeasible,
-                   "every restoration step down to E2 = " + number(e2) + " failed: " + r.failure);
+        if (!usable(r))
+            return finish(r.ok ? OptimizationStatus::Stalled : OptimizationStatus::Infeasible,
+                          "every restoration step down to E2 = " + number(e2) + " failed: " + why_not(r));
 
         const std::vector<double> new_beta = beta_at(e2);
         const std::vector<double> dpar = difference(new_beta, start_beta);
-        const bool betcon = o_.converge_after_search_restoration && after_search_ && pcon_small(eq) && trivial(dpar);
+        const bool betcon = !first_order() && o_.converge_after_search_restoration && after_search_ &&
+                            pcon_small(eq) && trivial(dpar);
         const double worst_before = worst(errors_);
         ++counters_.iterations;
         ++counters_.restoration_steps;
@@ -374,8 +498,8 @@ private:
         report.parameters = beta_;
         report.betcon = converged;
         result_.updates.push_back(report);
-        emit(report.kind, max_abs(eq.pcon), 0.0, e2);
-        if (converged) final_evaluation("converged on the restoration step after a QY search (BETCON)");
+        if (emit(report.kind, max_abs(eq.pcon), 0.0, e2)) return true;
+        if (converged) return final_evaluation("converged on the restoration step after a QY search (BETCON)");
 
         // Infeasibility: the worst END-normalised error must keep falling.
         if (!stall_reference_) stall_reference_ = worst_before;
@@ -384,20 +508,32 @@ private:
             stall_reference_ = w;
             stall_count_ = 0;
         } else if (++stall_count_ >= o_.restoration_stall_limit) {
-            finish(OptimizationStatus::Infeasible,
-                   "restoration did not reduce the worst constraint error (" + number(w) + " END) in " +
-                       std::to_string(stall_count_) + " consecutive steps");
+            return finish(OptimizationStatus::Infeasible,
+                          "restoration did not reduce the worst constraint error (" + number(w) + " END) in " +
+                              std::to_string(stall_count_) + " consecutive steps");
         }
+        return false;
     }
 
-    void optimization(const UpdateEquations& eq, const InfluenceCoefficients& influence, UpdateReport& report) {
-        if (m_ >= n_)
-            final_evaluation("constraints met and no freedom left (" + std::to_string(m_) + " constraints, " +
-                             std::to_string(n_) + " parameters)");
+    bool optimization(const UpdateEquations& eq, const InfluenceCoefficients& influence, const WorkingSet& ws,
+                      UpdateReport& report, const Optimality& opt) {
+        if (!first_order() && m_ >= n_)
+            return final_evaluation("constraints met and no freedom left (" + std::to_string(m_) + " constraints, " +
+                                    std::to_string(n_) + " parameters)");
         after_search_ = false;
         search_start_beta_ = beta_;
         search_start_gradient_ = eq.total_derivative;
-        const detail::SearchContext context{p_, o_, beta_, base_, sigma_, eq.gnu, eq.direction, eq.totslp};
+        const DenseMatrix h = effective_weighting(ws);
+        auto correction = [&](const std::vector<double>& errors) {
+            WorkingSet all = ws;
+            std::vector<double> saved = errors_;
+            errors_ = errors;
+            const UpdateEquations c = solve(influence.partials, all, h);
+            errors_ = std::move(saved);
+            return c.ok ? c.restoration : std::vector<double>(static_cast<std::size_t>(n_), 0.0);
+        };
+        const detail::SearchContext context{p_,           o_,        beta_,   base_,      sigma_, eq.gnu,
+                                            eq.direction, eq.totslp, guard(), correction};
         detail::SearchOutcome s = detail::qy_search(context, runner_);
         counters_.trajectories += s.consumed;
         ++counters_.qy_searches;
@@ -408,6 +544,7 @@ private:
         after_search_ = true;
         stall_reference_.reset();
         stall_count_ = 0;
+        if (s.descent) last_qy_ = s.qy;
 
         report.kind = StepKind::Optimization;
         report.e1 = s.qy;
@@ -418,41 +555,46 @@ private:
 
         if (!s.descent) {
             report.iteration = counters_.iterations;
-            report.betcon = pcon_small(eq);
+            report.betcon = !first_order() && pcon_small(eq);
             result_.updates.push_back(report);
-            if (report.betcon) final_evaluation("converged: " + s.report.outcome + " with all Pcon small");
+            if (report.betcon) return final_evaluation("converged: " + s.report.outcome + " with all Pcon small");
             if (!h_fresh_) {
                 // A DFP-built H may have lost the descent property in practice; retry
                 // once from the same point with a normalised H and the same partials.
                 force_reinit_ = true;
                 cached_influence_ = influence;
-                return;
+                return false;
             }
-            finish(OptimizationStatus::Stalled,
-                   s.report.outcome + "; max |Pcon| = " + number(max_abs(eq.pcon)) + " is not below " +
-                       number(o_.pcon_tolerance));
+            if (first_order())
+                return finish(OptimizationStatus::Stalled,
+                              s.report.outcome + "; first-order optimality " + number(opt.measure) +
+                                  " is not below " + number(o_.optimality_tolerance));
+            return finish(OptimizationStatus::Stalled,
+                          s.report.outcome + "; max |Pcon| = " + number(max_abs(eq.pcon)) + " is not below " +
+                              number(o_.pcon_tolerance));
         }
 
-        const bool betcon = pcon_small(eq) && trivial(report.dpar);
+        const bool betcon = !first_order() && pcon_small(eq) && trivial(report.dpar);
         ++counters_.iterations;
         accept(s.beta, std::move(s.result));
         const bool converged = betcon && within_end(errors_);
         report.iteration = counters_.iterations;
         report.betcon = converged;
         result_.updates.push_back(report);
-        emit(StepKind::Optimization, max_abs(eq.pcon), s.qy, 0.0);
-        if (converged) final_evaluation("converged at the end of a QY search");
+        if (emit(StepKind::Optimization, max_abs(eq.pcon), s.qy, 0.0)) return true;
+        if (converged) return final_evaluation("converged at the end of a QY search");
+        return false;
     }
 
-    [[noreturn]] void final_evaluation(const std::string& why) {
+    bool final_evaluation(const std::string& why) {
         EvaluationResult r = runner_.run_one(beta_);
         ++counters_.trajectories;
         if (!r.ok)
-            finish(OptimizationStatus::EvaluationFailed,
-                   why + ", but the final trajectory of the converged parameters failed: " + r.failure);
+            return finish(OptimizationStatus::EvaluationFailed,
+                          why + ", but the final trajectory of the converged parameters failed: " + r.failure);
         accept(beta_, std::move(r));
-        emit(StepKind::Final, std::nullopt, 0.0, 0.0);
-        finish(OptimizationStatus::Converged, why);
+        if (emit(StepKind::Final, std::nullopt, 0.0, 0.0)) return true;
+        return finish(OptimizationStatus::Converged, why);
     }
 
     const OptimizationProblem& p_;
@@ -474,17 +616,21 @@ private:
     bool pending_dfp_ = false;
     bool force_reinit_ = false;
     bool after_search_ = false;
+    bool first_met_ = false;
+    double last_qy_ = 0.0;
     std::vector<double> search_start_beta_, search_start_gradient_;
     std::optional<InfluenceCoefficients> cached_influence_;
     std::optional<UpdateEquations> last_eq_;
+    std::optional<std::pair<std::vector<double>, Optimality>> current_optimality_;
 
-    struct Feasible {
+    struct Visited {
         std::vector<double> beta;
         EvaluationResult result;
         std::vector<double> errors;
         int iteration = 0;
+        std::optional<Optimality> optimality;
     };
-    std::optional<Feasible> feasible_;
+    std::optional<Visited> best_;  // the best point met every constraint
 
     std::optional<double> stall_reference_;
     int stall_count_ = 0;

@@ -57,11 +57,17 @@ public:
     }
 
 private:
+    // The trial point, clipped to the bounds (a projected search: a parameter that
+    // reaches its bound stays there while the others continue).
     std::vector<double> beta_at(double qy) const {
         std::vector<double> b = c_.beta;
         for (int j = 0; j < n_; ++j)
             b[static_cast<std::size_t>(j)] += qy * c_.direction[static_cast<std::size_t>(j)];
-        return b;
+        return clip_to_bounds(c_.problem, std::move(b));
+    }
+
+    bool guarded(const EvaluationResult& r) const {
+        return c_.error_guard && r.ok && worst_error(c_.problem, constraint_errors(c_.problem, r)) > *c_.error_guard;
     }
 
     bool start_and_limit() {
@@ -111,7 +117,20 @@ private:
         Point p;
         p.qy = qy;
         p.beta = beta_at(qy);
-        p.index = index_of(result);
+        if (guarded(result) && c_.correction) {
+            std::vector<double> corrected = p.beta;
+            const auto dbeta = c_.correction(constraint_errors(c_.problem, result));
+            for (std::size_t j = 0; j < corrected.size() && j < dbeta.size(); ++j) corrected[j] += dbeta[j];
+            corrected = clip_to_bounds(c_.problem, std::move(corrected));
+            EvaluationResult again = runner_.run_one(corrected);
+            ++out_.consumed;
+            if (again.ok) {
+                p.beta = std::move(corrected);
+                result = std::move(again);
+            }
+        }
+        const bool guard = guarded(result);
+        p.index = guard ? kInf : index_of(result);
         const bool exc = result.ok && excessive(result);
         p.usable = result.ok && std::isfinite(p.index) && !exc;
         QySearchStep step;
@@ -165,13 +184,16 @@ private:
             const Point& p = points_.back();
             const Point& prev = points_[points_.size() - 2];
             const bool first = i == 0;
-            if (!p.result.ok) {
+            const bool over_guard = p.result.ok && guarded(p.result);
+            if (!p.result.ok || over_guard) {
                 if (first) {
                     next = Next::Halving;
                     return true;
                 }
-                choose(points_.size() - 2, "trial at QY = " + number(p.qy) + " failed (" + p.result.failure +
-                                               "); previous QY used");
+                const std::string why = over_guard ? "its constraint errors exceed the guard of " +
+                                                          number(*c_.error_guard) + " END"
+                                                    : p.result.failure;
+                choose(points_.size() - 2, "trial at QY = " + number(p.qy) + " failed (" + why + "); previous QY used");
                 return true;
             }
             if (out_.report.steps.back().excessive) {

@@ -57,7 +57,14 @@
 //     min(slots, 8) consecutive candidates per batch, and the results are read in
 //     ladder order with exactly the sequential search's stopping rules; trials past the
 //     first stop are discarded. Fits are inherently sequential.
-//  6. Convergence (§3.3.6, BETCON of ANEWCH): all |Pcon_i| < 0.025, every |dβ_j| below
+//  6. Convergence, ConvergenceTest::FirstOrder (the default, issue 11): at every point
+//     whose constraints are all within END, after its central-difference influence
+//     coefficients, the first-order optimality measure of optimality.hpp (the largest
+//     reduced-gradient component in the scaled parameters, relative to max(|φ|, 1)) is
+//     compared with optimality_tolerance; at or below it the run has converged. A QY
+//     search with no descent is not convergence: H is re-initialised and the search
+//     retried from the same point, and a second "no descent" ends the run Stalled.
+//  6'. Convergence, ConvergenceTest::Pcon (§3.3.6, BETCON of ANEWCH): all |Pcon_i| < 0.025, every |dβ_j| below
 //     its trivial change and, at the new point, all |ψ_i| <= END_i — tested on the QY
 //     search's step, and (as in Figures 9-25/9-26, where BETCON turns T on the forward-
 //     difference restoration step that follows the search) on the restoration steps
@@ -65,13 +72,36 @@
 //     descent and small Pcon converges at its start point. The converged parameters are
 //     then flown once more ("final" record), as RAGMOP re-flies them with NMAX = 0.
 //
+// Inequalities and bounds (issue 11), by an active set: at each update the working set
+// of first_order_optimality (every Equal constraint; an inequality within END of a
+// bound or violated; a parameter on a bound; a wrong-sign multiplier released) decides
+// which constraints enter ψ — inactive inequalities are left out, active ones are
+// equalities on their constraint_error — and which parameters are fixed (their rows and
+// columns of H zeroed, so neither the QY direction nor the restoration moves them). Every
+// trial, restoration step and perturbation run is clipped to the bounds (a perturbation
+// that would leave them is taken on the other side), so nothing is flown outside them.
+// With equalities only and no bounds this is the manual's update exactly.
+//
+// Never worse than what was seen (issue 11): the run returns the best point it accepted
+// whose constraints were all within END (best payoff), whatever its status — a restart
+// from a feasible nominal therefore never ends below it. The step safeguard is a trust
+// region on the constraint errors rather than a merit function: once every constraint
+// has been met, a QY trial whose worst END-normalised error exceeds feasibility_guard
+// (10) is a failed trial (growth stops before it, halving looks below it, a fit landing
+// there is not used), and a restoration step beyond it is halved; so no accepted step
+// takes the worst error above 10 END. A merit function would need a penalty weight
+// whose scale differs per case; the END-normalised error needs none.
+//
 // Ends with a typed status: Converged; MaxIterations (NMAX updates without convergence);
 // Infeasible (I_ψψ singular; a perturbation run failing twice; restoration not reducing
 // the worst END-normalised error for `restoration_stall_limit` consecutive steps; every
 // step-halving of a permanent update failing); Stalled (the QY search finds no descent
-// with Pcon not small, even after re-initialising H); EvaluationFailed (the nominal or
+// with Pcon not small — FirstOrder: with the measure above its tolerance — even after
+// re-initialising H; or no restoration step stays within the feasibility guard);
+// EvaluationFailed (the nominal or
 // the final trajectory fails, or the evaluator throws or returns a wrong-sized batch);
-// Aborted (the progress callback returned false). It never throws for anything the
+// Aborted (the progress callback returned false). The loop returns its status (no
+// exception carries control flow); it never throws for anything the
 // evaluator returns; an invalid problem throws std::invalid_argument (validate()).
 //
 // Determinism: results are consumed in job order only, no decision reads a clock or the
@@ -129,8 +159,13 @@ struct OptimizerOptions {
     Method method = Method::GradientProjection;
     ConvergenceTest convergence_test = ConvergenceTest::FirstOrder;
     // FirstOrder: largest |reduced gradient| in the scaled parameters, relative to
-    // max(|payoff|, 1) (see Optimality::measure).
-    double optimality_tolerance = 1e-6;
+    // max(|payoff|, 1) (see Optimality::measure). Chosen by measurement: on the §9.5
+    // sample and the two-stage demo the measure falls to 4–5e-6, where the QY search
+    // finds no more descent (the central-difference noise floor of the trajectories);
+    // 1e-5 sits twice above that floor, and the payoff there is within 0.01 % of the
+    // floor-limited best (sample: measure 5.3e-6 at 36 238.6 kg; demo: 5.3e-6 at
+    // 5 595.60 kg against 5 595.72 kg at 4.4e-6). 1e-6 would end every case Stalled.
+    double optimality_tolerance = 1e-5;
     // Never worse than what was seen (issue 11): once every constraint has been met, no
     // step is accepted whose worst END-normalised error exceeds this (QY trials beyond it
     // are failed trials, restoration steps beyond it are halved). 0 disables the guard.
@@ -258,9 +293,9 @@ struct Optimality {
 struct OptimizationResult {
     OptimizationStatus status = OptimizationStatus::EvaluationFailed;
     std::string message;
-    // The final point when converged; otherwise the most recent flown point whose
-    // constraints were all within END (usable as the next nominal), or the last point
-    // flown if none was. `history` always ends with the last point flown.
+    // The best accepted point whose constraints were all within END (issue 11; the
+    // converged point unless an earlier feasible one had a better payoff), or the last
+    // point flown if none was. `history` always ends with the last point flown.
     std::vector<double> parameters;
     double payoff = 0.0;
     std::vector<double> constraints;         // values
