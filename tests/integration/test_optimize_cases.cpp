@@ -5,6 +5,7 @@
 
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
@@ -23,13 +24,19 @@ nlohmann::json case_doc(const std::string& file) {
     return read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + file);
 }
 
-RunReport optimise(const nlohmann::json& doc, int slots) {
+// `worst`, when given, collects every iteration's worst END-normalised error.
+RunReport optimise(const nlohmann::json& doc, int slots, std::vector<double>* worst = nullptr) {
     auto evaluator = make_local_evaluator(case_from_json(doc), slots);
     std::ostringstream sink;
     RunOptions options;
     options.print_text = false;
     options.print_progress = false;
     options.text = &sink;
+    if (worst)
+        options.on_progress = [worst](const ProgressLine& line) {
+            worst->push_back(line.worst_error_in_end);
+            return true;
+        };
     return run_case(doc, *evaluator, options);
 }
 
@@ -138,10 +145,20 @@ TEST(OptimizeCases, SampleProblemConvergesFromAPoorNominal) {
 // no iteration has a worst error above 10 END (the feasibility guard).
 TEST(OptimizeCases, TwoStageDemoConvergesWhereARestartGainsNothing) {
     const nlohmann::json doc = case_doc("two-stage-demo.json");
-    const RunReport r = optimise(doc, 2);
+    std::vector<double> worst;
+    const RunReport r = optimise(doc, 2, &worst);
     const auto& s = r.summary;
     ASSERT_EQ(s["status"], "converged") << s["message"];
     expect_constraints_met(s);
+    // (main before issue 11: 432 END at iteration 57.)
+    bool met = false;
+    for (std::size_t k = 0; k < worst.size(); ++k) {
+        if (met) {
+            EXPECT_LE(worst[k], 10.0) << "iteration record " << k;
+        }
+        met = met || worst[k] <= 1.0;
+    }
+    EXPECT_TRUE(met);
     const RunReport again = optimise(restart_doc(doc, s), 2);
     expect_constraints_met(again.summary);
     const double p1 = s["payoff"]["value"].get<double>();
@@ -177,4 +194,23 @@ TEST(OptimizeCases, VacuumTwoStageReachesItsOrbit) {
     // Without drag the same vehicle carries more to orbit than with it.
     const RunReport with_air = optimise(case_doc("two-stage-demo.json"), 2);
     EXPECT_GT(r.summary["payoff"]["value"].get<double>(), with_air.summary["payoff"]["value"].get<double>());
+}
+
+// Issue 11 on one representative case of configs/studies/demo-grid.json (121 t at 95°,
+// the slowest and least accurate grid case on main: 1 091 trajectories, 1 218 END after
+// the constraints were met, a 0.0018 % restart gain): a restart from its result gains
+// less than 0.01 %. The other five grid cases are measured in the issue-11 note.
+TEST(OptimizeCases, DemoGridCaseConvergesWhereARestartGainsNothing) {
+    nlohmann::json doc = case_doc("two-stage-demo.json");
+    doc["launch"]["liftoff_mass_kg"] = 121000.0;
+    doc["launch"]["azimuth_deg"] = 95.0;
+    const RunReport r = optimise(doc, 2);
+    ASSERT_EQ(r.summary["status"], "converged") << r.summary["message"];
+    expect_constraints_met(r.summary);
+    const RunReport again = optimise(restart_doc(doc, r.summary), 2);
+    expect_constraints_met(again.summary);
+    const double p1 = r.summary["payoff"]["value"].get<double>();
+    const double p2 = again.summary["payoff"]["value"].get<double>();
+    EXPECT_GE(p2, p1);
+    EXPECT_LT(p2 - p1, 1e-4 * p1);
 }
