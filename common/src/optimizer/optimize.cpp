@@ -1,6 +1,7 @@
 #include <stdexcept>
 
 #include "ragmop/optimizer/optimizer.hpp"
+#include "ragmop/optimizer/sqp.hpp"
 
 namespace ragmop::optimizer {
 
@@ -24,9 +25,9 @@ OptimizationResult optimize(const OptimizationProblem& problem, Evaluator& evalu
                             const OptimizerOptions& options, const ProgressCallback& progress) {
     switch (options.method) {
         case Method::GradientProjection: return Optimizer(options).run(problem, evaluator, progress);
-        case Method::Sqp: break;
+        case Method::Sqp: return run_sqp(problem, evaluator, options, progress);
     }
-    throw std::invalid_argument("optimization.method \"sqp\" is not built yet");
+    throw std::invalid_argument("unknown optimization method");
 }
 
 }  // namespace ragmop::optimizer
