@@ -1,7 +1,13 @@
 // optimization.method = "sqp" on the real cases (issue 11 items 4 and 5): the §9.5
 // sample and the two-stage demo converge with SQP to the payload gradient projection
 // reaches, within 0.02 % (the issue's "same payload" tolerance), constraints within
-// END; and SQP's history is bit-identical for 1, 2, 4 and 8 slots.
+// END; the poor nominal reaches the sample's optimum; and SQP's history is
+// bit-identical for 1, 2, 4 and 8 slots.
+//
+// "Payload reached" is compared at the converged iterate (the "final" record, where the
+// first-order test passed). The returned point is the best feasible point flown, which
+// may sit elsewhere inside the END box and carry a few kg more of slack payoff (on the
+// sample up to ~10 kg, 0.03 %, depending on the path); it is checked to be no lower.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,6 +34,8 @@ OptimizationResult optimise(const std::string& file, Method method, int slots) {
     return optimizer::optimize(cp.problem(), *evaluator, options);
 }
 
+double converged_payoff(const OptimizationResult& r) { return r.history.back().payoff; }
+
 // Converged on the first-order test: at the converged iterate (its measure is in the
 // message); the returned point is the best feasible one, every constraint within END.
 void expect_converged(const OptimizationResult& r) {
@@ -38,6 +46,7 @@ void expect_converged(const OptimizationResult& r) {
     ASSERT_TRUE(r.optimality);
     EXPECT_EQ(r.optimality->method, Method::Sqp);
     for (double e : r.optimality->multipliers) EXPECT_TRUE(std::isfinite(e));
+    EXPECT_GE(r.payoff, converged_payoff(r));
 }
 
 // The issue's "same payload" test: meaningful once gradient projection converges on the
@@ -51,7 +60,7 @@ void expect_same_payload(const std::string& file) {
     if (!gp.optimality || gp.optimality->measure > gp.optimality->tolerance)
         GTEST_SKIP() << "gradient projection does not converge on the first-order test on this branch ("
                      << gp.payoff << " against SQP's " << sqp.payoff << ")";
-    EXPECT_NEAR(sqp.payoff, gp.payoff, 2e-4 * std::abs(gp.payoff)) << file;
+    EXPECT_NEAR(converged_payoff(sqp), converged_payoff(gp), 2e-4 * std::abs(gp.payoff)) << file;
 }
 
 }  // namespace
@@ -62,7 +71,8 @@ TEST(SqpCases, PoorNominalReachesTheSamplePayload) {
     const OptimizationResult poor = optimise("shuttle-1972-sample-poor-nominal.json", Method::Sqp, 2);
     expect_converged(poor);
     const OptimizationResult good = optimise("shuttle-1972-sample.json", Method::Sqp, 2);
-    EXPECT_NEAR(poor.payoff, good.payoff, 2e-4 * std::abs(good.payoff));
+    expect_converged(good);
+    EXPECT_NEAR(converged_payoff(poor), converged_payoff(good), 2e-4 * std::abs(good.payoff));
 }
 
 TEST(SqpCases, TwoStageDemoReachesTheGradientProjectionPayload) { expect_same_payload("two-stage-demo.json"); }

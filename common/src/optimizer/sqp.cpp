@@ -24,8 +24,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 constexpr double kCentralWithin = 10.0;   // END: central differences only this close
-constexpr double kCentralBelow = 100.0;   // × tolerance: forward-difference measure that switches to central
-constexpr double kInitialTrust = 10.0;    // Δ0, scaled units
+constexpr double kInitialTrust = 30.0;    // Δ0, scaled units
 constexpr double kMinTrust = 1e-4;
 constexpr double kMaxTrust = 1e4;
 constexpr int kMaxBacktracks = 12;        // α down to 2^-12
@@ -267,7 +266,7 @@ private:
     }
 
     Derivatives derivatives(const Point& pt) {
-        const bool central = central_ && pt.worst <= kCentralWithin;
+        const bool central = pt.worst <= kCentralWithin;
         auto io = detail::bounded_influence_coefficients(p_, pt.beta, pt.result, central, runner_);
         counters_.trajectories += io.consumed;
         if (!io.ok) finish(OptimizationStatus::Infeasible, io.failure);
@@ -354,17 +353,9 @@ private:
             }
             current_optimality_ = optimality_at(current_, *derivatives_);
             note(current_, current_optimality_);
+            // Convergence is only judged on central differences (forward ones, far from
+            // the constraints, are not accurate enough for the measure).
             const bool central = derivatives_->influence.kind == DifferenceKind::Central;
-            if (!central && current_.worst <= kCentralWithin &&
-                current_optimality_->measure <= kCentralBelow * o_.optimality_tolerance) {
-                // Close enough for forward differences' truncation error to matter: redo
-                // this point's gradient centrally, and stay central.
-                central_ = true;
-                derivatives_.reset();
-                current_optimality_.reset();
-                pending_secant_.reset();
-                return;
-            }
             if (central && current_.feasible && current_optimality_->measure <= o_.optimality_tolerance) {
                 emit(StepKind::Final, 0.0);
                 finish(OptimizationStatus::Converged,
@@ -598,7 +589,6 @@ private:
     double trust_ = kInitialTrust;
     double nu_ = 0.0;
     bool ever_feasible_ = false;
-    bool central_ = true;  // central differences from now on (see sqp.hpp, Gradients)
 
     Point current_;
     EvaluationResult last_trial_result_;  // the first trial of the last ladder batch

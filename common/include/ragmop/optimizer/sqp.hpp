@@ -15,13 +15,16 @@
 //
 // The method, in the scaled parameters x_j = β_j / s_j (s_j = parameter_scale):
 //  - Functions: the minimised f = σφ / f_s (σ = -1 when maximising, f_s the largest
-//    |∂(σφ)/∂x_j| at the nominal, so the first steps are O(1) in x) and one row per
+//    reduced-gradient component at the nominal — the payoff's slope along the
+//    constraints — so that with B0 = I/Δ0 the first step reaches the trust box) and one row per
 //    constraint bound in END units, c = (value - target)/END (equal, = 0), (value -
 //    upper)/END <= 0, (lower - value)/END <= 0 (a range has both rows).
 //  - Gradients: ONE batch of perturbation runs per iterate with the ParameterSpec
-//    perturbations — central differences once the worst error is within
-//    `kCentralWithin` END (the accuracy the first-order test needs), forward ones
-//    before (restoration needs direction, not accuracy); a parameter whose ±step would
+//    perturbations — central differences once the worst error is within 10 END (the
+//    accuracy the first-order test needs: on the §9.5 sample, forward differences all
+//    the way sent the iterates downhill, the reduced gradient being smaller than their
+//    truncation error), forward ones before (restoration needs direction, not
+//    accuracy); a parameter whose ±step would
 //    leave its bounds is differenced one-sided inward; a failed run is retried once at
 //    half the step; the last-burn-time column from the evaluator's Appendix G partials.
 //  - Step: the QP min ∇fᵀd + ½dᵀBd on the linearised constraints, the parameter bounds
@@ -29,23 +32,30 @@
 //    is relaxed as Byrd–Omojokun do: a Gauss–Newton step toward the constraints, cut to
 //    80 % of the box, fixes how much of each violation the step removes (so the QP is
 //    always feasible and restores as far as the box allows).
-//  - Hessian: B = I at the start, then Powell-damped BFGS on the Lagrangian gradient
+//  - Hessian: B = I/Δ0 at the start, then Powell-damped BFGS on the Lagrangian gradient
 //    (QP multipliers), Shanno–Phua scaled at the first update; reset to I once if a
 //    line search fails.
 //  - Line search: α = 1, ½, ¼, … (at most kMaxBacktracks halvings) on the L1 merit
 //    f + ν Σ|violation| (ν >= 1.5 max multiplier, Byrd–Omojokun's rule for a relaxed
-//    step), Armijo with η = 1e-4. A trial is also accepted when every constraint is
+//    step), Armijo with η = 1e-4. The full step is flown alone first; if it is not
+//    accepted, the second-order correction d̂ = -A⁺(c(x+d) - c(x) - A d) from its
+//    constraint values (the Maratos effect: on the sample the curvature of the orbit
+//    constraints over a 1° pitch step is several END) gives the arc x + αd + α²d̂ on
+//    which the backtracking ladder runs. A trial is also accepted when every constraint is
 //    within END there and its payoff is better than the current point's (or than the
 //    best feasible point's, from an infeasible point). Once an iterate has met every
-//    constraint, no trial whose worst error exceeds 10 END is accepted (issue 11 item
+//    constraint, no trial whose worst error exceeds options.feasibility_guard (10) END is accepted (issue 11 item
 //    2). The trials are flown as a ladder of min(slots, max_ladder_width) consecutive
 //    α per batch and consumed in order; those after the first accepted are discarded,
 //    so the iterates do not depend on the slot count.
-//  - Trust box: Δ0 = kInitialTrust; doubled after a full step that used most of it,
+//  - Trust box: Δ0 = 30 scaled units (3° of pitch at the manual's 0.1° perturbation;
+//    measured against 10 and 100: fewest trajectories over the sample, its poor
+//    nominal and the demo); doubled after a full step that used at least half of it,
 //    cut to 2α‖d‖∞ after a backtracked one.
 //
 // Convergence (issue 11 item 1): every constraint within END and the shared first-order
-// measure (optimality.hpp) <= options.optimality_tolerance at an iterate. (The manual's
+// measure (optimality.hpp) <= options.optimality_tolerance at an iterate whose
+// gradient is central. (The manual's
 // Pcon test belongs to gradient projection; with method = Sqp the first-order test is
 // used whatever options.convergence_test says, and the result's optimality says so.)
 // The returned point is the best feasible point consumed (perturbation runs aside), so
@@ -59,7 +69,9 @@
 // evaluator throws / breaks its contract); Aborted (the progress callback). History
 // records: "nominal", then one per accepted step ("restoration" from a point outside
 // END, else "optimization"; qy holds α), and "final" for the returned point when
-// converged (it is not flown again: its trajectory is already known).
+// converged — the converged iterate, not flown again (its trajectory is known). The
+// result (parameters, payoff, optimality) is the best feasible point, which may differ
+// from that record by using the END slack (a few kg on the sample).
 #pragma once
 
 #include "ragmop/optimizer/optimizer.hpp"
