@@ -384,3 +384,42 @@ TEST(Sqp, IteratesAreBitIdenticalForAnySlotCount) {
         }
     }
 }
+
+TEST(Sqp, ProgressCallbackCanAbort) {
+    OptimizationProblem p = bowl_problem(at_most("SUM", 2.0, 1e-4));
+    ThreadPoolEvaluator ev([](const std::vector<double>& x, int) { return bowl(x); }, 2);
+    OptimizerOptions o;
+    o.method = Method::Sqp;
+    int calls = 0;
+    const OptimizationResult r = optimize(p, ev, o, [&](const ProgressRecord&) { return ++calls < 2; });
+    EXPECT_EQ(r.status, OptimizationStatus::Aborted);
+    EXPECT_EQ(calls, 2);
+}
+
+// max_iterations counts SQP iterations (accepted steps); the run then ends typed, with
+// the best feasible point flown.
+TEST(Sqp, MaxIterationsEndsWithTheBestFeasiblePoint) {
+    auto f = [](const std::vector<double>& x) {
+        EvaluationResult r;
+        r.ok = true;
+        r.payoff = x[0] + x[1] - (x[2] - 0.5) * (x[2] - 0.5);
+        r.constraints = {x[0] * x[0] + 2.0 * x[1] * x[1] + x[2] * x[2]};
+        return r;
+    };
+    OptimizationProblem p;
+    p.parameters = {parameter("X0", 1.0), parameter("X1", 0.5), parameter("X2", 1.0)};
+    p.constraints = {equal("ELLIPSOID", 3.25, 1e-3)};
+    p.payoff_name = "PHI";
+    p.max_iterations = 5;
+    const OptimizationResult r = solve(p, f);
+    EXPECT_EQ(r.status, OptimizationStatus::MaxIterations) << r.message;
+    EXPECT_EQ(r.counters.iterations, 5);
+    // The best feasible iterate recorded (line-search trials are not records, so the
+    // returned point can only be better).
+    double best = -kInf;
+    for (const auto& h : r.history)
+        if (h.worst_constraint_error <= 1.0) best = std::max(best, h.payoff);
+    ASSERT_GT(best, -kInf) << "no feasible iterate in five steps";
+    EXPECT_GE(r.payoff, best);
+    EXPECT_LE(std::abs(r.constraint_errors[0]), 1e-3);
+}
