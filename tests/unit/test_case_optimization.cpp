@@ -147,8 +147,8 @@ TEST(CaseOptimization, FunctionCodesAndNames) {
     json d = with_optimization();
     d["optimization"]["terminal"][0] = {{"code", 18}, {"target", 0.0}, {"tolerance", 1.0}};
     EXPECT_ISSUE(d, "/optimization/terminal/0/code", "reserved in Table 9-1");
-    d["optimization"]["terminal"][0] = {{"code", 21}, {"target", 0.0}, {"tolerance", 1.0}};
-    EXPECT_ISSUE(d, "/optimization/terminal/0/code", "must be between 1 and 20");
+    d["optimization"]["terminal"][0] = {{"code", 25}, {"target", 0.0}, {"tolerance", 1.0}};
+    EXPECT_ISSUE(d, "/optimization/terminal/0/code", "must be between 1 and 24");
     d["optimization"]["terminal"][0] = {{"name", "semi_major_axis"}, {"target", 0.0}, {"tolerance", 1.0}};
     EXPECT_ISSUE(d, "/optimization/terminal/0/name", "must be one of");
     d["optimization"]["terminal"][0] = {{"name", "radius"}, {"code", 4}, {"target", 0.0}, {"tolerance", 1.0}};

@@ -95,12 +95,22 @@ struct TestOrbit {
 };
 
 TEST(Functions, NamesCodesAndUnits) {
-    for (int code : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20}) {
+    for (int code : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20, 21, 22, 23, 24}) {
         EXPECT_TRUE(is_function_code(code));
         EXPECT_EQ(function_code(function_name(code)), code) << code;
         EXPECT_FALSE(function_si_unit(code).empty());
+        EXPECT_FALSE(function_display_unit(code).empty());
     }
-    for (int code : {0, 18, 19, 21}) EXPECT_FALSE(is_function_code(code));
+    for (int code : {0, 18, 19, 25}) EXPECT_FALSE(is_function_code(code));
+    EXPECT_EQ(function_name(21), "max_q_alpha");
+    EXPECT_EQ(function_name(22), "max_axial_acceleration");
+    EXPECT_EQ(function_name(23), "apogee_altitude");
+    EXPECT_EQ(function_name(24), "perigee_altitude");
+    EXPECT_EQ(function_display_unit(21), "Pa*deg");
+    EXPECT_DOUBLE_EQ(function_display_scale(21), kDeg);
+    EXPECT_DOUBLE_EQ(function_display_scale(3), kDeg);
+    EXPECT_DOUBLE_EQ(function_display_scale(23), 1.0);
+    EXPECT_EQ(function_si_unit(22), "g");
     EXPECT_EQ(function_name(2), "inertial_velocity");
     EXPECT_EQ(function_name(11), "line_of_nodes");
     EXPECT_EQ(function_si_unit(15), "Pa");
@@ -288,3 +298,51 @@ TEST(Functions, MakeInputsPicksTerminalAndIntermediateStates) {
 }
 
 }  // namespace
+
+// Apogee and perigee altitudes of the constructed conic: r_a = p/(1 − e), r_p = p/(1 + e)
+// (two-body geometry), above the equatorial radius; values to 1e-6 m (p is exact, the
+// state is rounded at 1e-16 relative: ≈ 1e-9 m), partials by central differences as
+// above. A hyperbola has no apogee (+∞).
+TEST(Functions, ApogeeAndPerigeeAltitudesOfAKnownConic) {
+    TestOrbit o;
+    o.in.equatorial_radius_m = 6378165.0;
+    EXPECT_NEAR(evaluate_function(kFnApogeeAltitude, o.in), o.el.p / (1.0 - o.el.e) - 6378165.0, 1e-6);
+    EXPECT_NEAR(evaluate_function(kFnPerigeeAltitude, o.in), o.el.p / (1.0 + o.el.e) - 6378165.0, 1e-6);
+    for (int code : {kFnApogeeAltitude, kFnPerigeeAltitude}) {
+        check_partials(o.in, code, "inclined orbit");
+        EXPECT_TRUE(state_partials_cover_burn_time(code, o.in));
+    }
+    // The sample's 50 x 100 n mi target orbit, perigee at injection (ν = 0): the
+    // altitudes are 50 n mi and 100 n mi above RE by construction.
+    const double nmi = 1852.0, re = 6378165.0;
+    const double rp = re + 50 * nmi, ra = re + 100 * nmi;
+    Elements el{2.0 * ra * rp / (ra + rp), (ra - rp) / (ra + rp), 28.5 * kDeg, 0.0, 20.0 * kDeg, 0.0};
+    Vector3d r, v;
+    state_from_elements(el, r, v);
+    FunctionInputs in = inputs_for(o.fr, dcm(o.fr) * r, dcm(o.fr) * v, 1.0);
+    EXPECT_NEAR(evaluate_function(kFnPerigeeAltitude, in), 50 * nmi, 1e-6);
+    EXPECT_NEAR(evaluate_function(kFnApogeeAltitude, in), 100 * nmi, 1e-6);
+
+    Elements hyper{6.9e6, 1.2, 30 * kDeg, 0.0, 0.0, 10 * kDeg};
+    state_from_elements(hyper, r, v);
+    in = inputs_for(o.fr, dcm(o.fr) * r, dcm(o.fr) * v, 1.0);
+    EXPECT_TRUE(std::isinf(evaluate_function(kFnApogeeAltitude, in)));
+    EXPECT_NEAR(evaluate_function(kFnPerigeeAltitude, in), hyper.p / 2.2 - 6378165.0, 1e-6);
+}
+
+// The flight maxima are the FlightResult's located extrema; they do not depend on the
+// final state, and the largest acceleration's burn-time partial is flown, not formed.
+TEST(Functions, FlightMaximaComeFromTheFlight) {
+    TestOrbit o;
+    FlightResult fr = o.fr;
+    fr.max_q_alpha_Pa_rad = 2500.0;
+    fr.max_axial_acceleration_g = 3.2;
+    FunctionInputs in = o.in;
+    in.flight = &fr;
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnMaxQAlpha, in), 2500.0);
+    EXPECT_DOUBLE_EQ(evaluate_function(kFnMaxAxialAcceleration, in), 3.2);
+    for (int code : {kFnMaxQAlpha, kFnMaxAxialAcceleration})
+        for (double d : function_state_partials(code, in)) EXPECT_EQ(d, 0.0);
+    EXPECT_TRUE(state_partials_cover_burn_time(kFnMaxQAlpha, in));
+    EXPECT_FALSE(state_partials_cover_burn_time(kFnMaxAxialAcceleration, in));
+}

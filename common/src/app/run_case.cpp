@@ -35,6 +35,18 @@ ProgressLine progress_line(const optimizer::ProgressRecord& r) {
     return p;
 }
 
+// optimization.method / optimization.convergence of the case onto the optimizer's
+// options (everything else keeps the optimizer's defaults, the manual's presets).
+optimizer::OptimizerOptions optimizer_options(const OptimizationSettings& o) {
+    optimizer::OptimizerOptions options;
+    options.method = o.method == OptimizationMethod::Sqp ? optimizer::Method::Sqp : optimizer::Method::GradientProjection;
+    options.convergence_test = o.convergence_test == ConvergenceTestKind::Pcon ? optimizer::ConvergenceTest::Pcon
+                                                                               : optimizer::ConvergenceTest::FirstOrder;
+    options.optimality_tolerance = o.optimality_tolerance;
+    options.pcon_tolerance = o.pcon_tolerance;
+    return options;
+}
+
 }  // namespace
 
 std::string format_progress_line(const ProgressLine& p, const std::string& payoff_unit) {
@@ -59,11 +71,13 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     if (options.print_text) {
         text << "RAGMOP case '" << settings.name << "': " << problem.parameters.size() << " parameters, "
              << problem.constraints.size() << " constraints, payoff " << problem.payoff_name << " ("
-             << (problem.maximize ? "maximised" : "minimised") << "), " << evaluator.slots() << " worker slots\n";
+             << (problem.maximize ? "maximised" : "minimised") << "), method "
+             << (settings.optimization->method == OptimizationMethod::Sqp ? "sqp" : "gradient_projection") << ", "
+             << evaluator.slots() << " worker slots\n";
     }
-    const optimizer::Optimizer opt;
     const optimizer::OptimizationResult result =
-        opt.run(problem, evaluator, [&](const optimizer::ProgressRecord& r) {
+        optimizer::optimize(problem, evaluator, optimizer_options(*settings.optimization),
+                            [&](const optimizer::ProgressRecord& r) {
             const ProgressLine line = progress_line(r);
             if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
             return options.on_progress ? options.on_progress(line) : true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Core>
@@ -53,6 +54,10 @@ constexpr NameUnit kFunctions[] = {
     {kFnTrueAnomaly, "true_anomaly", "rad"},
     {kFnArgumentOfPerigee, "argument_of_perigee", "rad"},
     {kFnFlybackRange, "flyback_range", "m"},
+    {kFnMaxQAlpha, "max_q_alpha", "Pa*rad"},
+    {kFnMaxAxialAcceleration, "max_axial_acceleration", "g"},
+    {kFnApogeeAltitude, "apogee_altitude", "m"},
+    {kFnPerigeeAltitude, "perigee_altitude", "m"},
 };
 
 const NameUnit* entry(int code) {
@@ -64,7 +69,8 @@ const NameUnit* entry(int code) {
 void require_code(int code) {
     if (!is_function_code(code))
         throw std::invalid_argument("function code " + std::to_string(code) +
-                                    " is not in Table 9-1 (1-17 or 20; 18 and 19 are reserved)");
+                                    " is not a function code (Table 9-1's 1-17 and 20, or 21-24 beyond it; 18 and 19 "
+                                    "are reserved)");
 }
 
 // The state and launch geometry every function is built from (plumbline frame P).
@@ -151,6 +157,36 @@ Gradient node_component_gradient(const Geometry& G) {
     return out;
 }
 
+double eccentricity_of(const Geometry& G) {
+    const double c3 = G.V * G.V - 2.0 * G.mu / G.R;
+    return std::sqrt(std::max(0.0, 1.0 + c3 * G.C1 * G.C1 / (G.mu * G.mu)));
+}
+
+Gradient eccentricity_gradient(const Geometry& G) {
+    const double c3 = G.V * G.V - 2.0 * G.mu / G.R;
+    const double e = eccentricity_of(G);
+    const Gradient dc3 = energy_gradient(G), dC1 = angular_momentum_gradient(G);
+    const double scale = 1.0 / (2.0 * e * G.mu * G.mu);
+    Gradient out;
+    out.r = scale * (G.C1 * G.C1 * dc3.r + 2.0 * c3 * G.C1 * dC1.r);
+    out.v = scale * (G.C1 * G.C1 * dc3.v + 2.0 * c3 * G.C1 * dC1.v);
+    return out;
+}
+
+// Apsis radius l / (1 + s e): s = +1 perigee, -1 apogee.
+double apsis_radius(const Geometry& G, double s) { return G.C1 * G.C1 / G.mu / (1.0 + s * eccentricity_of(G)); }
+
+Gradient apsis_radius_gradient(const Geometry& G, double s) {
+    const double l = G.C1 * G.C1 / G.mu;
+    const double d = 1.0 + s * eccentricity_of(G);
+    const Gradient dC1 = angular_momentum_gradient(G), de = eccentricity_gradient(G);
+    const double dl_dC1 = 2.0 * G.C1 / G.mu;
+    Gradient out;
+    out.r = dl_dC1 * dC1.r / d - s * l / (d * d) * de.r;
+    out.v = dl_dC1 * dC1.v / d - s * l / (d * d) * de.v;
+    return out;
+}
+
 Gradient true_anomaly_gradient(const Geometry& G) {
     // e sin ν = C1 σ/(μ R) = A, e cos ν = C1²/(μ R) − 1 = B.
     const double muR = G.mu * G.R;
@@ -192,6 +228,8 @@ Gradient gradient(int code, const FunctionInputs& in) {
         }
         case kFnMaxDynamicPressure:
         case kFnFlybackRange:
+        case kFnMaxQAlpha:
+        case kFnMaxAxialAcceleration:
             return out;
         default:
             break;
@@ -255,15 +293,16 @@ Gradient gradient(int code, const FunctionInputs& in) {
             g.v *= 2.0 * G.C1 / G.mu;
             return g;
         }
-        case kFnEccentricity: {
-            const double c3 = G.V * G.V - 2.0 * G.mu / G.R;
-            const double e = std::sqrt(std::max(0.0, 1.0 + c3 * G.C1 * G.C1 / (G.mu * G.mu)));
-            const Gradient dc3 = energy_gradient(G), dC1 = angular_momentum_gradient(G);
-            const double scale = 1.0 / (2.0 * e * G.mu * G.mu);
-            out.r = scale * (G.C1 * G.C1 * dc3.r + 2.0 * c3 * G.C1 * dC1.r);
-            out.v = scale * (G.C1 * G.C1 * dc3.v + 2.0 * c3 * G.C1 * dC1.v);
-            return out;
-        }
+        case kFnEccentricity:
+            return eccentricity_gradient(G);
+        case kFnApogeeAltitude:
+            if (eccentricity_of(G) >= 1.0) {
+                out.r = out.v = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+                return out;
+            }
+            return apsis_radius_gradient(G, -1.0);
+        case kFnPerigeeAltitude:
+            return apsis_radius_gradient(G, 1.0);
         case kFnTrueAnomaly:
             return true_anomaly_gradient(G);
         case kFnArgumentOfPerigee: {
@@ -296,6 +335,16 @@ std::optional<int> function_code(std::string_view name) {
 std::string function_si_unit(int code) {
     const NameUnit* e = entry(code);
     return e ? e->unit : "";
+}
+
+std::string function_display_unit(int code) {
+    if (function_is_angle(code)) return "deg";
+    if (code == kFnMaxQAlpha) return "Pa*deg";
+    return function_si_unit(code);
+}
+
+double function_display_scale(int code) {
+    return function_is_angle(code) || code == kFnMaxQAlpha ? M_PI / 180.0 : 1.0;
 }
 
 bool function_is_angle(int code) {
@@ -333,6 +382,7 @@ FunctionInputs make_function_inputs(const CaseSettings& cs, const FlightResult& 
     in.liftoff_time_s = cs.launch.time_s;
     in.payload = &cs.payload;
     in.payload_flight = payload_flight_data(cs, flight);
+    in.equatorial_radius_m = cs.earth.equatorial_radius_m;
     if (site == FunctionSite::Terminal) {
         in.state = flight.final_point;
     } else {
@@ -377,6 +427,12 @@ double evaluate_function(int code, const FunctionInputs& in) {
             return in.flight->max_dynamic_pressure_Pa;
         case kFnFlybackRange:
             return in.flyback_range_m;
+        case kFnMaxQAlpha:
+            if (!in.flight) throw std::invalid_argument("FunctionInputs::flight is required");
+            return in.flight->max_q_alpha_Pa_rad;
+        case kFnMaxAxialAcceleration:
+            if (!in.flight) throw std::invalid_argument("FunctionInputs::flight is required");
+            return in.flight->max_axial_acceleration_g;
         default:
             break;
     }
@@ -406,6 +462,11 @@ double evaluate_function(int code, const FunctionInputs& in) {
         }
         case kFnSemiLatusRectum:
             return G.C1 * G.C1 / G.mu;
+        case kFnApogeeAltitude:
+            if (eccentricity_of(G) >= 1.0) return std::numeric_limits<double>::infinity();
+            return apsis_radius(G, -1.0) - in.equatorial_radius_m;
+        case kFnPerigeeAltitude:
+            return apsis_radius(G, 1.0) - in.equatorial_radius_m;
         default:
             break;
     }
@@ -428,7 +489,7 @@ std::array<double, 7> function_state_partials(int code, const FunctionInputs& in
 
 bool state_partials_cover_burn_time(int code, const FunctionInputs& in) {
     require_code(code);
-    return !(code == kFnPayload && uses_payload_chain(in));
+    return !(code == kFnPayload && uses_payload_chain(in)) && code != kFnMaxAxialAcceleration;
 }
 
 }  // namespace ragmop

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/evaluation/orbit_summary.hpp"
 #include "ragmop/evaluation/payload.hpp"
+#include "ragmop/io/optimality_json.hpp"
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/optimizer/kdb.hpp"
@@ -88,19 +90,25 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
     for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
         const auto& c = problem.constraints[i];
         const bool terminal = i < cs.optimization->terminal.size();
-        nlohmann::json item = {{"code", c.code},
-                               {"name", function_name(c.code)},
-                               {"value", number_or_null(i < result.constraints.size() ? result.constraints[i] : NAN)},
-                               {"target", c.target},
-                               {"tolerance", c.tolerance},
-                               {"unit", c.unit},
-                               {"where", terminal ? "terminal" : "intermediate"}};
+        std::optional<bool> active;
+        if (result.optimality && i < result.optimality->active.size()) active = result.optimality->active[i];
+        nlohmann::json item = {{"code", c.code}, {"name", function_name(c.code)}};
+        item.update(constraint_entry(
+            c, i < result.constraints.size() ? std::optional<double>(result.constraints[i]) : std::nullopt, active));
+        item["where"] = terminal ? "terminal" : "intermediate";
         if (i < result.trade_factors.size())
             item["trade_factor"] = {{"value", number_or_null(result.trade_factors[i])},
                                     {"unit", problem.payoff_unit + " per " + c.unit}};
         constraints.push_back(item);
     }
     j["constraints"] = constraints;
+    const OptimizationSettings& o = *cs.optimization;
+    j["optimality"] = optimality_block(
+        problem, result,
+        o.method == OptimizationMethod::Sqp ? optimizer::Method::Sqp : optimizer::Method::GradientProjection,
+        o.convergence_test == ConvergenceTestKind::Pcon ? optimizer::ConvergenceTest::Pcon
+                                                        : optimizer::ConvergenceTest::FirstOrder,
+        o.convergence_test == ConvergenceTestKind::Pcon ? o.pcon_tolerance : o.optimality_tolerance);
     const PayloadResult w = weights_of(cp, flight);
     j["weights"] = {{"orbiter_propellant_burned_kg", w.propellant_burned_kg},
                     {"flight_performance_reserve_kg", w.flight_performance_reserve_kg},
@@ -123,24 +131,55 @@ void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimiz
     const CaseSettings& cs = cp.settings();
     const optimizer::OptimizationProblem& problem = cp.problem();
     // Trajectory constraint summary (Figure 9-5): payoff and every constraint, the
-    // value reached, the target, the error and the tolerance END.
+    // value reached, the target (equality) or bound(s) (inequality: >= lower, <= upper,
+    // or lower..upper), the error (of an inequality: its violation, 0 inside), the
+    // tolerance END and whether the constraint is active; then the parameter bounds.
     out << "\nTRAJECTORY CONSTRAINT SUMMARY\n";
-    out << fmt::format("{:<28s} {:>18s} {:>18s} {:>15s} {:>12s} {:<6s}\n", "FUNCTION", "VALUE", "TARGET", "ERROR", "END",
-                       "UNIT");
-    out << fmt::format("{:<28s} {:18.8E} {:>18s} {:>15s} {:>12s} {:<6s}\n", "PAYOFF " + problem.payoff_name,
+    out << fmt::format("{:<28s} {:>18s} {:>33s} {:>15s} {:>12s} {:<8s} {:<8s}\n", "FUNCTION", "VALUE",
+                       "TARGET / BOUNDS", "ERROR", "END", "UNIT", "STATUS");
+    out << fmt::format("{:<28s} {:18.8E} {:>33s} {:>15s} {:>12s} {:<8s}\n", "PAYOFF " + problem.payoff_name,
                        result.payoff, problem.maximize ? "(maximise)" : "(minimise)", "", "", problem.payoff_unit);
     for (std::size_t i = 0; i < problem.constraints.size() && i < result.constraints.size(); ++i) {
         const auto& c = problem.constraints[i];
-        out << fmt::format("{:<28s} {:18.8E} {:18.8E} {:15.6E} {:12.4E} {:<6s}\n", c.name, result.constraints[i],
-                           c.target, result.constraints[i] - c.target, c.tolerance, c.unit);
+        const double v = result.constraints[i];
+        std::string bounds;
+        switch (c.sense) {
+            case optimizer::ConstraintSense::Equal: bounds = fmt::format("= {:.8E}", c.target); break;
+            case optimizer::ConstraintSense::AtMost: bounds = fmt::format("<= {:.8E}", *c.upper); break;
+            case optimizer::ConstraintSense::AtLeast: bounds = fmt::format(">= {:.8E}", *c.lower); break;
+            case optimizer::ConstraintSense::Range: bounds = fmt::format("{:.6E}..{:.6E}", *c.lower, *c.upper); break;
+        }
+        const bool active = result.optimality && i < result.optimality->active.size() ? result.optimality->active[i]
+                                                                                      : constraint_active(c, v);
+        out << fmt::format("{:<28s} {:18.8E} {:>33s} {:15.6E} {:12.4E} {:<8s} {:<8s}\n", c.name, v, bounds,
+                           optimizer::constraint_error(c, v), c.tolerance, c.unit,
+                           !optimizer::is_inequality(c) ? "" : active ? "ACTIVE" : "inactive");
     }
     write_weight_summary(out, weights_of(cp, flight), cs.optimization->payoff_code == 1 && problem.maximize);
     write_orbit_summary(out, orbit_summary(flight, cs.earth, cp.flight_parameters(result.parameters).azimuth_rad));
     // Parameter summary (Figure 9-14).
     out << "\nPARAMETERS\n";
-    for (std::size_t j = 0; j < problem.parameters.size() && j < result.parameters.size(); ++j)
-        out << fmt::format("{:<12s} {:18.8E} {:<4s} (optimised; nominal {:.8E})\n", problem.parameters[j].name,
-                           result.parameters[j], problem.parameters[j].unit, problem.parameters[j].initial);
+    for (std::size_t j = 0; j < problem.parameters.size() && j < result.parameters.size(); ++j) {
+        const auto& p = problem.parameters[j];
+        const double v = result.parameters[j];
+        std::string bounds;
+        if (p.lower || p.upper) {
+            const int side = result.optimality && j < result.optimality->active_bounds.size()
+                                 ? result.optimality->active_bounds[j]
+                                 : (p.lower && v <= *p.lower ? -1 : p.upper && v >= *p.upper ? 1 : 0);
+            bounds = fmt::format("; bounds {} .. {}{}", p.lower ? fmt::format("{:.8E}", *p.lower) : "-inf",
+                                 p.upper ? fmt::format("{:.8E}", *p.upper) : "+inf",
+                                 side < 0 ? ", AT LOWER BOUND" : side > 0 ? ", AT UPPER BOUND" : "");
+        }
+        out << fmt::format("{:<12s} {:18.8E} {:<4s} (optimised; nominal {:.8E}{})\n", p.name, v, p.unit, p.initial,
+                           bounds);
+    }
+    if (result.optimality)
+        out << fmt::format("OPTIMALITY ({}, {} test): first-order measure {:.4E} (tolerance {:.1E}), payoff still "
+                           "available {:.6G} {}\n",
+                           optimizer::to_string(result.optimality->method), optimizer::to_string(result.optimality->test),
+                           result.optimality->measure, result.optimality->tolerance, result.optimality->predicted_gain,
+                           problem.payoff_unit);
     out << "STATUS " << optimizer::to_string(result.status) << ": " << result.message << "\n";
 }
 

@@ -213,15 +213,27 @@ std::string summary_tables_html(const json& s) {
         fmt::format_to(it, "<table class=\"num\"><caption>Constraints</caption><tr><th>name</th><th>where</th>"
                            "<th>value</th><th>target</th><th>error</th><th>tolerance</th><th>unit</th><th>met</th></tr>\n");
         for (const json& c : s["constraints"]) {
-            const double v = c.value("value", std::nan("")), target = c.value("target", std::nan(""));
-            const double tol = c.value("tolerance", std::nan(""));
-            const double err = v - target;
+            auto num = [&](const char* key) {
+                const json x = c.value(key, json());
+                return x.is_number() ? x.get<double>() : std::nan("");
+            };
+            const double v = num("value"), target = num("target");
+            const double tol = num("tolerance");
+            // An inequality (issue 11) has no target: its error is the violation, 0 inside
+            // its bounds, and the bounds stand in the target column.
+            const double err = c.contains("error") ? num("error") : v - target;
+            json target_cell = c.value("target", json());
+            if (target_cell.is_null() && (c.contains("lower") || c.contains("upper"))) {
+                const std::string lo = c.contains("lower") ? fmt::format("{}", num("lower")) : "";
+                const std::string up = c.contains("upper") ? fmt::format("{}", num("upper")) : "";
+                target_cell = lo.empty() ? "<= " + up : up.empty() ? ">= " + lo : lo + " .. " + up;
+            }
             const bool met = std::isfinite(err) && std::isfinite(tol) && std::abs(err) <= tol;
             fmt::format_to(it,
                            "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
                            "<td class=\"{}\">{}</td></tr>\n",
                            cell(c.value("name", json())), cell(c.value("where", json())), cell(c.value("value", json())),
-                           cell(c.value("target", json())), cell(json(err)), cell(c.value("tolerance", json())),
+                           cell(target_cell), cell(json(err)), cell(c.value("tolerance", json())),
                            cell(c.value("unit", json())), met ? "ok" : "bad", met ? "yes" : "no");
         }
         fmt::format_to(it, "</table>\n");

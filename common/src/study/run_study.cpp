@@ -113,10 +113,12 @@ json row_json(const StudyRow& row) {
         for (const auto& c : s.value("constraints", json::array())) {
             const double value = number_or_nan(c.value("value", json()));
             const double target = number_or_nan(c.value("target", json()));
+            // An inequality (issue 11) has no target; its error is the violation.
+            const double error = c.contains("error") ? number_or_nan(c["error"]) : value - target;
             json item = {{"name", c.value("name", std::string())},
                          {"value", number_or_null(value)},
                          {"target", number_or_null(target)},
-                         {"error", number_or_null(value - target)},
+                         {"error", number_or_null(error)},
                          {"tolerance", c.value("tolerance", json())},
                          {"unit", c.value("unit", std::string())}};
             if (c.contains("trade_factor")) {

@@ -8,12 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "dynamics.hpp"
 #include "ragmop/evaluation/flyback.hpp"
 #include "point.hpp"
+#include "step_maxima.hpp"
 
 namespace ragmop {
 
@@ -91,6 +93,29 @@ struct Flight {
         Derived d;
         if (!eval(t, y, d)) return;
         into.push_back(make_point(dyn, d, y, seg, EventKind::None));
+    }
+
+    static ExtremeValues extreme_values(const Derived& d) {
+        return {d.q, std::abs(d.q * d.alpha), std::abs(d.q * d.beta), d.axial_accel_g};
+    }
+    // The extreme quantities at an interpolated state (a failed evaluation here is not a
+    // model failure of the flight: the step's end values stand).
+    bool extremes_at(double t, const State& y, ExtremeValues& v) {
+        Derived d;
+        if (!dyn.evaluate(t, y, seg, d)) return false;
+        v = extreme_values(d);
+        return true;
+    }
+    // The interior maxima of the step [t0, t1] (step_maxima.hpp).
+    void locate_extremes(const ExtremeSample* before, const ExtremeSample& start, const ExtremeSample& end,
+                         const ExtremeSampler& sample) {
+        ExtremeValues run{result.max_dynamic_pressure_Pa, result.max_q_alpha_Pa_rad, result.max_q_beta_Pa_rad,
+                          result.max_axial_acceleration_g};
+        locate_step_maxima(before, start, end, sample, run);
+        result.max_dynamic_pressure_Pa = run[0];
+        result.max_q_alpha_Pa_rad = run[1];
+        result.max_q_beta_Pa_rad = run[2];
+        result.max_axial_acceleration_g = run[3];
     }
 
     void note_extremes(const Derived& d) {
@@ -535,6 +560,9 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         bool begin_tilt = false;
         bool end_tilt = false;
         bool failed = false;
+        // The extreme quantities at the start of the current step (after a restart the
+        // state may have jumped: they are evaluated afresh).
+        std::optional<ExtremeSample> step_start_extremes, previous_step_start;
         while (!restart && end == EndReason::None && !failed) {
             if (t >= t_stop) {
                 StepOutcome fake;
@@ -547,6 +575,12 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
                 if (t >= t_ttilt) { end_tilt = true; restart = true; break; }
                 end = EndReason::Time;
                 break;
+            }
+            const double t_step_start = t;
+            const State y_step_start = y;
+            if (!step_start_extremes) {
+                ExtremeSample v{t, {}};
+                if (f.extremes_at(t, y, v.f)) step_start_extremes = v;
             }
             StepOutcome out = adams ? impl_->step(t_stop) : rk.step(ev.step_s, next_print);
             if (f.model_failure) {
@@ -576,7 +610,25 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
             y = out.y;
             {
                 Derived d;
-                if (f.eval(t, y, d)) f.note_extremes(d);
+                if (f.eval(t, y, d)) {
+                    const ExtremeSample end_values{t, Flight::extreme_values(d)};
+                    if (step_start_extremes) {
+                        const ExtremeSampler sample = [&](double ts, ExtremeValues& v) {
+                            State ys = y_step_start;
+                            const bool ok = adams ? impl_->interpolate(ts, ys)
+                                                  : rk.advance(t_step_start, y_step_start, ts - t_step_start, ys);
+                            return ok && f.extremes_at(ts, ys, v);
+                        };
+                        f.locate_extremes(previous_step_start ? &*previous_step_start : nullptr,
+                                          *step_start_extremes, end_values, sample);
+                    }
+                    f.note_extremes(d);
+                    previous_step_start = step_start_extremes;
+                    step_start_extremes = end_values;
+                } else {
+                    step_start_extremes.reset();
+                    previous_step_start.reset();
+                }
             }
             if (out.kind == StepKind::Root) {
                 const auto& r = out.roots;

@@ -55,6 +55,22 @@
 //                          FunctionInputs::flyback_range_m (manual unit n mi)        [m]
 // Codes 18 and 19 are reserved ("not used") in every table and are rejected.
 //
+// Beyond Table 9-1 (issue 11): trajectory maxima and conic altitudes analysts constrain,
+// numbered after the manual's last code so that no manual code changes meaning:
+//  21 max_q_alpha          FlightResult::max_q_alpha_Pa_rad, the largest |q α| of the
+//                          flight (case JSON and the optimizer: Pa·deg)             [Pa·rad]
+//  22 max_axial_acceleration  FlightResult::max_axial_acceleration_g, the largest LACC
+//                          (sensed axial acceleration) of the flight                 [g]
+//  23 apogee_altitude      r_a − RE of the osculating conic at the state, r_a = l/(1 − e)
+//                          (+∞ when e >= 1); RE the equatorial radius, as the
+//                          orbital element summary and summary.json's injection block [m]
+//  24 perigee_altitude     r_p − RE, r_p = l/(1 + e)                                 [m]
+// 15, 21 and 22 are maxima over the whole flight, taken by the engine at located
+// extrema (max q at its dq/dt = 0 root, the others on the integrator's interpolant:
+// trajectory/step_maxima.hpp), so that they are continuous in the parameters and their
+// finite differences are clean; at an intermediate site they are still the whole
+// flight's.
+//
 // μ is the point-mass CMUE: the orbital quantities are the osculating two-body ones the
 // 1972 program used, as is the orbital element summary.
 #pragma once
@@ -89,15 +105,26 @@ enum FunctionCode : int {
     kFnTrueAnomaly = 16,
     kFnArgumentOfPerigee = 17,
     kFnFlybackRange = 20,
+    kFnMaxQAlpha = 21,
+    kFnMaxAxialAcceleration = 22,
+    kFnApogeeAltitude = 23,
+    kFnPerigeeAltitude = 24,
 };
 
-// 1-17 and 20.
+// 1-17 and 20-24.
 bool is_function_code(int code);
 // The case JSON names ("payload", "inertial_velocity", ... "flyback_range"); "" if unknown.
 std::string function_name(int code);
 std::optional<int> function_code(std::string_view name);
-// "kg", "m/s", "rad", "m", "m2/s2", "m2/s", "-", "s", "Pa".
+// "kg", "m/s", "rad", "m", "m2/s2", "m2/s", "-", "s", "Pa", "Pa*rad", "g".
 std::string function_si_unit(int code);
+// The unit of the case JSON, the optimizer and the printouts: degrees for the angles,
+// Pa·deg for max_q_alpha, else the SI unit ("deg", "Pa*deg", ...).
+std::string function_display_unit(int code);
+// SI value per display unit (π/180 for the angles and max_q_alpha, else 1): a case
+// JSON target, bound or tolerance times this is SI; an SI value divided by it is the
+// display value.
+double function_display_scale(int code);
 // Codes whose value is an angle (the JSON gives their targets in degrees).
 bool function_is_angle(int code);
 // Periodic angles (7, 8, 11, 16, 17) whose constraint error must be taken modulo 2π.
@@ -119,6 +146,7 @@ struct FunctionInputs {
     const PayloadSettings* payload = nullptr;
     PayloadFlightData payload_flight;
     double flyback_range_m = 0.0;          // at staging (make_function_inputs fills it)
+    double equatorial_radius_m = 6378165.0;  // RE, for the apogee/perigee altitudes
 };
 
 enum class FunctionSite { Terminal, Intermediate };
@@ -133,7 +161,7 @@ enum class FunctionSite { Terminal, Intermediate };
 FunctionInputs make_function_inputs(const CaseSettings& settings, const FlightResult& flight,
                                     FunctionSite site = FunctionSite::Terminal);
 
-// Throws std::invalid_argument for a code outside 1-17, 20.
+// Throws std::invalid_argument for a code outside 1-17, 20-24.
 double evaluate_function(int code, const FunctionInputs& inputs);
 
 // Appendix G: ∂f/∂(x, y, z, ẋ, ẏ, ż, m) in the plumbline frame at inputs.state, analytic
@@ -143,7 +171,9 @@ double evaluate_function(int code, const FunctionInputs& inputs);
 // against central differences of evaluate_function in tests/unit/test_functions.cpp.
 //  - 14: ∂T/∂m = 1/ṁ with ṁ = −state.liquid_mass_flow_kg_s (the last burn is liquid);
 //    0 when no liquid flow is recorded at the state.
-//  - 15, 20: zero (they depend on the flight before the final state).
+//  - 15, 20, 21, 22: zero (they depend on the flight before the final state; 22 usually
+//    peaks AT the final burnout, so state_partials_cover_burn_time is false for it).
+//  - 23 at e >= 1 is not finite.
 //  - 1 with payload inputs: ∂/∂m of Appendix D holding WPORB and CHVEL fixed (so it is
 //    the derivative with respect to the cutoff mass as a state component only).
 //  - 13, 16, 17 are singular on circular orbits, 8, 9, 10, 11 on polar/equatorial
@@ -153,8 +183,9 @@ std::array<double, 7> function_state_partials(int code, const FunctionInputs& in
 // Whether ∂f/∂(final burn time) may be formed as partials · state derivative (§3.3.4):
 // ACSTOP provides analytic partials only "when final burn time is a parameter and
 // payload (as opposed to final mass) is not a constraint or payoff" (§6.3.1), because
-// Appendix D also depends on the burn through WPORB and CHVEL. False only for code 1
-// with payload inputs given.
+// Appendix D also depends on the burn through WPORB and CHVEL. False for code 1
+// with payload inputs given, and for 22 (the largest acceleration is usually the final
+// burnout's, which the last burn time moves; its finite difference is flown instead).
 bool state_partials_cover_burn_time(int code, const FunctionInputs& inputs);
 
 }  // namespace ragmop

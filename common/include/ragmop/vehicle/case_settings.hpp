@@ -175,10 +175,29 @@ struct FlybackSettings {
 };
 
 // One payoff or constraint (Table 9-1 code, KCDPHI / KCDRES with PSIREQ / PSIRST, END).
+// An equality has a target; an inequality (issue 11) has lower and/or upper instead
+// (value >= lower, value <= upper, or both: a range). END applies to the violation.
 struct FunctionSpec {
-    int code = 0;                           // 1..20 (18, 19 reserved)
+    int code = 0;                           // 1..24 (18, 19 reserved; 21-24 beyond Table 9-1)
     double target = 0.0;                    // SI value (PSIREQ / PSIRST), unit of the code
     double tolerance = 0.0;                 // END, same unit
+    std::optional<double> lower;            // SI; inequality only
+    std::optional<double> upper;            // SI; inequality only
+    bool is_inequality() const { return lower.has_value() || upper.has_value(); }
+};
+
+// optimization.method (issue 11): the manual's gradient projection (§3.3) or SQP.
+enum class OptimizationMethod { GradientProjection, Sqp };
+// optimization.convergence.test: first-order optimality (projected gradient) or the
+// manual's Pcon test of §3.3.6.
+enum class ConvergenceTestKind { FirstOrder, Pcon };
+
+// optimization.bounds / optimization.scales of one parameter, in the parameter's unit
+// (s, kg, deg as the manual prints it); absent = unbounded / the default scale.
+struct ParameterLimits {
+    std::optional<double> lower;
+    std::optional<double> upper;
+    std::optional<double> scale;            // > 0
 };
 
 // Optimisation problem (manual §3.3, Table 9-2). Parameter KDB codes: 1-10 TAUT(k),
@@ -202,6 +221,13 @@ struct OptimizationSettings {
     double perturb_orbiter_pitch_rad = 0.1 * 3.14159265358979323846 / 180.0;   // SPRADO
     double perturb_orbiter_yaw_rad = 0.5 * 3.14159265358979323846 / 180.0;     // SYRADO
     std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1)
+    std::vector<ParameterLimits> limits;    // per parameter, as `parameters` (empty = none)
+    // The defaults here and in configs/schema/case.schema.json are the one place the
+    // default method is chosen.
+    OptimizationMethod method = OptimizationMethod::GradientProjection;
+    ConvergenceTestKind convergence_test = ConvergenceTestKind::FirstOrder;
+    double optimality_tolerance = 1e-6;     // relative first-order measure (optimizer.hpp)
+    double pcon_tolerance = 0.025;          // §3.3.6
 };
 
 struct JumpStartSettings {   // JUMP > 1 with VIV

@@ -1,0 +1,159 @@
+#include "ragmop/io/case_optimization_limits.hpp"
+
+#include <fmt/format.h>
+
+#include <set>
+#include <string>
+
+#include "ragmop/evaluation/functions.hpp"
+#include "ragmop/optimizer/kdb.hpp"
+
+namespace ragmop {
+
+namespace {
+
+using nlohmann::json;
+
+const json* member(const json* obj, const char* key) {
+    if (!obj || !obj->is_object()) return nullptr;
+    const auto it = obj->find(key);
+    return it == obj->end() ? nullptr : &*it;
+}
+
+const json* number_member(const json* obj, const char* key) {
+    const json* v = member(obj, key);
+    return v && v->is_number() ? v : nullptr;
+}
+
+// RFC 6901 escaping of one reference token ("~" -> "~0", "/" -> "~1").
+std::string token(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+std::string text(double v) { return fmt::format("{}", v); }
+
+void check_constraint(const json& spec, const std::string& ptr, std::vector<ValidationIssue>& out) {
+    if (!spec.is_object()) return;
+    const bool has_target = spec.contains("target");
+    const json* lower = number_member(&spec, "lower");
+    const json* upper = number_member(&spec, "upper");
+    const bool has_bound = spec.contains("lower") || spec.contains("upper");
+    if (has_target && has_bound)
+        out.push_back({ptr, "give either target (an equality constraint) or lower and/or upper (an inequality), "
+                            "not both"});
+    else if (!has_target && !has_bound)
+        out.push_back({ptr + "/target", "missing: a constraint needs target (an equality) or lower and/or upper "
+                                        "(an inequality: value >= lower, value <= upper, or a range)"});
+    if (lower && upper && !(lower->get<double>() < upper->get<double>()))
+        out.push_back({ptr + "/lower", "must be below upper (got lower " + text(lower->get<double>()) + ", upper " +
+                                           text(upper->get<double>()) + ")"});
+}
+
+std::set<std::string> optimised_names(const json* opt) {
+    std::set<std::string> names;
+    if (const json* params = member(opt, "parameters"); params && params->is_array())
+        for (const auto& p : *params)
+            if (p.is_string()) names.insert(p.get<std::string>());
+    return names;
+}
+
+}  // namespace
+
+std::vector<ValidationIssue> check_optimization_limits(const json& doc) {
+    std::vector<ValidationIssue> out;
+    const json* opt = member(&doc, "optimization");
+    if (!opt || !opt->is_object()) return out;
+    const std::string p = "/optimization";
+    for (const char* list : {"terminal", "intermediate"})
+        if (const json* specs = member(opt, list); specs && specs->is_array())
+            for (std::size_t i = 0; i < specs->size(); ++i)
+                check_constraint((*specs)[i], p + "/" + list + "/" + std::to_string(i), out);
+
+    const std::set<std::string> optimised = optimised_names(opt);
+    const std::string listed = "keys are names listed in " + p + "/parameters";
+    if (const json* bounds = member(opt, "bounds"); bounds && bounds->is_object()) {
+        for (const auto& [name, b] : bounds->items()) {
+            const std::string ptr = p + "/bounds/" + token(name);
+            if (!optimised.count(name)) {
+                out.push_back({ptr, "'" + name + "' is not an optimised parameter: a bound applies to an optimised "
+                                                 "parameter only; " + listed});
+                continue;
+            }
+            const json* lower = number_member(&b, "lower");
+            const json* upper = number_member(&b, "upper");
+            if (lower && upper && !(lower->get<double>() < upper->get<double>())) {
+                out.push_back({ptr + "/lower", "must be below upper (got lower " + text(lower->get<double>()) +
+                                                   ", upper " + text(upper->get<double>()) + ")"});
+                continue;
+            }
+            const auto code = kdb_parameter_code(name);
+            if (!code) continue;
+            const KdbParameter k = kdb_parameter(*code);
+            const json::json_pointer where(k.json_pointer);
+            if (!doc.contains(where) || !doc.at(where).is_number()) continue;
+            const double v = doc.at(where).get<double>();
+            const bool below = lower && v < lower->get<double>();
+            const bool above = upper && v > upper->get<double>();
+            if (below || above)
+                out.push_back({ptr, fmt::format("the nominal {} = {} {} (at {}) is {} its bound {}: the nominal "
+                                                "must lie within [{}, {}]",
+                                                name, v, k.unit, k.json_pointer, below ? "below" : "above",
+                                                below ? "lower" : "upper",
+                                                lower ? text(lower->get<double>()) : "-inf",
+                                                upper ? text(upper->get<double>()) : "+inf")});
+        }
+    }
+    if (const json* scales = member(opt, "scales"); scales && scales->is_object())
+        for (const auto& [name, s] : scales->items())
+            if (!optimised.count(name))
+                out.push_back({p + "/scales/" + token(name), "'" + name + "' is not an optimised parameter: " + listed});
+    return out;
+}
+
+FunctionSpec constraint_function_spec(const json& spec, int code) {
+    FunctionSpec f;
+    f.code = code;
+    const double scale = function_display_scale(code);
+    if (spec.contains("target")) f.target = spec.at("target").get<double>() * scale;
+    if (spec.contains("lower")) f.lower = spec.at("lower").get<double>() * scale;
+    if (spec.contains("upper")) f.upper = spec.at("upper").get<double>() * scale;
+    f.tolerance = spec.at("tolerance").get<double>() * scale;
+    return f;
+}
+
+void read_optimization_limits(const json& o, OptimizationSettings& s) {
+    const json empty = json::object();
+    const json& bounds = o.contains("bounds") ? o.at("bounds") : empty;
+    const json& scales = o.contains("scales") ? o.at("scales") : empty;
+    s.limits.clear();
+    for (int code : s.parameters) {
+        const std::string name = kdb_parameter_name(code);
+        ParameterLimits l;
+        if (bounds.contains(name)) {
+            const json& b = bounds.at(name);
+            if (b.contains("lower")) l.lower = b.at("lower").get<double>();
+            if (b.contains("upper")) l.upper = b.at("upper").get<double>();
+        }
+        if (scales.contains(name)) l.scale = scales.at(name).get<double>();
+        s.limits.push_back(l);
+    }
+    if (o.contains("method"))
+        s.method = o.at("method").get<std::string>() == "sqp" ? OptimizationMethod::Sqp
+                                                              : OptimizationMethod::GradientProjection;
+    if (o.contains("convergence")) {
+        const json& c = o.at("convergence");
+        if (c.contains("test"))
+            s.convergence_test = c.at("test").get<std::string>() == "pcon" ? ConvergenceTestKind::Pcon
+                                                                          : ConvergenceTestKind::FirstOrder;
+        if (c.contains("optimality_tolerance")) s.optimality_tolerance = c.at("optimality_tolerance").get<double>();
+        if (c.contains("pcon_tolerance")) s.pcon_tolerance = c.at("pcon_tolerance").get<double>();
+    }
+}
+
+}  // namespace ragmop

@@ -1,0 +1,45 @@
+// The flight's extreme values (max q, max |qα|, max |qβ|, max axial acceleration) as
+// continuous functions of the parameters, for their use as constraints (issue 11).
+//
+// A maximum taken over the integrator's step ends is not smooth: the steps move in jumps
+// when a parameter changes, so the sampled maximum jumps by up to f''·h²/8 — far more
+// than the finite-difference perturbations move it. Inside every step whose end values
+// put it near the running maximum, the quantity is sampled at the step's middle on the
+// integrator's own interpolant (CVODE dense output; for RK4 a partial step from the
+// step's start) — unless the previous step's start shows the quantity monotone over
+// both steps with its slope not yet halved, in which case its peak (slope 0, by linear
+// extrapolation of the slope) lies beyond this step, or decreasing on both, so that the
+// extra evaluation is spent only near a peak. A parabola through the three samples says whether the step holds an
+// interior maximum that could beat the running one, and if so the maximum is located on
+// the interpolant by golden-section search to 1e-6 of the step. The interpolant is
+// accurate to the integration tolerance (relative 1e-11 by default), so the located
+// maximum moves continuously with the parameters to that accuracy — as max q does
+// through its dq/dt = 0 root. Maxima at event boundaries (burnout accelerations) are
+// exact already: the engine records the state there.
+#pragma once
+
+#include <array>
+#include <functional>
+
+namespace ragmop::detail {
+
+// q [Pa], |q α| [Pa rad], |q β| [Pa rad], axial acceleration [g].
+using ExtremeValues = std::array<double, 4>;
+
+// sample(t, values): the quantities on the step's interpolant at t in [t0, t1]; false
+// when they cannot be evaluated there (the step is then left to its end values).
+using ExtremeSampler = std::function<bool(double, ExtremeValues&)>;
+
+// The quantities at one time (a step end).
+struct ExtremeSample {
+    double t = 0.0;
+    ExtremeValues f{};
+};
+
+// Raises running[i] to the located interior maximum of quantity i in the step
+// [start.t, end.t], given its values at the step's ends and, when known (not after a
+// restart), at the previous step's start. Deterministic: a fixed sequence of samples.
+void locate_step_maxima(const ExtremeSample* before, const ExtremeSample& start, const ExtremeSample& end,
+                        const ExtremeSampler& sample, ExtremeValues& running);
+
+}  // namespace ragmop::detail
