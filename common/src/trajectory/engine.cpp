@@ -96,7 +96,7 @@ struct Flight {
     }
 
     static ExtremeValues extreme_values(const Derived& d) {
-        return {d.q, std::abs(d.q * d.alpha), std::abs(d.q * d.beta), d.axial_accel_g};
+        return {d.q, std::abs(d.q * d.alpha), d.axial_accel_g};
     }
     // The extreme quantities at an interpolated state (a failed evaluation here is not a
     // model failure of the flight: the step's end values stand).
@@ -109,13 +109,11 @@ struct Flight {
     // The interior maxima of the step [t0, t1] (step_maxima.hpp).
     void locate_extremes(const ExtremeSample* before, const ExtremeSample& start, const ExtremeSample& end,
                          const ExtremeSampler& sample) {
-        ExtremeValues run{result.max_dynamic_pressure_Pa, result.max_q_alpha_Pa_rad, result.max_q_beta_Pa_rad,
-                          result.max_axial_acceleration_g};
+        ExtremeValues run{result.max_dynamic_pressure_Pa, result.max_q_alpha_Pa_rad, result.max_axial_acceleration_g};
         locate_step_maxima(before, start, end, sample, run);
         result.max_dynamic_pressure_Pa = run[0];
         result.max_q_alpha_Pa_rad = run[1];
-        result.max_q_beta_Pa_rad = run[2];
-        result.max_axial_acceleration_g = run[3];
+        result.max_axial_acceleration_g = run[2];
     }
 
     void note_extremes(const Derived& d) {

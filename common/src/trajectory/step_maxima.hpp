@@ -1,5 +1,7 @@
-// The flight's extreme values (max q, max |qα|, max |qβ|, max axial acceleration) as
-// continuous functions of the parameters, for their use as constraints (issue 11).
+// The flight's extreme values that are constraint functions (max q, max |qα|, max axial
+// acceleration) as continuous functions of the parameters (issue 11). (Max |qβ| is
+// printed only, and stays the maximum over the step ends: β hovers about zero, so
+// locating it would cost an evaluation on nearly every step.)
 //
 // A maximum taken over the integrator's step ends is not smooth: the steps move in jumps
 // when a parameter changes, so the sampled maximum jumps by up to f''·h²/8 — far more
@@ -23,8 +25,8 @@
 
 namespace ragmop::detail {
 
-// q [Pa], |q α| [Pa rad], |q β| [Pa rad], axial acceleration [g].
-using ExtremeValues = std::array<double, 4>;
+// q [Pa], |q α| [Pa rad], axial acceleration [g].
+using ExtremeValues = std::array<double, 3>;
 
 // sample(t, values): the quantities on the step's interpolant at t in [t0, t1]; false
 // when they cannot be evaluated there (the step is then left to its end values).
