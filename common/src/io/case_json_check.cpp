@@ -3,6 +3,8 @@
 // ragmop/io/case_json.hpp for the full list). Every problem is added, none stops the walk.
 #include "case_json_detail.hpp"
 
+#include "ragmop/io/case_optimization_limits.hpp"
+
 #include <cmath>
 #include <optional>
 #include <set>
@@ -549,9 +551,9 @@ private:
             return s ? function_code(*s) : std::nullopt;
         }
         const auto c = integer(code);
-        if (!c || *c < 1 || *c > 20) return std::nullopt;  // the schema reports it
+        if (!c || *c < 1 || *c > 24) return std::nullopt;  // the schema reports it
         if (*c == 18 || *c == 19) {
-            add(ptr + "/code", "is " + std::to_string(*c) + ", reserved in Table 9-1 (\"not used\"): use 1-17 or 20");
+            add(ptr + "/code", "is " + std::to_string(*c) + ", reserved in Table 9-1 (\"not used\"): use 1-17, 20 or 21-24");
             return std::nullopt;
         }
         return static_cast<int>(*c);
@@ -635,7 +637,8 @@ private:
         for (const char* list : {"terminal", "intermediate"}) {
             const json* specs = member(opt, list);
             if (!specs || !specs->is_array()) continue;
-            n_constraints += specs->size();
+            for (const auto& spec : *specs)  // inequalities need no parameter of their own
+                if (!spec.is_object() || !(spec.contains("lower") || spec.contains("upper"))) ++n_constraints;
             std::map<int, std::size_t> seen;
             for (std::size_t i = 0; i < specs->size(); ++i) {
                 const std::string ptr = child(p + "/" + list, i);
@@ -683,6 +686,9 @@ private:
 
 }  // namespace
 
-void consistency_issues(const json& doc, Issues& out) { Checker(doc, out).run(); }
+void consistency_issues(const json& doc, Issues& out) {
+    Checker(doc, out).run();
+    for (auto& issue : check_optimization_limits(doc)) out.push_back(std::move(issue));  // issue 11 keys
+}
 
 }  // namespace ragmop::case_json_detail

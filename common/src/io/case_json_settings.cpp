@@ -2,6 +2,8 @@
 // schema default, degrees become radians, per-degree slopes per-radian.
 #include "case_json_detail.hpp"
 
+#include "ragmop/io/case_optimization_limits.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -188,14 +190,7 @@ int function_code_of(const json& spec) {
 }
 
 // Targets and tolerances arrive in the Table 9-1 units converted to SI, angles in degrees.
-FunctionSpec function_spec(const json& spec) {
-    FunctionSpec f;
-    f.code = function_code_of(spec);
-    const double scale = function_is_angle(f.code) ? kRadPerDeg : 1.0;
-    f.target = spec.at("target").get<double>() * scale;
-    f.tolerance = spec.at("tolerance").get<double>() * scale;
-    return f;
-}
+FunctionSpec function_spec(const json& spec) { return constraint_function_spec(spec, function_code_of(spec)); }
 
 OptimizationSettings optimization_settings(const json& o) {
     OptimizationSettings s;
@@ -218,6 +213,7 @@ OptimizationSettings optimization_settings(const json& o) {
     for (const auto& t : o.at("terminal")) s.terminal.push_back(function_spec(t));
     for (const auto& t : o.at("intermediate")) s.intermediate.push_back(function_spec(t));
     s.intermediate_event = o.at("intermediate_event").get<int>();
+    read_optimization_limits(o, s);  // bounds, scales, method, convergence (issue 11)
     s.max_iterations = o.at("max_iterations").get<int>();
     s.print_level = o.at("print_level").get<int>();
     const json& p = o.at("perturbations");

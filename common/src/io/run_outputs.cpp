@@ -168,9 +168,13 @@ void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimiz
             const int side = result.optimality && j < result.optimality->active_bounds.size()
                                  ? result.optimality->active_bounds[j]
                                  : (p.lower && v <= *p.lower ? -1 : p.upper && v >= *p.upper ? 1 : 0);
+            const bool outside = (p.lower && v < *p.lower) || (p.upper && v > *p.upper);
             bounds = fmt::format("; bounds {} .. {}{}", p.lower ? fmt::format("{:.8E}", *p.lower) : "-inf",
                                  p.upper ? fmt::format("{:.8E}", *p.upper) : "+inf",
-                                 side < 0 ? ", AT LOWER BOUND" : side > 0 ? ", AT UPPER BOUND" : "");
+                                 outside      ? ", OUTSIDE ITS BOUNDS"
+                                 : side < 0   ? ", AT LOWER BOUND"
+                                 : side > 0   ? ", AT UPPER BOUND"
+                                              : "");
         }
         out << fmt::format("{:<12s} {:18.8E} {:<4s} (optimised; nominal {:.8E}{})\n", p.name, v, p.unit, p.initial,
                            bounds);

@@ -16,10 +16,18 @@ using optimizer::ParameterSpec;
 
 namespace {
 
-// The optimizer sees angles in degrees (the manual's print and perturbation unit) and
-// everything else in SI.
-double display(int code, double si) { return function_is_angle(code) ? units::to_deg(si) : si; }
-std::string display_unit(int code) { return function_is_angle(code) ? "deg" : function_si_unit(code); }
+// The optimizer sees angles in degrees (the manual's print and perturbation unit),
+// max_q_alpha in Pa·deg, and everything else in SI (function_display_scale).
+double display(int code, double si) { return si / function_display_scale(code); }
+std::string display_unit(int code) { return function_display_unit(code); }
+
+// The sense of a case constraint: an equality with a target, else ≤ / ≥ / a range.
+optimizer::ConstraintSense sense_of(const FunctionSpec& f) {
+    if (f.lower && f.upper) return optimizer::ConstraintSense::Range;
+    if (f.upper) return optimizer::ConstraintSense::AtMost;
+    if (f.lower) return optimizer::ConstraintSense::AtLeast;
+    return optimizer::ConstraintSense::Equal;
+}
 
 }  // namespace
 
@@ -76,6 +84,11 @@ CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<
                 break;
             case ParameterKind::Generic: break;
         }
+        if (j < o.limits.size()) {  // optimization.bounds / scales, in the parameter's unit
+            p.lower = o.limits[j].lower;
+            p.upper = o.limits[j].upper;
+            p.scale = o.limits[j].scale;
+        }
         m.problem.parameters.push_back(p);
         m.kdb.push_back(k);
     }
@@ -89,7 +102,10 @@ CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<
         c.name = function_name(f.code) + (i < m.terminal_count ? "" : " (intermediate)");
         c.unit = display_unit(f.code);
         c.code = f.code;
+        c.sense = sense_of(f);
         c.target = display(f.code, f.target);
+        if (f.lower) c.lower = display(f.code, *f.lower);
+        if (f.upper) c.upper = display(f.code, *f.upper);
         c.tolerance = display(f.code, f.tolerance);
         c.is_radius = f.code == kFnRadius && i < m.terminal_count;
         m.problem.constraints.push_back(c);
