@@ -11,7 +11,7 @@
 #include "ragmop/core/units.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/run_outputs.hpp"
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 #include "ragmop/trajectory/engine.hpp"
 
