@@ -11,11 +11,13 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/report/progress_display.hpp"
 #include "ragmop/transport/domain.hpp"
 #include "ragmop/transport/error.hpp"
@@ -68,7 +70,11 @@ struct Outcome {
 // Follows one case or study (id), or every case when id is empty, until its result
 // arrives; prints progress lines on `out` (for a study: every member case's lines, each
 // member's end and the study's count). Returns nullopt only when following everything.
-std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::ostream& out) {
+// coordinator: the DDS participant that accepted the case (its reply's origin); when
+// given, progress, statuses and results from any other participant are ignored (issue
+// 16: a stranger's forged CaseResult was taken in 1 of 3 tries).
+std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::ostream& out,
+                              const std::string& coordinator = "") {
     tp::Reader<tp::Progress> progress(domain);
     tp::Reader<tp::CaseResult> results(domain);
     tp::Reader<tp::StudyStatus> study_statuses(domain);
@@ -86,19 +92,29 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
     auto wanted = [&](const std::string& case_id) {
         return id.empty() || case_id == id || is_member_of(case_id, id);
     };
+    bool warned = false;
+    auto trusted = [&](const std::string& origin) {
+        if (coordinator.empty() || origin == coordinator) return true;
+        if (!warned)
+            std::cerr << "ragmop: ignoring messages about " << id << " from DDS participant "
+                      << (origin.empty() ? std::string("?") : origin) << ", which is not the coordinator that "
+                      << "accepted it (" << coordinator << ")\n";
+        warned = true;
+        return false;
+    };
     std::optional<Outcome> outcome;
     while (!outcome) {
         waiter.wait(1000ms);
         // Study statuses first: they tell whether the id is a study before its lines arrive.
         for (const auto& s : study_statuses.take()) {
-            if (!s.valid || s.data.study_id != id) continue;
+            if (!s.valid || s.data.study_id != id || !trusted(s.origin)) continue;
             is_study = true;
             if (display) display->finish(), display.reset();
             out << id << "  study " << s.data.state << ": " << s.data.finished << " of " << s.data.cases
                 << " cases ended, " << s.data.converged << " converged" << std::endl;
         }
         for (const auto& s : progress.take()) {
-            if (!s.valid || !wanted(s.data.case_id)) continue;
+            if (!s.valid || !wanted(s.data.case_id) || !trusted(s.origin)) continue;
             if (is_member_of(s.data.case_id, id)) is_study = true;
             if (tty && !is_study && !display) display.emplace(std::cout, "", true);
             if (display) {
@@ -117,7 +133,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
             }
         }
         for (const auto& s : results.take()) {
-            if (!s.valid || !wanted(s.data.case_id)) continue;
+            if (!s.valid || !wanted(s.data.case_id) || !trusted(s.origin)) continue;
             if (!id.empty() && s.data.case_id == id) {
                 if (display) display->finish();
                 outcome = Outcome{s.data, std::nullopt};
@@ -127,7 +143,8 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
                 << std::endl;
         }
         for (const auto& s : study_results.take()) {
-            if (!outcome && s.valid && !id.empty() && s.data.study_id == id) outcome = Outcome{std::nullopt, s.data};
+            if (!outcome && s.valid && !id.empty() && s.data.study_id == id && trusted(s.origin))
+                outcome = Outcome{std::nullopt, s.data};
         }
     }
     return outcome;
@@ -135,7 +152,8 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
 
 // Writes a finished case's summary.json, or a study's study.json, study.csv and each
 // member's DIR/<case>/summary.json (collected from the coordinator's results).
-int write_outcome(tp::Domain& domain, const Outcome& o, const std::string& out_dir, double listen_s) {
+int write_outcome(tp::Domain& domain, const Outcome& o, const std::string& out_dir, double listen_s,
+                  const std::string& coordinator = "") {
     if (out_dir.empty()) return 0;
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -158,9 +176,21 @@ int write_outcome(tp::Domain& domain, const Outcome& o, const std::string& out_d
     // The members' summaries (transient-local CaseResult instances of the coordinator).
     const auto table = nlohmann::json::parse(r.study_json, nullptr, false);
     std::map<std::string, std::string> wanted;  // member id -> case folder
-    if (table.is_object())
-        for (const auto& row : table.value("cases", nlohmann::json::array()))
-            wanted[r.study_id + "." + row.value("case", std::string())] = row.value("case", std::string());
+    if (table.is_object() && table.contains("cases") && table["cases"].is_array())
+        for (const auto& row : table["cases"]) {
+            const std::string name = row.is_object() && row.contains("case") && row["case"].is_string()
+                                         ? row["case"].get<std::string>()
+                                         : std::string();
+            // The name comes from the network: it must stay one folder inside --out
+            // (issue 16 item 10: "../../x" or "/x" wrote outside it).
+            if (!is_plain_file_name(name)) {
+                std::cerr << "ragmop: study " << r.study_id << " names a case '" << name
+                          << "' that is not a plain folder name; nothing written for it (refusing to write "
+                             "outside --out)\n";
+                return 2;
+            }
+            wanted[r.study_id + "." + name] = name;
+        }
     tp::Reader<tp::CaseResult> results(domain);
     const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(listen_s * 1000));
     std::size_t written = 0;
@@ -168,7 +198,7 @@ int write_outcome(tp::Domain& domain, const Outcome& o, const std::string& out_d
         std::this_thread::sleep_for(50ms);
         for (const auto& s : results.take()) {
             auto it = wanted.find(s.data.case_id);
-            if (!s.valid || it == wanted.end()) continue;
+            if (!s.valid || it == wanted.end() || (!coordinator.empty() && s.origin != coordinator)) continue;
             if (!write(fs::path(out_dir) / it->second / "summary.json", s.data.summary_json)) return 2;
             wanted.erase(it);
         }
@@ -297,6 +327,7 @@ int run_submit(const ServiceCommandArgs& args) {
     tp::Waiter waiter(domain);
     waiter.attach(replies.condition());
     std::optional<tp::CaseReply> reply;
+    std::string coordinator;  // the participant that accepted it: the only one believed
     while (!reply) {
         if (Clock::now() > deadline) {
             std::cerr << "ragmop: the coordinator did not reply within " << args.timeout_s << " s; is it overloaded? "
@@ -305,7 +336,10 @@ int run_submit(const ServiceCommandArgs& args) {
         }
         waiter.wait(200ms);
         for (auto& s : replies.take())
-            if (s.valid && s.data.client_id == rq.client_id && s.data.request_id == rq.request_id) reply = s.data;
+            if (s.valid && s.data.client_id == rq.client_id && s.data.request_id == rq.request_id) {
+                reply = s.data;
+                coordinator = s.origin;
+            }
     }
     if (!reply->accepted) {
         for (const auto& m : reply->messages) std::cerr << m << "\n";
@@ -318,10 +352,10 @@ int run_submit(const ServiceCommandArgs& args) {
         std::cerr << "study " << reply->case_id << ": " << reply->members.size() << " cases ("
                   << (reply->members.empty() ? std::string() : reply->members.front() + " ...") << ")\n";
     if (!args.wait) return 0;
-    const auto result = follow(domain, reply->case_id, std::cerr);
+    const auto result = follow(domain, reply->case_id, std::cerr, coordinator);
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";
-    if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0); rc != 0) return rc;
+    if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, coordinator); rc != 0) return rc;
     return result->exit_code();
 }
 
@@ -340,12 +374,33 @@ int run_fetch(const ServiceCommandArgs& args) {
     tp::Reader<tp::StudyResult> study_results(domain);
     const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
     std::optional<Outcome> found;
-    while (!found && Clock::now() < end) {
+    // Results for the id from more than one DDS participant: someone besides the
+    // coordinator publishes them (issue 16: a forged result was returned in 1 of 3
+    // tries). Refused rather than guessed; a grace period after the first lets a second
+    // announcer's transient-local sample arrive.
+    std::set<std::string> origins;
+    std::optional<Clock::time_point> grace_end;
+    while (Clock::now() < end && (!grace_end || Clock::now() < *grace_end)) {
         std::this_thread::sleep_for(50ms);
         for (const auto& s : results.take())
-            if (s.valid && s.data.case_id == args.case_id) found = Outcome{s.data, std::nullopt};
+            if (s.valid && s.data.case_id == args.case_id) {
+                found = Outcome{s.data, std::nullopt};
+                origins.insert(s.origin);
+            }
         for (const auto& s : study_results.take())
-            if (s.valid && s.data.study_id == args.case_id) found = Outcome{std::nullopt, s.data};
+            if (s.valid && s.data.study_id == args.case_id) {
+                found = Outcome{std::nullopt, s.data};
+                origins.insert(s.origin);
+            }
+        if (found && !grace_end) grace_end = Clock::now() + 500ms;
+    }
+    if (origins.size() > 1) {
+        std::string list;
+        for (const auto& o : origins) list += (list.empty() ? "" : ", ") + (o.empty() ? std::string("?") : o);
+        std::cerr << "ragmop fetch: " << origins.size() << " DDS participants announce results for '" << args.case_id
+                  << "' (" << list << "): someone besides the coordinator publishes them; nothing written "
+                  << "(run the service with the secure profile)\n";
+        return 1;
     }
     if (!found) {
         std::cerr << "ragmop fetch: no finished case or study '" << args.case_id << "' announced within "

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/study/run_study.hpp"
 
 namespace ragmop::cli {
@@ -22,6 +23,12 @@ int run_study_command(const std::string& study_path, const std::string& out_dir,
     }
     const std::filesystem::path out =
         out_dir.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(out_dir);
+    try {
+        ensure_writable_dir(out);  // before any case flies (issue 16 item 3)
+    } catch (const OutputError& e) {
+        std::cerr << "ragmop study: --out " << out.string() << ": " << e.what() << "; choose a writable folder\n";
+        return 2;
+    }
     study::SharedPool pool(workers);
     std::cerr << "ragmop study '" << s.name << "': " << s.cases.size() << " cases in " << s.chains.size()
               << (s.warm_start ? " warm-start chains" : " independent runs") << " on " << pool.slots()

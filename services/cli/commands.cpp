@@ -15,6 +15,7 @@
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/printout.hpp"
 #include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
@@ -57,6 +58,20 @@ std::vector<SummaryParameter> parameter_list(const CaseSettings& cs, const Fligh
     return out;
 }
 
+// Checked before anything is flown (issue 16 item 3): a read-only, full or impossible
+// --out is a usage error, not an abort after the whole optimisation.
+bool out_dir_usable(const char* command, const std::string& out_dir) {
+    if (out_dir.empty()) return true;
+    try {
+        ensure_writable_dir(out_dir);
+        return true;
+    } catch (const OutputError& e) {
+        std::cerr << "ragmop " << command << ": --out " << out_dir << ": " << e.what()
+                  << "; choose a writable folder\n";
+        return false;
+    }
+}
+
 }  // namespace
 
 int run_validate(const std::string& case_path) {
@@ -70,6 +85,7 @@ int run_validate(const std::string& case_path) {
 int run_simulate(const std::string& case_path, const std::string& out_dir, bool quiet) {
     auto cs = load_or_report(case_path);
     if (!cs) return 2;
+    if (!out_dir_usable("simulate", out_dir)) return 2;
     const auto start = std::chrono::steady_clock::now();
     std::optional<Vehicle> vehicle;
     try {
@@ -86,24 +102,18 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
     if (!quiet) write_trajectory_blocks(std::cout, result, cs->name);
 
     if (!out_dir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(out_dir, ec);
-        if (ec) {
-            std::cerr << "cannot create output directory " << out_dir << ": " << ec.message() << "\n";
-            return 2;
-        }
-        write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
         SummaryContext ctx;
         ctx.case_name = cs->name;
         ctx.wall_time_s = wall;
         ctx.parameters = parameter_list(*cs, params);
         ctx.mu_m3_s2 = cs->earth.mu_m3_s2;
         ctx.equatorial_radius_m = cs->earth.equatorial_radius_m;
-        std::ofstream sj(std::filesystem::path(out_dir) / "summary.json");
-        sj << simulation_summary(result, ctx).dump(2) << "\n";
-        if (!sj) {
-            std::cerr << "cannot write " << out_dir << "/summary.json\n";
-            return 2;
+        try {
+            write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
+            write_text_file(std::filesystem::path(out_dir) / "summary.json", simulation_summary(result, ctx).dump(2) + "\n");
+        } catch (const OutputError& e) {
+            std::cerr << "ragmop simulate: " << e.what() << "; free space or choose another --out\n";
+            return 1;
         }
     }
     if (!result.ok()) {
@@ -130,6 +140,7 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
         std::cerr << "ragmop: " << case_path << " is not a valid case; nothing was flown\n";
         return 2;
     }
+    if (!out_dir_usable("run", out_dir)) return 2;
     if (!settings.optimization) {
         std::cerr << "/optimization: missing: `run` needs an optimization block (parameters, payoff, constraints); "
                      "use `ragmop simulate` to fly the nominal only\n";
@@ -167,6 +178,10 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
     } catch (const std::invalid_argument& e) {
         std::cerr << "ragmop run: the optimisation problem is not well posed: " << e.what() << "\n";
         return 2;
+    } catch (const OutputError& e) {
+        std::cerr << "ragmop run: " << e.what() << "; the run finished but its files are incomplete: free space or "
+                     "choose another --out and run again\n";
+        return 1;
     }
 }
 

@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
     app.add_option("--store", store, "SQLite store (default: RESULTS/coordinator.sqlite)");
     app.add_option("--job-timeout", job_timeout_s, "seconds before a job in flight is sent to another worker (default 120)")
         ->check(CLI::PositiveNumber);
+    double verify_fraction = 0.0;
+    app.add_option("--verify-fraction", verify_fraction,
+                   "fly this fraction of jobs (0..1) a second time on a different worker; a worker whose bits "
+                   "differ from the coordinator's own flight is quarantined (default 0)")
+        ->check(CLI::Range(0.0, 1.0));
     int http_port = 8470;
     std::string http_bind = "127.0.0.1";
     bool no_http = false;
@@ -57,6 +62,7 @@ int main(int argc, char** argv) {
         options.store_path = store;
         options.broker.job_timeout = std::chrono::milliseconds(static_cast<long long>(job_timeout_s * 1000.0));
         options.broker.log = &std::cerr;
+        options.broker.verify_fraction = verify_fraction;
         options.log = &std::cerr;
         ragmop::coordinator::Coordinator coordinator(domain, options);
         // After the coordinator (it reads its store), so destroyed before it.

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
     app.add_option("--test-evaluator-delay-ms", test_delay_ms,
                    "testing only: answer jobs with an analytic function after this delay instead of flying");
     app.add_option("--test-slow-ms", test_slow_ms, "testing only: sleep this long before each job (and log it)");
+    double test_forge_add = 0.0;
+    app.add_option("--test-forge-add", test_forge_add,
+                   "testing only: add this to the first constraint of every result (a forging worker)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -34,6 +37,11 @@ int main(int argc, char** argv) {
         ragmop::transport::Domain domain({config});
         auto evaluator = test_delay_ms >= 0 ? ragmop::worker::make_test_evaluator(test_delay_ms)
                                             : ragmop::worker::make_case_evaluator(slots);
+        if (test_forge_add != 0.0) {
+            evaluator = ragmop::worker::make_forging_evaluator(std::move(evaluator), test_forge_add);
+            std::cerr << "ragmop-worker: testing: forging results (first constraint + " << test_forge_add << ")"
+                      << std::endl;
+        }
         ragmop::worker::Worker worker(domain, {slots, id, &std::cerr, test_slow_ms}, std::move(evaluator));
         static std::atomic<ragmop::worker::Worker*> running{nullptr};
         running = &worker;

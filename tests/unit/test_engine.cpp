@@ -279,3 +279,44 @@ TEST(Engine, RungeKuttaAgreesWithAdams) {
     EXPECT_NEAR(a.final_point.radius_m, b.final_point.radius_m, 1e-3);
     EXPECT_NEAR(a.final_point.inertial_velocity_m_s, b.final_point.inertial_velocity_m_s, 1e-5);
 }
+
+// Issue 16 item 4: cooperative cancellation. A set flag ends the flight after one step
+// with a typed status; a flag that stays false changes nothing (bit-identical to a
+// flight without one); a flight cancelled from another thread while it runs ends with
+// Cancelled (its uncancelled length is about 10^6 RK4 steps, far more than the time it
+// takes to set the flag; the test waits for it without a clock).
+TEST(Engine, CancelFlagStopsTheFlightBetweenSteps) {
+    const CaseSettings cs = single_stage(3e6, 900.0, 2e5, 150.0);
+    Vehicle v(cs);
+    const FlightResult plain = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(plain.ok()) << plain.message;
+
+    std::atomic<bool> flag{false};
+    TrajectoryEngine engine;
+    engine.set_cancel_flag(&flag);
+    const FlightResult unset = engine.fly(v, v.nominal_parameters());
+    ASSERT_TRUE(unset.ok());
+    EXPECT_EQ(unset.final_point.time_s, plain.final_point.time_s);
+    EXPECT_EQ(unset.final_point.mass_kg, plain.final_point.mass_kg);
+    EXPECT_EQ(unset.points.size(), plain.points.size());
+
+    flag = true;
+    const FlightResult cancelled = engine.fly(v, v.nominal_parameters());
+    EXPECT_EQ(cancelled.status, FlightStatus::Cancelled);
+    EXPECT_STREQ(flight_status_name(cancelled.status), "cancelled");
+    EXPECT_NE(cancelled.message.find("cancelled at t = "), std::string::npos) << cancelled.message;
+
+    CaseSettings slow_cs = cs;
+    slow_cs.integrator.kind = IntegratorKind::RungeKutta4;
+    slow_cs.integrator.max_steps = 100000000;
+    for (auto& ev : slow_cs.events) ev.step_s = 1.5e-4;
+    Vehicle slow(slow_cs);
+    std::atomic<bool> stop{false};
+    TrajectoryEngine worker_engine;
+    worker_engine.set_cancel_flag(&stop);
+    FlightResult mid;
+    std::thread t([&] { mid = worker_engine.fly(slow, slow.nominal_parameters()); });
+    stop = true;
+    t.join();
+    EXPECT_EQ(mid.status, FlightStatus::Cancelled) << mid.message;
+}

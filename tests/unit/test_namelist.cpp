@@ -133,6 +133,24 @@ TEST(NamelistSyntax, HollerithAndQuotedText) {
     EXPECT_EQ(var(d, "HEAD", 1).text, "IT'S A, TEST");
 }
 
+// Issue 16 item 5: a Hollerith count larger than the card is an error at the count, found
+// before anything is allocated (99999999999H was std::bad_alloc, 2000000000H took 41 s).
+TEST(NamelistSyntax, HollerithCountBeyondTheCardIsAnError) {
+    // The count starts in column 9; the text after H runs to column 80.
+    for (const std::string count : {"99999999999", "2000000000", "000000000000000000081", "70"}) {
+        const Deck d = parse_deck(" $INPUT\n HEAD = " + count + "HX,\n $END\n");
+        EXPECT_FALSE(d.ok()) << count;
+        const std::string left = std::to_string(80 - 9 - count.size());
+        EXPECT_TRUE(has(d.diagnostics, "deck:2:9: Hollerith count " + count + "H exceeds the " + left +
+                                           " characters left on the card"))
+            << all(d.diagnostics);
+    }
+    // Up to column 80 the field is blank-padded, as on the 1108.
+    const Deck d = parse_deck(" $INPUT\n HEAD = 69HX\n $END\n");
+    ASSERT_TRUE(d.ok()) << all(d.diagnostics);
+    EXPECT_EQ(var(d, "HEAD").text, "X" + std::string(68, ' '));
+}
+
 TEST(NamelistSyntax, LinesOutsideGroupsAreSkippedAndInput2IsSkipped) {
     const Deck d = parse_deck("@XQT MOP\n $INPUT\n TAUT = 1.,\n $END\n $INPUT2\n NTAB = 3,\n $END\n");
     ASSERT_TRUE(d.ok()) << all(d.diagnostics);

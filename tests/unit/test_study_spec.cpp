@@ -109,6 +109,29 @@ TEST(StudySpec, ReportsEveryProblemWithItsPointerAndRunsNothing) {
     EXPECT_TRUE(has_pointer(study::validate_study(plain, "."), "/base"));
 }
 
+// Issue 16 item 6: eight axes of 256 values are 2^64 cases; the product wrapped to 0 and
+// the empty study "converged" (exit 0). It must be refused at /variations, naming the cap.
+TEST(StudySpec, AGridOfTwoToTheSixtyFourCasesIsRefusedNotWrapped) {
+    json doc = grid_study(false);
+    json axes = json::array();
+    const char* pointers[] = {"/launch/liftoff_mass_kg", "/launch/azimuth_deg", "/launch/geodetic_latitude_deg",
+                              "/launch/longitude_deg", "/launch/altitude_m", "/launch/time_s",
+                              "/optimization/max_iterations", "/launch/geocentric_flag"};
+    for (int a = 0; a < 8; ++a)
+        axes.push_back({{"name", "a" + std::to_string(a)},
+                        {"pointer", pointers[a]},
+                        {"range", {{"from", 0}, {"to", 255}, {"step", 1}}}});
+    doc["variations"] = {{{"name", "huge"}, {"grid", axes}}};
+    const auto issues = study::validate_study(doc, ".");
+    bool found = false;
+    for (const auto& i : issues)
+        if (i.pointer == "/variations" &&
+            i.message == "expands to more than 10000 cases; at most 10000")
+            found = true;
+    EXPECT_TRUE(found) << all(issues);
+    EXPECT_THROW(study::study_from_json(doc, "."), CaseError);
+}
+
 TEST(StudySpec, ShippedDemoGridIsValidAndTwoByThree) {
     const study::Study s = study::load_study_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/studies/demo-grid.json");
     ASSERT_EQ(s.variations.size(), 1u);

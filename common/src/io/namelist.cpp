@@ -399,11 +399,24 @@ private:
         bool any_digit = j > digits_start;
         // Hollerith nH...: the n characters after H (blank-padded to the card's end).
         if (!has_sign && any_digit && j < s.size() && (s[j] == 'H' || s[j] == 'h')) {
-            const long n = std::strtol(s.substr(digits_start, j - digits_start).c_str(), nullptr, 10);
-            std::string txt = s.substr(j + 1, static_cast<std::size_t>(std::max(0L, n)));
-            txt.resize(static_cast<std::size_t>(std::max(0L, n)), ' ');
+            // The count is checked against what is left of the card before anything is
+            // allocated: a count may reach the card's column 80 (blank padding) or the end
+            // of a longer line, never more (issue 16 item 5: 99999999999H was bad_alloc).
+            const std::size_t left = std::max(s.size() - (j + 1), j + 1 < 80 ? 80 - (j + 1) : std::size_t{0});
+            const std::string count = s.substr(digits_start, j - digits_start);
+            const std::size_t sig = std::min(count.find_first_not_of('0'), count.size());
+            std::size_t n = 0;
+            if (count.size() - sig > 9) n = left + 1;
+            else n = static_cast<std::size_t>(std::stoul(count.substr(sig).empty() ? "0" : count.substr(sig)));
+            if (n > left) {
+                error(pos, "Hollerith count " + count + "H exceeds the " + std::to_string(left) +
+                               " characters left on the card (rule 12: columns 2-80)");
+                return s.size();
+            }
+            std::string txt = s.substr(j + 1, n);
+            txt.resize(n, ' ');
             out.push_back({Tok::Text, txt, 0, false, pos});
-            return std::min(s.size(), j + 1 + static_cast<std::size_t>(std::max(0L, n)));
+            return std::min(s.size(), j + 1 + n);
         }
         if (j < s.size() && s[j] == '.') {
             is_real = true;

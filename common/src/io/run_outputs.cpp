@@ -11,6 +11,7 @@
 #include "ragmop/evaluation/orbit_summary.hpp"
 #include "ragmop/evaluation/payload.hpp"
 #include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 
@@ -25,11 +26,8 @@ PayloadResult weights_of(const CaseProblem& cp, const FlightResult& flight) {
     return compute_payload(cs.payload, payload_flight_data(cs, flight), cs.earth.g0_m_s2);
 }
 
-void write_file(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream f(path);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + path.string());
-}
+// Atomic (temporary, then rename): a full disk never leaves half a file (issue 16).
+void write_file(const std::filesystem::path& path, const std::string& text) { write_text_file(path, text); }
 
 }  // namespace
 
@@ -158,7 +156,7 @@ nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CasePr
 void write_run_files(const std::filesystem::path& dir, const nlohmann::json& case_doc, const CaseProblem& cp,
                      const optimizer::OptimizationResult& result, const FlightResult& flight,
                      const nlohmann::json& summary) {
-    std::filesystem::create_directories(dir);
+    ensure_writable_dir(dir);
     write_file(dir / "summary.json", summary.dump(2) + "\n");
     write_trajectory_csv_file(dir / "trajectory.csv", flight);
     const optimizer::OptimizationProblem& problem = cp.problem();

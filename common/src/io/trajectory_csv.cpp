@@ -3,11 +3,13 @@
 #include <fstream>
 #include <iterator>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "ragmop/core/units.hpp"
+#include "ragmop/io/text_file.hpp"
 
 namespace ragmop {
 namespace {
@@ -130,11 +132,9 @@ void write_trajectory_csv(std::ostream& out, const FlightResult& result) {
 }
 
 void write_trajectory_csv_file(const std::filesystem::path& path, const FlightResult& result) {
-    std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot open " + path.string() + " for writing");
-    write_trajectory_csv(file, result);
-    file.flush();
-    if (!file) throw std::runtime_error("writing " + path.string() + " failed");
+    std::ostringstream text;
+    write_trajectory_csv(text, result);
+    write_text_file(path, text.str());  // temporary, then rename (issue 16 item 3)
 }
 
 }  // namespace ragmop

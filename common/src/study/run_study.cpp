@@ -364,9 +364,12 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
     };
 
     const std::size_t chain_count = study.chains.size();
-    std::size_t threads = options.max_concurrent_chains > 0
-                              ? std::min(chain_count, static_cast<std::size_t>(options.max_concurrent_chains))
-                              : chain_count;
+    // Chains are tasks taken by a bounded set of threads (issue 16 item 6: a 10^4-case
+    // study started 10^4 threads); which thread runs a chain never changes its bits.
+    constexpr std::size_t kDefaultMaxChains = 64;
+    std::size_t threads = std::min(chain_count, options.max_concurrent_chains > 0
+                                                    ? static_cast<std::size_t>(options.max_concurrent_chains)
+                                                    : kDefaultMaxChains);
     std::vector<std::thread> runners;
     for (std::size_t t = 0; t < threads; ++t)
         runners.emplace_back([&] {

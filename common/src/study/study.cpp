@@ -265,15 +265,24 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
     if (!base_ok) return s;  // generated cases would repeat the base's problems
 
     // Expansion.
+    // Saturating at kMaxCases + 1 (issue 16 item 6: eight axes of 256 values wrapped the
+    // product to 0 cases, and the empty study "converged").
     std::size_t total = 0;
+    bool exact = true;
     for (const auto& v : s.variations) {
         std::size_t n = v.axes.empty() ? 0 : 1;
-        for (const auto& a : v.axes) n *= a.values.size();
-        total += n;
+        for (const auto& a : v.axes) {
+            if (a.values.empty()) n = 0;
+            else if (n > (kMaxCases + 1) / a.values.size()) n = kMaxCases + 1, exact = false;
+            else n *= a.values.size();
+        }
+        total = std::min(total + n, kMaxCases + 1);
+        exact = exact && total <= kMaxCases;
     }
     if (total > kMaxCases) {
-        out.push_back({"/variations", "expands to " + std::to_string(total) + " cases; at most " +
-                                          std::to_string(kMaxCases)});
+        out.push_back({"/variations", "expands to " + std::string(exact ? std::to_string(total) : "more than " +
+                                                                                              std::to_string(kMaxCases)) +
+                                          " cases; at most " + std::to_string(kMaxCases)});
         return s;
     }
 

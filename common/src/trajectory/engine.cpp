@@ -208,6 +208,7 @@ struct TrajectoryEngine::Impl {
     void* cvode = nullptr;
     SUNNonlinearSolver nls = nullptr;
     bool initialised = false;
+    const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
     std::string last_error;
 
     Impl() {
@@ -392,6 +393,8 @@ struct Rk4 {
 TrajectoryEngine::TrajectoryEngine() : impl_(std::make_unique<Impl>()) {}
 TrajectoryEngine::~TrajectoryEngine() = default;
 
+void TrajectoryEngine::set_cancel_flag(const std::atomic<bool>* flag) { impl_->cancel = flag; }
+
 FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameters& params,
                                    const FlightOptions& options) {
     const CaseSettings& cs = vehicle.settings();
@@ -557,6 +560,11 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
             }
             if (out.kind == StepKind::Failure) {
                 fail(FlightStatus::IntegratorFailure, "integration failed near t = " + std::to_string(t) + " s: " + out.error);
+                failed = true;
+                break;
+            }
+            if (impl_->cancel != nullptr && impl_->cancel->load(std::memory_order_relaxed)) {
+                fail(FlightStatus::Cancelled, "cancelled at t = " + std::to_string(out.t) + " s (shutting down)");
                 failed = true;
                 break;
             }

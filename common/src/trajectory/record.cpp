@@ -51,6 +51,7 @@ const char* flight_status_name(FlightStatus status) {
         case FlightStatus::TimeLimit: return "time_limit";
         case FlightStatus::IntegratorFailure: return "integrator_failure";
         case FlightStatus::InvalidState: return "invalid_state";
+        case FlightStatus::Cancelled: return "cancelled";
     }
     return "";
 }

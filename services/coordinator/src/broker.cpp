@@ -1,10 +1,14 @@
 #include "ragmop/coordinator/broker.hpp"
 
+#include <algorithm>
 #include <condition_variable>
+#include <cstring>
+#include <fmt/format.h>
 #include <deque>
 #include <list>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <thread>
@@ -29,13 +33,28 @@ struct JobRecord {
     std::size_t index = 0;
     std::string worker;  // empty while queued
     Clock::time_point deadline{};
+    bool verify = false;              // flown twice (verify_fraction)
+    std::optional<JobResult> first;   // the first flight's accepted result
+    std::string first_worker;         // ... and who flew it (the second flight goes elsewhere)
+};
+
+// An accepted result on its way to the case's thread; `check`: the referee decides
+// (the two flights differ, or there was no second worker to fly it).
+struct Arrival {
+    std::size_t index = 0;
+    JobResult result;
+    std::string worker;
+    std::optional<JobResult> second;
+    std::string second_worker;
+    bool check = false;
+    Job job;
 };
 
 struct CaseQueue {
     std::string case_id;
     std::string group;  // the study (or the lone case) it belongs to
     std::deque<std::uint64_t> pending;  // job ids, front first
-    std::vector<std::pair<std::size_t, JobResult>> arrived;
+    std::vector<Arrival> arrived;
     std::condition_variable cv;
 };
 
@@ -46,6 +65,9 @@ struct WorkerEntry {
     std::set<std::uint64_t> in_flight;
     std::unique_ptr<transport::Writer<Job>> writer;
     bool matched = false;
+    std::string origin;      // the DDS participant that announced it
+    int timeouts = 0;        // jobs timed out since its last accepted result
+    bool quarantined = false;
 
     int credit() const {
         const std::uint64_t received = status.jobs_received >= baseline_received ? status.jobs_received - baseline_received : 0;
@@ -53,6 +75,25 @@ struct WorkerEntry {
         return static_cast<int>(std::max<long long>(0, status.free_slots - std::max<long long>(0, on_wire)));
     }
 };
+
+std::uint64_t splitmix64(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+// What a flight computes (not who flew it, when, or how long it took).
+bool same_bits(const JobResult& a, const JobResult& b) {
+    return a.ok == b.ok && a.failure == b.failure && same_bits(a.payoff, b.payoff) &&
+           same_bits(a.constraints, b.constraints) &&
+           a.last_burn_partials.has_value() == b.last_burn_partials.has_value() &&
+           (!a.last_burn_partials || same_bits(*a.last_burn_partials, *b.last_burn_partials));
+}
 
 }  // namespace
 
@@ -72,6 +113,8 @@ struct JobBroker::Impl {
     std::list<CaseQueue*> rotation;  // cases with work, round-robin order within a group
     std::list<std::string> groups;   // groups with work, round-robin order
     std::map<std::string, int> group_batches;  // batches in flight per group
+    std::set<std::string> quarantined_origins;     // participants never served again
+    std::set<std::pair<std::string, std::string>> refused;  // (id, participant) logged once
     BrokerCounters counters;
     std::thread thread;
 
@@ -99,6 +142,57 @@ struct JobBroker::Impl {
             std::to_string(rec.job.attempt) + " (" + why + ")");
     }
 
+    // Caller holds mutex.
+    void quarantine(const std::string& id, const std::string& why) {
+        auto it = workers.find(id);
+        if (it == workers.end() || it->second.quarantined) return;
+        WorkerEntry& w = it->second;
+        w.quarantined = true;
+        if (!w.origin.empty()) quarantined_origins.insert(w.origin);
+        ++counters.quarantined;
+        log("worker " + id + " quarantined: " + why + "; it gets no more jobs");
+        const auto in_flight = w.in_flight;
+        w.in_flight.clear();
+        for (auto job_id : in_flight) requeue(job_id, "worker " + id + " quarantined");
+    }
+
+    // Caller holds mutex. Another worker that could fly the second flight of a job.
+    bool other_worker_for(const std::string& first) const {
+        for (const auto& [id, w] : workers)
+            if (id != first && w.matched && !w.quarantined) return true;
+        return false;
+    }
+
+    // Caller holds mutex. Hands an accepted result to its case and forgets the job.
+    void deliver(std::map<std::uint64_t, JobRecord>::iterator it, Arrival a) {
+        CaseQueue* q = it->second.queue;
+        a.index = it->second.index;
+        a.job = it->second.job;
+        q->arrived.push_back(std::move(a));
+        q->cv.notify_all();
+        jobs.erase(it);
+        ++counters.accepted;
+    }
+
+    // Caller holds mutex. A job waiting for its second flight whose only possible
+    // workers are gone goes to the referee with the one result it has.
+    void settle_orphans() {
+        if (options.verify_fraction <= 0) return;
+        std::vector<std::uint64_t> orphans;
+        for (auto& [id, rec] : jobs)
+            if (rec.first && rec.worker.empty() && !other_worker_for(rec.first_worker)) orphans.push_back(id);
+        for (auto id : orphans) {
+            auto it = jobs.find(id);
+            auto& pending = it->second.queue->pending;
+            pending.erase(std::remove(pending.begin(), pending.end(), id), pending.end());
+            Arrival a;
+            a.result = *it->second.first;
+            a.worker = it->second.first_worker;
+            a.check = true;
+            deliver(it, std::move(a));
+        }
+    }
+
     void lose_worker(const std::string& id, const std::string& why) {
         auto it = workers.find(id);
         if (it == workers.end()) return;
@@ -110,6 +204,20 @@ struct JobBroker::Impl {
     void on_status() {
         for (auto& s : status_reader.take()) {
             const std::string& id = s.data.worker_id;
+            auto known = workers.find(id);
+            // An id belongs to the participant that announced it first (until that worker is
+            // lost); a participant once quarantined is not served under any id.
+            const bool foreign = known != workers.end() && !known->second.origin.empty() && !s.origin.empty() &&
+                                 s.origin != known->second.origin;
+            const bool banned = !s.origin.empty() && quarantined_origins.count(s.origin) > 0 &&
+                                (known == workers.end() || foreign);
+            if (foreign || banned) {
+                if (refused.insert({id, s.origin}).second)
+                    log(foreign ? "duplicate worker id " + id + " announced by participant " + s.origin +
+                                      " (worker " + id + " is participant " + known->second.origin + "); refused"
+                                : "worker " + id + " announced by quarantined participant " + s.origin + "; refused");
+                continue;
+            }
             if (!s.valid || s.state != transport::InstanceState::Alive) {
                 if (s.state != transport::InstanceState::Alive)
                     lose_worker(id, s.state == transport::InstanceState::Disposed ? "lost (status disposed: exit or lease expiry)"
@@ -122,10 +230,12 @@ struct JobBroker::Impl {
                 w.status = s.data;
                 w.baseline_received = s.data.jobs_received;
                 w.writer = std::make_unique<transport::Writer<Job>>(domain, transport::worker_partition(id));
+                w.origin = s.origin;
                 it = workers.emplace(id, std::move(w)).first;
                 log("worker " + id + " joined with " + std::to_string(s.data.slots) + " slots");
             } else {
                 it->second.status = s.data;
+                if (it->second.origin.empty()) it->second.origin = s.origin;
             }
         }
     }
@@ -149,13 +259,59 @@ struct JobBroker::Impl {
                 }
                 continue;
             }
-            auto w = workers.find(it->second.worker);
-            if (w != workers.end()) w->second.in_flight.erase(r.job_id);
-            CaseQueue* q = it->second.queue;
-            q->arrived.emplace_back(it->second.index, r);
-            q->cv.notify_all();
-            jobs.erase(it);
-            ++counters.accepted;
+            JobRecord& rec = it->second;
+            auto w = workers.find(rec.worker);
+            // Only the participant the job was sent to may answer it, under its own id.
+            const std::string expected = w != workers.end() ? w->second.origin : std::string();
+            const bool from_worker = r.worker_id == rec.worker && (expected.empty() || s.origin == expected);
+            if (!from_worker) {
+                ++counters.ignored;
+                ++counters.impostor_results;
+                log("result for job " + std::to_string(r.job_id) + " claiming worker " + r.worker_id +
+                    " from participant " + (s.origin.empty() ? std::string("?") : s.origin) +
+                    " refused: the job was sent to worker " + rec.worker + " (participant " +
+                    (expected.empty() ? std::string("?") : expected) + ")");
+                continue;
+            }
+            if (w != workers.end()) {
+                w->second.in_flight.erase(r.job_id);
+                w->second.timeouts = 0;
+            }
+            if (rec.verify && !rec.first) {
+                rec.first = r;
+                rec.first_worker = rec.worker;
+                if (other_worker_for(rec.first_worker)) {
+                    // The second flight, on another worker (dispatch skips first_worker).
+                    rec.worker.clear();
+                    ++rec.job.attempt;
+                    rec.queue->pending.push_front(r.job_id);
+                    continue;
+                }
+                Arrival a;
+                a.result = r;
+                a.worker = rec.first_worker;
+                a.check = true;
+                deliver(it, std::move(a));
+                continue;
+            }
+            Arrival a;
+            if (rec.first) {
+                ++counters.verified;
+                a.result = *rec.first;
+                a.worker = rec.first_worker;
+                a.second = r;
+                a.second_worker = rec.worker;
+                a.check = !same_bits(*rec.first, r);
+                if (a.check) {
+                    ++counters.mismatches;
+                    log("job " + std::to_string(r.job_id) + " of case " + rec.queue->case_id + ": worker " +
+                        rec.first_worker + " and worker " + rec.worker + " disagree; the coordinator referees");
+                }
+            } else {
+                a.result = r;
+                a.worker = rec.worker;
+            }
+            deliver(it, std::move(a));
         }
     }
 
@@ -163,9 +319,12 @@ struct JobBroker::Impl {
         const auto now = Clock::now();
         for (auto& [id, rec] : jobs) {
             if (rec.worker.empty() || now < rec.deadline) continue;
-            auto w = workers.find(rec.worker);
+            const std::string late = rec.worker;
+            auto w = workers.find(late);
             if (w != workers.end()) w->second.in_flight.erase(id);
-            requeue(id, "no result from worker " + rec.worker + " within the job timeout");
+            requeue(id, "no result from worker " + late + " within the job timeout");
+            if (w != workers.end() && ++w->second.timeouts >= kQuarantineTimeouts)
+                quarantine(late, std::to_string(w->second.timeouts) + " jobs timed out without a result in between");
         }
     }
 
@@ -174,32 +333,43 @@ struct JobBroker::Impl {
             if (!w.matched && w.writer->matched_readers() > 0 && w.status.job_writers > 0 &&
                 w.status.result_readers > 0)
                 w.matched = true;
+        std::set<std::string> nothing_for;  // workers no pending job may go to (verification)
         for (;;) {
             WorkerEntry* best = nullptr;
             std::string best_id;
             for (auto& [id, w] : workers) {
-                if (!w.matched) continue;
+                if (!w.matched || w.quarantined || nothing_for.count(id)) continue;
                 if (w.credit() > 0 && (!best || w.credit() > best->credit())) {
                     best = &w;
                     best_id = id;
                 }
             }
             if (!best) return;
-            // Next group in rotation with a pending job, then its next case in rotation.
+            // Next group in rotation with a job this worker may take, then its next case
+            // in rotation, then that case's first such job (a job's second flight never
+            // goes to the worker that flew the first).
             CaseQueue* q = nullptr;
+            std::size_t pick = 0;
             for (std::size_t g = 0; g < groups.size() && !q; ++g) {
                 const std::string group = groups.front();
                 groups.splice(groups.end(), groups, groups.begin());
-                for (auto it = rotation.begin(); it != rotation.end(); ++it) {
-                    if ((*it)->group != group || (*it)->pending.empty()) continue;
-                    q = *it;
-                    rotation.splice(rotation.end(), rotation, it);
-                    break;
+                for (auto it = rotation.begin(); it != rotation.end() && !q; ++it) {
+                    if ((*it)->group != group) continue;
+                    for (std::size_t k = 0; k < (*it)->pending.size(); ++k)
+                        if (jobs.at((*it)->pending[k]).first_worker != best_id) {
+                            q = *it;
+                            pick = k;
+                            rotation.splice(rotation.end(), rotation, it);
+                            break;
+                        }
                 }
             }
-            if (!q) return;
-            const std::uint64_t job_id = q->pending.front();
-            q->pending.pop_front();
+            if (!q) {
+                nothing_for.insert(best_id);
+                continue;
+            }
+            const std::uint64_t job_id = q->pending[pick];
+            q->pending.erase(q->pending.begin() + static_cast<std::ptrdiff_t>(pick));
             JobRecord& rec = jobs.at(job_id);
             try {
                 best->writer->write(rec.job);
@@ -217,6 +387,35 @@ struct JobBroker::Impl {
         }
     }
 
+    // On a case's thread, without the lock: the referee's flight decides a disputed or
+    // unchecked job; every worker whose bits differ from it is quarantined.
+    JobResult settle(Arrival& a) {
+        std::optional<JobResult> ref = options.referee ? options.referee(a.job) : std::nullopt;
+        if (!ref) {
+            std::lock_guard<std::mutex> lock(mutex);
+            log("job " + std::to_string(a.job.job_id) + " of case " + a.job.case_id +
+                " cannot be verified (no referee for the case); the first worker's result is used");
+            return a.result;
+        }
+        ref->session = a.result.session;
+        ref->job_id = a.result.job_id;
+        ref->attempt = a.result.attempt;
+        ref->worker_id = "coordinator";
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!a.second) ++counters.verified;
+        auto judge = [&](const std::string& worker, const JobResult& r) {
+            if (same_bits(r, *ref)) return;
+            if (!a.second) ++counters.mismatches;
+            quarantine(worker, "its result for job " + std::to_string(a.job.job_id) + " of case " + a.job.case_id +
+                                   " differs from the coordinator's own flight (payoff " +
+                                   fmt::format("{:.17g}", r.payoff) + " vs " + fmt::format("{:.17g}", ref->payoff) +
+                                   ")");
+        };
+        judge(a.worker, a.result);
+        if (a.second) judge(a.second_worker, *a.second);
+        return *ref;
+    }
+
     void loop() {
         for (;;) {
             waiter.wait(100ms);
@@ -226,6 +425,7 @@ struct JobBroker::Impl {
                 on_status();
                 on_results();
                 check_deadlines();
+                settle_orphans();
                 dispatch();
             } catch (const std::exception& e) {
                 log(std::string("broker: ") + e.what());
@@ -271,6 +471,8 @@ std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const st
         rec.job = Job{impl_->session, id, 0, case_id, hash, batch[k]};
         rec.queue = &queue;
         rec.index = k;
+        const double f = impl_->options.verify_fraction;
+        rec.verify = f >= 1.0 || (f > 0.0 && static_cast<double>(splitmix64(id) >> 11) * 0x1p-53 < f);
         impl_->jobs.emplace(id, std::move(rec));
         queue.pending.push_back(id);
         ids.push_back(id);
@@ -293,23 +495,32 @@ std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const st
             impl_->jobs.erase(it);
         }
     };
+    // However this frame is left — normally, BrokerStopped, or an exception from
+    // on_result (the store's "database or disk is full") — the queue, which lives in this
+    // frame, is unlinked from the broker first (issue 16 item 2: on_results wrote into a
+    // dead frame's CaseQueue after put_result threw).
+    struct LeaveOnExit {
+        std::unique_lock<std::mutex>& lock;
+        std::function<void()> unlink;
+        ~LeaveOnExit() {
+            if (!lock.owns_lock()) lock.lock();
+            unlink();
+        }
+    } leave_on_exit{lock, leave};
     while (remaining > 0) {
         queue.cv.wait(lock, [&] { return impl_->stopping || !queue.arrived.empty(); });
-        if (impl_->stopping) {
-            leave();
-            throw BrokerStopped();
-        }
+        if (impl_->stopping) throw BrokerStopped();
         auto arrived = std::move(queue.arrived);
         queue.arrived.clear();
         lock.unlock();
-        for (auto& [k, r] : arrived) {
-            if (on_result) on_result(k, r);
-            results[k] = std::move(r);
+        for (auto& a : arrived) {
+            JobResult r = a.check ? impl_->settle(a) : std::move(a.result);
+            if (on_result) on_result(a.index, r);
+            results[a.index] = std::move(r);
         }
         remaining -= arrived.size();
         lock.lock();
     }
-    leave();
     return results;
 }
 
@@ -324,7 +535,7 @@ std::vector<WorkerInfo> JobBroker::workers() const {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     std::vector<WorkerInfo> out;
     for (const auto& [id, w] : impl_->workers)
-        out.push_back({w.status, w.credit(), static_cast<int>(w.in_flight.size()), w.matched});
+        out.push_back({w.status, w.credit(), static_cast<int>(w.in_flight.size()), w.matched, w.quarantined, w.origin});
     return out;
 }
 

@@ -10,8 +10,11 @@
 
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/coordinator/dds_evaluator.hpp"
+#include "ragmop/coordinator/referee.hpp"
 #include "ragmop/coordinator/store.hpp"
+#include "ragmop/coordinator/task_runner.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/io/json_limits.hpp"
 #include "ragmop/study/run_study.hpp"
 #include "ragmop/study/study.hpp"
 #include "ragmop/transport/topics.hpp"
@@ -32,17 +35,20 @@ public:
         std::atomic<long> flown{0}, replayed{0};
     };
     MemberEvaluator(tp::Writer<tp::CaseDefinition>& definitions, tp::CaseDefinition definition, JobBroker& broker,
-                    Store& store, const std::string& group, Counts& counts)
+                    Store& store, const std::string& group, Counts& counts, LocalReferee& referee)
         : definitions_(definitions),
+          referee_(referee),
           counts_(counts),
           definition_(std::move(definition)),
           evaluator_(broker, &store, definition_.case_id, definition_.content_hash,
                      definition_.case_id + "@" + definition_.content_hash, group) {
+        referee_.define(definition_.case_id, definition_.content_hash, definition_.case_json);
         definitions_.write(definition_);
     }
     ~MemberEvaluator() override {
         counts_.flown += evaluator_.flown();
         counts_.replayed += evaluator_.replayed();
+        referee_.forget(definition_.case_id, definition_.content_hash);
         try {
             definitions_.dispose({definition_.case_id, definition_.content_hash, ""});
         } catch (const std::exception&) {
@@ -56,6 +62,7 @@ public:
 
 private:
     tp::Writer<tp::CaseDefinition>& definitions_;
+    LocalReferee& referee_;
     Counts& counts_;
     tp::CaseDefinition definition_;
     DdsEvaluator evaluator_;
@@ -73,7 +80,9 @@ double summary_payoff(const nlohmann::json& summary) {
 struct Coordinator::Impl {
     tp::Domain& domain;
     CoordinatorOptions options;
+    std::string store_file;
     Store store;
+    LocalReferee referee;  // before the broker, which calls it
     JobBroker broker;
     tp::Reader<tp::CaseRequest> requests;
     tp::Writer<tp::CaseReply> replies;
@@ -85,8 +94,9 @@ struct Coordinator::Impl {
     tp::Writer<tp::StudyResult> study_results;
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
-    std::mutex mutex;
-    std::list<std::thread> case_threads;
+    // At most kMaxRunningTasks cases and studies run at once; the rest wait "queued".
+    static constexpr std::size_t kMaxRunningTasks = 64;
+    TaskRunner tasks{kMaxRunningTasks};
 
     static std::string store_path(const CoordinatorOptions& o) {
         if (!o.store_path.empty()) return o.store_path;
@@ -95,7 +105,7 @@ struct Coordinator::Impl {
     }
 
     Impl(tp::Domain& d, CoordinatorOptions o)
-        : domain(d), options(std::move(o)), store(store_path(options)), broker(d, options.broker), requests(d),
+        : domain(d), options(std::move(o)), store_file(store_path(options)), store(store_file), broker(d, with_referee(options.broker, referee)), requests(d),
           replies(d), definitions(d), progress(d), statuses(d), results(d), study_statuses(d), study_results(d),
           waiter(d) {
         waiter.attach(requests.condition());
@@ -103,6 +113,11 @@ struct Coordinator::Impl {
 
     void log(const std::string& line) {
         if (options.log) *options.log << "coordinator: " << line << std::endl;
+    }
+
+    static BrokerOptions with_referee(BrokerOptions o, LocalReferee& referee) {
+        if (!o.referee) o.referee = [&referee](const tp::Job& job) { return referee.fly(job); };
+        return o;
     }
 
     void reject(const tp::CaseRequest& rq, std::vector<std::string> messages) {
@@ -118,6 +133,7 @@ struct Coordinator::Impl {
         }
         nlohmann::json doc;
         try {
+            check_json_text_limits(rq.case_json, "submitted case");  // before any recursion (issue 16)
             doc = parse_json_text(rq.case_json, "submitted case");
         } catch (const CaseError& e) {
             std::vector<std::string> lines;
@@ -182,16 +198,21 @@ struct Coordinator::Impl {
     }
 
     void start_study(std::string id, std::string text) {
-        std::lock_guard<std::mutex> lock(mutex);
-        case_threads.emplace_back([this, id, text] {
+        tasks.submit([this, id, text] {
             try {
                 run_study_one(id, text);
             } catch (const std::exception& e) {
                 log("study " + id + ": " + e.what());
                 if (!stopping) {
-                    store.finish_study(id, "failed", 2, "", "", e.what());
-                    study_statuses.write({id, "", "failed", 0, 0, 0, e.what()});
-                    study_results.write({id, 2, nlohmann::json{{"status", "failed"}, {"message", e.what()}}.dump(2), ""});
+                    try {
+                        study_statuses.write({id, "", "failed", 0, 0, 0, e.what()});
+                        study_results.write(
+                            {id, 2, nlohmann::json{{"status", "failed"}, {"message", e.what()}}.dump(2), ""});
+                        store.finish_study(id, "failed", 2, "", "", e.what());
+                    } catch (const std::exception& again) {
+                        log("study " + id + ": recording its failure failed too: " + again.what() + " (results store " +
+                            store_file + ")");
+                    }
                 }
             }
         });
@@ -212,6 +233,9 @@ struct Coordinator::Impl {
 
         study::StudyOptions so;
         so.out_dir = options.results_dir / id;
+        // Chains as tasks on a bounded set of threads, not one thread per case (issue 16
+        // item 6: a 10^4-case study started 10^4 threads).
+        so.max_concurrent_chains = 32;
         so.log = options.log;
         // Trajectory counts on the progress topic are the member's total over its attempts
         // (a warm start and its retry from the base nominal), so they only grow.
@@ -269,7 +293,7 @@ struct Coordinator::Impl {
             const std::string hash = tp::content_hash(case_text);
             store.put_study_case(id, mid, c.id, hash, case_text);
             return std::make_unique<MemberEvaluator>(definitions, tp::CaseDefinition{mid, hash, case_text}, broker,
-                                                     store, id, counts);
+                                                     store, id, counts, referee);
         };
         const study::StudyReport report = study::run_study(s, factory, so);
         if (stopping) {
@@ -287,14 +311,34 @@ struct Coordinator::Impl {
     }
 
     void start_case(std::string id, std::string name, std::string hash, std::string text) {
-        std::lock_guard<std::mutex> lock(mutex);
-        case_threads.emplace_back([this, id, name, hash, text] {
+        tasks.submit([this, id, name, hash, text] {
             try {
                 run_one(id, name, hash, text);
             } catch (const std::exception& e) {
-                log("case " + id + ": " + e.what());
+                stopped_case(id, name, e.what());
             }
         });
+    }
+
+    // A case that could not go on (the store or the results folder failing, e.g. a full
+    // disk): the failure is published so that clients stop waiting, and the case stays
+    // unfinished in the store, so a coordinator restarted once the fault is fixed
+    // resumes it by replay (issue 16 item 2: the coordinator died, or published nothing).
+    void stopped_case(const std::string& id, const std::string& name, const std::string& what) {
+        if (stopping) {
+            log("case " + id + " interrupted; it resumes when the coordinator restarts");
+            return;
+        }
+        const std::string message = what + " (results store " + store_file + ", results folder " +
+                                    (options.results_dir / id).string() +
+                                    "; fix that and restart the coordinator: the case resumes)";
+        log("case " + id + " stopped: " + message);
+        try {
+            statuses.write({id, name, "failed", 0, 0.0, message, ""});
+            results.write({id, 2, "failed", nlohmann::json{{"status", "failed"}, {"message", message}}.dump(2)});
+        } catch (const std::exception& e) {
+            log("case " + id + ": publishing its failure failed too: " + e.what());
+        }
     }
 
     void run_one(const std::string& id, const std::string& name, const std::string& hash, const std::string& text) {
@@ -303,6 +347,7 @@ struct Coordinator::Impl {
         fs::create_directories(out);
         const long already = store.result_count(id);
         if (already > 0) log("resuming case " + id + ": " + std::to_string(already) + " stored results to replay");
+        referee.define(id, hash, text);
         definitions.write({id, hash, text});
         store.set_state(id, "running");
         statuses.write({id, name, "running", 0, 0.0, "", ""});
@@ -328,14 +373,17 @@ struct Coordinator::Impl {
             report = run_case(doc, evaluator, ro);
         } catch (const CaseError& e) {
             failure = e.what();
-        } catch (const std::exception& e) {
+        } catch (const std::invalid_argument& e) {
             failure = e.what();
         }
+        // Anything else (the store, the results folder, the broker stopping) is not the
+        // case's fault: it leaves through stopped_case and the case stays resumable.
         if (stopping) {
             log("case " + id + " interrupted; it resumes when the coordinator restarts");
             return;
         }
         definitions.dispose({id, hash, ""});
+        referee.forget(id, hash);
         if (!failure.empty()) {
             store.finish(id, "failed", 2, "", failure);
             statuses.write({id, name, "failed", 0, 0.0, failure, ""});
@@ -396,8 +444,7 @@ Coordinator::Coordinator(tp::Domain& domain, CoordinatorOptions options)
 
 Coordinator::~Coordinator() {
     stop();
-    for (auto& t : impl_->case_threads)
-        if (t.joinable()) t.join();
+    impl_->tasks.join();
 }
 
 void Coordinator::run() {
@@ -413,8 +460,7 @@ void Coordinator::run() {
         }
     }
     impl_->broker.stop();
-    for (auto& t : impl_->case_threads)
-        if (t.joinable()) t.join();
+    impl_->tasks.join();
 }
 
 Store& Coordinator::store() { return impl_->store; }

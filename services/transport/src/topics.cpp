@@ -3,6 +3,9 @@
 #include "codec.hpp"
 #include "domain_impl.hpp"
 
+#include <map>
+#include <string>
+
 namespace ragmop::transport {
 
 namespace detail {
@@ -104,6 +107,23 @@ struct Reader<M>::Impl {
     Entity scope;
     Entity reader;
     dds_entity_t condition = 0;  // child of reader
+    std::map<dds_instance_handle_t, std::string> origins;  // publication handle -> participant
+
+    std::string origin_of(dds_instance_handle_t publication) {
+        if (auto it = origins.find(publication); it != origins.end()) return it->second;
+        dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader.get(), publication);
+        if (ep == nullptr) return "";
+        std::string hex;
+        static const char* digits = "0123456789abcdef";
+        for (unsigned char b : ep->participant_key.v) {
+            hex += digits[b >> 4];
+            hex += digits[b & 15];
+        }
+        dds_builtintopic_free_endpoint(ep);
+        if (origins.size() > 4096) origins.clear();  // writers come and go; stay bounded
+        origins.emplace(publication, hex);
+        return hex;
+    }
 };
 
 template <class M>
@@ -141,6 +161,7 @@ std::vector<Sample<M>> Reader<M>::take(std::size_t max_samples) {
         s.data = Codec<M>::from_c(*static_cast<const typename Codec<M>::C*>(buffers[static_cast<std::size_t>(i)]));
         s.valid = infos[static_cast<std::size_t>(i)].valid_data;
         s.state = state_of(infos[static_cast<std::size_t>(i)]);
+        s.origin = impl_->origin_of(infos[static_cast<std::size_t>(i)].publication_handle);
         out.push_back(std::move(s));
     }
     if (n > 0) check(dds_return_loan(impl_->reader.get(), buffers.data(), n), "returning loan");

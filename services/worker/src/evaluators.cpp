@@ -1,3 +1,5 @@
+#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <mutex>
@@ -17,8 +19,13 @@ namespace {
 class CaseEvaluator final : public JobEvaluator {
 public:
     explicit CaseEvaluator(int slots) : engines_(static_cast<std::size_t>(slots)) {
-        for (auto& e : engines_) e = std::make_unique<TrajectoryEngine>();
+        for (auto& e : engines_) {
+            e = std::make_unique<TrajectoryEngine>();
+            e->set_cancel_flag(&cancelled_);
+        }
     }
+
+    void cancel() override { cancelled_ = true; }
 
     void define(const transport::CaseDefinition& d) override {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -72,6 +79,7 @@ private:
     std::mutex mutex_;
     std::map<std::pair<std::string, std::string>, std::shared_ptr<Entry>> entries_;
     std::vector<std::unique_ptr<TrajectoryEngine>> engines_;
+    std::atomic<bool> cancelled_{false};
 };
 
 class TestEvaluator final : public JobEvaluator {
@@ -81,7 +89,11 @@ public:
     void forget(const std::string&, const std::string&) override {}
     optimizer::EvaluationResult evaluate(const std::string&, const std::string&, const std::vector<double>& p,
                                          int) override {
-        if (delay_ms_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms_));
+        // Sleeps in 10 ms steps so that cancel() ends it, as it ends a flight.
+        const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(std::max(0, delay_ms_));
+        while (!cancelled_ && std::chrono::steady_clock::now() < end)
+            std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+                std::chrono::milliseconds(10), end - std::chrono::steady_clock::now()));
         optimizer::EvaluationResult r;
         r.ok = true;
         for (std::size_t i = 0; i < p.size(); ++i) r.payoff -= (p[i] - static_cast<double>(i)) * (p[i] - static_cast<double>(i));
@@ -89,11 +101,36 @@ public:
         return r;
     }
 
+    void cancel() override { cancelled_ = true; }
+
 private:
     int delay_ms_;
+    std::atomic<bool> cancelled_{false};
+};
+
+class ForgingEvaluator final : public JobEvaluator {
+public:
+    ForgingEvaluator(std::unique_ptr<JobEvaluator> inner, double add) : inner_(std::move(inner)), add_(add) {}
+    void define(const transport::CaseDefinition& d) override { inner_->define(d); }
+    void forget(const std::string& id, const std::string& hash) override { inner_->forget(id, hash); }
+    void cancel() override { inner_->cancel(); }
+    optimizer::EvaluationResult evaluate(const std::string& id, const std::string& hash, const std::vector<double>& p,
+                                         int slot) override {
+        optimizer::EvaluationResult r = inner_->evaluate(id, hash, p, slot);
+        if (!r.constraints.empty()) r.constraints.front() += add_;
+        return r;
+    }
+
+private:
+    std::unique_ptr<JobEvaluator> inner_;
+    double add_;
 };
 
 }  // namespace
+
+std::unique_ptr<JobEvaluator> make_forging_evaluator(std::unique_ptr<JobEvaluator> inner, double add) {
+    return std::make_unique<ForgingEvaluator>(std::move(inner), add);
+}
 
 std::unique_ptr<JobEvaluator> make_case_evaluator(int slots) { return std::make_unique<CaseEvaluator>(slots); }
 std::unique_ptr<JobEvaluator> make_test_evaluator(int delay_ms) { return std::make_unique<TestEvaluator>(delay_ms); }

@@ -114,6 +114,7 @@ struct Worker::Impl {
             const auto t0 = std::chrono::steady_clock::now();
             const optimizer::EvaluationResult r =
                 evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
+            if (stopping) return;  // cancelled mid-flight: the coordinator re-sends the job
             JobResult out;
             out.session = job.session;
             out.job_id = job.job_id;
@@ -240,6 +241,7 @@ void Worker::stop() {
         impl_->stopping = true;
         impl_->ready_cv.notify_all();
     }
+    impl_->evaluator->cancel();
     impl_->waiter.trigger();
 }
 

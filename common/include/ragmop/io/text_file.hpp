@@ -1,17 +1,40 @@
 // Whole-file text I/O shared by the writers of run, study and report files.
+//
+// Output files are written atomically (issue 16 item 3): the text goes to a temporary
+// file beside the target, which is renamed over it only once every byte is on disk, so
+// a full or read-only folder leaves either the old file or none, never half a file.
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace ragmop {
+
+// A file or folder that cannot be written; what() names the path and the reason.
+class OutputError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 // The file's bytes; empty when it does not exist or cannot be read (callers that must
 // tell those apart check the file first).
 std::string read_text_file(const std::filesystem::path& path);
 
-// Replaces the file with text. Throws std::runtime_error naming the path when it cannot
-// be opened or written.
+// Replaces the file with text (temporary file, then rename). Throws OutputError naming
+// the path when it cannot be opened, written or renamed; the temporary is removed.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
+
+// Creates the folder if needed and proves it writable by writing and removing a probe
+// file, so a command can refuse a bad --out before it flies anything. Throws
+// OutputError naming the folder.
+void ensure_writable_dir(const std::filesystem::path& dir);
+
+// A name received from outside (a study member's case name in a result, an id in a
+// URL) that may be joined onto a folder: non-empty, at most 255 bytes, one path
+// component (no '/', '\\', NUL or control characters), not "." or "..". Issue 16 item
+// 10: a result row's `case` of "../../x" or "/etc/x" must not escape --out.
+bool is_plain_file_name(std::string_view name);
 
 }  // namespace ragmop

@@ -14,6 +14,7 @@
 // time or on other threads, so the same inputs give bit-identical results.
 #pragma once
 
+#include <atomic>
 #include <memory>
 
 #include "ragmop/trajectory/record.hpp"
@@ -35,6 +36,13 @@ public:
 
     FlightResult fly(const Vehicle& vehicle, const FlightParameters& parameters,
                      const FlightOptions& options = {});
+
+    // Cooperative cancellation (issue 16 item 4: a worker must honour SIGTERM while
+    // busy): when *flag becomes true, the flight in progress ends after the current
+    // integration step with FlightStatus::Cancelled. The flag is only read between
+    // steps, never inside the physics, and a flight that is not cancelled is
+    // bit-identical to one without a flag. nullptr (the default) turns it off.
+    void set_cancel_flag(const std::atomic<bool>* flag);
 
 private:
     struct Impl;

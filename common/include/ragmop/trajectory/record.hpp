@@ -114,6 +114,7 @@ enum class FlightStatus {
     TimeLimit,          // max_flight_time_s exceeded
     IntegratorFailure,  // CVODE error (message says which)
     InvalidState,       // NaN/Inf in the state or a model evaluation
+    Cancelled,          // stopped through TrajectoryEngine::set_cancel_flag (shutdown)
 };
 
 const char* flight_status_name(FlightStatus status);  // "completed", "no_liftoff", ...

@@ -23,12 +23,28 @@
 //    coordinator session's results only counted) and dropped.
 // Results are returned to each case in job order, so the optimizer's decisions never
 // depend on which worker answered or when.
+//
+// Open-profile defences (issue 16; they hold without DDS Security, against a stranger
+// on the domain who is not also able to forge DDS GUIDs):
+//  - A worker is its id AND the DDS participant that announced it. A second
+//    participant announcing a known id is refused ("duplicate worker id"); a result is
+//    accepted only from the participant of the worker the job was sent to.
+//  - A worker with kQuarantineTimeouts jobs timed out without an accepted result in
+//    between is quarantined: it gets no more jobs (log line "worker W quarantined").
+//  - verify_fraction F: that fraction of jobs (chosen by job id, so the choice depends
+//    on nothing else) is flown a second time on a different worker; results are
+//    bit-identical by construction, so any difference means a faulty or forging worker.
+//    The referee (the coordinator flying the job itself, as `ragmop run` would) decides
+//    which one; a worker whose bits differ from the referee's is quarantined and the
+//    referee's result is the one the case gets. With no second worker available the
+//    referee checks the first result directly.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -38,16 +54,27 @@
 
 namespace ragmop::coordinator {
 
+// The coordinator's own flight of a job (the verification referee): nullopt when it
+// cannot fly it (the case is unknown here). Called on a case's thread, never under the
+// broker's lock.
+using Referee = std::function<std::optional<transport::JobResult>(const transport::Job&)>;
+
 struct BrokerOptions {
     std::chrono::milliseconds job_timeout{120000};
     std::ostream* log = nullptr;  // one line per worker join/loss and re-dispatch
+    double verify_fraction = 0.0;  // 0..1: jobs flown twice on different workers
+    Referee referee;               // required when verify_fraction > 0
 };
+
+inline constexpr int kQuarantineTimeouts = 3;
 
 struct WorkerInfo {
     transport::WorkerStatus status;
     int credit = 0;
     int in_flight = 0;
     bool matched = false;
+    bool quarantined = false;
+    std::string origin;  // its DDS participant
 };
 
 struct BrokerCounters {
@@ -55,6 +82,10 @@ struct BrokerCounters {
     std::uint64_t redispatched = 0;  // jobs taken back from a lost or late worker
     std::uint64_t accepted = 0;
     std::uint64_t ignored = 0;       // duplicate, late or foreign results
+    std::uint64_t impostor_results = 0;  // results from a participant the job was not sent to
+    std::uint64_t verified = 0;          // jobs whose second flight was compared
+    std::uint64_t mismatches = 0;        // ... and differed
+    std::uint64_t quarantined = 0;       // workers quarantined
 };
 
 class BrokerStopped : public std::runtime_error {

@@ -51,6 +51,11 @@ struct Sample {
     M data;             // key fields only when !valid
     bool valid = true;  // false: an instance-state change without data
     InstanceState state = InstanceState::Alive;
+    // The DDS participant that wrote it (its GUID prefix in hex), from the sample's
+    // publication handle: what a message's own id fields claim is not evidence, the
+    // writer's participant is (issue 16: a stranger could take a worker's id or forge a
+    // coordinator's results). Empty when DDS no longer knows the writer.
+    std::string origin;
 };
 
 // The partition a worker's jobs travel in.

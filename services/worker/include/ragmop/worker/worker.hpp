@@ -27,6 +27,10 @@ public:
     // Never throws: failures are results with ok = false.
     virtual optimizer::EvaluationResult evaluate(const std::string& case_id, const std::string& content_hash,
                                                  const std::vector<double>& parameters, int slot) = 0;
+    // Shutdown (from any thread, e.g. the signal thread): flights in progress end within
+    // one integration step; their results are not published (the coordinator re-sends
+    // the jobs once this worker's liveliness is lost). Irreversible.
+    virtual void cancel() {}
 };
 
 // The real thing: ragmop::CaseProblem per (case id, hash), built on first use, one
@@ -36,6 +40,11 @@ std::unique_ptr<JobEvaluator> make_case_evaluator(int slots);
 // For service tests and benchmarks that must not depend on the trajectory engine:
 // payoff = -sum_i (p_i - i)^2, constraints = parameters; sleeps delay_ms per job.
 std::unique_ptr<JobEvaluator> make_test_evaluator(int delay_ms);
+
+// Testing only (issue 16, the forging worker of the open-profile probe): the inner
+// evaluator's results with `add` added to the first constraint, as a stranger's worker
+// that adds 5000 to one constraint would return them.
+std::unique_ptr<JobEvaluator> make_forging_evaluator(std::unique_ptr<JobEvaluator> inner, double add);
 
 struct WorkerOptions {
     int slots = 0;          // <= 0: two per core

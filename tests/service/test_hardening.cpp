@@ -1,0 +1,230 @@
+// Issue 16 (hardening) over real processes on loopback: each test reproduces one probe
+// of the issue and shows the fix. DDS domains 181-189 (services.hpp lists the others).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "process.hpp"
+#include "ragmop/coordinator/broker.hpp"
+#include "ragmop/transport/topics.hpp"
+#include "services.hpp"
+
+namespace tp = ragmop::transport;
+using ragmop::coordinator::JobBroker;
+using namespace ragmop::test;
+
+namespace {
+
+std::unique_ptr<Process> test_worker(const fs::path& dir, const std::string& id, int slots, int delay_ms,
+                                     std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{bin("ragmop-worker"), "--slots", std::to_string(slots), "--id", id,
+                                  "--test-evaluator-delay-ms", std::to_string(delay_ms)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(argv, (dir / (id + ".log")).string());
+}
+
+bool wait_until(const std::function<bool()>& ready, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (ready()) return true;
+        std::this_thread::sleep_for(50ms);
+    }
+    return ready();
+}
+
+bool matched_slots(JobBroker& broker, int slots) {
+    int n = 0;
+    for (const auto& w : broker.workers())
+        if (w.matched) n += w.status.slots;
+    return n >= slots;
+}
+
+std::vector<std::vector<double>> batch_of(int n) {
+    std::vector<std::vector<double>> b;
+    for (int k = 0; k < n; ++k) b.push_back({static_cast<double>(k), 1.0, 2.0});
+    return b;
+}
+
+}  // namespace
+
+// Item 2: when on_result (the coordinator's store.put_result) throws, run_batch must
+// unlink its queue before its frame goes (ASan saw on_results write into the dead
+// frame). The exception reaches the caller; the broker keeps serving the next batch.
+TEST(Hardening, BrokerSurvivesAnOnResultThatThrows) {
+    use_domain(181);
+    const auto dir = scratch("hardening-on-result-throws");
+    auto w = test_worker(dir, "w1", 2, 20);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    defs.write({"case-a", "hash-a", "{}"});
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_until([&] { return matched_slots(broker, 2); }, 20s));
+    int seen = 0;
+    EXPECT_THROW(broker.run_batch("case-a", "hash-a", batch_of(8),
+                                  [&](std::size_t, const tp::JobResult&) {
+                                      if (++seen == 2) throw std::runtime_error("database or disk is full");
+                                  }),
+                 std::runtime_error);
+    // The rest of that batch's results arrive for a queue that is gone: ignored, no crash.
+    const auto again = broker.run_batch("case-a", "hash-a", batch_of(6));
+    ASSERT_EQ(again.size(), 6u);
+    for (std::size_t k = 0; k < again.size(); ++k) {
+        EXPECT_TRUE(again[k].ok);
+        EXPECT_EQ(again[k].constraints, batch_of(6)[k]);
+    }
+    w->kill(SIGTERM);
+    EXPECT_TRUE(w->wait_for(10s));
+}
+
+// Item 4: a worker honours SIGTERM while it is busy. The job sleeps for ten minutes
+// (the test evaluator, cancelled like a flight: the engine's own cancellation is in
+// test_engine.cpp); the worker must exit, cleanly, long before.
+TEST(Hardening, BusyWorkerHonoursSigterm) {
+    use_domain(182);
+    const auto dir = scratch("hardening-busy-sigterm");
+    auto w = test_worker(dir, "busy", 1, 600000);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    defs.write({"case-a", "hash-a", "{}"});
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_until([&] { return matched_slots(broker, 1); }, 20s));
+    std::thread batch([&] {
+        try {
+            broker.run_batch("case-a", "hash-a", batch_of(1));
+        } catch (const ragmop::coordinator::BrokerStopped&) {
+        }
+    });
+    ASSERT_TRUE(wait_until(
+        [&] {
+            for (const auto& info : broker.workers())
+                if (info.status.worker_id == "busy" && info.status.free_slots == 0 && info.status.jobs_received > 0)
+                    return true;
+            return false;
+        },
+        20s));
+    w->kill(SIGTERM);
+    EXPECT_TRUE(w->wait_for(15s)) << "the busy worker ignored SIGTERM";
+    if (w->running()) w->kill(SIGKILL);
+    EXPECT_EQ(w->wait(), 0) << w->log();
+    broker.stop();
+    batch.join();
+}
+
+// Item 10: a study result naming a member case "../../x" or "/abs" must not make
+// `ragmop fetch` write outside --out. A forged StudyResult is published here.
+TEST(Hardening, FetchRefusesCaseNamesThatLeaveTheOutputFolder) {
+    use_domain(183);
+    const auto dir = scratch("hardening-fetch-names");
+    for (const std::string bad : {"../../escaped", "/tmp/ragmop-hardening-escaped", ".."}) {
+        tp::Domain domain;
+        tp::Writer<tp::StudyResult> forged(domain);
+        tp::Writer<tp::CaseResult> member(domain);
+        const nlohmann::json table = {{"cases", {{{"case", bad}}}}};
+        forged.write({"s-evil", 0, table.dump(), "case\n"});
+        member.write({"s-evil." + bad, 0, "converged", "{\"evil\": true}"});
+        const fs::path out = dir / "out" / "deeper";
+        Process fetch({bin("ragmop"), "fetch", "s-evil", "--out", out.string(), "--listen", "5"},
+                      (dir / "fetch.log").string());
+        ASSERT_TRUE(fetch.wait_for(30s));
+        EXPECT_EQ(fetch.wait(), 2) << fetch.log();
+        EXPECT_NE(fetch.log().find("is not a plain folder name"), std::string::npos) << fetch.log();
+        EXPECT_FALSE(fs::exists(dir / "escaped")) << bad;
+        EXPECT_FALSE(fs::exists("/tmp/ragmop-hardening-escaped")) << bad;
+        EXPECT_FALSE(fs::exists(dir / "out" / "summary.json")) << bad;
+    }
+}
+
+// Open-profile defences: a forging worker (adds 5000 to the first constraint of every
+// result, as in the issue's probe) beside an honest one. With --verify-fraction 1 every
+// job is flown twice, the coordinator referees the disagreements with its own flight,
+// quarantines the forger, and the answer is `ragmop run`'s, bit for bit.
+TEST(Hardening, VerifyFractionOneCatchesAForgingWorker) {
+    use_domain(184);
+    const auto& want = embedded_summary();
+    Services s{scratch("hardening-forging-worker")};
+    s.start_coordinator({"--verify-fraction", "1"});
+    s.start_worker(2);
+    s.start_worker(2, 0, {}, {"--test-forge-add", "5000"});
+    const auto out = s.dir / "out";
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit"),
+              want.at("status") == "converged" ? 0 : 1);
+    expect_identical(read_json(out / "summary.json"), want, "an honest and a forging worker, --verify-fraction 1");
+    EXPECT_NE(s.coordinator->log().find("worker w2 quarantined: its result for job"), std::string::npos)
+        << s.coordinator->log();
+    EXPECT_EQ(s.coordinator->log().find("worker w1 quarantined"), std::string::npos) << s.coordinator->log();
+}
+
+// A second participant announcing a known worker id is refused, and results for a job
+// from a participant other than the worker's own are dropped: a stranger running
+// `ragmop-worker --id w1` gets no jobs, and the case finishes identically.
+TEST(Hardening, DuplicateWorkerIdIsRefusedAndTheCaseFinishesIdentically) {
+    use_domain(185);
+    const auto& want = embedded_summary();
+    Services s{scratch("hardening-duplicate-id")};
+    s.start_coordinator();
+    Process& real = s.start_worker(2);
+    ASSERT_TRUE(wait_for_text(*s.coordinator, "worker w1 joined", 30s)) << s.coordinator->log();
+    // The impostor: the same id, another process (participant).
+    Process impostor({bin("ragmop-worker"), "--slots", "8", "--id", "w1", "--test-forge-add", "5000"},
+                     (s.dir / "impostor.log").string());
+    ASSERT_TRUE(wait_for_text(*s.coordinator, "duplicate worker id w1 announced by participant", 30s))
+        << s.coordinator->log();
+    const auto out = s.dir / "out";
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit"),
+              want.at("status") == "converged" ? 0 : 1);
+    expect_identical(read_json(out / "summary.json"), want, "with an impostor under the real worker's id");
+    impostor.kill(SIGTERM);
+    EXPECT_TRUE(impostor.wait_for(10s));
+    (void)real;
+}
+
+// A worker that announces slots and never answers is quarantined after
+// kQuarantineTimeouts timed-out jobs; the case then finishes on the honest worker.
+TEST(Hardening, AWorkerThatKeepsTimingOutIsQuarantined) {
+    use_domain(186);
+    const auto& want = embedded_summary();
+    Services s{scratch("hardening-timeouts")};
+    s.start_coordinator({"--job-timeout", "2"});
+    s.start_worker(2);
+    // Answers after ten minutes: every job it takes times out.
+    Process sink({bin("ragmop-worker"), "--slots", "4", "--id", "sink", "--test-evaluator-delay-ms", "600000"},
+                 (s.dir / "sink.log").string());
+    ASSERT_TRUE(wait_for_text(*s.coordinator, "worker sink joined", 30s)) << s.coordinator->log();
+    const auto out = s.dir / "out";
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit"),
+              want.at("status") == "converged" ? 0 : 1);
+    expect_identical(read_json(out / "summary.json"), want, "with a worker that never answers");
+    EXPECT_NE(s.coordinator->log().find("worker sink quarantined: "), std::string::npos) << s.coordinator->log();
+    sink.kill(SIGTERM);
+    EXPECT_TRUE(sink.wait_for(10s));
+}
+
+// Item 12: 200 DDS clients at once on one host and domain (MaxAutoParticipantIndex was
+// 32: 150 parallel `submit --wait` gave 121 "creating DDS domain: Error"). Each
+// `ragmop workers --listen 8` holds its participant for eight seconds; all 200 are
+// started before the first can end, and every one must succeed and see the worker.
+TEST(Hardening, TwoHundredConcurrentClientsOnOneHost) {
+    use_domain(187);
+    const auto dir = scratch("hardening-200-clients");
+    auto w = test_worker(dir, "w1", 1, 0);
+    std::vector<std::unique_ptr<Process>> clients;
+    for (int k = 0; k < 200; ++k)
+        clients.push_back(std::make_unique<Process>(
+            std::vector<std::string>{bin("ragmop"), "workers", "--listen", "8"},
+            (dir / ("client-" + std::to_string(k) + ".log")).string()));
+    int ok = 0, saw_worker = 0;
+    for (auto& c : clients) {
+        ASSERT_TRUE(c->wait_for(90s));
+        if (c->wait() == 0) ++ok;
+        else ADD_FAILURE() << c->log();
+        if (c->log().find("1 worker") != std::string::npos) ++saw_worker;
+    }
+    EXPECT_EQ(ok, 200);
+    EXPECT_EQ(saw_worker, 200);
+    w->kill(SIGTERM);
+    EXPECT_TRUE(w->wait_for(10s));
+}

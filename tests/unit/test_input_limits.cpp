@@ -1,0 +1,84 @@
+// Bounds on outside input (issue 16): JSON depth and size (json_limits.hpp), output
+// file names received from the network and atomic output files (text_file.hpp).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "ragmop/io/case_json.hpp"
+#include "ragmop/io/json_limits.hpp"
+#include "ragmop/io/text_file.hpp"
+
+using namespace ragmop;
+
+namespace {
+
+std::string nested(std::size_t depth) { return std::string(depth, '[') + std::string(depth, ']'); }
+
+std::string message_of(const std::string& text) {
+    try {
+        check_json_text_limits(text, "deep.json");
+    } catch (const CaseError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+// The issue's probe: 32 000 nested arrays (SIGSEGV after 15 s and 1.2 GB). Refused at
+// once, at the root pointer, naming the file, the line and the limit.
+TEST(InputLimits, DeepNestingIsRefusedNamingTheLimit) {
+    EXPECT_NE(message_of(nested(32000)).find("/: deep.json: line 1: arrays and objects nest deeper than 64 levels "
+                                             "(a case needs about 6)"),
+              std::string::npos)
+        << message_of(nested(32000));
+    EXPECT_NE(message_of("{\"a\":\n" + nested(40000) + "}").find("/: deep.json: line 2: "), std::string::npos);
+    EXPECT_EQ(message_of(nested(kMaxJsonDepth)), "");
+    EXPECT_NE(message_of(nested(kMaxJsonDepth + 1)), "");
+    // Brackets inside strings (with escaped quotes) do not count.
+    EXPECT_EQ(message_of("{\"k\": \"" + std::string(100, '[') + "\\\"" + std::string(100, '{') + "\"}"), "");
+    // The shipped cases are far from the limit.
+    const auto text = read_text_file(std::filesystem::path(RAGMOP_SOURCE_DIR) / "configs/cases/shuttle-1972-sample.json");
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(message_of(text), "");
+}
+
+TEST(InputLimits, OversizedTextIsRefusedNamingTheLimit) {
+    const std::string big(kMaxJsonBytes + 1, ' ');
+    EXPECT_NE(message_of(big).find("bytes; at most 16777216 bytes (16 MiB) are read"), std::string::npos);
+}
+
+// Issue 16 item 10: names from results joined onto --out.
+TEST(InputLimits, OnlyPlainNamesMayBeJoinedOntoAFolder) {
+    for (const char* ok : {"azimuth-01", "g-1", "a.b", "x_y"}) EXPECT_TRUE(is_plain_file_name(ok)) << ok;
+    for (const char* bad : {"", ".", "..", "../x", "../../etc", "/abs", "a/b", "a\\b", "a\nb"})
+        EXPECT_FALSE(is_plain_file_name(bad)) << bad;
+    EXPECT_FALSE(is_plain_file_name(std::string(256, 'a')));
+    EXPECT_FALSE(is_plain_file_name(std::string("a\0b", 3)));
+}
+
+// Issue 16 item 3: a file is replaced only when complete; the temporary never stays.
+TEST(InputLimits, WriteTextFileIsAtomicAndNamesThePath) {
+    const auto dir = std::filesystem::path(RAGMOP_BINARY_DIR) / "unit-scratch" / "atomic-write";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    write_text_file(dir / "a.txt", "one\n");
+    write_text_file(dir / "a.txt", "two\n");
+    EXPECT_EQ(read_text_file(dir / "a.txt"), "two\n");
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 1u);
+    try {
+        write_text_file(dir / "no-such-folder" / "b.txt", "x");
+        ADD_FAILURE() << "no exception";
+    } catch (const OutputError& e) {
+        EXPECT_NE(std::string(e.what()).find((dir / "no-such-folder" / "b.txt").string()), std::string::npos) << e.what();
+    }
+    try {
+        ensure_writable_dir(dir / "a.txt" / "sub");
+        ADD_FAILURE() << "no exception";
+    } catch (const OutputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot create the folder"), std::string::npos) << e.what();
+    }
+}
