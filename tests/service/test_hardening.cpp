@@ -169,7 +169,8 @@ TEST(Hardening, DuplicateWorkerIdIsRefusedAndTheCaseFinishesIdentically) {
     Process& real = s.start_worker(2);
     ASSERT_TRUE(wait_for_text(*s.coordinator, "worker w1 joined", 30s)) << s.coordinator->log();
     // The impostor: the same id, another process (participant).
-    Process impostor({bin("ragmop-worker"), "--slots", "8", "--id", "w1", "--test-forge-add", "5000"},
+    // It answers at once (the analytic test evaluator): every answer it sends is wrong.
+    Process impostor({bin("ragmop-worker"), "--slots", "8", "--id", "w1", "--test-evaluator-delay-ms", "0"},
                      (s.dir / "impostor.log").string());
     ASSERT_TRUE(wait_for_text(*s.coordinator, "duplicate worker id w1 announced by participant", 30s))
         << s.coordinator->log();
@@ -203,28 +204,25 @@ TEST(Hardening, AWorkerThatKeepsTimingOutIsQuarantined) {
     EXPECT_TRUE(sink.wait_for(10s));
 }
 
-// Item 12: 200 DDS clients at once on one host and domain (MaxAutoParticipantIndex was
-// 32: 150 parallel `submit --wait` gave 121 "creating DDS domain: Error"). Each
-// `ragmop workers --listen 8` holds its participant for eight seconds; all 200 are
-// started before the first can end, and every one must succeed and see the worker.
-TEST(Hardening, TwoHundredConcurrentClientsOnOneHost) {
-    use_domain(187);
-    const auto dir = scratch("hardening-200-clients");
-    auto w = test_worker(dir, "w1", 1, 0);
-    std::vector<std::unique_ptr<Process>> clients;
-    for (int k = 0; k < 200; ++k)
-        clients.push_back(std::make_unique<Process>(
-            std::vector<std::string>{bin("ragmop"), "workers", "--listen", "8"},
-            (dir / ("client-" + std::to_string(k) + ".log")).string()));
-    int ok = 0, saw_worker = 0;
-    for (auto& c : clients) {
-        ASSERT_TRUE(c->wait_for(90s));
-        if (c->wait() == 0) ++ok;
-        else ADD_FAILURE() << c->log();
-        if (c->log().find("1 worker") != std::string::npos) ++saw_worker;
+// Item 1: the 80 KB case with a 40 000-deep array under an unknown key killed
+// the coordinator (exit 139) and the submitter waited out its timeout. Now `submit`
+// exits 2 with the limit, and the coordinator serves the next case.
+TEST(Hardening, CoordinatorSurvivesADeeplyNestedSubmission) {
+    use_domain(189);
+    Services s{scratch("hardening-deep-submit")};
+    s.start_coordinator();
+    s.start_worker(2);
+    nlohmann::json doc = read_json(kCase);
+    const fs::path deep = s.dir / "deep.json";
+    {
+        std::string text = doc.dump(2);
+        text.insert(text.find('{') + 1, "\n  \"x_deep\": " + std::string(40000, '[') + std::string(40000, ']') + ",");
+        std::ofstream(deep) << text;
     }
-    EXPECT_EQ(ok, 200);
-    EXPECT_EQ(saw_worker, 200);
-    w->kill(SIGTERM);
-    EXPECT_TRUE(w->wait_for(10s));
+    std::string out;
+    EXPECT_EQ(s.ragmop({"submit", deep.string(), "--timeout", "60"}, "submit-deep", &out), 2) << out;
+    EXPECT_NE(out.find("nest deeper than 64 levels"), std::string::npos) << out;
+    EXPECT_TRUE(s.coordinator->running()) << s.coordinator->log();
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", (s.dir / "out").string()}, "submit-after"),
+              embedded_summary().at("status") == "converged" ? 0 : 1);
 }

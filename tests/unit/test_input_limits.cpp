@@ -82,3 +82,27 @@ TEST(InputLimits, WriteTextFileIsAtomicAndNamesThePath) {
         EXPECT_NE(std::string(e.what()).find("cannot create the folder"), std::string::npos) << e.what();
     }
 }
+
+// Issue 16 items 4 and 7: values that passed validation and then filled memory, reached
+// the spline or the optimizer unchecked, or flew with 0 N. Each is now refused by the
+// schema at its pointer, naming the accepted range.
+TEST(InputLimits, ValidationBoundsWhatLaterStepsCannotTake) {
+    nlohmann::json doc = read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo.json");
+    ASSERT_TRUE(validate_case(doc).empty());
+    doc["thrust_events"][0]["print_interval_s"] = 1e-9;
+    doc["thrust_events"][0]["step_s"] = 1e-300;
+    doc["thrust_events"][0]["liquid_engines"] = 2147483648LL;
+    doc["stages"][0]["aero"]["ca0"][0] = -1e308;
+    doc["integrator"]["relative_tolerance"] = 5e-324;
+    doc["optimization"]["terminal"][0]["tolerance"] = 5e-324;
+    const auto issues = validate_case(doc);
+    std::string text;
+    for (const auto& i : issues) text += format_issue(i) + "\n";
+    for (const char* line : {"/thrust_events/0/print_interval_s: must be >= 0.1 (got 1e-09)",
+                             "/thrust_events/0/step_s: must be >= 0.001",
+                             "/thrust_events/0/liquid_engines: must be between 0 and 100 (got 2147483648)",
+                             "/stages/0/aero/ca0/0: must be between -100 and 100",
+                             "/integrator/relative_tolerance: must be between 1e-15 and 0.01 (got 5e-324)",
+                             "/optimization/terminal/0/tolerance: must be >= 1e-12 (got 5e-324)"})
+        EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+}

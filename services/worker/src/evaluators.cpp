@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/io/json_limits.hpp"
 #include "ragmop/optimizer/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/worker/worker.hpp"
@@ -56,6 +57,7 @@ public:
         }
         std::call_once(entry->once, [&] {
             try {
+                check_json_text_limits(entry->json_text, "case " + case_id);  // a DDS payload (issue 16)
                 entry->problem = std::make_unique<CaseProblem>(
                     case_from_json(parse_json_text(entry->json_text, "case " + case_id)));
             } catch (const std::exception& e) {
