@@ -1,7 +1,9 @@
 #include "ragmop/coordinator/referee.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "ragmop/io/case_json.hpp"
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
 
 namespace ragmop::coordinator {
