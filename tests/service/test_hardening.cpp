@@ -1,9 +1,13 @@
 // Issue 16 (hardening) over real processes on loopback: each test reproduces one probe
-// of the issue and shows the fix. DDS domains 181-189 (services.hpp lists the others).
+// of the issue and shows the fix. DDS domains 180-189 (services.hpp lists the others;
+// full_disk.sh uses 188 too, participants.sh 190).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -25,6 +29,11 @@ std::unique_ptr<Process> test_worker(const fs::path& dir, const std::string& id,
                                   "--test-evaluator-delay-ms", std::to_string(delay_ms)};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<Process>(argv, (dir / (id + ".log")).string());
+}
+
+std::string read_text(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 bool wait_until(const std::function<bool()>& ready, std::chrono::seconds timeout) {
@@ -225,4 +234,74 @@ TEST(Hardening, CoordinatorSurvivesADeeplyNestedSubmission) {
     EXPECT_TRUE(s.coordinator->running()) << s.coordinator->log();
     EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", (s.dir / "out").string()}, "submit-after"),
               embedded_summary().at("status") == "converged" ? 0 : 1);
+}
+
+namespace {
+
+// The coordinator on `results` must exit 1 within bounded time with one line naming
+// the problem; returns its log.
+std::string refused_start(const fs::path& dir, const fs::path& results, const std::string& name) {
+    Process c({bin("ragmop-coordinator"), "--results", results.string(), "--no-http"}, (dir / (name + ".log")).string());
+    if (!c.wait_for(30s)) {
+        c.kill(SIGKILL);
+        ADD_FAILURE() << name << ": the coordinator started on a bad store";
+    }
+    EXPECT_EQ(c.wait(), 1) << c.log();
+    return c.log();
+}
+
+}  // namespace
+
+// Item 8: a 0-byte store, one with 4 KiB of random bytes mid-file, one that is not a
+// database, and a store that does not match its results folder are refused at start,
+// each naming the file.
+TEST(Hardening, BadStoresAreRefusedNamingTheFile) {
+    use_domain(180);
+    const auto dir = scratch("hardening-bad-store");
+    // A real store with a finished case first.
+    {
+        Services s{dir};
+        s.start_coordinator();
+        s.start_worker(2);
+        ASSERT_GE(s.ragmop({"submit", kCase, "--wait"}, "submit"), 0);
+    }
+    const fs::path results = dir / "results", store = results / "coordinator.sqlite";
+    ASSERT_TRUE(fs::exists(results / "two-stage-demo-1" / "summary.json"));
+    const std::string good = read_text(store);
+    ASSERT_GT(good.size(), 16384u);
+
+    // 0 bytes.
+    std::ofstream(store, std::ios::trunc).close();
+    std::string log = refused_start(dir, results, "empty");
+    EXPECT_NE(log.find("results store " + store.string() + " is an empty file (0 bytes)"), std::string::npos) << log;
+
+    // Random bytes over the middle 4 KiB (the pages after the header).
+    {
+        std::string bad = good;
+        std::uint64_t x = 88172645463325252ULL;
+        for (std::size_t i = 8192; i < 12288; ++i) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            bad[i] = static_cast<char>(x);
+        }
+        std::ofstream(store, std::ios::binary | std::ios::trunc) << bad;
+        fs::remove(results / "coordinator.sqlite-wal");
+        fs::remove(results / "coordinator.sqlite-shm");
+    }
+    log = refused_start(dir, results, "random-bytes");
+    EXPECT_NE(log.find("results store " + store.string()), std::string::npos) << log;
+
+    // Not a database at all.
+    std::ofstream(store, std::ios::trunc) << std::string(8192, 'x');
+    log = refused_start(dir, results, "not-sqlite");
+    EXPECT_NE(log.find("results store " + store.string() + " is not a usable SQLite database"), std::string::npos)
+        << log;
+
+    // No store beside a finished case's folder: not this folder's store.
+    fs::remove(store);
+    log = refused_start(dir, results, "missing");
+    EXPECT_NE(log.find("holds 1 finished case or study folder(s) that results store " + store.string() +
+                       " does not know (two-stage-demo-1)"),
+              std::string::npos)
+        << log;
+    EXPECT_FALSE(fs::exists(store)) << "a refused store must not be created";
 }

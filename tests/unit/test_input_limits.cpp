@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/json_limits.hpp"
 #include "ragmop/io/text_file.hpp"

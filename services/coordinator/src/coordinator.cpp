@@ -12,6 +12,7 @@
 #include "ragmop/coordinator/dds_evaluator.hpp"
 #include "ragmop/coordinator/referee.hpp"
 #include "ragmop/coordinator/store.hpp"
+#include "ragmop/coordinator/store_check.hpp"
 #include "ragmop/coordinator/task_runner.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/json_limits.hpp"
@@ -98,10 +99,13 @@ struct Coordinator::Impl {
     static constexpr std::size_t kMaxRunningTasks = 64;
     TaskRunner tasks{kMaxRunningTasks};
 
+    // Checked before it is opened (store_check.hpp); throws StoreCheckError naming it.
     static std::string store_path(const CoordinatorOptions& o) {
-        if (!o.store_path.empty()) return o.store_path;
-        fs::create_directories(o.results_dir);
-        return (o.results_dir / "coordinator.sqlite").string();
+        const std::string path =
+            o.store_path.empty() ? (o.results_dir / "coordinator.sqlite").string() : o.store_path;
+        if (o.store_path.empty()) fs::create_directories(o.results_dir);
+        check_store_before_open(path, o.results_dir);
+        return path;
     }
 
     Impl(tp::Domain& d, CoordinatorOptions o)
