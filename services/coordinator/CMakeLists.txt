@@ -20,7 +20,10 @@ add_library(ragmop_coordinator_lib STATIC
   src/coordinator.cpp
   src/dds_evaluator.cpp
   src/live_view.cpp
+  src/referee.cpp
   src/store.cpp
+  src/store_check.cpp
+  src/task_runner.cpp
   ${RAGMOP_LIVE_VIEW_ASSETS_CPP})
 target_include_directories(ragmop_coordinator_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ragmop_coordinator_lib PUBLIC ragmop_core ragmop_transport PRIVATE SQLite::SQLite3 PkgConfig::CPPHTTPLIB)  # live_view.cpp

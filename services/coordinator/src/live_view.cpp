@@ -35,6 +35,12 @@ extern const std::string_view live_view_js;
 
 namespace ragmop::coordinator {
 
+namespace {
+constexpr std::size_t kHttpThreads = 16;
+constexpr std::size_t kMaxBodyBytes = 64 * 1024;
+constexpr std::size_t kMaxHeaders = 64;
+}  // namespace
+
 using namespace std::chrono_literals;
 using nlohmann::json;
 namespace tp = transport;
@@ -358,7 +364,9 @@ struct LiveView::Impl {
         server.Get(R"(/studies/([^/]+)/report\.html)", [this](const httplib::Request& req, httplib::Response& res) {
             const std::string id = req.matches[1];
             bool finished = false;
-            {
+            // A study id announced over DDS may be anything: only a plain folder name
+            // is joined onto the results folder (issue 16: "%2e%2e" served RESULTS/../).
+            if (is_plain_file_name(id)) {
                 std::lock_guard<std::mutex> lock(mutex);
                 const auto it = studies.find(id);  // only known ids reach the file system
                 finished = it != studies.end() && it->second.state == "finished";
@@ -439,10 +447,24 @@ LiveView::LiveView(tp::Domain& domain, Store& store, LiveViewOptions options)
         int yes = 1;
         setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     });
-    m.server.new_task_queue = [] { return new httplib::ThreadPool(4); };
-    m.server.set_keep_alive_timeout(2);
-    m.server.set_read_timeout(5, 0);
+    // Limits (issue 16 item 11: 4 slow-loris connections blocked every request for 40 s,
+    // a 1 GiB POST was buffered whole, 2 000 headers of 8 KB were accepted). cpp-httplib
+    // 0.11 serves a connection on one pool thread until it closes: more threads, short
+    // read and keep-alive timeouts and few requests per connection bound how long a
+    // slow or idle client holds one; the page only needs GETs, so bodies are capped
+    // small and requests with more headers than a browser sends are refused (431).
+    m.server.new_task_queue = [] { return new httplib::ThreadPool(kHttpThreads); };
+    m.server.set_keep_alive_max_count(10);
+    m.server.set_keep_alive_timeout(1);
+    m.server.set_read_timeout(2, 0);
     m.server.set_write_timeout(5, 0);
+    m.server.set_payload_max_length(kMaxBodyBytes);
+    m.server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+        if (req.headers.size() <= kMaxHeaders) return httplib::Server::HandlerResponse::Unhandled;
+        res.status = 431;
+        res.set_content("at most " + std::to_string(kMaxHeaders) + " request headers\n", "text/plain; charset=utf-8");
+        return httplib::Server::HandlerResponse::Handled;
+    });
     if (m.options.port == 0) {
         m.port = m.server.bind_to_any_port(m.options.bind);
         if (m.port <= 0) m.port = 0;
