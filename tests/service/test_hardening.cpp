@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <httplib.h>
+
 #include "process.hpp"
 #include "ragmop/coordinator/broker.hpp"
 #include "ragmop/transport/topics.hpp"
@@ -304,4 +306,32 @@ TEST(Hardening, BadStoresAreRefusedNamingTheFile) {
               std::string::npos)
         << log;
     EXPECT_FALSE(fs::exists(store)) << "a refused store must not be created";
+}
+
+// Item 11: the live view's limits. A 1 MiB POST is refused (413) rather than buffered,
+// a request with 100 headers gets 431, a study id ".." never reaches the file system
+// (404), and the page still answers.
+TEST(Hardening, LiveViewRefusesOversizedRequestsAndDotDotIds) {
+    use_domain(179);
+    Services s{scratch("hardening-live-view")};
+    s.start_coordinator();
+    const int port = wait_for_port(s.dir / "results" / "live-view.url", *s.coordinator, 30s);
+    ASSERT_GT(port, 0) << s.coordinator->log();
+    httplib::Client c("127.0.0.1", port);
+    c.set_connection_timeout(5s);
+    c.set_read_timeout(20s);
+    const auto big = c.Post("/api/cases", std::string(1 << 20, 'x'), "application/octet-stream");
+    ASSERT_TRUE(big) << httplib::to_string(big.error());
+    EXPECT_EQ(big->status, 413);
+    httplib::Headers many;
+    for (int k = 0; k < 100; ++k) many.emplace("X-Header-" + std::to_string(k), "v");
+    const auto headers = c.Get("/api/cases", many);
+    ASSERT_TRUE(headers) << httplib::to_string(headers.error());
+    EXPECT_EQ(headers->status, 431);
+    const auto dots = c.Get("/studies/%2e%2e/report.html");
+    ASSERT_TRUE(dots) << httplib::to_string(dots.error());
+    EXPECT_EQ(dots->status, 404);
+    const auto ok = c.Get("/api/cases");
+    ASSERT_TRUE(ok) << httplib::to_string(ok.error());
+    EXPECT_EQ(ok->status, 200);
 }
