@@ -59,10 +59,13 @@ void check_store_before_open(const std::filesystem::path& store, const std::file
         std::string error;
         if (!rows(db.db, "PRAGMA quick_check", check, &error))
             throw StoreCheckError(where + " is not a usable SQLite database: " + error);
-        if (check.empty() || check.front() != "ok")
-            throw StoreCheckError(where + " is damaged (SQLite quick_check: " +
-                                  (check.empty() ? std::string("no answer") : check.front()) +
+        if (check.empty() || check.front() != "ok") {
+            std::string first = check.empty() ? std::string("no answer") : check.front();
+            for (char& c : first)
+                if (c == '\n') c = ' ';  // one line
+            throw StoreCheckError(where + " is damaged (SQLite quick_check: " + first +
                                   "); restore it from a backup or move it away");
+        }
         std::vector<std::string> ids;
         if (rows(db.db, "SELECT case_id FROM cases", ids, nullptr)) known.insert(ids.begin(), ids.end());
         ids.clear();
