@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -56,6 +57,7 @@ bool is_member_of(const std::string& case_id, const std::string& study_id) {
 struct Outcome {
     std::optional<tp::CaseResult> case_result;    // the followed id was a case
     std::optional<tp::StudyResult> study_result;  // the followed id was a study
+    std::string origin;                            // the participant that published it
     int exit_code() const { return case_result ? case_result->exit_code : study_result->exit_code; }
     std::string status() const {
         if (case_result) return case_result->status;
@@ -93,12 +95,23 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
         return id.empty() || case_id == id || is_member_of(case_id, id);
     };
     bool warned = false;
+    std::string believed = coordinator;
+    std::map<std::string, Outcome> held;  // by origin: results from others than `believed`
     auto trusted = [&](const std::string& origin) {
-        if (coordinator.empty() || origin == coordinator) return true;
+        if (believed.empty() || origin == believed) return true;
+        // The coordinator that accepted the case is gone (restarted: a new participant
+        // resumes the case from its store): follow the first one that speaks next.
+        const auto alive = results.writer_origins();
+        if (!origin.empty() && std::find(alive.begin(), alive.end(), believed) == alive.end()) {
+            std::cerr << "ragmop: the coordinator that accepted " << id << " (" << believed
+                      << ") is gone; following " << origin << "\n";
+            believed = origin;
+            return true;
+        }
         if (!warned)
             std::cerr << "ragmop: ignoring messages about " << id << " from DDS participant "
                       << (origin.empty() ? std::string("?") : origin) << ", which is not the coordinator that "
-                      << "accepted it (" << coordinator << ")\n";
+                      << "accepted it (" << believed << ")\n";
         warned = true;
         return false;
     };
@@ -133,18 +146,33 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
             }
         }
         for (const auto& s : results.take()) {
-            if (!s.valid || !wanted(s.data.case_id) || !trusted(s.origin)) continue;
+            if (!s.valid || !wanted(s.data.case_id)) continue;
+            if (!trusted(s.origin)) {
+                // Kept: if the coordinator that accepted it turns out to be gone (killed and
+                // restarted; its lease runs out later), this is its successor's answer.
+                if (!id.empty() && s.data.case_id == id) held.emplace(s.origin, Outcome{s.data, std::nullopt, s.origin});
+                continue;
+            }
             if (!id.empty() && s.data.case_id == id) {
                 if (display) display->finish();
-                outcome = Outcome{s.data, std::nullopt};
+                outcome = Outcome{s.data, std::nullopt, s.origin};
                 break;
             }
             out << s.data.case_id << "  ended: " << s.data.status << " (exit code " << s.data.exit_code << ")"
                 << std::endl;
         }
         for (const auto& s : study_results.take()) {
-            if (!outcome && s.valid && !id.empty() && s.data.study_id == id && trusted(s.origin))
-                outcome = Outcome{std::nullopt, s.data};
+            if (outcome || !s.valid || id.empty() || s.data.study_id != id) continue;
+            if (trusted(s.origin)) outcome = Outcome{std::nullopt, s.data, s.origin};
+            else held.emplace(s.origin, Outcome{std::nullopt, s.data, s.origin});
+        }
+        if (!outcome && !held.empty()) {
+            const auto alive = results.writer_origins();
+            if (std::find(alive.begin(), alive.end(), believed) == alive.end()) {
+                std::cerr << "ragmop: the coordinator that accepted " << id << " (" << believed
+                          << ") is gone; taking the result of " << held.begin()->first << "\n";
+                outcome = held.begin()->second;
+            }
         }
     }
     return outcome;
@@ -355,7 +383,7 @@ int run_submit(const ServiceCommandArgs& args) {
     const auto result = follow(domain, reply->case_id, std::cerr, coordinator);
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";
-    if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, coordinator); rc != 0) return rc;
+    if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, result->origin); rc != 0) return rc;
     return result->exit_code();
 }
 

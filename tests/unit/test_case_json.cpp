@@ -240,7 +240,7 @@ TEST(CaseJson, CaseFromJsonThrowsWithAllIssuesInWhat) {
         ASSERT_EQ(e.issues().size(), 2u) << e.what();
         EXPECT_EQ(std::string(e.what()),
                   "/launch/liftoff_mass_kg: missing required key 'liftoff_mass_kg'\n"
-                  "/thrust_events/0/print_interval_s: must be > 0 (got 0)");
+                  "/thrust_events/0/print_interval_s: must be >= 0.1 (got 0)");
     }
 }
 

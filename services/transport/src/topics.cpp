@@ -176,6 +176,22 @@ int Reader<M>::matched_writers() const {
 }
 
 template <class M>
+std::vector<std::string> Reader<M>::writer_origins() {
+    std::vector<dds_instance_handle_t> handles(64);
+    dds_return_t n = check(dds_get_matched_publications(impl_->reader.get(), handles.data(), handles.size()),
+                           "listing matched publications");
+    if (static_cast<std::size_t>(n) > handles.size()) {
+        handles.resize(static_cast<std::size_t>(n));
+        n = check(dds_get_matched_publications(impl_->reader.get(), handles.data(), handles.size()),
+                  "listing matched publications");
+    }
+    std::vector<std::string> out;
+    for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < handles.size(); ++i)
+        out.push_back(impl_->origin_of(handles[static_cast<std::size_t>(i)]));
+    return out;
+}
+
+template <class M>
 std::int32_t Reader<M>::condition() const {
     return impl_->condition;
 }

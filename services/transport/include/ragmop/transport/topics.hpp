@@ -88,6 +88,8 @@ public:
 
     std::vector<Sample<M>> take(std::size_t max_samples = 256);
     int matched_writers() const;
+    // The participants (as Sample::origin) of the writers matched now.
+    std::vector<std::string> writer_origins();
     std::int32_t condition() const;  // a read condition for Waiter::attach
 
 private:
