@@ -2,6 +2,7 @@
 // and the public API. Validation is valijson for the schema plus hand-written checks;
 // the pieces live in the case_json_*.cpp files listed in case_json_detail.hpp.
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/io/json_limits.hpp"
 #include "case_json_detail.hpp"
 
 #include <cerrno>
@@ -169,6 +170,7 @@ CaseSettings case_from_json(const json& doc) {
 }
 
 json parse_json_text(std::string_view text, const std::string& source) {
+    check_json_text_limits(text, source);  // before any recursion (issue 16 item 1)
     std::string buffer(text);
     DuplicateKeys dup;
     json doc;

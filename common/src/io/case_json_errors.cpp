@@ -3,6 +3,7 @@
 // each is re-worded from the schema node at the error's pointer.
 #include "case_json_detail.hpp"
 #include "json_schema.hpp"
+#include "ragmop/io/json_limits.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -221,11 +222,18 @@ void schema_issue(const json& doc, const valijson::ValidationResults::Error& err
     }
 }
 
-void non_finite_issues(const json& v, const std::string& pointer, Issues& out) {
+// Depth-limited (issue 16 item 1: unbounded recursion with O(depth^2) pointer strings
+// crashed every front end on a 32 000-deep array). Parsed text is bounded already
+// (json_limits.hpp); this also bounds a document built in code.
+void non_finite_issues(const json& v, const std::string& pointer, Issues& out, std::size_t depth = 0) {
+    if (v.is_structured() && depth >= kMaxJsonDepth) {
+        out.push_back({pointer, "arrays and objects nest deeper than " + std::to_string(kMaxJsonDepth) + " levels"});
+        return;
+    }
     if (v.is_object()) {
-        for (const auto& [key, value] : v.items()) non_finite_issues(value, child(pointer, key), out);
+        for (const auto& [key, value] : v.items()) non_finite_issues(value, child(pointer, key), out, depth + 1);
     } else if (v.is_array()) {
-        for (std::size_t i = 0; i < v.size(); ++i) non_finite_issues(v[i], child(pointer, i), out);
+        for (std::size_t i = 0; i < v.size(); ++i) non_finite_issues(v[i], child(pointer, i), out, depth + 1);
     } else if (v.is_number_float()) {
         const double x = v.get<double>();
         if (std::isnan(x)) out.push_back({pointer, "must be a finite number (got NaN)"});

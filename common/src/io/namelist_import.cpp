@@ -981,6 +981,19 @@ ImportResult import_deck_file(const std::string& path, ImportOptions options) {
         r.diagnostics.push_back({{}, "cannot read the deck", false});
         return r;
     }
+    // A deck is cards of 80 columns: 4 MiB is 50 000 cards, far beyond any case
+    // (issue 16: bounded size for every parsed input).
+    constexpr std::streamoff kMaxDeckBytes = 4 * 1024 * 1024;
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (size > kMaxDeckBytes) {
+        ImportResult r;
+        r.diagnostics.push_back({{}, "the deck is " + std::to_string(size) + " bytes; at most " +
+                                         std::to_string(kMaxDeckBytes) + " (50 000 cards) are read",
+                                 false});
+        return r;
+    }
     std::ostringstream ss;
     ss << in.rdbuf();
     return import_deck(ss.str(), options);
