@@ -18,6 +18,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(RAGMOP_BUILD_TESTS "Build the test suite" ON)
 option(RAGMOP_BUILD_BENCH "Build the benchmarks" ON)
+# -DRAGMOP_SANITIZE=address,undefined builds everything with those sanitizers (use a
+# separate build folder); any report aborts the program, so a test cannot pass over one.
+set(RAGMOP_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list, e.g. address,undefined")
+if(RAGMOP_SANITIZE)
+  add_compile_options(-fsanitize=${RAGMOP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${RAGMOP_SANITIZE})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)

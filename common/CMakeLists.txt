@@ -1,28 +1,130 @@
 # libragmop: physics, models, trajectory engine, optimizer, case I/O. No DDS.
-file(GLOB_RECURSE RAGMOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+#
+# One static library per layer (docs/architecture.md), each linking only the layers
+# below it, with an explicit source list per folder: a new file is added to its folder's
+# list; a call into a layer above fails to link, and an include of a layer above fails
+# the ragmop_layering check (check_layers.cmake), which every layer library depends on.
+#
+#   base (core, math) <- models <- vehicle <- trajectory <- evaluation <-+
+#   base <- optimizer (sees only the Evaluator interface) <--------------+- problem
+#   problem <- io <- report <- app <- study            ragmop_core = all of them
 
-# The case schema is compiled into the library so that validation never depends on
-# where the program is run from.
-set(RAGMOP_SCHEMA_JSON ${PROJECT_SOURCE_DIR}/configs/schema/case.schema.json)
-set(RAGMOP_SCHEMA_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/case_schema_text.cpp)
-add_custom_command(
-  OUTPUT ${RAGMOP_SCHEMA_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${RAGMOP_SCHEMA_JSON} -DOUTPUT=${RAGMOP_SCHEMA_CPP}
-          -DSYMBOL=case_schema_text -P ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
-  DEPENDS ${RAGMOP_SCHEMA_JSON} ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
-  COMMENT "Embedding case.schema.json")
-# The trade-study schema (issue 6), embedded the same way.
-set(RAGMOP_STUDY_SCHEMA_JSON ${PROJECT_SOURCE_DIR}/configs/schema/study.schema.json)
-set(RAGMOP_STUDY_SCHEMA_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/study_schema_text.cpp)
-add_custom_command(
-  OUTPUT ${RAGMOP_STUDY_SCHEMA_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${RAGMOP_STUDY_SCHEMA_JSON} -DOUTPUT=${RAGMOP_STUDY_SCHEMA_CPP}
-          -DSYMBOL=study_schema_text -P ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
-  DEPENDS ${RAGMOP_STUDY_SCHEMA_JSON} ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
-  COMMENT "Embedding study.schema.json")
+set(RAGMOP_MATH_SOURCES src/math/interpolation.cpp)
+set(RAGMOP_MODELS_SOURCES
+  src/models/atmosphere.cpp
+  src/models/earth.cpp
+  src/models/moment_balance.cpp
+  src/models/us1962_table.cpp)
+set(RAGMOP_VEHICLE_SOURCES
+  src/vehicle/flyback.cpp
+  src/vehicle/vehicle.cpp)
+set(RAGMOP_TRAJECTORY_SOURCES
+  src/trajectory/dynamics.cpp
+  src/trajectory/engine.cpp
+  src/trajectory/orbit.cpp
+  src/trajectory/point.cpp
+  src/trajectory/record.cpp)
+set(RAGMOP_EVALUATION_SOURCES
+  src/evaluation/functions.cpp
+  src/evaluation/orbit_summary.cpp
+  src/evaluation/payload.cpp)
+set(RAGMOP_OPTIMIZER_SOURCES
+  src/optimizer/batch_runner.cpp
+  src/optimizer/influence.cpp
+  src/optimizer/kdb.cpp
+  src/optimizer/optimize.cpp
+  src/optimizer/optimizer.cpp
+  src/optimizer/problem.cpp
+  src/optimizer/qy_search.cpp
+  src/optimizer/report.cpp
+  src/optimizer/step_fits.cpp
+  src/optimizer/thread_pool_evaluator.cpp
+  src/optimizer/update_equations.cpp
+  src/optimizer/weighting.cpp)
+set(RAGMOP_PROBLEM_SOURCES src/problem/case_problem.cpp)
+set(RAGMOP_IO_SOURCES
+  src/io/case_json.cpp
+  src/io/case_json_check.cpp
+  src/io/case_json_errors.cpp
+  src/io/case_json_pointer.cpp
+  src/io/case_json_settings.cpp
+  src/io/namelist.cpp
+  src/io/namelist_import.cpp
+  src/io/printout.cpp
+  src/io/run_outputs.cpp
+  src/io/summary_json.cpp
+  src/io/text_file.cpp
+  src/io/trajectory_csv.cpp)
+set(RAGMOP_REPORT_SOURCES
+  src/report/boptbl.cpp
+  src/report/convergence_plot.cpp
+  src/report/csv_table.cpp
+  src/report/html_report.cpp
+  src/report/plot.cpp
+  src/report/progress_display.cpp
+  src/report/progress_line.cpp
+  src/report/study_report.cpp)
+set(RAGMOP_APP_SOURCES
+  src/app/local_evaluator.cpp
+  src/app/run_case.cpp)
+set(RAGMOP_STUDY_SOURCES
+  src/study/run_study.cpp
+  src/study/shared_pool.cpp
+  src/study/study.cpp)
 
-add_library(ragmop_core STATIC ${RAGMOP_CORE_SOURCES} ${RAGMOP_SCHEMA_CPP} ${RAGMOP_STUDY_SCHEMA_CPP})
-target_include_directories(ragmop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ragmop_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared valijson)
+# The schemas are compiled into the library so that validation never depends on where
+# the program is run from. ragmop_embed(INPUT SYMBOL OUT_VAR): a generated .cpp holding
+# INPUT as ragmop::generated::SYMBOL (std::string_view); its path in OUT_VAR.
+function(ragmop_embed input symbol out_var)
+  set(output ${CMAKE_CURRENT_BINARY_DIR}/generated/${symbol}.cpp)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${output} -DSYMBOL=${symbol}
+            -P ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
+    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
+    COMMENT "Embedding ${input}")
+  set(${out_var} ${output} PARENT_SCOPE)
+endfunction()
+ragmop_embed(${PROJECT_SOURCE_DIR}/configs/schema/case.schema.json case_schema_text RAGMOP_SCHEMA_CPP)
+ragmop_embed(${PROJECT_SOURCE_DIR}/configs/schema/study.schema.json study_schema_text RAGMOP_STUDY_SCHEMA_CPP)
+
+# The include rule of the layers, checked on every build (and by ctest -R layering).
+file(GLOB_RECURSE RAGMOP_LAYERED_FILES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/include/ragmop/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
+set(RAGMOP_LAYERING_STAMP ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp)
+add_custom_command(
+  OUTPUT ${RAGMOP_LAYERING_STAMP}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake
+  COMMAND ${CMAKE_COMMAND} -E touch ${RAGMOP_LAYERING_STAMP}
+  DEPENDS ${RAGMOP_LAYERED_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake
+  COMMENT "Checking the layering of common/")
+add_custom_target(ragmop_layering DEPENDS ${RAGMOP_LAYERING_STAMP})
+
+# ragmop_layer(NAME SOURCES... [PUBLIC deps...] [PRIVATE deps...])
+function(ragmop_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${name} STATIC ${L_SOURCES})
+  target_link_libraries(${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  add_dependencies(${name} ragmop_layering)
+endfunction()
+
+ragmop_layer(ragmop_base SOURCES ${RAGMOP_MATH_SOURCES}
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+target_include_directories(ragmop_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+ragmop_layer(ragmop_models SOURCES ${RAGMOP_MODELS_SOURCES} PUBLIC ragmop_base)
+ragmop_layer(ragmop_vehicle SOURCES ${RAGMOP_VEHICLE_SOURCES} PUBLIC ragmop_models)
+ragmop_layer(ragmop_trajectory SOURCES ${RAGMOP_TRAJECTORY_SOURCES} PUBLIC ragmop_vehicle
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)
+ragmop_layer(ragmop_evaluation SOURCES ${RAGMOP_EVALUATION_SOURCES} PUBLIC ragmop_trajectory)
+ragmop_layer(ragmop_optimizer SOURCES ${RAGMOP_OPTIMIZER_SOURCES} PUBLIC ragmop_base)
+ragmop_layer(ragmop_problem SOURCES ${RAGMOP_PROBLEM_SOURCES} PUBLIC ragmop_evaluation ragmop_optimizer)
+ragmop_layer(ragmop_io SOURCES ${RAGMOP_IO_SOURCES} ${RAGMOP_SCHEMA_CPP} PUBLIC ragmop_problem PRIVATE valijson)
+ragmop_layer(ragmop_report SOURCES ${RAGMOP_REPORT_SOURCES} PUBLIC ragmop_io)
+ragmop_layer(ragmop_app SOURCES ${RAGMOP_APP_SOURCES} PUBLIC ragmop_report)
+ragmop_layer(ragmop_study SOURCES ${RAGMOP_STUDY_SOURCES} ${RAGMOP_STUDY_SCHEMA_CPP} PUBLIC ragmop_app
+  PRIVATE valijson)
+
+# What the services, tests and benchmarks link: every layer.
+add_library(ragmop_core INTERFACE)
+target_link_libraries(ragmop_core INTERFACE ragmop_study)

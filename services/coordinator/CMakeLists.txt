@@ -1,19 +1,9 @@
 find_package(SQLite3 REQUIRED)
 
-# The live view's style and script (assets/), embedded byte for byte.
-set(RAGMOP_LIVE_VIEW_ASSETS_CPP "")
-foreach(asset live_view.css live_view.js)
-  string(REPLACE "." "_" symbol ${asset})
-  set(input ${CMAKE_CURRENT_SOURCE_DIR}/assets/${asset})
-  set(output ${CMAKE_CURRENT_BINARY_DIR}/generated/${symbol}.cpp)
-  add_custom_command(
-    OUTPUT ${output}
-    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${output} -DSYMBOL=${symbol}
-            -P ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
-    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/common/embed_text.cmake
-    COMMENT "Embedding ${asset}")
-  list(APPEND RAGMOP_LIVE_VIEW_ASSETS_CPP ${output})
-endforeach()
+# The live view's style and script (assets/), embedded byte for byte (ragmop_embed:
+# common/CMakeLists.txt).
+ragmop_embed(${CMAKE_CURRENT_SOURCE_DIR}/assets/live_view.css live_view_css RAGMOP_LIVE_VIEW_CSS_CPP)
+ragmop_embed(${CMAKE_CURRENT_SOURCE_DIR}/assets/live_view.js live_view_js RAGMOP_LIVE_VIEW_JS_CPP)
 
 add_library(ragmop_coordinator_lib STATIC
   src/broker.cpp
@@ -21,7 +11,7 @@ add_library(ragmop_coordinator_lib STATIC
   src/dds_evaluator.cpp
   src/live_view.cpp
   src/store.cpp
-  ${RAGMOP_LIVE_VIEW_ASSETS_CPP})
+  ${RAGMOP_LIVE_VIEW_CSS_CPP} ${RAGMOP_LIVE_VIEW_JS_CPP})
 target_include_directories(ragmop_coordinator_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ragmop_coordinator_lib PUBLIC ragmop_core ragmop_transport PRIVATE SQLite::SQLite3 PkgConfig::CPPHTTPLIB)  # live_view.cpp
 

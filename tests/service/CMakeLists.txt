@@ -8,7 +8,7 @@ target_link_libraries(ragmop_service_tests PRIVATE ragmop_coordinator_lib ragmop
 target_compile_definitions(ragmop_service_tests PRIVATE
   RAGMOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RAGMOP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(ragmop_service_tests ragmop-worker ragmop-coordinator)
-gtest_discover_tests(ragmop_service_tests TEST_PREFIX service. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 90)
+gtest_discover_tests(ragmop_service_tests TEST_PREFIX service. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 90 LABELS service)
 
 file(GLOB RAGMOP_SERVICE_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
 foreach(script ${RAGMOP_SERVICE_SCRIPTS})
@@ -17,5 +17,5 @@ foreach(script ${RAGMOP_SERVICE_SCRIPTS})
     continue()
   endif()
   add_test(NAME service.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-  set_tests_properties(service.${name} PROPERTIES TIMEOUT 150 SKIP_RETURN_CODE 77)
+  set_tests_properties(service.${name} PROPERTIES TIMEOUT 150 SKIP_RETURN_CODE 77 LABELS service)
 endforeach()

@@ -421,18 +421,19 @@ TEST(CaseJson, FixtureFiles) {
 
 TEST(CaseJson, ShippedCasesValidate) {
     const auto dir = kSource / "configs/cases";
+    ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir << " is missing: the shipped cases are part of the project";
     int checked = 0;
-    if (std::filesystem::is_directory(dir))
-        for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-            if (entry.path().extension() != ".json") continue;
-            ++checked;
-            try {
-                ragmop::load_case_file(entry.path().string());
-            } catch (const CaseError& e) {
-                ADD_FAILURE() << entry.path() << ":\n" << e.what();
-            }
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".json") continue;
+        ++checked;
+        try {
+            ragmop::load_case_file(entry.path().string());
+        } catch (const CaseError& e) {
+            ADD_FAILURE() << entry.path() << ":\n" << e.what();
         }
-    if (checked == 0) GTEST_SKIP() << "no configs/cases/*.json yet";
+    }
+    // A test that checks nothing must not pass: no case files is a broken checkout.
+    EXPECT_GT(checked, 0) << "no " << dir << "/*.json found";
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "ragmop/evaluation/flyback.hpp"
+#include "ragmop/vehicle/flyback.hpp"
 #include "ragmop/io/case_json.hpp"
 
 namespace {

@@ -7,8 +7,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "ragmop/evaluation/flyback.hpp"
+#include "ragmop/vehicle/flyback.hpp"
 #include "ragmop/trajectory/orbit.hpp"
+#include "ragmop/core/angles.hpp"
 
 namespace ragmop {
 
@@ -16,17 +17,8 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr double kTwoPi = 2.0 * M_PI;
-
-double wrap_2pi(double a) {
-    a = std::fmod(a, kTwoPi);
-    return a < 0.0 ? a + kTwoPi : a;
-}
-
-double wrap_pi(double a) {
-    a = wrap_2pi(a);
-    return a > M_PI ? a - kTwoPi : a;
-}
+using angles::wrap_2pi;
+using angles::wrap_pi;
 
 struct NameUnit {
     int code;

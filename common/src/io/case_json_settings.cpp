@@ -3,16 +3,16 @@
 #include "case_json_detail.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <utility>
 
 #include "ragmop/evaluation/functions.hpp"
+#include "ragmop/core/units.hpp"
 
 namespace ragmop::case_json_detail {
 
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr double kRadPerDeg = units::deg;
 
 void apply_defaults(const json& root, const json& schema_node, json& instance) {
     const json& node = resolve(root, schema_node);

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "ragmop/core/units.hpp"
+#include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/namelist.hpp"
 
@@ -21,31 +22,6 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-// Table 9-1 codes -> case JSON function names.
-const char* function_name(int code) {
-    switch (code) {
-        case 1: return "payload";
-        case 2: return "inertial_velocity";
-        case 3: return "inertial_flight_path_angle";
-        case 4: return "radius";
-        case 5: return "energy";
-        case 6: return "angular_momentum";
-        case 7: return "inertial_longitude";
-        case 8: return "inertial_heading";
-        case 9: return "colatitude";
-        case 10: return "inclination";
-        case 11: return "line_of_nodes";
-        case 12: return "semi_latus_rectum";
-        case 13: return "eccentricity";
-        case 14: return "total_burn_time";
-        case 15: return "max_dynamic_pressure";
-        case 16: return "true_anomaly";
-        case 17: return "argument_of_perigee";
-        case 20: return "flyback_range";
-        default: return nullptr;
-    }
-}
-
 // Table 9-1 units -> SI of optimization.terminal: code 15 is lb/ft^2, code 20 n mi; the
 // others are already SI (payload in kg, angles in deg).
 double function_to_si(int code) {
@@ -54,17 +30,8 @@ double function_to_si(int code) {
     return 1.0;
 }
 
-// Table 9-2 names of KDB locations 1..23.
-std::string parameter_name(int k) {
-    if (k >= 1 && k <= 10) return "TAUT(" + std::to_string(k) + ")";
-    if (k == 11) return "W01";
-    if (k == 12) return "AZ";
-    if (k >= 13 && k <= 16) return "CPTBL(" + std::to_string(k - 11) + ")";
-    if (k >= 17 && k <= 18) return "CYTBL(" + std::to_string(k - 15) + ")";
-    if (k >= 19 && k <= 21) return "CPOTBL(" + std::to_string(k - 18) + ")";
-    if (k >= 22 && k <= 23) return "CYOTBL(" + std::to_string(k - 21) + ")";
-    return "";
-}
+// Table 9-1 names: evaluation/functions (function_name); Table 9-2 names: optimizer/kdb
+// through io/case_json (kdb_parameter_name). One table each.
 
 // Converted values keep 12 significant digits: the deck's reals carry at most 9 (Univac
 // single precision) or 18 (double), and this drops binary noise such as 37421.370525000004.
@@ -450,7 +417,7 @@ void Builder::build_optimization(ojson& doc, int n_events) {
             error(kdb.pos(k), elem_label(kdb, k) + " must be 0 or 1 (got " + std::to_string(*f) + ")");
             continue;
         }
-        const std::string name = parameter_name(k);
+        const std::string name = kdb_parameter_name(k);
         if (name.empty()) {
             warn(kdb.pos(k), elem_label(kdb, k) + " = 1 ignored: Table 9-2 defines KDB locations 1-23 only");
             continue;
@@ -491,8 +458,8 @@ void Builder::build_optimization(ojson& doc, int n_events) {
         if (k > 10 || kdt.at(k) == 0.0) continue;
         const auto d = integral(kdt, k);
         if (!d) continue;
-        tank[parameter_name(k)] = k + *d;  // the namelist counts from event k (§9.2 example)
-        note("/optimization/tank_limit_events/" + parameter_name(k), kdt, k);
+        tank[kdb_parameter_name(k)] = k + *d;  // the namelist counts from event k (§9.2 example)
+        note("/optimization/tank_limit_events/" + kdb_parameter_name(k), kdt, k);
     }
     if (!tank.empty()) opt["tank_limit_events"] = tank;
     prov_["/optimization/tank_limit_events"] = {"KDT", kdt.first};
@@ -505,7 +472,7 @@ void Builder::build_optimization(ojson& doc, int n_events) {
     auto function = [&](ojson& o, const Variable& v, int i) -> int {
         const auto c = integral(v, i);
         const int code = static_cast<int>(c.value_or(0));
-        if (const char* n = function_name(code)) o["name"] = n;
+        if (const std::string n = ragmop::function_name(code); !n.empty()) o["name"] = n;
         else o["code"] = code;
         return code;
     };

@@ -14,12 +14,12 @@
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/optimizer/kdb.hpp"
+#include "ragmop/io/json_number.hpp"
 
 namespace ragmop {
 
 namespace {
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 PayloadResult weights_of(const CaseProblem& cp, const FlightResult& flight) {
     const CaseSettings& cs = cp.settings();
@@ -82,7 +82,7 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
     const int payoff_code = cs.optimization->payoff_code;
     j["payoff"] = {{"code", payoff_code},
                    {"name", function_name(payoff_code)},
-                   {"value", number_or_null(result.payoff)},
+                   {"value", finite_or_null(result.payoff)},
                    {"unit", problem.payoff_unit},
                    {"maximize", problem.maximize}};
     nlohmann::json constraints = nlohmann::json::array();
@@ -91,13 +91,13 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
         const bool terminal = i < cs.optimization->terminal.size();
         nlohmann::json item = {{"code", c.code},
                                {"name", function_name(c.code)},
-                               {"value", number_or_null(i < result.constraints.size() ? result.constraints[i] : NAN)},
+                               {"value", finite_or_null(i < result.constraints.size() ? result.constraints[i] : NAN)},
                                {"target", c.target},
                                {"tolerance", c.tolerance},
                                {"unit", c.unit},
                                {"where", terminal ? "terminal" : "intermediate"}};
         if (i < result.trade_factors.size())
-            item["trade_factor"] = {{"value", number_or_null(result.trade_factors[i])},
+            item["trade_factor"] = {{"value", finite_or_null(result.trade_factors[i])},
                                     {"unit", problem.payoff_unit + " per " + c.unit}};
         constraints.push_back(item);
     }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "ragmop/core/units.hpp"
+
 namespace ragmop {
 
 Earth::Earth(const EarthSettings& settings) : s_(settings) {
@@ -87,8 +89,8 @@ Eigen::Vector2d Earth::meridian_position(double lat, double h) const {
 LaunchFrame make_launch_frame(const Earth& earth, double lat, double altitude_m, double az) {
     // Rotation about X by θ = 90° − lat (geodetic): y1 = up, z1 = south, x1 = east;
     // then about y1 by ψ = 90° − Az: x toward the azimuth, z = x × y.
-    const double theta = 0.5 * M_PI - lat;
-    const double psi = 0.5 * M_PI - az;
+    const double theta = 0.5 * units::pi - lat;
+    const double psi = 0.5 * units::pi - az;
     Mat3 A1;
     A1 << 1, 0, 0, 0, std::cos(theta), std::sin(theta), 0, -std::sin(theta), std::cos(theta);
     Mat3 A2;

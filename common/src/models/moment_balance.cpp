@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ragmop/core/units.hpp"
+
 namespace ragmop {
 
 using Eigen::Vector3d;
@@ -71,7 +73,7 @@ MomentBalance balance_pitch_plane(const Vector3d& p, double thrust_N, double pit
         s = std::copysign(1.0, s);
         out.saturated = true;
     }
-    const double theta = M_PI - phi + std::asin(s);
+    const double theta = units::pi - phi + std::asin(s);
     out.thrust_body = thrust_N * Vector3d(-std::sin(theta), std::cos(theta), 0.0);
     out.residual_moment = Vector3d(0, 0, p.x() * out.thrust_body.y() - p.y() * out.thrust_body.x() + pitch_moment_Nm);
     out.pitch_gimbal_rad = pitch_angle(out.thrust_body);

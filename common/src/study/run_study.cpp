@@ -20,6 +20,7 @@
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 #include "ragmop/report/study_report.hpp"
+#include "ragmop/io/json_number.hpp"
 
 namespace ragmop::study {
 
@@ -29,7 +30,6 @@ using nlohmann::json;
 
 double number_or_nan(const json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 // A trade factor in engineering units: payoff per km rather than per m.
 std::pair<double, std::string> engineering_trade_factor(double value, const std::string& payoff_unit,
@@ -114,16 +114,16 @@ json row_json(const StudyRow& row) {
             const double value = number_or_nan(c.value("value", json()));
             const double target = number_or_nan(c.value("target", json()));
             json item = {{"name", c.value("name", std::string())},
-                         {"value", number_or_null(value)},
-                         {"target", number_or_null(target)},
-                         {"error", number_or_null(value - target)},
+                         {"value", finite_or_null(value)},
+                         {"target", finite_or_null(target)},
+                         {"error", finite_or_null(value - target)},
                          {"tolerance", c.value("tolerance", json())},
                          {"unit", c.value("unit", std::string())}};
             if (c.contains("trade_factor")) {
                 const auto [tf, unit] = engineering_trade_factor(number_or_nan(c["trade_factor"].value("value", json())),
                                                                  p.value("unit", std::string()),
                                                                  c.value("unit", std::string()));
-                item["trade_factor"] = {{"value", number_or_null(tf)}, {"unit", unit}};
+                item["trade_factor"] = {{"value", finite_or_null(tf)}, {"unit", unit}};
             }
             constraints.push_back(item);
         }

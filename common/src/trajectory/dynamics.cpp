@@ -223,22 +223,22 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     const double g0 = cs.earth.g0_m_s2;
 
     d.t = t;
-    d.r = Vec3(y[kRx], y[kRy], y[kRz]);
-    d.v = Vec3(y[kVx], y[kVy], y[kVz]);
-    d.radius = d.r.norm();
-    d.cos_colat = d.r.dot(frame_.pole_P) / d.radius;
+    d.r_P = Vec3(y[kRx], y[kRy], y[kRz]);
+    d.v_P = Vec3(y[kVx], y[kVy], y[kVz]);
+    d.radius = d.r_P.norm();
+    d.cos_colat = d.r_P.dot(frame_.pole_P) / d.radius;
     d.sin_colat = std::sqrt(std::max(0.0, 1.0 - d.cos_colat * d.cos_colat));
     // Altitude over the ellipsoid measured along the radius, r − R(θ) (§3.2.5).
     d.altitude_m = d.radius - earth.surface_radius_m(d.cos_colat);
 
     const AtmosphereState atm = vehicle_.atmosphere().at(d.altitude_m, atmo_cursor_);
     d.pressure_Pa = atm.pressure_Pa;
-    d.density = atm.density_kg_m3;
-    d.sound_speed = atm.speed_of_sound_m_s;
-    d.density_slope = atm.density_slope_kg_m4;
+    d.density_kg_m3 = atm.density_kg_m3;
+    d.sound_speed_m_s = atm.speed_of_sound_m_s;
+    d.density_slope_kg_m4 = atm.density_slope_kg_m4;
 
     // Air velocity: the atmosphere rotates with the earth, plus the wind (§3.2.3.1).
-    d.v_air = frame_.omega_P.cross(d.r);
+    d.v_air = frame_.omega_P.cross(d.r_P);
     d.wind.setZero();
     d.wind_speed = d.wind_azimuth = d.wind_speed_slope = 0.0;
     if (vehicle_.has_wind()) {
@@ -247,7 +247,7 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
         d.wind_speed = w.value;
         d.wind_speed_slope = w.slope;
         d.wind_azimuth = vehicle_.wind_azimuth()(d.altitude_m, az_cursor);
-        const Vec3 up = d.r / d.radius;
+        const Vec3 up = d.r_P / d.radius;
         Vec3 east = frame_.pole_P.cross(up);
         const double en = east.norm();
         if (en > 1e-12) {
@@ -258,10 +258,10 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
         }
     }
     d.v_air += d.wind;
-    d.v_rel = d.v - d.v_air;
+    d.v_rel = d.v_P - d.v_air;
     d.v_rel_norm = d.v_rel.norm();
-    d.mach = d.sound_speed > 0 ? d.v_rel_norm / d.sound_speed : 0.0;
-    d.q = 0.5 * d.density * d.v_rel_norm * d.v_rel_norm;
+    d.mach = d.sound_speed_m_s > 0 ? d.v_rel_norm / d.sound_speed_m_s : 0.0;
+    d.q = 0.5 * d.density_kg_m3 * d.v_rel_norm * d.v_rel_norm;
 
     // Mass (§3.2.4): lift-off mass less jettisons, liquid consumed and SRM overboard.
     d.srm_thrust = d.srm_thrust_vac = d.srm_overboard = d.srm_overboard_rate = 0.0;
@@ -348,24 +348,24 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     thrust_vector(seg, stage, ev, d);
     d.force_body = d.aero_body + d.thrust_body;
 
-    d.gravity = vehicle_.earth().gravity(d.r, frame_.pole_P);
-    d.accel = d.dcm_PB * d.force_body / d.mass + d.gravity;
+    d.gravity_P = vehicle_.earth().gravity(d.r_P, frame_.pole_P);
+    d.accel = d.dcm_PB * d.force_body / d.mass + d.gravity_P;
     d.axial_accel_g = d.force_body.y() / (d.mass * g0);
     (void)ev;
     d.thrust_accel_g = d.thrust / (d.mass * g0);
 
     // dq/dt = ½ ρ' ḣ V² + ρ V_R·dV_R/dt (max-q trigger, AQMAX).
     {
-        const double rdot = d.r.dot(d.v) / d.radius;
+        const double rdot = d.r_P.dot(d.v_P) / d.radius;
         double hdot = rdot;
         if (earth.settings().oblate && d.sin_colat > 1e-12) {
             const double colat_dot =
-                -(d.v.dot(frame_.pole_P) / d.radius - d.cos_colat * rdot / d.radius) / d.sin_colat;
+                -(d.v_P.dot(frame_.pole_P) / d.radius - d.cos_colat * rdot / d.radius) / d.sin_colat;
             hdot -= earth.surface_radius_slope_m(d.cos_colat, d.sin_colat) * colat_dot;
         }
-        Vec3 vrel_dot = d.accel - frame_.omega_P.cross(d.v);
+        Vec3 vrel_dot = d.accel - frame_.omega_P.cross(d.v_P);
         if (d.wind_speed > 0) vrel_dot -= (d.wind_speed_slope * hdot / d.wind_speed) * d.wind;
-        d.dq_dt = 0.5 * d.density_slope * hdot * d.v_rel_norm * d.v_rel_norm + d.density * d.v_rel.dot(vrel_dot);
+        d.dq_dt = 0.5 * d.density_slope_kg_m4 * hdot * d.v_rel_norm * d.v_rel_norm + d.density_kg_m3 * d.v_rel.dot(vrel_dot);
     }
 
     return std::isfinite(d.accel.x()) && std::isfinite(d.accel.y()) && std::isfinite(d.accel.z()) &&
@@ -373,9 +373,9 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
 }
 
 void Dynamics::derivatives(const Derived& d, State& ydot) const {
-    ydot[kRx] = d.v.x();
-    ydot[kRy] = d.v.y();
-    ydot[kRz] = d.v.z();
+    ydot[kRx] = d.v_P.x();
+    ydot[kRy] = d.v_P.y();
+    ydot[kRz] = d.v_P.z();
     ydot[kVx] = d.accel.x();
     ydot[kVy] = d.accel.y();
     ydot[kVz] = d.accel.z();
@@ -386,13 +386,13 @@ void Dynamics::derivatives(const Derived& d, State& ydot) const {
     const double t_vac = d.liquid_thrust_vac + d.srm_thrust_vac;   // T_vac_s
     const double t_s = d.liquid_thrust + d.srm_thrust;             // T_s (scalar sum)
     const double t_v = d.thrust_body.norm();                       // T_v (resultant)
-    const double vn = d.v.norm();
-    const Vec3 vhat = vn > 0 ? Vec3(d.v / vn) : Vec3::Zero();
+    const double vn = d.v_P.norm();
+    const Vec3 vhat = vn > 0 ? Vec3(d.v_P / vn) : Vec3::Zero();
     const Vec3 cosines = d.dcm_PB.transpose() * vhat;  // cos α1, cos α2, cos α3
     ydot[kIdealV] = t_vac / m;
     ydot[kBackPressureLoss] = (t_vac - t_s) / m;
     ydot[kGimbalLoss] = (t_s - t_v) / m;
-    ydot[kGravityLoss] = -vhat.dot(d.gravity);
+    ydot[kGravityLoss] = -vhat.dot(d.gravity_P);
     ydot[kTurningLoss] = -(d.thrust_body.dot(cosines) - t_v) / m;
     ydot[kAeroLoss] = -d.aero_body.dot(cosines) / m;
 }

@@ -57,10 +57,10 @@ struct Segment {
 // Quantities derived at one (t, y): what the RHS needs, and what a print needs.
 struct Derived {
     double t = 0;
-    Vec3 r, v;
+    Vec3 r_P, v_P;               // position, inertial velocity: launch plumbline inertial frame P (§3.2.2.2)
     double radius = 0, cos_colat = 0, sin_colat = 0;
     double altitude_m = 0;
-    double pressure_Pa = 0, density = 0, sound_speed = 0, density_slope = 0;
+    double pressure_Pa = 0, density_kg_m3 = 0, sound_speed_m_s = 0, density_slope_kg_m4 = 0;
     Vec3 wind;                   // P frame
     double wind_speed = 0, wind_azimuth = 0, wind_speed_slope = 0;
     Vec3 v_air, v_rel;           // v_air = Ω×r + wind
@@ -82,7 +82,7 @@ struct Derived {
     Vec3 force_body;             // aero + thrust, body axes
     Vec3 thrust_body;
     Vec3 aero_body;
-    Vec3 gravity;
+    Vec3 gravity_P;              // gravitational acceleration, P frame
     Vec3 accel;
     double axial_accel_g = 0;    // LACC
     double thrust_accel_g = 0;   // T/(m g0), the quantity held at the g-limit

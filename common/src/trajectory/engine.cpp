@@ -12,8 +12,10 @@
 #include <string>
 
 #include "dynamics.hpp"
-#include "ragmop/evaluation/flyback.hpp"
+#include "ragmop/trajectory/integrator_error.hpp"
+#include "ragmop/vehicle/flyback.hpp"
 #include "point.hpp"
+#include "sundials_handles.hpp"
 
 namespace ragmop {
 
@@ -168,7 +170,7 @@ struct Flight {
 namespace {
 
 void check_flag(int flag, const char* what) {
-    if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
+    if (flag < 0) throw IntegratorError(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
 }
 
 int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -201,31 +203,25 @@ void cvode_silent(int, const char*, const char*, char* msg, void* user) {
 }  // namespace
 
 struct TrajectoryEngine::Impl {
-    SUNContext ctx = nullptr;
-    N_Vector y = nullptr;
-    N_Vector abstol = nullptr;
-    N_Vector dky = nullptr;
-    void* cvode = nullptr;
-    SUNNonlinearSolver nls = nullptr;
+    // Declaration order is construction order; destruction runs backwards (CVODE memory
+    // first, the context last), whatever step of the constructor threw.
+    sundials::Context ctx{new_context()};
+    sundials::Vector y{N_VNew_Serial(kStateSize, ctx)};
+    sundials::Vector abstol{N_VNew_Serial(kStateSize, ctx)};
+    sundials::Vector dky{N_VNew_Serial(kStateSize, ctx)};
+    sundials::NonlinearSolver nls{y ? SUNNonlinSol_FixedPoint(y, 0, ctx) : nullptr};
+    sundials::Cvode cvode{CVodeCreate(CV_ADAMS, ctx)};
     bool initialised = false;
     std::string last_error;
 
     Impl() {
-        if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
-        y = N_VNew_Serial(kStateSize, ctx);
-        abstol = N_VNew_Serial(kStateSize, ctx);
-        dky = N_VNew_Serial(kStateSize, ctx);
-        cvode = CVodeCreate(CV_ADAMS, ctx);
-        if (!y || !abstol || !dky || !cvode) throw std::runtime_error("CVODE allocation failed");
-        nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+        if (!y || !abstol || !dky || !nls || !cvode) throw IntegratorError("CVODE allocation failed");
     }
-    ~Impl() {
-        if (cvode) CVodeFree(&cvode);
-        if (nls) SUNNonlinSolFree(nls);
-        if (dky) N_VDestroy(dky);
-        if (abstol) N_VDestroy(abstol);
-        if (y) N_VDestroy(y);
-        if (ctx) SUNContext_Free(&ctx);
+
+    static SUNContext new_context() {
+        SUNContext c = nullptr;
+        if (SUNContext_Create(nullptr, &c) != 0) throw IntegratorError("SUNContext_Create failed");
+        return c;
     }
 
     void begin(Flight& f) {

@@ -4,9 +4,16 @@
 #include <cmath>
 #include <limits>
 
+#include "ragmop/core/angles.hpp"
+#include "ragmop/core/units.hpp"
+
 namespace ragmop {
 
 using Eigen::Vector3d;
+
+double inclination_rad(const Vector3d& h, double h_norm, const Vector3d& pole) {
+    return std::acos(std::clamp(h.dot(pole) / h_norm, -1.0, 1.0));
+}
 
 OrbitalElements orbital_elements(const Vector3d& r, const Vector3d& v, double mu, const Vector3d& pole) {
     OrbitalElements el;
@@ -22,7 +29,7 @@ OrbitalElements orbital_elements(const Vector3d& r, const Vector3d& v, double mu
                                                          : std::numeric_limits<double>::infinity();
     const Vector3d evec = v.cross(h) / mu - r / rn;
     el.eccentricity = evec.norm();
-    el.inclination_rad = std::acos(std::clamp(h.dot(pole) / hn, -1.0, 1.0));
+    el.inclination_rad = inclination_rad(h, hn, pole);
     el.periapsis_radius_m = el.semi_latus_rectum_m / (1.0 + el.eccentricity);
     el.apoapsis_radius_m = el.eccentricity < 1.0 ? el.semi_latus_rectum_m / (1.0 - el.eccentricity)
                                                  : std::numeric_limits<double>::infinity();
@@ -35,8 +42,8 @@ OrbitalElements orbital_elements(const Vector3d& r, const Vector3d& v, double mu
     auto angle_in_plane = [&](const Vector3d& from, const Vector3d& to) {
         return std::atan2(hhat.dot(from.cross(to)), from.dot(to));
     };
-    const double two_pi = 2.0 * M_PI;
-    auto wrap = [two_pi](double a) { return a < 0 ? a + two_pi : a; };
+    // atan2 gives (−π, π], where wrap_2pi's fmod is exact: the same as adding 2π to negatives.
+    auto wrap = [](double a) { return angles::wrap_2pi(a); };
     if (el.eccentricity > 1e-12) {
         const Vector3d ehat = evec / el.eccentricity;
         el.true_anomaly_rad = wrap(angle_in_plane(ehat, r / rn));
@@ -72,7 +79,7 @@ std::optional<ImpactPoint> impact_point(const Vector3d& r, const Vector3d& v, do
     };
     const double n = std::sqrt(mu / (a * a * a));
     double dM = mean_anomaly(nui) - mean_anomaly(nu);
-    if (dM <= 0) dM += 2.0 * M_PI;
+    if (dM <= 0) dM += 2.0 * units::pi;
     const double tof = dM / n;
     // Position at impact in the orbital plane.
     const Vector3d q = hhat.cross(ehat);

@@ -8,21 +8,14 @@
 #include <limits>
 
 #include "ragmop/trajectory/orbit.hpp"
+#include "ragmop/core/angles.hpp"
 
 namespace ragmop::detail {
 
 namespace {
 
-double wrap_2pi(double a) {
-    const double two_pi = 2.0 * M_PI;
-    a = std::fmod(a, two_pi);
-    return a < 0 ? a + two_pi : a;
-}
-
-double wrap_pi(double a) {
-    a = wrap_2pi(a);
-    return a > M_PI ? a - 2.0 * M_PI : a;
-}
+using angles::wrap_2pi;
+using angles::wrap_pi;
 
 // Earth-fixed equatorial coordinates of an inertial P-frame position at time t
 // (the earth has turned ω t about Y since the frame was fixed at lift-off).
@@ -52,12 +45,12 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     p.mass_kg = d.mass;
     p.axial_acceleration_g = d.axial_accel_g;
     for (int i = 0; i < 3; ++i) {
-        p.position_m[i] = d.r[i];
-        p.velocity_m_s[i] = d.v[i];
+        p.position_m[i] = d.r_P[i];
+        p.velocity_m_s[i] = d.v_P[i];
     }
 
     // Local geocentric axes at the vehicle.
-    const Vec3 up = d.r / d.radius;
+    const Vec3 up = d.r_P / d.radius;
     Vec3 east = f.pole_P.cross(up);
     if (east.norm() < 1e-12) east = f.dcm_PE * Vec3(1, 0, 0);
     east.normalize();
@@ -70,11 +63,11 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     };
 
     p.radius_m = d.radius;
-    p.inertial_velocity_m_s = d.v.norm();
-    path_angles(d.v, p.inertial_flight_path_rad, p.inertial_azimuth_rad);
+    p.inertial_velocity_m_s = d.v_P.norm();
+    path_angles(d.v_P, p.inertial_flight_path_rad, p.inertial_azimuth_rad);
     p.geocentric_latitude_rad = std::asin(std::clamp(d.cos_colat, -1.0, 1.0));
 
-    const Vec3 fixed = earth_fixed(f, omega, t_since_launch, d.r);
+    const Vec3 fixed = earth_fixed(f, omega, t_since_launch, d.r_P);
     const Vec3 site_fixed = f.dcm_PE.transpose() * f.site_P;  // the site at lift-off, X = 0
     p.longitude_rad = wrap_pi(cs.launch.longitude_east_rad + std::atan2(fixed.x(), fixed.z()));
     const auto gd = earth.geodetic(std::hypot(fixed.x(), fixed.z()), fixed.y());
@@ -84,9 +77,9 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     p.relative_velocity_m_s = d.v_rel_norm;
     path_angles(d.v_rel, p.relative_flight_path_rad, p.relative_azimuth_rad);
 
-    const Vec3 h = d.r.cross(d.v);
+    const Vec3 h = d.r_P.cross(d.v_P);
     const double hn = h.norm();
-    p.inclination_rad = hn > 0 ? std::acos(std::clamp(h.dot(f.pole_P) / hn, -1.0, 1.0)) : 0.0;
+    p.inclination_rad = hn > 0 ? inclination_rad(h, hn, f.pole_P) : 0.0;
     // Descending node: −(pole × h), measured eastward from the launch meridian (E: from Z to X).
     const Vec3 desc_E = f.dcm_PE.transpose() * (-(f.pole_P.cross(h)));
     p.descending_node_rad = wrap_2pi(std::atan2(desc_E.x(), desc_E.z()));
@@ -99,7 +92,7 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     // Instantaneous impact point of the coasting two-body conic on the ellipsoid radius
     // below the vehicle.
     const double rs = earth.surface_radius_m(d.cos_colat);
-    if (const auto ip = impact_point(d.r, d.v, earth.mu(), rs)) {
+    if (const auto ip = impact_point(d.r_P, d.v_P, earth.mu(), rs)) {
         const Vec3 ipf = earth_fixed(f, omega, t_since_launch + ip->time_of_flight_s, ip->position);
         p.impact_latitude_rad = std::asin(std::clamp(ipf.y() / ipf.norm(), -1.0, 1.0));
         p.impact_longitude_rad = wrap_pi(cs.launch.longitude_east_rad + std::atan2(ipf.x(), ipf.z()));

@@ -22,6 +22,7 @@
 #include "ragmop/report/html_report.hpp"
 #include "ragmop/report/plot.hpp"
 #include "ragmop/transport/topics.hpp"
+#include "ragmop/io/json_number.hpp"
 
 // The page's style and script, embedded at build time byte for byte from
 // services/coordinator/assets/ (common/embed_text.cmake). The script is the refresh:
@@ -63,22 +64,21 @@ json study_json(const StudyView& s) {
             {"report", s.state == "finished" ? json("/studies/" + s.id + "/report.html") : json(nullptr)}};
 }
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json case_json(const CaseView& c) {
     json j = {{"id", c.id},           {"name", c.name},          {"study", c.study}, {"state", c.state},
               {"message", c.message}, {"records", c.history.size()}};
     if (c.history.empty()) {
         j["iteration"] = c.status_iteration;
-        j["payoff"] = number(c.status_payoff);
+        j["payoff"] = finite_or_null(c.status_payoff);
         j["worst_error_in_end"] = nullptr;
         j["step_kind"] = nullptr;
         j["trajectories"] = 0;
     } else {
         const IterationRecord& last = c.history.back();
         j["iteration"] = last.iteration;
-        j["payoff"] = number(last.payoff);
-        j["worst_error_in_end"] = number(last.worst_error_in_end);
+        j["payoff"] = finite_or_null(last.payoff);
+        j["worst_error_in_end"] = finite_or_null(last.worst_error_in_end);
         j["step_kind"] = last.step_kind;
         j["trajectories"] = last.trajectories;
     }
@@ -92,11 +92,11 @@ json history_json(const CaseView& c) {
         h.push_back({{"sequence", r.sequence},
                      {"iteration", r.iteration},
                      {"step_kind", r.step_kind},
-                     {"payoff", number(r.payoff)},
-                     {"worst_error_in_end", number(r.worst_error_in_end)},
-                     {"max_pcon", number(r.max_pcon)},
-                     {"qy", number(r.qy)},
-                     {"e2", number(r.e2)},
+                     {"payoff", finite_or_null(r.payoff)},
+                     {"worst_error_in_end", finite_or_null(r.worst_error_in_end)},
+                     {"max_pcon", finite_or_null(r.max_pcon)},
+                     {"qy", finite_or_null(r.qy)},
+                     {"e2", finite_or_null(r.e2)},
                      {"trajectories", r.trajectories}});
     j["history"] = std::move(h);
     return j;

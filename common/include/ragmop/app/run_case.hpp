@@ -12,20 +12,9 @@
 #include <string>
 
 #include "ragmop/optimizer/evaluator.hpp"
+#include "ragmop/report/progress_line.hpp"
 
 namespace ragmop {
-
-// One line of live convergence (the progress topic's sample; the CLI's progress line).
-struct ProgressLine {
-    int iteration = 0;
-    std::string step_kind;          // "nominal", "restoration", "restoration_scaled", "optimization", "final"
-    double payoff = 0.0;            // in the payoff's unit (e.g. kg)
-    double worst_error_in_end = 0.0;  // max_i |ψ_i − target_i| / END_i
-    double max_pcon = 0.0;
-    double qy = 0.0;
-    double e2 = 0.0;
-    long trajectories = 0;          // flown so far
-};
 
 struct RunOptions {
     std::optional<std::filesystem::path> out_dir;  // write the output files here
@@ -40,9 +29,6 @@ struct RunReport {
     int exit_code = 0;              // interfaces.md: 0 converged, 1 not converged / failed
     nlohmann::json summary;         // the summary.json content
 };
-
-// The progress line printed per iteration (and shown by `ragmop watch`).
-std::string format_progress_line(const ProgressLine& line, const std::string& payoff_unit);
 
 // case_doc must be a valid case with an "optimization" block; throws CaseError if not.
 RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluator, const RunOptions& options);

@@ -51,7 +51,7 @@
 //  16 true_anomaly         ν of trajectory/orbit.hpp, [0, 2π)                        [rad]
 //  17 argument_of_perigee  ω of trajectory/orbit.hpp, from the ascending node in the
 //                          direction of motion, [0, 2π)                              [rad]
-//  20 flyback_range        Appendix E range table at the staging state (flyback.hpp),
+//  20 flyback_range        Appendix E range table at the staging state (vehicle/flyback.hpp),
 //                          FunctionInputs::flyback_range_m (manual unit n mi)        [m]
 // Codes 18 and 19 are reserved ("not used") in every table and are rejected.
 //

@@ -10,7 +10,7 @@
 #pragma once
 
 #include "ragmop/math/interpolation.hpp"
-#include "ragmop/vehicle/case_settings.hpp"
+#include "ragmop/models/environment_settings.hpp"
 
 namespace ragmop {
 

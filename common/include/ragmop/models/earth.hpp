@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "ragmop/vehicle/case_settings.hpp"
+#include "ragmop/models/environment_settings.hpp"
 
 namespace ragmop {
 

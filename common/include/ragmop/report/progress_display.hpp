@@ -16,7 +16,7 @@
 #include <optional>
 #include <string>
 
-#include "ragmop/app/run_case.hpp"
+#include "ragmop/report/progress_line.hpp"
 
 namespace ragmop::report {
 

@@ -24,6 +24,10 @@ struct OrbitalElements {
     double argument_of_periapsis_rad = 0;  // from the ascending node
 };
 
+// Angle between the angular momentum h (norm h_norm > 0) and the earth's axis pole: the
+// one inclination formula (orbital elements, trajectory block, functions).
+double inclination_rad(const Eigen::Vector3d& h, double h_norm, const Eigen::Vector3d& pole);
+
 OrbitalElements orbital_elements(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu,
                                  const Eigen::Vector3d& pole);
 

@@ -16,19 +16,10 @@
 #include <string>
 #include <vector>
 
-namespace ragmop {
+#include "ragmop/core/units.hpp"
+#include "ragmop/models/environment_settings.hpp"  // EarthSettings, AtmosphereSettings, WindSettings
 
-struct EarthSettings {
-    bool oblate = true;                          // JORB = 0 (oblate) / 1 (spherical)
-    double equatorial_radius_m = 6378165.0;      // RE
-    double flattening = 1.0 / 298.3;             // FLAT, Fischer ellipsoid
-    double mu_m3_s2 = 3.986032e14;               // CMUE
-    double cj = 1.62345e-3;                      // CJ   (§3.2.5.2)
-    double h = -0.575e-5;                        // H
-    double dj = 0.7875e-5;                       // DJ
-    double rotation_rate_rad_s = 7.2921158e-5;   // OMEGA; 0 = non-rotating earth
-    double g0_m_s2 = 9.80665;                    // GZERO
-};
+namespace ragmop {
 
 struct LaunchSettings {
     double geodetic_latitude_rad = 0.0;   // ALAT
@@ -37,26 +28,6 @@ struct LaunchSettings {
     double azimuth_rad = 0.0;             // AZ (parameter KDB 12)
     double liftoff_mass_kg = 0.0;         // W01 (parameter KDB 11)
     double time_s = 0.0;                  // TZERO
-};
-
-// A table sampled at strictly increasing abscissae.
-struct AtmosphereTable {
-    std::vector<double> altitude_m;
-    std::vector<double> pressure_Pa;
-    std::vector<double> density_kg_m3;
-    std::vector<double> speed_of_sound_m_s;
-};
-
-struct AtmosphereSettings {
-    std::string model = "us1962";   // "us1962" (built in) or "table"
-    AtmosphereTable table;          // used when model == "table"
-    double sea_level_pressure_Pa = 101325.0;  // P_SL in the SRM thrust law (§3.2.3.2)
-};
-
-struct WindSettings {  // NWIND, ALTTBL, WTBL, AZWTBL; linear interpolation (AMULG)
-    std::vector<double> altitude_m;
-    std::vector<double> speed_m_s;
-    std::vector<double> azimuth_rad;  // direction toward which the wind blows, + CW from north
 };
 
 // Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B).
@@ -196,11 +167,11 @@ struct OptimizationSettings {
     // Perturbations (§3.3.4): burn time 1 s, W01 0.01 %, AZ 0.25°, χ per stage/axis.
     double perturb_burn_time_s = 1.0;
     double perturb_liftoff_fraction = 1e-4;
-    double perturb_azimuth_rad = 0.25 * 3.14159265358979323846 / 180.0;
-    double perturb_booster_pitch_rad = 0.1 * 3.14159265358979323846 / 180.0;   // SPRADB
-    double perturb_booster_yaw_rad = 0.5 * 3.14159265358979323846 / 180.0;     // SYRADB
-    double perturb_orbiter_pitch_rad = 0.1 * 3.14159265358979323846 / 180.0;   // SPRADO
-    double perturb_orbiter_yaw_rad = 0.5 * 3.14159265358979323846 / 180.0;     // SYRADO
+    double perturb_azimuth_rad = 0.25 * units::pi / 180.0;
+    double perturb_booster_pitch_rad = 0.1 * units::pi / 180.0;   // SPRADB
+    double perturb_booster_yaw_rad = 0.5 * units::pi / 180.0;     // SYRADB
+    double perturb_orbiter_pitch_rad = 0.1 * units::pi / 180.0;   // SPRADO
+    double perturb_orbiter_yaw_rad = 0.5 * units::pi / 180.0;     // SYRADO
     std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1)
 };
 

@@ -1,4 +1,4 @@
-#include "ragmop/evaluation/flyback.hpp"
+#include "ragmop/vehicle/flyback.hpp"
 
 #include <algorithm>
 #include <cmath>

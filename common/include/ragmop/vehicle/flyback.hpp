@@ -1,5 +1,7 @@
 // Booster flyback fuel of manual Appendix E (KBACK = 1), computed at staging and added
-// to the mass the booster takes away (ATHREV, §6.3.15).
+// to the mass the booster takes away (ATHREV, §6.3.15). A vehicle mass model: it lives
+// in vehicle/ so that the trajectory engine, which applies it at staging, and the
+// function library (code 20, flyback range) above it both see it from below.
 //
 // Range (ASIMP §6.3.14, TRIVLP §6.3.28, TEST §6.3.27): trivariate linear interpolation
 // of the range table in (relative flight-path angle, relative velocity, altitude) at
