@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ragmop/io/json_number.hpp"
+
 namespace ragmop {
 
 namespace {
@@ -10,7 +12,6 @@ namespace {
 using nlohmann::json;
 using optimizer::ConstraintSense;
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
 
@@ -24,11 +25,11 @@ bool constraint_active(const optimizer::ConstraintSpec& c, double value) {
 json constraint_entry(const optimizer::ConstraintSpec& c, std::optional<double> value, std::optional<bool> active) {
     json item = json::object();
     item["sense"] = optimizer::to_string(c.sense);
-    item["value"] = value ? number_or_null(*value) : json(nullptr);
+    item["value"] = value ? finite_or_null(*value) : json(nullptr);
     item["target"] = optimizer::is_inequality(c) ? json(nullptr) : json(c.target);
     if (c.lower && c.sense != ConstraintSense::Equal) item["lower"] = *c.lower;
     if (c.upper && c.sense != ConstraintSense::Equal) item["upper"] = *c.upper;
-    item["error"] = value ? number_or_null(optimizer::constraint_error(c, *value)) : json(nullptr);
+    item["error"] = value ? finite_or_null(optimizer::constraint_error(c, *value)) : json(nullptr);
     item["tolerance"] = c.tolerance;
     item["unit"] = c.unit;
     if (!active && value) active = constraint_active(c, *value);
@@ -42,9 +43,9 @@ json optimality_block(const optimizer::OptimizationProblem& problem, const optim
     json block = json::object();
     block["method"] = optimizer::to_string(o ? o->method : method);
     block["convergence_test"] = optimizer::to_string(o ? o->test : test);
-    block["measure"] = o ? number_or_null(o->measure) : json(nullptr);
+    block["measure"] = o ? finite_or_null(o->measure) : json(nullptr);
     block["tolerance"] = o && o->tolerance > 0.0 ? o->tolerance : tolerance;
-    block["predicted_gain"] = o ? number_or_null(o->predicted_gain) : json(nullptr);
+    block["predicted_gain"] = o ? finite_or_null(o->predicted_gain) : json(nullptr);
     block["payoff_unit"] = problem.payoff_unit;
     block["multiplier_convention"] =
         "d(optimal payoff)/d(constraint target or bound), payoff unit per constraint (parameter) unit; 0 when inactive";
@@ -52,8 +53,8 @@ json optimality_block(const optimizer::OptimizationProblem& problem, const optim
     for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
         const auto& c = problem.constraints[i];
         json m = {{"name", c.name}, {"unit", problem.payoff_unit + " per " + c.unit}};
-        if (o && i < o->multipliers.size()) m["value"] = number_or_null(o->multipliers[i]);
-        else if (i < result.trade_factors.size()) m["value"] = number_or_null(result.trade_factors[i]);
+        if (o && i < o->multipliers.size()) m["value"] = finite_or_null(o->multipliers[i]);
+        else if (i < result.trade_factors.size()) m["value"] = finite_or_null(result.trade_factors[i]);
         else m["value"] = nullptr;
         if (o && i < o->active.size()) m["active"] = static_cast<bool>(o->active[i]);
         else if (i < result.constraints.size()) m["active"] = constraint_active(c, result.constraints[i]);
@@ -77,7 +78,7 @@ json optimality_block(const optimizer::OptimizationProblem& problem, const optim
             side = p.lower && on(*p.lower) ? -1 : p.upper && on(*p.upper) ? 1 : 0;
         }
         b["active"] = side < 0 ? json("lower") : side > 0 ? json("upper") : json(nullptr);
-        b["value"] = o && j < o->bound_multipliers.size() ? number_or_null(o->bound_multipliers[j]) : json(nullptr);
+        b["value"] = o && j < o->bound_multipliers.size() ? finite_or_null(o->bound_multipliers[j]) : json(nullptr);
         bounds.push_back(std::move(b));
     }
     block["bounds"] = std::move(bounds);
