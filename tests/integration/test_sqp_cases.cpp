@@ -7,6 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/problem/case_problem.hpp"

@@ -43,7 +43,7 @@ TEST(CaseLimits, PresetsAreGradientProjectionFirstOrderAndNoBounds) {
     const ragmop::OptimizationSettings& o = *cs.optimization;
     EXPECT_EQ(o.method, ragmop::OptimizationMethod::GradientProjection);
     EXPECT_EQ(o.convergence_test, ragmop::ConvergenceTestKind::FirstOrder);
-    EXPECT_DOUBLE_EQ(o.optimality_tolerance, 1e-6);
+    EXPECT_DOUBLE_EQ(o.optimality_tolerance, 1e-5);
     EXPECT_DOUBLE_EQ(o.pcon_tolerance, 0.025);
     ASSERT_EQ(o.limits.size(), o.parameters.size());
     for (const auto& l : o.limits) EXPECT_FALSE(l.lower || l.upper || l.scale);

@@ -226,7 +226,7 @@ struct OptimizationSettings {
     // default method is chosen.
     OptimizationMethod method = OptimizationMethod::GradientProjection;
     ConvergenceTestKind convergence_test = ConvergenceTestKind::FirstOrder;
-    double optimality_tolerance = 1e-6;     // relative first-order measure (optimizer.hpp)
+    double optimality_tolerance = 1e-5;     // relative first-order measure (OptimizerOptions)
     double pcon_tolerance = 0.025;          // §3.3.6
 };
 
