@@ -32,7 +32,7 @@
 
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/io/case_json.hpp"
-#include "ragmop/optimizer/case_problem.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 
 namespace {
