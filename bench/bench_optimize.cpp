@@ -31,6 +31,8 @@
 #include <tuple>
 
 #include "ragmop/app/local_evaluator.hpp"
+#include <nlohmann/json.hpp>
+
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
