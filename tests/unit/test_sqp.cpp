@@ -24,6 +24,9 @@ OptimizationResult solve(const OptimizationProblem& p, Function f, int slots = 2
     ThreadPoolEvaluator ev([f](const std::vector<double>& x, int) { return f(x); }, slots);
     OptimizerOptions o;
     o.method = Method::Sqp;
+    // The analytic problems have no integration noise: hold them to 1e-6, not the 1e-5
+    // preset chosen above the trajectories' central-difference noise floor.
+    o.optimality_tolerance = 1e-6;
     return optimize(p, ev, o);
 }
 
