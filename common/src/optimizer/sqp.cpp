@@ -314,28 +314,6 @@ private:
         return opt;
     }
 
-    // The bounded least-squares normal step (see iterate()); zero if the QP fails.
-    VectorXd bounded_normal_step(const MatrixXd& a, const VectorXd& rhs, const VectorXd& lo,
-                                 const VectorXd& hi) const {
-        const MatrixXd ata = a.transpose() * a;
-        const double eps = 1e-10 * std::max(ata.trace() / n_, 1e-300);
-        QuadraticProgram nq;
-        nq.h = DenseMatrix(n_, n_);
-        for (int i = 0; i < n_; ++i)
-            for (int j = 0; j < n_; ++j) nq.h(i, j) = ata(i, j) + (i == j ? eps : 0.0);
-        const VectorXd g = -a.transpose() * rhs;
-        nq.g.assign(g.data(), g.data() + n_);
-        nq.a_eq = DenseMatrix(0, n_);
-        nq.a_in = DenseMatrix(0, n_);
-        nq.lower.assign(lo.data(), lo.data() + n_);
-        nq.upper.assign(hi.data(), hi.data() + n_);
-        const QuadraticSolution sol = solve_quadratic_program(nq);
-        VectorXd d = VectorXd::Zero(n_);
-        if (sol.ok)
-            for (int j = 0; j < n_; ++j) d(j) = std::clamp(sol.d[static_cast<std::size_t>(j)], lo(j), hi(j));
-        return d;
-    }
-
     VectorXd lagrangian_gradient(const Derivatives& d, const VectorXd& multipliers) const {
         return d.grad_f + d.jac.transpose() * multipliers;
     }
@@ -415,26 +393,39 @@ private:
                 a.row(static_cast<Eigen::Index>(r)) = d.jac.row(target_rows[r]);
                 rhs(static_cast<Eigen::Index>(r)) = -current_.c(target_rows[r]);
             }
-            Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(a);
-            cod.setThreshold(1e-10);
-            const VectorXd gn = cod.solve(rhs);
+            // A parameter on a bound with no room in the direction the Gauss–Newton step
+            // wants (an active TAUT(2) bound) would cut the whole step below to zero, and
+            // so stop all restoration while the other parameters could restore the rows:
+            // such a parameter is held (its column dropped) and the minimum-norm solve
+            // repeated on the others, until no held-back component pushes outward.
+            std::vector<bool> held(static_cast<std::size_t>(n_), false);
+            VectorXd gn;
+            for (;;) {
+                MatrixXd af = a;
+                for (int j = 0; j < n_; ++j)
+                    if (held[static_cast<std::size_t>(j)]) af.col(j).setZero();
+                Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(af);
+                cod.setThreshold(1e-10);
+                gn = cod.solve(rhs);
+                bool more = false;
+                for (int j = 0; j < n_; ++j) {
+                    if (held[static_cast<std::size_t>(j)]) {
+                        gn(j) = 0.0;
+                        continue;
+                    }
+                    if ((gn(j) > 0.0 && box_hi(j) <= 0.0) || (gn(j) < 0.0 && box_lo(j) >= 0.0)) {
+                        held[static_cast<std::size_t>(j)] = true;
+                        more = true;
+                    }
+                }
+                if (!more) break;
+            }
             double cut = 1.0;
             for (int j = 0; j < n_; ++j) {
                 if (gn(j) > 0.0 && kNormalFraction * box_hi(j) < gn(j)) cut = std::min(cut, kNormalFraction * box_hi(j) / gn(j));
                 if (gn(j) < 0.0 && kNormalFraction * box_lo(j) > gn(j)) cut = std::min(cut, kNormalFraction * box_lo(j) / gn(j));
             }
             dn = std::max(cut, 0.0) * gn;
-            if (cut < 1.0) {
-                // The Gauss–Newton step leaves the box: scaling it back is no answer when
-                // it pushes against a bound with no room (an active TAUT(2) bound gives
-                // cut = 0 and so no restoration at all, while the other parameters could
-                // restore the rows). Solve the bounded least-squares problem instead,
-                //   min ½‖A d − rhs‖² + ½ε‖d‖²  within kNormalFraction of the box,
-                // (ε a trace-relative Tikhonov term that keeps the QP's H positive
-                // definite and picks a short d among equals), and keep the better one.
-                const VectorXd nd = bounded_normal_step(a, rhs, kNormalFraction * box_lo, kNormalFraction * box_hi);
-                if ((a * nd - rhs).norm() < (a * dn - rhs).norm()) dn = nd;
-            }
         }
 
         // The relaxed QP.
