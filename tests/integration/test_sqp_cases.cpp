@@ -5,12 +5,18 @@
 // bit-identical for 1, 2, 4 and 8 slots.
 //
 // "Payload reached" is compared at the converged iterate (the "final" record, where the
-// first-order test passed). The returned point is the best feasible point flown, which
-// may sit elsewhere inside the END box and carry a few kg more of slack payoff (on the
-// sample up to ~10 kg, 0.03 %, depending on the path); it is checked to be no lower.
+// first-order test passed), corrected to the targets: φ − Σ tf_i e_i with the trade
+// factors tf_i and the errors e_i there. Both methods stop anywhere inside the END box,
+// and the END slack is worth payload: on the sample gradient projection converges with
+// the radius 59 m (of END 100 m) and the velocity 0.12 m/s low, 36 238.58 kg, SQP nearly
+// on the targets (radius 4.6 m low), 36 228.20 kg — 0.029 % apart uncorrected, but
+// 36 228.42 and 36 228.31 kg at the targets (0.11 kg, 3e-6): the same optimum, SQP does
+// not stop short. The returned point is the best feasible point flown, which may sit
+// elsewhere inside the END box and carry more slack payoff; it is checked to be no lower.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +44,19 @@ OptimizationResult optimise(const std::string& file, Method method, int slots) {
 
 double converged_payoff(const OptimizationResult& r) { return r.history.back().payoff; }
 
+// The converged payoff corrected to the targets, φ − Σ tf_i e_i (tf_i = dφ*/d target_i,
+// the trade factors of the optimality block, e_i = value − target at the converged
+// iterate): to first order the payoff the same optimum would have with every
+// constraint met exactly, so the END slack either method spends no longer counts.
+double payoff_at_targets(const OptimizationResult& r) {
+    double v = converged_payoff(r);
+    const auto& errors = r.history.back().constraint_errors;
+    if (!r.optimality) return v;
+    for (std::size_t i = 0; i < errors.size() && i < r.optimality->multipliers.size(); ++i)
+        v -= r.optimality->multipliers[i] * errors[i];
+    return v;
+}
+
 // Converged on the first-order test: at the converged iterate (its measure is in the
 // message); the returned point is the best feasible one, every constraint within END.
 void expect_converged(const OptimizationResult& r) {
@@ -62,7 +81,19 @@ void expect_same_payload(const std::string& file) {
     if (!gp.optimality || gp.optimality->measure > gp.optimality->tolerance)
         GTEST_SKIP() << "gradient projection does not converge on the first-order test on this branch ("
                      << gp.payoff << " against SQP's " << sqp.payoff << ")";
-    EXPECT_NEAR(converged_payoff(sqp), converged_payoff(gp), 2e-4 * std::abs(gp.payoff)) << file;
+    std::ostringstream detail;
+    detail.precision(10);
+    for (const OptimizationResult* r : {&sqp, &gp}) {
+        detail << (r == &sqp ? "sqp" : "gp") << ": payoff " << converged_payoff(*r) << " at targets "
+               << payoff_at_targets(*r) << " errors";
+        for (double e : r->history.back().constraint_errors) detail << ' ' << e;
+        detail << " tf";
+        if (r->optimality)
+            for (double m : r->optimality->multipliers) detail << ' ' << m;
+        detail << '\n';
+    }
+    EXPECT_NEAR(payoff_at_targets(sqp), payoff_at_targets(gp), 2e-4 * std::abs(gp.payoff)) << file << '\n'
+                                                                                           << detail.str();
 }
 
 }  // namespace
