@@ -20,10 +20,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using Function = std::function<EvaluationResult(const std::vector<double>&)>;
 
-OptimizationResult solve(const OptimizationProblem& p, Function f, int slots = 2) {
+OptimizationResult solve(const OptimizationProblem& p, Function f, int slots = 2, double optimality_tolerance = 0.0) {
     ThreadPoolEvaluator ev([f](const std::vector<double>& x, int) { return f(x); }, slots);
     OptimizerOptions o;
     o.method = Method::Sqp;
+    if (optimality_tolerance > 0.0) o.optimality_tolerance = optimality_tolerance;
     return optimize(p, ev, o);
 }
 
@@ -171,7 +172,9 @@ TEST(Sqp, LinearEqualitiesReachTheKktPoint) {
     const double mu0 = (rhs[0] * m[1][1] - m[0][1] * rhs[1]) / det;
     const double mu1 = (m[0][0] * rhs[1] - m[1][0] * rhs[0]) / det;
 
-    const OptimizationResult r = solve(p, f);
+    // The 1e-6 first-order test this exact quadratic was written for (the default is now
+    // the 1e-5 of the trajectory cases' noise floor).
+    const OptimizationResult r = solve(p, f, 2, 1e-6);
     ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
     for (int i = 0; i < 5; ++i)
         EXPECT_NEAR(r.parameters[i], c[i] + (a[0][i] * mu0 + a[1][i] * mu1) / w[i], 1e-5) << i;
