@@ -393,9 +393,33 @@ private:
                 a.row(static_cast<Eigen::Index>(r)) = d.jac.row(target_rows[r]);
                 rhs(static_cast<Eigen::Index>(r)) = -current_.c(target_rows[r]);
             }
-            Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(a);
-            cod.setThreshold(1e-10);
-            const VectorXd gn = cod.solve(rhs);
+            // A parameter on a bound with no room in the direction the Gauss–Newton step
+            // wants (an active TAUT(2) bound) would cut the whole step below to zero, and
+            // so stop all restoration while the other parameters could restore the rows:
+            // such a parameter is held (its column dropped) and the minimum-norm solve
+            // repeated on the others, until no held-back component pushes outward.
+            std::vector<bool> held(static_cast<std::size_t>(n_), false);
+            VectorXd gn;
+            for (;;) {
+                MatrixXd af = a;
+                for (int j = 0; j < n_; ++j)
+                    if (held[static_cast<std::size_t>(j)]) af.col(j).setZero();
+                Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(af);
+                cod.setThreshold(1e-10);
+                gn = cod.solve(rhs);
+                bool more = false;
+                for (int j = 0; j < n_; ++j) {
+                    if (held[static_cast<std::size_t>(j)]) {
+                        gn(j) = 0.0;
+                        continue;
+                    }
+                    if ((gn(j) > 0.0 && box_hi(j) <= 0.0) || (gn(j) < 0.0 && box_lo(j) >= 0.0)) {
+                        held[static_cast<std::size_t>(j)] = true;
+                        more = true;
+                    }
+                }
+                if (!more) break;
+            }
             double cut = 1.0;
             for (int j = 0; j < n_; ++j) {
                 if (gn(j) > 0.0 && kNormalFraction * box_hi(j) < gn(j)) cut = std::min(cut, kNormalFraction * box_hi(j) / gn(j));
