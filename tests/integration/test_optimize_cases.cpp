@@ -136,8 +136,22 @@ TEST(OptimizeCases, SampleProblemConvergesFromAPoorNominal) {
     // asserted: from this nominal the run may end at the case's NMAX = 30 or at the
     // noise floor (stalled) a hair short of the tolerance, with the best feasible point
     // returned either way; the payload is what the issue asks for.
-    EXPECT_NEAR(poor.summary["payoff"]["value"].get<double>(), good.summary["payoff"]["value"].get<double>(),
-                2e-4 * good.summary["payoff"]["value"].get<double>());
+    // Compared corrected to the targets, φ − Σ tf_i e_i (tf_i the summary's multipliers,
+    // e_i its constraint errors): each run returns its best feasible point, and the room
+    // inside END is itself worth more than 0.02 % here (the 100 m radius END at 0.088 kg/m
+    // is 8.8 kg), so two correct answers can differ by that much uncorrected.
+    const auto corrected = [](const nlohmann::json& s) {
+        double phi = s["payoff"]["value"].get<double>();
+        const auto& m = s["optimality"]["multipliers"];
+        const auto& c = s["constraints"];
+        for (std::size_t i = 0; i < c.size() && i < m.size(); ++i)
+            if (m[i]["value"].is_number() && c[i]["error"].is_number())
+                phi -= m[i]["value"].get<double>() * c[i]["error"].get<double>();
+        return phi;
+    };
+    const double good_phi = corrected(good.summary);
+    EXPECT_NEAR(corrected(poor.summary), good_phi, 2e-4 * good_phi)
+        << "uncorrected: poor " << poor.summary["payoff"]["value"] << ", good " << good.summary["payoff"]["value"];
 }
 
 // Issue 11: the demo converges on the first-order test, a restart from its

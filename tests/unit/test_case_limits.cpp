@@ -38,10 +38,10 @@ bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& po
 
 }  // namespace
 
-TEST(CaseLimits, PresetsAreGradientProjectionFirstOrderAndNoBounds) {
+TEST(CaseLimits, PresetsAreSqpFirstOrderAndNoBounds) {
     const ragmop::CaseSettings cs = ragmop::case_from_json(demo());
     const ragmop::OptimizationSettings& o = *cs.optimization;
-    EXPECT_EQ(o.method, ragmop::OptimizationMethod::GradientProjection);
+    EXPECT_EQ(o.method, ragmop::OptimizationMethod::Sqp);  // chosen by bench_optimize (README)
     EXPECT_EQ(o.convergence_test, ragmop::ConvergenceTestKind::FirstOrder);
     EXPECT_DOUBLE_EQ(o.optimality_tolerance, 1e-5);
     EXPECT_DOUBLE_EQ(o.pcon_tolerance, 0.025);

@@ -195,7 +195,7 @@ struct OptimizationSettings {
     std::vector<ParameterLimits> limits;    // per parameter, as `parameters` (empty = none)
     // The defaults here and in configs/schema/case.schema.json are the one place the
     // default method is chosen.
-    OptimizationMethod method = OptimizationMethod::GradientProjection;
+    OptimizationMethod method = OptimizationMethod::Sqp;
     ConvergenceTestKind convergence_test = ConvergenceTestKind::FirstOrder;
     double optimality_tolerance = 1e-5;     // relative first-order measure (OptimizerOptions)
     double pcon_tolerance = 0.025;          // §3.3.6
