@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ragmop/io/json_number.hpp"
+#include "ragmop/optimizer/optimality.hpp"
 
 namespace ragmop {
 
@@ -16,10 +17,7 @@ using optimizer::ConstraintSense;
 }  // namespace
 
 bool constraint_active(const optimizer::ConstraintSpec& c, double value) {
-    if (!optimizer::is_inequality(c)) return true;
-    const bool at_upper = c.upper && value >= *c.upper - c.tolerance;
-    const bool at_lower = c.lower && value <= *c.lower + c.tolerance;
-    return at_upper || at_lower;
+    return optimizer::constraint_active_side(c, value).has_value();
 }
 
 json constraint_entry(const optimizer::ConstraintSpec& c, std::optional<double> value, std::optional<bool> active) {
