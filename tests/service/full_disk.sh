@@ -10,7 +10,7 @@ set -u
 bin=${1:?usage: full_disk.sh BIN_DIR SOURCE_DIR}
 src=${2:?usage: full_disk.sh BIN_DIR SOURCE_DIR}
 demo="$src/configs/cases/two-stage-demo.json"
-export RAGMOP_DDS_DOMAIN=188
+export RAGMOP_DDS_DOMAIN=$((188 + ${RAGMOP_TEST_DOMAIN_OFFSET:-0}))
 work=$(mktemp -d)
 res="$work/results"
 mkdir -p "$res"

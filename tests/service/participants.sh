@@ -9,7 +9,7 @@
 # Usage: bash participants.sh BIN_DIR SOURCE_DIR
 set -u
 bin=${1:?usage: participants.sh BIN_DIR SOURCE_DIR}
-export RAGMOP_DDS_DOMAIN=190
+export RAGMOP_DDS_DOMAIN=$((190 + ${RAGMOP_TEST_DOMAIN_OFFSET:-0}))
 work=$(mktemp -d)
 "$bin/ragmop-worker" --slots 1 --id w1 --test-evaluator-delay-ms 0 >"$work/worker.log" 2>&1 &
 worker=$!

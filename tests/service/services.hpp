@@ -38,7 +38,12 @@ inline fs::path scratch(const std::string& name) {
 // DDS domain ids in use (one per test, so ctest -j keeps their traffic apart): 141-145
 // test_broker, 161-167 test_service_e2e, 168 test_deadline, 171-174 test_live_view;
 // the benchmarks use 201 (bench_dds) and 202 (bench_routing).
-inline void use_domain(int id) { setenv("RAGMOP_DDS_DOMAIN", std::to_string(id).c_str(), 1); }
+// RAGMOP_TEST_DOMAIN_OFFSET shifts every test domain id, so the suites of two checkouts
+// run at once on one machine do not meet on the bus.
+inline void use_domain(int id) {
+    const char* off = std::getenv("RAGMOP_TEST_DOMAIN_OFFSET");
+    setenv("RAGMOP_DDS_DOMAIN", std::to_string(id + (off ? std::atoi(off) : 0)).c_str(), 1);
+}
 
 inline nlohmann::json read_json(const fs::path& p) {
     std::ifstream f(p);
@@ -91,6 +96,20 @@ struct Services {
         argv.insert(argv.end(), extra.begin(), extra.end());
         workers.push_back(std::make_unique<Process>(argv, (dir / (id + ".log")).string()));
         return *workers.back();
+    }
+    // Waits until the coordinator has logged every worker started so far as joined, so a
+    // test that needs a worker to hold jobs does not race the case against its discovery.
+    bool wait_workers_joined(std::chrono::seconds timeout) {
+        const auto end = std::chrono::steady_clock::now() + timeout;
+        while (std::chrono::steady_clock::now() < end) {
+            const std::string log = coordinator ? coordinator->log() : std::string();
+            bool all = true;
+            for (std::size_t k = 1; k <= workers.size(); ++k)
+                all = all && log.find("worker w" + std::to_string(k) + " joined") != std::string::npos;
+            if (all) return true;
+            std::this_thread::sleep_for(20ms);
+        }
+        return false;
     }
     // `ragmop ARGS...`; returns the exit code; output in dir/NAME.log.
     int ragmop(const std::vector<std::string>& args, const std::string& name, std::string* output = nullptr) {

@@ -32,7 +32,12 @@ std::filesystem::path scratch(const std::string& name) {
     return p;
 }
 
-void use_domain(int id) { setenv("RAGMOP_DDS_DOMAIN", std::to_string(id).c_str(), 1); }
+// RAGMOP_TEST_DOMAIN_OFFSET shifts every test domain id, so the suites of two checkouts
+// run at once on one machine do not meet on the bus.
+void use_domain(int id) {
+    const char* off = std::getenv("RAGMOP_TEST_DOMAIN_OFFSET");
+    setenv("RAGMOP_DDS_DOMAIN", std::to_string(id + (off ? std::atoi(off) : 0)).c_str(), 1);
+}
 
 std::unique_ptr<Process> start_worker(const std::filesystem::path& dir, const std::string& id, int slots, int delay_ms) {
     return std::make_unique<Process>(

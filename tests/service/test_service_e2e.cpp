@@ -65,14 +65,13 @@ TEST(Service, SigkilledWorkerMidBatchStillFinishesIdentically) {
     s.start_coordinator();
     Process& victim = s.start_worker(2, 150);
     s.start_worker(2, 5);
+    // Both workers known before the case starts: the SQP demo flies only ~40 jobs, and a
+    // victim discovered late can miss the whole case (CI, stop 17).
+    ASSERT_TRUE(s.wait_workers_joined(60s)) << s.coordinator->log();
     const auto out = s.dir / "out";
     Process submit({bin("ragmop"), "submit", kCase, "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
-    ASSERT_TRUE(wait_for_text(submit, " it   3 ", 90s)) << submit.log();
-    const std::size_t mark = victim.log().size();
-    // Kill at the start of a job: the victim certainly holds it.
-    const auto end = std::chrono::steady_clock::now() + 60s;
-    while (victim.log().find("testing: job", mark) == std::string::npos && std::chrono::steady_clock::now() < end)
-        std::this_thread::sleep_for(2ms);
+    // Kill at the start of the victim's first job: it certainly holds it (150 ms).
+    ASSERT_TRUE(wait_for_text(victim, "testing: job", 90s)) << victim.log() << s.coordinator->log();
     victim.kill(SIGKILL);
     ASSERT_TRUE(submit.wait_for(120s));
     submit.wait();
