@@ -20,6 +20,8 @@ PACKAGES=(
   iproute2                 # network namespaces for multi-host service tests
   gnuplot-nox              # plots: ragmop plot / report.html (svg, pngcairo terminals)
   chromium                 # tests/browser: report.html rendered headless
+  openssl                  # docker/make-test-pki.sh: the secure profile's test CA, certificates, signed documents
+  clang libclang-rt-dev    # tests/fuzz: libFuzzer targets (clang with its fuzzer and sanitizer runtimes)
 )
 
 missing=()

@@ -32,6 +32,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The DDS configuration of every client command: --dds-config and --secure (client role).
+tp::DomainOptions dds_options(const ServiceCommandArgs& args) {
+    return {args.dds_config, args.secure_dir, tp::Role::Client};
+}
+
 std::string client_id() {
     char host[256] = {};
     gethostname(host, sizeof host - 1);
@@ -258,7 +263,7 @@ bool inline_study_base(nlohmann::json& doc, const std::string& study_path) {
 // (a worker that exited); otherwise its last sample stays (a finished case).
 template <class M>
 std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::*key, bool drop_ended) {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     tp::Reader<M> reader(domain);
     std::map<std::string, M> seen;
     const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
@@ -301,6 +306,11 @@ ServiceCommands::ServiceCommands(CLI::App& app) {
     for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_})
         sub->add_option("--dds-config", args_.dds_config, "Cyclone DDS XML configuration (default: loopback only)")
             ->check(CLI::ExistingFile);
+    for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_})
+        sub->add_option("--secure", args_.secure_dir,
+                        "secure profile (DDS Security): the PKI folder of docker/make-test-pki.sh, or its client/ "
+                        "folder (README \"Security\")")
+            ->check(CLI::ExistingDirectory);
 }
 
 int ServiceCommands::run_selected() const {
@@ -337,7 +347,7 @@ int run_submit(const ServiceCommandArgs& args) {
         }
     }
 
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     tp::Reader<tp::CaseReply> replies(domain);
     tp::Writer<tp::CaseRequest> requests(domain);
     const tp::CaseRequest rq{client_id(), "1", payload};
@@ -345,7 +355,7 @@ int run_submit(const ServiceCommandArgs& args) {
     while (requests.matched_readers() == 0) {
         if (Clock::now() > deadline) {
             std::cerr << "ragmop: no coordinator answered within " << args.timeout_s << " s (DDS domain "
-                      << domain.domain_id() << ", configuration " << tp::describe_config({args.dds_config})
+                      << domain.domain_id() << ", configuration " << tp::describe_config(dds_options(args))
                       << "); start ragmop-coordinator or pass the right --dds-config\n";
             return 1;
         }
@@ -388,7 +398,7 @@ int run_submit(const ServiceCommandArgs& args) {
 }
 
 int run_watch(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     const auto result = follow(domain, args.case_id, std::cout);
     if (!result) return 0;
     std::cout << args.case_id << "  ended: " << result->status() << " (exit code " << result->exit_code() << ")"
@@ -397,7 +407,7 @@ int run_watch(const ServiceCommandArgs& args) {
 }
 
 int run_fetch(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     tp::Reader<tp::CaseResult> results(domain);
     tp::Reader<tp::StudyResult> study_results(domain);
     const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));

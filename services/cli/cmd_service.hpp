@@ -1,6 +1,7 @@
 // `ragmop submit | watch | workers | cases | studies | fetch`: clients of a running ragmop-coordinator
 // over DDS (interfaces.md). They use the same DDS configuration rules as the services
-// (--dds-config FILE, else CYCLONEDDS_URI, else loopback only).
+// (--dds-config FILE, else CYCLONEDDS_URI, else loopback only) and take --secure DIR
+// (the client identity of a test PKI; README "Security").
 #pragma once
 
 #include <string>
@@ -13,6 +14,7 @@ namespace ragmop::cli {
 
 struct ServiceCommandArgs {
     std::string case_path, case_id, out_dir, dds_config;
+    std::string secure_dir;  // --secure: empty for the open profile
     bool wait = false;
     double timeout_s = 30.0;  // submit: to find the coordinator and get its reply
     double listen_s = 2.0;    // workers/cases: how long to collect announcements

@@ -1,4 +1,4 @@
-// ragmop-coordinator [--results DIR] [--dds-config FILE] [--store FILE.sqlite]
+// ragmop-coordinator [--results DIR] [--dds-config FILE] [--secure DIR] [--store FILE.sqlite]
 //                    [--http-port N] [--http-bind ADDR] [--no-http]
 // (architecture.md §5). Exits cleanly on SIGINT/SIGTERM; unfinished cases resume at
 // the next start with the same store. The live view (live_view.hpp) serves on
@@ -25,6 +25,11 @@ int main(int argc, char** argv) {
     double job_timeout_s = 120.0;
     app.add_option("--results", results, "one folder per case id is written here (default: results)");
     app.add_option("--dds-config", config, "Cyclone DDS XML configuration (default: loopback only)")->check(CLI::ExistingFile);
+    std::string secure;
+    app.add_option("--secure", secure,
+                   "secure profile (DDS Security): the PKI folder of docker/make-test-pki.sh, or its coordinator/ "
+                   "folder (README \"Security\")")
+        ->check(CLI::ExistingDirectory);
     app.add_option("--store", store, "SQLite store (default: RESULTS/coordinator.sqlite)");
     app.add_option("--job-timeout", job_timeout_s, "seconds before a job in flight is sent to another worker (default 120)")
         ->check(CLI::PositiveNumber);
@@ -56,7 +61,8 @@ int main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
     try {
-        ragmop::transport::Domain domain({config});
+        const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Coordinator};
+        ragmop::transport::Domain domain(dds);
         ragmop::coordinator::CoordinatorOptions options;
         options.results_dir = results;
         options.store_path = store;
@@ -94,7 +100,7 @@ int main(int argc, char** argv) {
             if (auto* c = running.load()) c->stop();
         });
         std::cerr << "ragmop-coordinator: results in " << results << ", DDS domain " << domain.domain_id()
-                  << ", configuration " << ragmop::transport::describe_config({config}) << std::endl;
+                  << ", configuration " << ragmop::transport::describe_config(dds) << std::endl;
         coordinator.run();
         running = nullptr;
         if (live_view) {

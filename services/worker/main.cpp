@@ -1,4 +1,4 @@
-// ragmop-worker [--slots N] [--dds-config FILE]: flies trajectories for a coordinator
+// ragmop-worker [--slots N] [--dds-config FILE] [--secure DIR]: flies trajectories for a coordinator
 // (architecture.md §5). Exits cleanly on SIGINT/SIGTERM.
 #include <CLI/CLI.hpp>
 
@@ -19,6 +19,11 @@ int main(int argc, char** argv) {
     int test_delay_ms = -1, test_slow_ms = 0;
     app.add_option("--slots", slots, "concurrent trajectories (default: two per core)")->check(CLI::NonNegativeNumber);
     app.add_option("--dds-config", config, "Cyclone DDS XML configuration (default: loopback only)")->check(CLI::ExistingFile);
+    std::string secure;
+    app.add_option("--secure", secure,
+                   "secure profile (DDS Security): the PKI folder of docker/make-test-pki.sh, or its worker/ folder "
+                   "(README \"Security\")")
+        ->check(CLI::ExistingDirectory);
     app.add_option("--id", id, "worker id (default: HOST-PID-RANDOM)");
     app.add_option("--test-evaluator-delay-ms", test_delay_ms,
                    "testing only: answer jobs with an analytic function after this delay instead of flying");
@@ -34,7 +39,8 @@ int main(int argc, char** argv) {
     }
     if (slots <= 0) slots = ragmop::optimizer::ThreadPoolEvaluator::default_slots();
     try {
-        ragmop::transport::Domain domain({config});
+        const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Worker};
+        ragmop::transport::Domain domain(dds);
         auto evaluator = test_delay_ms >= 0 ? ragmop::worker::make_test_evaluator(test_delay_ms)
                                             : ragmop::worker::make_case_evaluator(slots);
         if (test_forge_add != 0.0) {
@@ -49,7 +55,7 @@ int main(int argc, char** argv) {
             if (auto* w = running.load()) w->stop();
         });
         std::cerr << "ragmop-worker " << worker.id() << ": " << worker.slots() << " slots, DDS domain "
-                  << domain.domain_id() << ", configuration " << ragmop::transport::describe_config({config})
+                  << domain.domain_id() << ", configuration " << ragmop::transport::describe_config(dds)
                   << std::endl;
         worker.run();
         running = nullptr;

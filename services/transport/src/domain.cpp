@@ -1,5 +1,6 @@
 #include "ragmop/transport/domain.hpp"
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -10,6 +11,7 @@
 #include "dds_entity.hpp"
 #include "domain_impl.hpp"
 #include "ragmop/transport/error.hpp"
+#include "security.hpp"
 
 namespace ragmop::generated {
 extern const std::string_view dds_loopback_xml;
@@ -58,9 +60,18 @@ std::shared_ptr<detail::Entity> acquire_domain(std::uint32_t id, const DomainOpt
             throw TransportError("DDS configuration file " + options.config_file + " not found", 0);
         config = "file://" + path.string();
     } else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
-        return nullptr;  // Cyclone reads CYCLONEDDS_URI itself for an implicitly created domain
+        // Cyclone reads CYCLONEDDS_URI itself for an implicitly created domain; the secure
+        // profile adds its section to the same list.
+        if (options.secure_dir.empty()) return nullptr;
+        config = uri;
     } else {
         config = embedded_config();
+    }
+    // The Security section goes after the rest (a later fragment adds to the earlier
+    // ones), so --secure combines with --dds-config, CYCLONEDDS_URI or the loopback file.
+    if (!options.secure_dir.empty()) {
+        while (!config.empty() && std::isspace(static_cast<unsigned char>(config.back()))) config.pop_back();
+        config += "," + detail::security_config_fragment(options);
     }
     auto entity = std::make_shared<detail::Entity>(
         detail::check(dds_create_domain(id, config.c_str()), "creating DDS domain " + std::to_string(id)));
@@ -71,10 +82,15 @@ std::shared_ptr<detail::Entity> acquire_domain(std::uint32_t id, const DomainOpt
 }  // namespace
 
 std::string describe_config(const DomainOptions& options) {
-    if (!options.config_file.empty()) return options.config_file;
-    if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0')
-        return std::string("CYCLONEDDS_URI=") + uri;
-    return "built-in loopback (configs/dds/loopback.xml)";
+    std::string what;
+    if (!options.config_file.empty())
+        what = options.config_file;
+    else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0')
+        what = std::string("CYCLONEDDS_URI=") + uri;
+    else
+        what = "built-in loopback (configs/dds/loopback.xml)";
+    if (!options.secure_dir.empty()) what += " + DDS Security (secure profile, identity in " + options.secure_dir + ")";
+    return what;
 }
 
 Domain::Domain(const DomainOptions& options) : impl_(std::make_unique<Impl>()) {

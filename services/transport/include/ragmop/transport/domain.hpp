@@ -6,6 +6,12 @@
 //   3. the loopback configuration compiled in from configs/dds/loopback.xml
 //      (127.0.0.1 only, multicast off, unicast peer 127.0.0.1).
 // So a participant never lets Cyclone pick an interface on its own.
+// With DomainOptions::secure_dir (the programs' --secure DIR) the chosen configuration
+// gains a Security section (Cyclone DDS Security: PKI-DH authentication, signed
+// governance and permissions, AES-GCM; README "Security"): the identity of the role,
+// from DIR/<role>/ or from DIR itself when it is a role folder (docker/make-test-pki.sh
+// makes them). A participant of the secure profile talks only to participants holding a
+// certificate of the same CA, and only on the topics its signed permissions allow.
 // The domain id is 0 unless RAGMOP_DDS_DOMAIN says otherwise (tests isolate themselves
 // with it).
 #pragma once
@@ -17,9 +23,19 @@
 
 namespace ragmop::transport {
 
+// Whose identity a secure participant takes: DIR/coordinator, DIR/worker, DIR/client.
+enum class Role { Client, Coordinator, Worker };
+
 struct DomainOptions {
     std::string config_file;  // empty: CYCLONEDDS_URI, else the embedded loopback config
+    std::string secure_dir;   // empty: the open profile (no DDS Security)
+    Role role = Role::Client;
 };
+
+// The folder holding the role's identity (cert.pem, key.pem, identity_ca.pem,
+// permissions_ca.pem, governance.p7s, permissions.p7s): secure_dir itself when it holds
+// cert.pem, else secure_dir/<role>. Throws TransportError naming the first missing file.
+std::string secure_identity_dir(const DomainOptions& options);
 
 // A description of where the configuration came from, for logs.
 std::string describe_config(const DomainOptions& options);

@@ -1,0 +1,193 @@
+// Issue 16, the secure profile (Cyclone DDS Security; README "Security") over real
+// processes on loopback: a test PKI from docker/make-test-pki.sh, the demo through a
+// secure coordinator and worker gives `ragmop run`'s bits, and a participant without
+// certificates, one with certificates of another CA, and a worker certificate trying
+// to publish a case result are all refused. DDS domains 146-147.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <thread>
+
+#include "process.hpp"
+#include "ragmop/transport/error.hpp"
+#include "ragmop/transport/topics.hpp"
+#include "services.hpp"
+
+namespace tp = ragmop::transport;
+using namespace ragmop::test;
+
+namespace {
+
+// docker/make-test-pki.sh DIR; false (with the script's output) when it fails.
+::testing::AssertionResult make_pki(const fs::path& dir) {
+    const fs::path log = dir.string() + ".log";
+    const std::string cmd = "bash " + std::string(RAGMOP_SOURCE_DIR) + "/docker/make-test-pki.sh " + dir.string() +
+                            " >" + log.string() + " 2>&1";
+    if (std::system(cmd.c_str()) != 0) {
+        std::ifstream f(log);
+        return ::testing::AssertionFailure() << cmd << " failed:\n" << std::string(std::istreambuf_iterator<char>(f), {});
+    }
+    return ::testing::AssertionSuccess();
+}
+
+std::string secure_arg(const fs::path& pki) { return pki.string(); }
+
+// The case id `submit` printed: its first line on stdout. The log also holds stderr,
+// where Cyclone reports the participants it refuses, so the id is the first line that
+// names a demo case and nothing else.
+std::string submitted_id(const std::string& log) {
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("two-stage-demo-", 0) == 0 && line.find(' ') == std::string::npos) return line;
+    return "";
+}
+
+int count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+
+}  // namespace
+
+// The demo with coordinator, worker and client all on the secure profile gives the
+// embedded bits. Then strangers try: an open-profile client (no certificates) and a
+// client whose certificates come from another CA (a second make-test-pki.sh) find no
+// coordinator to submit to and fetch nothing; the coordinator never hears of them
+// (still one case, one request in its log).
+TEST(Secure, DemoGivesTheEmbeddedBitsAndStrangersAreRefused) {
+    use_domain(146);
+    const auto& want = embedded_summary();
+    Services s{scratch("secure-demo")};
+    const auto pki = s.dir / "pki", other = s.dir / "other-pki";
+    ASSERT_TRUE(make_pki(pki));
+    ASSERT_TRUE(make_pki(other));
+    s.start_coordinator({"--secure", secure_arg(pki)});
+    s.start_worker(2, 0, {}, {"--secure", secure_arg(pki)});
+    ASSERT_TRUE(s.wait_workers_joined(60s)) << s.coordinator->log();
+
+    std::string log;
+    const auto out = s.dir / "out";
+    const int rc = s.ragmop({"submit", kCase, "--wait", "--out", out.string(), "--secure", secure_arg(pki)}, "submit",
+                            &log);
+    EXPECT_EQ(rc, want.at("status") == "converged" ? 0 : 1) << log;
+    expect_identical(read_json(out / "summary.json"), want, "secure profile");
+    const std::string id = submitted_id(log);
+    ASSERT_FALSE(id.empty()) << log;
+
+    // No certificates: nobody answers (unauthenticated participants are not allowed).
+    std::string open_log;
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--timeout", "4"}, "submit-open", &open_log), 1) << open_log;
+    EXPECT_NE(open_log.find("no coordinator answered"), std::string::npos) << open_log;
+    EXPECT_EQ(s.ragmop({"fetch", id, "--listen", "3", "--out", (s.dir / "fetch-open").string()}, "fetch-open", &open_log),
+              1)
+        << open_log;
+    EXPECT_FALSE(fs::exists(s.dir / "fetch-open" / "summary.json"));
+
+    // Certificates of another CA: the handshake fails, nobody answers.
+    std::string other_log;
+    EXPECT_EQ(s.ragmop({"submit", kCase, "--timeout", "4", "--secure", secure_arg(other)}, "submit-other", &other_log), 1)
+        << other_log;
+    EXPECT_NE(other_log.find("no coordinator answered"), std::string::npos) << other_log;
+    EXPECT_EQ(s.ragmop({"fetch", id, "--listen", "3", "--out", (s.dir / "fetch-other").string(), "--secure",
+                        secure_arg(other)},
+                       "fetch-other", &other_log),
+              1)
+        << other_log;
+    EXPECT_FALSE(fs::exists(s.dir / "fetch-other" / "summary.json"));
+
+    // The coordinator saw one case only; the genuine client still fetches it.
+    std::string cases;
+    EXPECT_EQ(s.ragmop({"cases", "--listen", "3", "--secure", secure_arg(pki)}, "cases", &cases), 0) << cases;
+    EXPECT_NE(cases.find(id), std::string::npos) << cases;
+    EXPECT_NE(cases.find("1 case\n"), std::string::npos) << cases;
+    const std::string clog = s.coordinator->log();
+    EXPECT_EQ(count(clog, "accepted "), 1) << clog;
+    EXPECT_EQ(count(clog, "rejected request"), 0) << clog;
+    std::string fetch_log;
+    EXPECT_EQ(s.ragmop({"fetch", id, "--listen", "3", "--out", (s.dir / "fetch").string(), "--secure", secure_arg(pki)},
+                       "fetch", &fetch_log),
+              0)
+        << fetch_log;
+    expect_identical(read_json(s.dir / "fetch" / "summary.json"), want, "fetched on the secure profile");
+}
+
+// A worker certificate publishing a case result. With its genuine (signed) permissions
+// the access-control plugin refuses the writer itself. With permissions that allow it,
+// signed by another CA, the writer exists but no secure participant accepts the rogue:
+// it matches no reader, and `ragmop fetch` returns the coordinator's result only
+// (on the open profile the same forgery made fetch refuse: two participants announce).
+TEST(Secure, AWorkerCertificateCannotPublishACaseResult) {
+    use_domain(147);
+    const auto& want = embedded_summary();
+    Services s{scratch("secure-forged-result")};
+    const auto pki = s.dir / "pki", other = s.dir / "other-pki";
+    ASSERT_TRUE(make_pki(pki));
+    ASSERT_TRUE(make_pki(other));
+    {
+        tp::Domain worker_identity({"", secure_arg(pki), tp::Role::Worker});
+        try {
+            tp::Writer<tp::CaseResult> forged(worker_identity);
+            ADD_FAILURE() << "a worker identity created a case-result writer";
+        } catch (const tp::TransportError& e) {
+            EXPECT_NE(std::string(e.what()).find("ragmop_CaseResult"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("Not Allowed By Security"), std::string::npos) << e.what();
+        }
+        // What it may publish, it can.
+        EXPECT_NO_THROW(tp::Writer<tp::JobResult> results(worker_identity));
+    }
+
+    s.start_coordinator({"--secure", secure_arg(pki)});
+    s.start_worker(2, 0, {}, {"--secure", secure_arg(pki)});
+    std::string log;
+    const int rc = s.ragmop({"submit", kCase, "--wait", "--out", (s.dir / "out").string(), "--secure", secure_arg(pki)},
+                            "submit", &log);
+    EXPECT_EQ(rc, want.at("status") == "converged" ? 0 : 1) << log;
+    const std::string id = submitted_id(log);
+    ASSERT_FALSE(id.empty()) << log;
+
+    // The rogue: the worker's certificate and key, permissions for everything signed by
+    // another CA, and that CA as its permissions CA (governance signed by it too).
+    const auto rogue = s.dir / "rogue";
+    fs::create_directories(rogue);
+    for (const char* f : {"cert.pem", "key.pem", "identity_ca.pem"}) fs::copy_file(pki / "worker" / f, rogue / f);
+    fs::copy_file(other / "ca" / "ca.pem", rogue / "permissions_ca.pem");
+    fs::copy_file(other / "worker" / "governance.p7s", rogue / "governance.p7s");  // same rules, the other CA's signature
+    {
+        std::ifstream in(pki / "coordinator" / "permissions.xml");
+        std::string text(std::istreambuf_iterator<char>(in), {});
+        const std::string from = "CN=ragmop coordinator", to = "CN=ragmop worker";
+        text.replace(text.find(from), from.size(), to);
+        std::ofstream(rogue / "permissions.xml") << text;
+    }
+    const std::string sign = "OPENSSL_CONF=/dev/null openssl smime -sign -text -in " + (rogue / "permissions.xml").string() +
+                             " -out " + (rogue / "permissions.p7s").string() + " -signer " +
+                             (other / "ca" / "ca.pem").string() + " -inkey " + (other / "ca" / "ca_key.pem").string();
+    ASSERT_EQ(std::system(sign.c_str()), 0) << sign;
+
+    tp::Domain rogue_domain({"", rogue.string(), tp::Role::Worker});
+    tp::Writer<tp::CaseResult> forged(rogue_domain);
+    auto summary = read_json(s.dir / "out" / "summary.json");
+    summary["payoff"]["value"] = summary["payoff"]["value"].get<double>() + 5000.0;
+    std::atomic<bool> stop{false};
+    std::thread forger([&] {
+        while (!stop) {
+            forged.write({id, 0, "converged", summary.dump()});
+            std::this_thread::sleep_for(100ms);
+        }
+    });
+    std::string fetch_log;
+    const int fetch_rc = s.ragmop(
+        {"fetch", id, "--listen", "4", "--out", (s.dir / "fetch").string(), "--secure", secure_arg(pki)}, "fetch",
+        &fetch_log);
+    const int matched = forged.matched_readers();
+    stop = true;
+    forger.join();
+    EXPECT_EQ(fetch_rc, 0) << fetch_log;
+    expect_identical(read_json(s.dir / "fetch" / "summary.json"), want, "fetched while a rogue publishes");
+    EXPECT_EQ(matched, 0) << "a secure participant matched the rogue's case-result writer";
+}
