@@ -82,6 +82,13 @@ run "$work/no-such-case.json"
 [ "$rc" -eq 2 ] || fail "missing file: exit $rc, expected 2"
 issue_lines | grep -q "^/: cannot read .*no-such-case.json" || fail "missing file: unclear message: $err"
 
+# --- a file that never ends (/dev/zero) is refused at the size limit, not read whole ---
+start=$(date +%s)
+run /dev/zero
+[ "$rc" -eq 2 ] || fail "/dev/zero: exit $rc, expected 2"
+issue_lines | grep -q "^/: /dev/zero: more than 16777216 bytes" || fail "/dev/zero: no size-limit message: $err"
+[ $(( $(date +%s) - start )) -lt 20 ] || fail "/dev/zero: took more than 20 s"
+
 if [ "$failures" -gt 0 ]; then
     echo "$failures check(s) failed" >&2
     exit 1

@@ -198,10 +198,16 @@ json read_json_file(const std::string& path) {
     if (std::filesystem::is_directory(path, ec)) throw CaseError({{"", "cannot read " + path + ": it is a directory"}});
     std::ifstream in(path, std::ios::binary);
     if (!in) throw CaseError({{"", "cannot read " + path + ": " + std::strerror(errno)}});
-    std::ostringstream text;
-    text << in.rdbuf();
+    // At most one byte past the limit (json_limits.hpp): a device or pipe that never ends
+    // (/dev/zero) is refused instead of filling the memory.
+    std::string text(kMaxJsonBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
     if (in.bad()) throw CaseError({{"", "cannot read " + path + ": read error"}});
-    return parse_json_text(text.str(), path);
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxJsonBytes)
+        throw CaseError({{"", path + ": more than " + std::to_string(kMaxJsonBytes) + " bytes; at most " +
+                                  std::to_string(kMaxJsonBytes) + " bytes (16 MiB) are read"}});
+    return parse_json_text(text, path);
 }
 
 CaseSettings load_case_file(const std::string& path) { return case_from_json(read_json_file(path)); }
