@@ -27,6 +27,7 @@
 #                nor read jobs and job results).
 # Certificates are valid for 10 years from now. Test PKI: keys are unencrypted.
 set -euo pipefail
+set -f   # no globbing: the topic patterns (ragmop_*) are for Cyclone, not for the shell
 
 if [ $# -ne 1 ] || [ -z "$1" ]; then
   echo "usage: $0 DIR   (makes a test CA, coordinator/worker/client certificates and signed" >&2

@@ -2,7 +2,7 @@
 // processes on loopback: a test PKI from docker/make-test-pki.sh, the demo through a
 // secure coordinator and worker gives `ragmop run`'s bits, and a participant without
 // certificates, one with certificates of another CA, and a worker certificate trying
-// to publish a case result are all refused. DDS domains 146-147.
+// to publish a case result are all refused. DDS domains 148 and 152.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -60,7 +60,7 @@ int count(const std::string& text, const std::string& what) {
 // coordinator to submit to and fetch nothing; the coordinator never hears of them
 // (still one case, one request in its log).
 TEST(Secure, DemoGivesTheEmbeddedBitsAndStrangersAreRefused) {
-    use_domain(146);
+    use_domain(148);
     const auto& want = embedded_summary();
     Services s{scratch("secure-demo")};
     const auto pki = s.dir / "pki", other = s.dir / "other-pki";
@@ -122,7 +122,7 @@ TEST(Secure, DemoGivesTheEmbeddedBitsAndStrangersAreRefused) {
 // it matches no reader, and `ragmop fetch` returns the coordinator's result only
 // (on the open profile the same forgery made fetch refuse: two participants announce).
 TEST(Secure, AWorkerCertificateCannotPublishACaseResult) {
-    use_domain(147);
+    use_domain(152);
     const auto& want = embedded_summary();
     Services s{scratch("secure-forged-result")};
     const auto pki = s.dir / "pki", other = s.dir / "other-pki";
