@@ -26,6 +26,18 @@ if(RAGMOP_SANITIZE)
   add_link_options(-fsanitize=${RAGMOP_SANITIZE})
 endif()
 
+# -DRAGMOP_FUZZ=ON (clang, a build folder of its own, with -DRAGMOP_BUILD_TESTS=OFF
+# -DRAGMOP_BUILD_BENCH=OFF): the libFuzzer targets of tests/fuzz, with every library
+# instrumented for coverage and built with ASan and UBSan (.ci/run, tests/fuzz/run.sh).
+option(RAGMOP_FUZZ "libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(RAGMOP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RAGMOP_FUZZ needs clang (CC=clang CXX=clang++ in a separate build folder)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -46,6 +58,9 @@ if(RAGMOP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(RAGMOP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(RAGMOP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
