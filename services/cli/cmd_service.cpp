@@ -314,6 +314,15 @@ ServiceCommands::ServiceCommands(CLI::App& app) {
 }
 
 int ServiceCommands::run_selected() const {
+    const bool selected = *submit_ || *watch_ || *workers_ || *cases_ || *studies_ || *fetch_;
+    if (selected && !args_.secure_dir.empty()) {
+        try {
+            tp::secure_identity_dir(dds_options(args_));  // a missing identity file is a usage error
+        } catch (const tp::TransportError& e) {
+            std::cerr << "ragmop: " << e.what() << "\n";
+            return 2;
+        }
+    }
     try {
         if (*submit_) return run_submit(args_);
         if (*watch_) return run_watch(args_);
@@ -322,7 +331,7 @@ int ServiceCommands::run_selected() const {
         if (*studies_) return run_studies(args_);
         if (*fetch_) return run_fetch(args_);
     } catch (const tp::TransportError& e) {
-        std::cerr << "ragmop: DDS: " << e.what() << "; check --dds-config / CYCLONEDDS_URI\n";
+        std::cerr << "ragmop: DDS: " << e.what() << "; check --dds-config / CYCLONEDDS_URI / --secure\n";
         return 1;
     }
     return -1;

@@ -60,8 +60,16 @@ int main(int argc, char** argv) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
+    const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Coordinator};
+    if (!secure.empty()) {
+        try {
+            ragmop::transport::secure_identity_dir(dds);  // a missing identity file is a usage error
+        } catch (const std::exception& e) {
+            std::cerr << "ragmop-coordinator: " << e.what() << std::endl;
+            return 2;
+        }
+    }
     try {
-        const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Coordinator};
         ragmop::transport::Domain domain(dds);
         ragmop::coordinator::CoordinatorOptions options;
         options.results_dir = results;

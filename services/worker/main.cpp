@@ -38,8 +38,16 @@ int main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
     if (slots <= 0) slots = ragmop::optimizer::ThreadPoolEvaluator::default_slots();
+    const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Worker};
+    if (!secure.empty()) {
+        try {
+            ragmop::transport::secure_identity_dir(dds);  // a missing identity file is a usage error
+        } catch (const std::exception& e) {
+            std::cerr << "ragmop-worker: " << e.what() << std::endl;
+            return 2;
+        }
+    }
     try {
-        const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Worker};
         ragmop::transport::Domain domain(dds);
         auto evaluator = test_delay_ms >= 0 ? ragmop::worker::make_test_evaluator(test_delay_ms)
                                             : ragmop::worker::make_case_evaluator(slots);

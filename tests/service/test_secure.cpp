@@ -66,6 +66,18 @@ TEST(Secure, DemoGivesTheEmbeddedBitsAndStrangersAreRefused) {
     const auto pki = s.dir / "pki", other = s.dir / "other-pki";
     ASSERT_TRUE(make_pki(pki));
     ASSERT_TRUE(make_pki(other));
+    {
+        // A --secure folder without the role's identity: exit 2, naming the missing file.
+        const auto empty = s.dir / "no-identity";
+        fs::create_directories(empty);
+        Process w({bin("ragmop-worker"), "--secure", empty.string()}, (s.dir / "no-identity-worker.log").string());
+        ASSERT_TRUE(w.wait_for(30s));
+        EXPECT_EQ(w.wait(), 2) << w.log();
+        EXPECT_NE(w.log().find((empty / "worker" / "cert.pem").string() + " not found"), std::string::npos) << w.log();
+        std::string out;
+        EXPECT_EQ(s.ragmop({"cases", "--secure", empty.string()}, "no-identity-client", &out), 2) << out;
+        EXPECT_NE(out.find((empty / "client" / "cert.pem").string() + " not found"), std::string::npos) << out;
+    }
     s.start_coordinator({"--secure", secure_arg(pki)});
     s.start_worker(2, 0, {}, {"--secure", secure_arg(pki)});
     ASSERT_TRUE(s.wait_workers_joined(60s)) << s.coordinator->log();
