@@ -210,21 +210,60 @@ TEST(OptimizeCases, VacuumTwoStageReachesItsOrbit) {
     EXPECT_GT(r.summary["payoff"]["value"].get<double>(), with_air.summary["payoff"]["value"].get<double>());
 }
 
-// Issue 11 on one representative case of configs/studies/demo-grid.json (121 t at 95°,
-// the slowest and least accurate grid case on main: 1 091 trajectories, 1 218 END after
-// the constraints were met, a 0.0018 % restart gain): a restart from its result gains
-// less than 0.01 %. The other five grid cases are measured in the issue-11 note.
-TEST(OptimizeCases, DemoGridCaseConvergesWhereARestartGainsNothing) {
-    nlohmann::json doc = case_doc("two-stage-demo.json");
-    doc["launch"]["liftoff_mass_kg"] = 121000.0;
-    doc["launch"]["azimuth_deg"] = 95.0;
-    const RunReport r = optimise(doc, 2);
-    ASSERT_EQ(r.summary["status"], "converged") << r.summary["message"];
-    expect_constraints_met(r.summary);
-    const RunReport again = optimise(restart_doc(doc, r.summary), 2);
-    expect_constraints_met(again.summary);
-    const double p1 = r.summary["payoff"]["value"].get<double>();
-    const double p2 = again.summary["payoff"]["value"].get<double>();
-    EXPECT_GE(p2, p1);
-    EXPECT_LT(p2 - p1, 1e-4 * p1);
+// Issue 11 on every case of configs/studies/demo-grid.json (lift-off mass 120 and 121 t
+// × azimuth 85, 90, 95°; on main before issue 11 the 121 t / 95° case took 1 091
+// trajectories and a restart still gained 0.0018 %): each converges, a restart from its
+// result gains less than 0.01 % (and never ends below it), and from a poor nominal —
+// every pitch-table point 3° off and the second burn 3 s short — it reaches the same
+// payload within 0.02 %, compared corrected to the targets (φ − Σ tf_i e_i, see
+// SampleProblemConvergesFromAPoorNominal).
+TEST(OptimizeCases, EveryDemoGridCaseConvergesWhereRestartsAndPoorNominalsAgree) {
+    const auto corrected = [](const nlohmann::json& s) {
+        double phi = s["payoff"]["value"].get<double>();
+        const auto& m = s["optimality"]["multipliers"];
+        const auto& c = s["constraints"];
+        for (std::size_t i = 0; i < c.size() && i < m.size(); ++i)
+            if (m[i]["value"].is_number() && c[i]["error"].is_number())
+                phi -= m[i]["value"].get<double>() * c[i]["error"].get<double>();
+        return phi;
+    };
+    for (double mass : {120000.0, 121000.0}) {
+        for (double azimuth : {85.0, 90.0, 95.0}) {
+            const std::string label = std::to_string(mass) + " kg, " + std::to_string(azimuth) + " deg";
+            nlohmann::json doc = case_doc("two-stage-demo.json");
+            doc["launch"]["liftoff_mass_kg"] = mass;
+            doc["launch"]["azimuth_deg"] = azimuth;
+            const RunReport r = optimise(doc, 2);
+            ASSERT_EQ(r.summary["status"], "converged") << label << ": " << r.summary["message"];
+            expect_constraints_met(r.summary);
+            const RunReport again = optimise(restart_doc(doc, r.summary), 2);
+            expect_constraints_met(again.summary);
+            const double p1 = r.summary["payoff"]["value"].get<double>();
+            const double p2 = again.summary["payoff"]["value"].get<double>();
+            EXPECT_GE(p2, p1) << label;
+            EXPECT_LT(p2 - p1, 1e-4 * p1) << label;
+
+            const CaseProblem cp(case_from_json(doc));
+            std::vector<double> poor;
+            for (const auto& p : cp.problem().parameters)
+                poor.push_back(p.name.rfind("TAUT", 0) == 0 ? p.initial - 3.0 : p.initial + 3.0);
+            const RunReport from_poor = optimise(case_with_parameters(doc, cp, poor), 2);
+            ASSERT_EQ(from_poor.summary["status"], "converged") << label << ": " << from_poor.summary["message"];
+            expect_constraints_met(from_poor.summary);
+            EXPECT_NEAR(corrected(from_poor.summary), corrected(r.summary), 2e-4 * p1) << label;
+        }
+    }
+}
+
+// Issue 11's budget: at most 150 trajectories per converged answer with the default
+// method on the §9.5 sample, its poor nominal, the demo and the max-q demo (a count,
+// not a time: it does not depend on the machine or the slot count). Measured at
+// commit time: 95, 117, 54 and 57.
+TEST(OptimizeCases, DefaultMethodConvergesEachBenchmarkCaseWithin150Trajectories) {
+    for (const char* file : {"shuttle-1972-sample.json", "shuttle-1972-sample-poor-nominal.json",
+                             "two-stage-demo.json", "two-stage-demo-max-q.json"}) {
+        const RunReport r = optimise(case_doc(file), 2);
+        EXPECT_EQ(r.summary["status"], "converged") << file << ": " << r.summary["message"];
+        EXPECT_LE(r.summary["counters"]["trajectories"].get<int>(), 150) << file;
+    }
 }

@@ -413,16 +413,16 @@ TEST(Sqp, MaxIterationsEndsWithTheBestFeasiblePoint) {
     p.parameters = {parameter("X0", 1.0), parameter("X1", 0.5), parameter("X2", 1.0)};
     p.constraints = {equal("ELLIPSOID", 3.25, 1e-3)};
     p.payoff_name = "PHI";
-    p.max_iterations = 5;
+    p.max_iterations = 3;
     const OptimizationResult r = solve(p, f);
     EXPECT_EQ(r.status, OptimizationStatus::MaxIterations) << r.message;
-    EXPECT_EQ(r.counters.iterations, 5);
+    EXPECT_EQ(r.counters.iterations, 3);
     // The best feasible iterate recorded (line-search trials are not records, so the
     // returned point can only be better).
     double best = -kInf;
     for (const auto& h : r.history)
         if (h.worst_constraint_error <= 1.0) best = std::max(best, h.payoff);
-    ASSERT_GT(best, -kInf) << "no feasible iterate in five steps";
+    ASSERT_GT(best, -kInf) << "no feasible iterate in three steps";
     EXPECT_GE(r.payoff, best);
     EXPECT_LE(std::abs(r.constraint_errors[0]), 1e-3);
 }

@@ -80,6 +80,21 @@ json optimality_block(const optimizer::OptimizationProblem& problem, const optim
         bounds.push_back(std::move(b));
     }
     block["bounds"] = std::move(bounds);
+    if (const auto& c = result.converged_iterate) {
+        // The returned point is the best feasible one visited; the convergence test
+        // passed at this iterate, inside the same END box.
+        json params = json::object();
+        for (std::size_t j = 0; j < problem.parameters.size() && j < c->parameters.size(); ++j)
+            params[problem.parameters[j].name] = finite_or_null(c->parameters[j]);
+        block["converged_iterate"] = {{"iteration", c->iteration},
+                                      {"measure", finite_or_null(c->optimality.measure)},
+                                      {"payoff", finite_or_null(c->payoff)},
+                                      {"payoff_at_targets", finite_or_null(c->payoff_at_targets)},
+                                      {"result_payoff_at_targets", finite_or_null(c->returned_payoff_at_targets)},
+                                      {"parameters", std::move(params)}};
+    } else {
+        block["converged_iterate"] = nullptr;
+    }
     return block;
 }
 

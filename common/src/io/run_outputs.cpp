@@ -183,6 +183,12 @@ void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimiz
                            optimizer::to_string(result.optimality->method), optimizer::to_string(result.optimality->test),
                            result.optimality->measure, result.optimality->tolerance, result.optimality->predicted_gain,
                            problem.payoff_unit);
+    if (const auto& c = result.converged_iterate)
+        out << fmt::format("CONVERGED ITERATE (iteration {}): first-order measure {:.4E}, payoff {:.8E}; at the targets "
+                           "{:.8E} against the result's {:.8E} {} (the result is the best feasible point flown; the "
+                           "difference is END slack)\n",
+                           c->iteration, c->optimality.measure, c->payoff, c->payoff_at_targets,
+                           c->returned_payoff_at_targets, problem.payoff_unit);
     out << "STATUS " << optimizer::to_string(result.status) << ": " << result.message << "\n";
 }
 

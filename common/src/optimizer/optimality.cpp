@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace ragmop::optimizer {
@@ -196,6 +197,35 @@ Optimality first_order_optimality(const OptimalityInput& in) {
         out.predicted_gain = std::isfinite(quad) ? std::max(0.5 * quad, 0.0) : 0.0;
     }
     return out;
+}
+
+double payoff_at_targets(double payoff, const std::vector<double>& errors, const std::vector<double>& multipliers) {
+    double v = payoff;
+    for (std::size_t i = 0; i < errors.size() && i < multipliers.size(); ++i) v -= multipliers[i] * errors[i];
+    return v;
+}
+
+ConvergedIterate make_converged_iterate(int iteration, const std::vector<double>& parameters, double payoff,
+                                        const std::vector<double>& errors, const Optimality& optimality,
+                                        double returned_payoff, const std::vector<double>& returned_errors) {
+    ConvergedIterate c;
+    c.iteration = iteration;
+    c.parameters = parameters;
+    c.payoff = payoff;
+    c.constraint_errors = errors;
+    c.optimality = optimality;
+    c.payoff_at_targets = payoff_at_targets(payoff, errors, optimality.multipliers);
+    c.returned_payoff_at_targets = payoff_at_targets(returned_payoff, returned_errors, optimality.multipliers);
+    return c;
+}
+
+std::string describe(const ConvergedIterate& c) {
+    std::ostringstream s;
+    s.precision(6);
+    s << "; the converged iterate (iteration " << c.iteration << ", first-order measure " << c.optimality.measure
+      << ") has payoff " << c.payoff << ", " << c.payoff_at_targets << " at the targets against the result's "
+      << c.returned_payoff_at_targets << " (the difference is END slack)";
+    return s.str();
 }
 
 }  // namespace ragmop::optimizer

@@ -201,8 +201,12 @@ private:
         if (current_optimality_ && current_optimality_->first == beta_)
             result_.optimality = current_optimality_->second;
         const bool current_is_best = best_ && best_->beta == beta_;
-        if (best_ && !current_is_best &&
-            (!within_end(errors_) || sigma_ * best_->result.payoff < sigma_ * base_.payoff)) {
+        const bool better_seen = best_ && !current_is_best &&
+                                 (!within_end(errors_) || sigma_ * best_->result.payoff < sigma_ * base_.payoff);
+        if (better_seen && status == OptimizationStatus::Converged && result_.optimality)
+            result_.converged_iterate = make_converged_iterate(counters_.iterations, beta_, base_.payoff, errors_,
+                                                               *result_.optimality, best_->result.payoff, best_->errors);
+        if (better_seen) {
             result_.parameters = best_->beta;
             result_.payoff = best_->result.payoff;
             result_.constraints = best_->result.constraints;
@@ -210,6 +214,7 @@ private:
             result_.optimality = best_->optimality;
             result_.message += "; the result is the best point that met every constraint (iteration " +
                                std::to_string(best_->iteration) + ")";
+            if (result_.converged_iterate) result_.message += describe(*result_.converged_iterate);
         }
         counters_.evaluations = runner_.evaluations();
         result_.counters = counters_;

@@ -28,6 +28,7 @@ constexpr double kInitialTrust = 30.0;    // Δ0, scaled units
 constexpr double kMinTrust = 1e-4;
 constexpr double kMaxTrust = 1e4;
 constexpr int kMaxBacktracks = 12;        // α down to 2^-12
+constexpr int kStaleBacktracks = 3;       // with an updated B: α down to 2^-3, then reset B
 constexpr double kArmijo = 1e-4;
 constexpr double kNormalFraction = 0.8;   // of the trust box, for the restoration part
 
@@ -205,13 +206,19 @@ private:
     void finish_without_throw(OptimizationStatus status, std::string message) {
         const Point* out = &current_;
         std::optional<Optimality> optimality = current_optimality_;
-        if (best_ && (!current_.feasible || sigma_ * best_->point.result.payoff < sigma_ * current_.result.payoff)) {
-            if (best_->point.beta != current_.beta) {
-                out = &best_->point;
-                optimality = best_->optimality;
-                message += "; the result is the best point that met every constraint (iteration " +
-                           std::to_string(best_->iteration) + ")";
-            }
+        const bool better_seen =
+            best_ && best_->point.beta != current_.beta &&
+            (!current_.feasible || sigma_ * best_->point.result.payoff < sigma_ * current_.result.payoff);
+        if (better_seen && status == OptimizationStatus::Converged && optimality)
+            result_.converged_iterate =
+                make_converged_iterate(counters_.iterations, current_.beta, current_.result.payoff, current_.errors,
+                                       *optimality, best_->point.result.payoff, best_->point.errors);
+        if (better_seen) {
+            out = &best_->point;
+            optimality = best_->optimality;
+            message += "; the result is the best point that met every constraint (iteration " +
+                       std::to_string(best_->iteration) + ")";
+            if (result_.converged_iterate) message += describe(*result_.converged_iterate);
         }
         result_.status = status;
         result_.message = std::move(message);
@@ -322,9 +329,14 @@ private:
         if (!(s.norm() > 0.0)) return;
         VectorXd y = y_raw;
         if (!b_updated_) {
-            // Shanno–Phua: scale the initial matrix to the curvature seen.
-            const double sy = s.dot(y), yy = y.dot(y);
-            if (sy > 0.0 && yy > 0.0) b_ = (yy / sy) * MatrixXd::Identity(n_, n_);
+            // Scale the initial matrix to the mean curvature seen along the first step,
+            // sᵀy / sᵀs. (Shanno–Phua's yᵀy / sᵀy is the largest curvature in y's
+            // direction: after restoration steps it made B several times too stiff along
+            // the payoff's weak directions, and Powell's damping only lets B soften by 5×
+            // per iteration; on the §9.5 sample 17 iterations and 195 trajectories against
+            // 10 and 125.)
+            const double sy = s.dot(y);
+            if (sy > 0.0) b_ = (sy / s.dot(s)) * MatrixXd::Identity(n_, n_);
         }
         const VectorXd bs = b_ * s;
         const double sbs = s.dot(bs);
@@ -512,6 +524,7 @@ private:
                 next += static_cast<int>(batch.size());
             }
         };
+        const int max_backtracks = b_fresh_ ? kMaxBacktracks : kStaleBacktracks;
         if (step_norm > 0.0) {
             const int width = std::max(1, std::min(runner_.slots(), std::max(1, o_.max_ladder_width)));
             // The full step alone first: most steps are taken whole, and when it is not,
@@ -548,12 +561,12 @@ private:
                     ladder([&](double a) -> VectorXd {
                         VectorXd x = start.x + a * step + a * a * soc;
                         return x;
-                    }, 0, kMaxBacktracks, width);
+                    }, 0, max_backtracks, width);
                 } else {
                     ladder([&](double a) -> VectorXd {
                         VectorXd x = start.x + a * step;
                         return x;
-                    }, 1, kMaxBacktracks, width);
+                    }, 1, max_backtracks, width);
                 }
             }
         }
@@ -578,6 +591,36 @@ private:
                                                        " END outside the constraints");
         }
 
+        // Feasibility correction: an accepted step that left constraints outside END is
+        // followed by one Newton step back onto them with the Jacobian already known,
+        // x + d̂, d̂ = -A⁺ c(x) on the equality and violated rows (a second-order
+        // correction after acceptance), taken when it lowers the merit. One run instead of
+        // the restoration iteration (a whole gradient batch) that would follow.
+        if (!accepted->feasible) {
+            std::vector<Eigen::Index> hold;
+            for (Eigen::Index k = 0; k < rows; ++k)
+                if (rows_[static_cast<std::size_t>(k)].equality || accepted->c(k) > 0.0) hold.push_back(k);
+            if (!hold.empty()) {
+                MatrixXd a(static_cast<Eigen::Index>(hold.size()), n_);
+                VectorXd rhs(static_cast<Eigen::Index>(hold.size()));
+                for (std::size_t r = 0; r < hold.size(); ++r) {
+                    a.row(static_cast<Eigen::Index>(r)) = d.jac.row(hold[r]);
+                    rhs(static_cast<Eigen::Index>(r)) = -accepted->c(hold[r]);
+                }
+                Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(a);
+                cod.setThreshold(1e-10);
+                VectorXd xc = accepted->x + cod.solve(rhs);
+                for (int j = 0; j < n_; ++j) xc(j) = std::min(std::max(xc(j), lower_(j)), upper_(j));
+                const auto results = runner_.run({beta_of(xc)});
+                ++counters_.trajectories;
+                Point fixed = make_point(xc, results.front());
+                note(fixed);
+                const bool guard_ok =
+                    !(o_.feasibility_guard > 0.0 && ever_feasible_ && fixed.worst > o_.feasibility_guard);
+                if (fixed.result.ok && guard_ok && fixed.worst < accepted->worst && merit(fixed) <= merit(*accepted))
+                    accepted = std::move(fixed);
+            }
+        }
         // Trust box update.
         if (alpha_accepted == 1.0) {
             if (step_norm >= 0.5 * trust_) trust_ = std::min(kMaxTrust, 2.0 * trust_);

@@ -36,6 +36,7 @@
 // the active set — is reported as 0). Without H the gain is unknown and reported as 0.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "ragmop/optimizer/matrix.hpp"
@@ -66,6 +67,16 @@ struct OptimalityInput {
     double sigma = -1.0;                           // J = σφ is minimised
     const DenseMatrix* inverse_hessian = nullptr;  // n × n, problem units; optional
 };
+
+// φ − Σ tf_i e_i: the payoff corrected to the targets with trade factors `multipliers`.
+double payoff_at_targets(double payoff, const std::vector<double>& errors, const std::vector<double>& multipliers);
+
+// The record of a converged iterate that is not the returned point (both methods), and
+// the message suffix that says how the two compare.
+ConvergedIterate make_converged_iterate(int iteration, const std::vector<double>& parameters, double payoff,
+                                        const std::vector<double>& errors, const Optimality& optimality,
+                                        double returned_payoff, const std::vector<double>& returned_errors);
+std::string describe(const ConvergedIterate& iterate);
 
 // Fills every field of Optimality except method, test and tolerance (the caller's).
 // Throws std::invalid_argument when the sizes do not match the problem.

@@ -290,12 +290,28 @@ struct Optimality {
     bool constraints_met = false;
 };
 
+// A converged run whose returned point (the best feasible point visited) is not the
+// iterate where the convergence test passed: that iterate, for the record. The two
+// differ only by END slack; corrected to the targets with the iterate's multipliers
+// (φ − Σ tf_i e_i) they compare without it.
+struct ConvergedIterate {
+    int iteration = 0;
+    std::vector<double> parameters;
+    double payoff = 0.0;
+    std::vector<double> constraint_errors;
+    Optimality optimality;
+    double payoff_at_targets = 0.0;           // the iterate's φ − Σ tf_i e_i
+    double returned_payoff_at_targets = 0.0;  // the returned point's, same tf_i
+};
+
 struct OptimizationResult {
     OptimizationStatus status = OptimizationStatus::EvaluationFailed;
     std::string message;
     // The best accepted point whose constraints were all within END (issue 11; the
     // converged point unless an earlier feasible one had a better payoff), or the last
     // point flown if none was. `history` always ends with the last point flown.
+    // `optimality` is the returned point's; when that is not the converged iterate,
+    // `converged_iterate` holds the iterate and its optimality.
     std::vector<double> parameters;
     double payoff = 0.0;
     std::vector<double> constraints;         // values
@@ -312,6 +328,7 @@ struct OptimizationResult {
     std::vector<double> pcon;
     std::vector<UpdateReport> updates;
     std::optional<Optimality> optimality;    // at `parameters` when their gradient is known
+    std::optional<ConvergedIterate> converged_iterate;
 };
 
 class Optimizer {

@@ -33,21 +33,29 @@
 //    80 % of the box, fixes how much of each violation the step removes (so the QP is
 //    always feasible and restores as far as the box allows).
 //  - Hessian: B = I/Δ0 at the start, then Powell-damped BFGS on the Lagrangian gradient
-//    (QP multipliers), Shanno–Phua scaled at the first update; reset to I once if a
-//    line search fails.
-//  - Line search: α = 1, ½, ¼, … (at most kMaxBacktracks halvings) on the L1 merit
-//    f + ν Σ|violation| (ν >= 1.5 max multiplier, Byrd–Omojokun's rule for a relaxed
-//    step), Armijo with η = 1e-4. The full step is flown alone first; if it is not
-//    accepted, the second-order correction d̂ = -A⁺(c(x+d) - c(x) - A d) from its
+//    (QP multipliers), scaled at the first update to the mean curvature along the
+//    first step, sᵀy/sᵀs; reset to I/Δ0 if a line search with an updated B fails.
+//  - Line search: α = 1, ½, ¼, … on the L1 merit f + ν Σ|violation| (ν >= 1.5 max
+//    multiplier, Byrd–Omojokun's rule for a relaxed step), Armijo with η = 1e-4: at most
+//    kStaleBacktracks (3) halvings with an updated B — a quasi-Newton model that needs
+//    more has lost touch, and is reset rather than searched down to tiny steps (on the
+//    poor nominal that cost 13 runs twice) — and kMaxBacktracks (12) with a fresh one.
+//    The full step is flown alone first; if it is not accepted, the second-order correction d̂ = -A⁺(c(x+d) - c(x) - A d) from its
 //    constraint values (the Maratos effect: on the sample the curvature of the orbit
 //    constraints over a 1° pitch step is several END) gives the arc x + αd + α²d̂ on
 //    which the backtracking ladder runs. A trial is also accepted when every constraint is
 //    within END there and its payoff is better than the current point's (or than the
 //    best feasible point's, from an infeasible point). Once an iterate has met every
-//    constraint, no trial whose worst error exceeds options.feasibility_guard (10) END is accepted (issue 11 item
-//    2). The trials are flown as a ladder of min(slots, max_ladder_width) consecutive
-//    α per batch and consumed in order; those after the first accepted are discarded,
-//    so the iterates do not depend on the slot count.
+//    constraint, no trial whose worst error exceeds options.feasibility_guard (10) END
+//    is accepted (issue 11 item 2). The trials are flown as a ladder of min(slots,
+//    max_ladder_width) consecutive α per batch and consumed in order; those after the
+//    first accepted are discarded, so the iterates do not depend on the slot count.
+//  - Feasibility correction: an accepted trial with a constraint outside END is followed
+//    by one run at x + d̂, d̂ = -A⁺ c (the Jacobian of the batch just used, on the
+//    equality and violated rows, clipped to the bounds), taken when it is nearer the
+//    constraints and lowers the merit. It replaces the restoration iteration (a whole
+//    gradient batch) that would otherwise follow: with it the §9.5 sample converges in
+//    95 trajectories instead of 125, its poor nominal in 117 instead of 162.
 //  - Trust box: Δ0 = 30 scaled units (3° of pitch at the manual's 0.1° perturbation;
 //    measured against 10 and 100: fewest trajectories over the sample, its poor
 //    nominal and the demo); doubled after a full step that used at least half of it,
@@ -60,7 +68,10 @@
 // used whatever options.convergence_test says, and the result's optimality says so.)
 // The returned point is the best feasible point consumed (perturbation runs aside), so
 // a run never ends below a feasible nominal; every feasible trial better than it is
-// accepted as an iterate, so its optimality is known when the run goes on from it.
+// accepted as an iterate, so its optimality is known when the run goes on from it. When
+// a converged run's best point is not the converged iterate (they differ by END slack),
+// the result's converged_iterate records the iterate, its optimality and both payoffs
+// corrected to the targets, and the message says so.
 //
 // Ends with a typed status: Converged; MaxIterations (problem.max_iterations accepted
 // steps); Stalled (feasible, measure above tolerance, and no acceptable step even with
