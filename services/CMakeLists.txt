@@ -1,3 +1,4 @@
+add_subdirectory(version)
 add_subdirectory(transport)
 add_subdirectory(worker)
 add_subdirectory(coordinator)

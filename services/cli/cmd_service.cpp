@@ -1,5 +1,7 @@
 #include "cmd_service.hpp"
 
+#include "cmd_control.hpp"
+
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -116,6 +118,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
         return false;
     };
     std::optional<Outcome> outcome;
+    std::set<std::string> started;  // a study's members that have printed their first line
     while (!outcome) {
         waiter.wait(1000ms);
         // Study statuses first: they tell whether the id is a study before its lines arrive.
@@ -141,6 +144,10 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
                 line.e2 = s.data.e2;
                 line.trajectories = static_cast<long>(s.data.trajectories);
                 display->update(line);
+            } else if (is_study) {
+                // A study: one line when a member starts and one when it ends (issue 14:
+                // its members' iteration lines were some 500 interleaved lines).
+                if (started.insert(s.data.case_id).second) out << s.data.case_id << "  running" << std::endl;
             } else {
                 out << format_progress(s.data) << std::endl;
             }
@@ -257,9 +264,11 @@ bool inline_study_base(nlohmann::json& doc, const std::string& study_path) {
 // by key. drop_ended: an instance that is disposed or has lost its writers is left out
 // (a worker that exited); otherwise its last sample stays (a finished case).
 template <class M>
-std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::*key, bool drop_ended) {
+std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::*key, bool drop_ended,
+                                 std::string* no_writer = nullptr, const std::string& command = "") {
     tp::Domain domain({args.dds_config});
     tp::Reader<M> reader(domain);
+    bool matched = false;
     std::map<std::string, M> seen;
     const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
     while (Clock::now() < end) {
@@ -270,7 +279,10 @@ std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::
             else if (!s.valid && drop_ended)
                 seen.erase(s.data.*key);
         }
+        matched = matched || reader.matched_writers() > 0;
     }
+    // Nobody publishes the topic (for cases and studies: no coordinator): the message.
+    if (no_writer && !matched) *no_writer = no_coordinator_message(command, args.listen_s, domain, args.dds_config);
     return seen;
 }
 
@@ -281,10 +293,11 @@ ServiceCommands::ServiceCommands(CLI::App& app) {
                                  "send a case or a trade study to a running ragmop-coordinator; prints its id");
     submit_->add_option("CASE", args_.case_path, "case JSON file, or a study JSON file (one with \"variations\")")
         ->required();
-    submit_->add_flag("--wait", args_.wait, "follow it to its end (exit code as `run` / `study`)");
+    auto* wait = submit_->add_flag("--wait", args_.wait, "follow it to its end (exit code as `run` / `study`)");
     submit_->add_option("--out", args_.out_dir,
-                        "with --wait: write summary.json (a case) or study.json, study.csv and each case's "
-                        "summary.json (a study) here");
+                        "with --wait: write every file the coordinator wrote for it (a case's summary.json, "
+                        "report.html, trajectory.csv, ...; a study's tables, report and case folders) here")
+        ->needs(wait);
     submit_->add_option("--timeout", args_.timeout_s, "seconds to wait for a coordinator's reply (default 30)");
     watch_ = app.add_subcommand("watch", "live progress of one case or study (until it ends) or of all cases");
     watch_->add_option("CASE-ID", args_.case_id, "case or study id printed by submit (default: every case)");
@@ -298,9 +311,22 @@ ServiceCommands::ServiceCommands(CLI::App& app) {
     fetch_->add_option("ID", args_.case_id, "case or study id")->required();
     fetch_->add_option("--out", args_.out_dir, "folder to write (default: ./ID)");
     fetch_->add_option("--listen", args_.listen_s, "seconds to wait for the coordinator (default 2)");
-    for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_})
+    add_management(app);
+    for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_, cancel_})
         sub->add_option("--dds-config", args_.dds_config, "Cyclone DDS XML configuration (default: loopback only)")
             ->check(CLI::ExistingFile);
+}
+
+void ServiceCommands::add_management(CLI::App& app) {
+    cancel_ = app.add_subcommand("cancel", "cancel a queued or running case or study on the coordinator");
+    cancel_->add_option("ID", args_.case_id, "case or study id")->required();
+    cancel_->add_option("--timeout", args_.control_timeout_s, "seconds to wait for the coordinator (default 10)");
+    watch_->add_option("--timeout", args_.control_timeout_s,
+                       "seconds to wait for a coordinator announcing the id (default 10)");
+    cases_->add_option("--state", args_.state_filter,
+                       "only cases in these states (comma-separated: queued, running, finished, failed, cancelled)");
+    cases_->add_option("--study", args_.study_filter, "only the member cases of this study id");
+    cases_->add_option("--since", args_.since, "only cases submitted within this long (e.g. 90s, 30m, 2h, 7d)");
 }
 
 int ServiceCommands::run_selected() const {
@@ -311,6 +337,7 @@ int ServiceCommands::run_selected() const {
         if (*cases_) return run_cases(args_);
         if (*studies_) return run_studies(args_);
         if (*fetch_) return run_fetch(args_);
+        if (*cancel_) return run_cancel(args_);
     } catch (const tp::TransportError& e) {
         std::cerr << "ragmop: DDS: " << e.what() << "; check --dds-config / CYCLONEDDS_URI\n";
         return 1;
@@ -330,7 +357,7 @@ int run_submit(const ServiceCommandArgs& args) {
     // written (the coordinator reports its JSON errors like `ragmop validate`).
     std::string payload = text.str();
     {
-        auto doc = nlohmann::json::parse(payload, nullptr, false);
+        auto doc = nlohmann::json::parse(payload, nullptr, false, true);  // comments allowed, as for a case
         if (doc.is_object() && doc.contains("variations")) {
             if (!inline_study_base(doc, args.case_path)) return 2;
             payload = doc.dump(2);
@@ -384,11 +411,14 @@ int run_submit(const ServiceCommandArgs& args) {
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";
     if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, result->origin); rc != 0) return rc;
+    if (!args.out_dir.empty() && fetch_files(domain, "submit", reply->case_id, args.out_dir, 30.0, args.dds_config) < 0)
+        std::cerr << "ragmop submit: only the summaries were written to " << args.out_dir << "\n";
     return result->exit_code();
 }
 
 int run_watch(const ServiceCommandArgs& args) {
     tp::Domain domain({args.dds_config});
+    if (const int rc = check_watch_target(domain, args); rc != 0) return rc;
     const auto result = follow(domain, args.case_id, std::cout);
     if (!result) return 0;
     std::cout << args.case_id << "  ended: " << result->status() << " (exit code " << result->exit_code() << ")"
@@ -438,12 +468,24 @@ int run_fetch(const ServiceCommandArgs& args) {
     }
     const std::string out_dir = args.out_dir.empty() ? args.case_id : args.out_dir;
     if (const int rc = write_outcome(domain, *found, out_dir, args.listen_s); rc != 0) return rc;
+    if (fetch_files(domain, "fetch", args.case_id, out_dir, std::max(10.0, args.listen_s), args.dds_config) < 0)
+        std::cerr << "ragmop fetch: only the summaries were written to " << out_dir << "\n";
     std::cerr << args.case_id << ": " << found->status() << "; written to " << out_dir << "\n";
     return 0;
 }
 
+namespace {
+// With no coordinator the listing is not "0 studies" but an error (issue 14).
+int no_coordinator(const std::string& message) {
+    std::cerr << message << "\n";
+    return 1;
+}
+}  // namespace
+
 int run_studies(const ServiceCommandArgs& args) {
-    const auto seen = collect<tp::StudyStatus>(args, &tp::StudyStatus::study_id, false);
+    std::string nobody;
+    const auto seen = collect<tp::StudyStatus>(args, &tp::StudyStatus::study_id, false, &nobody, "studies");
+    if (!nobody.empty()) return no_coordinator(nobody);
     std::printf("%-32s %-24s %-9s %6s %6s %9s  %s\n", "STUDY", "NAME", "STATE", "CASES", "ENDED", "CONVERGED", "NOTE");
     for (const auto& [id, st] : seen)
         std::printf("%-32s %-24s %-9s %6d %6d %9d  %s\n", id.c_str(), st.name.c_str(), st.state.c_str(), st.cases,
@@ -463,12 +505,23 @@ int run_workers(const ServiceCommandArgs& args) {
 }
 
 int run_cases(const ServiceCommandArgs& args) {
-    const auto seen = collect<tp::CaseStatus>(args, &tp::CaseStatus::case_id, false);
+    const auto filter = case_filter(args);
+    if (!filter) return 2;
+    std::string nobody;
+    const auto seen = collect<tp::CaseStatus>(args, &tp::CaseStatus::case_id, false, &nobody, "cases");
+    if (!nobody.empty()) return no_coordinator(nobody);
     std::printf("%-32s %-24s %-9s %5s %14s  %s\n", "CASE", "NAME", "STATE", "ITER", "PAYOFF", "NOTE");
-    for (const auto& [id, c] : seen)
+    std::size_t shown = 0;
+    for (const auto& [id, c] : seen) {
+        if (!filter->matches(c)) continue;
+        ++shown;
         std::printf("%-32s %-24s %-9s %5d %14.6g  %s\n", id.c_str(), c.name.c_str(), c.state.c_str(), c.iteration,
                     c.payoff, c.message.c_str());
-    std::printf("%zu case%s\n", seen.size(), seen.size() == 1 ? "" : "s");
+    }
+    if (shown == seen.size())
+        std::printf("%zu case%s\n", shown, shown == 1 ? "" : "s");
+    else
+        std::printf("%zu of %zu case%s\n", shown, seen.size(), seen.size() == 1 ? "" : "s");
     return 0;
 }
 

@@ -1,4 +1,4 @@
-// `ragmop submit | watch | workers | cases | studies | fetch`: clients of a running ragmop-coordinator
+// `ragmop submit | watch | workers | cases | studies | fetch | cancel`: clients of a running ragmop-coordinator
 // over DDS (interfaces.md). They use the same DDS configuration rules as the services
 // (--dds-config FILE, else CYCLONEDDS_URI, else loopback only).
 #pragma once
@@ -16,9 +16,11 @@ struct ServiceCommandArgs {
     bool wait = false;
     double timeout_s = 30.0;  // submit: to find the coordinator and get its reply
     double listen_s = 2.0;    // workers/cases: how long to collect announcements
+    double control_timeout_s = 10.0;  // watch, cancel: to find the coordinator (and its answer)
+    std::string state_filter, study_filter, since;  // cases: --state, --study, --since
 };
 
-// Registers the four subcommands on app; returns an exit code if one of them was
+// Registers the subcommands on app; returns an exit code if one of them was
 // chosen (after parsing), or -1.
 class ServiceCommands {
 public:
@@ -26,6 +28,8 @@ public:
     int run_selected() const;  // -1 when none of them was selected
 
 private:
+    void add_management(CLI::App& app);  // cancel, the filters of cases, watch --timeout (issue 14)
+
     ServiceCommandArgs args_;
     CLI::App* submit_ = nullptr;
     CLI::App* watch_ = nullptr;
@@ -33,6 +37,7 @@ private:
     CLI::App* cases_ = nullptr;
     CLI::App* studies_ = nullptr;
     CLI::App* fetch_ = nullptr;
+    CLI::App* cancel_ = nullptr;
 };
 
 int run_submit(const ServiceCommandArgs& args);

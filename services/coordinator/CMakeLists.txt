@@ -19,4 +19,4 @@ target_include_directories(ragmop_coordinator_lib PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(ragmop_coordinator_lib PUBLIC ragmop_core ragmop_transport PRIVATE SQLite::SQLite3 PkgConfig::CPPHTTPLIB)  # live_view.cpp
 
 add_executable(ragmop-coordinator main.cpp)
-target_link_libraries(ragmop-coordinator PRIVATE ragmop_coordinator_lib CLI11::CLI11)
+target_link_libraries(ragmop-coordinator PRIVATE ragmop_coordinator_lib ragmop_version CLI11::CLI11)

@@ -17,10 +17,31 @@
 #include "ragmop/coordinator/live_view.hpp"
 #include "ragmop/transport/domain.hpp"
 #include "ragmop/transport/shutdown.hpp"
+#include "ragmop/version.hpp"
+
+namespace {
+
+// Another coordinator on the domain: refused before this one has a store, a broker or
+// a writer, so the first one's workers and clients never see it (issue 14).
+int refuse_beside_another(ragmop::transport::Domain& domain, const std::string& config) {
+    using namespace std::chrono_literals;
+    const auto others = ragmop::coordinator::other_coordinators(domain, 1500ms);
+    if (others.empty()) return 0;
+    std::cerr << "ragmop-coordinator: another ragmop-coordinator (DDS participant " << others.front()
+              << ") already serves DDS domain " << domain.domain_id() << " (configuration "
+              << ragmop::transport::describe_config({config})
+              << "); refusing to start a second one there. Stop it first, or give this one another domain "
+                 "(RAGMOP_DDS_DOMAIN=N) or --dds-config."
+              << std::endl;
+    return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     ragmop::transport::ShutdownSignals signals;  // before any thread exists
     CLI::App app{"ragmop-coordinator: runs submitted RAGMOP cases on ragmop-worker processes over DDS"};
+    app.set_version_flag("--version", std::string("ragmop-coordinator ") + ragmop::kVersion);
     std::string results = "results", config, store;
     double job_timeout_s = 120.0;
     app.add_option("--results", results, "one folder per case id is written here (default: results)");
@@ -57,6 +78,7 @@ int main(int argc, char** argv) {
     }
     try {
         ragmop::transport::Domain domain({config});
+        if (const int rc = refuse_beside_another(domain, config); rc != 0) return rc;
         ragmop::coordinator::CoordinatorOptions options;
         options.results_dir = results;
         options.store_path = store;

@@ -4,4 +4,4 @@ target_include_directories(ragmop_worker_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(ragmop_worker_lib PUBLIC ragmop_core ragmop_transport)
 
 add_executable(ragmop-worker main.cpp)
-target_link_libraries(ragmop-worker PRIVATE ragmop_worker_lib CLI11::CLI11)
+target_link_libraries(ragmop-worker PRIVATE ragmop_worker_lib ragmop_version CLI11::CLI11)

@@ -10,10 +10,12 @@
 #include "ragmop/transport/error.hpp"
 #include "ragmop/transport/shutdown.hpp"
 #include "ragmop/worker/worker.hpp"
+#include "ragmop/version.hpp"
 
 int main(int argc, char** argv) {
     ragmop::transport::ShutdownSignals signals;  // before any thread exists
     CLI::App app{"ragmop-worker: flies RAGMOP trajectories for a ragmop-coordinator over DDS"};
+    app.set_version_flag("--version", std::string("ragmop-worker ") + ragmop::kVersion);
     int slots = 0;
     std::string config, id;
     int test_delay_ms = -1, test_slow_ms = 0;

@@ -36,7 +36,9 @@ inline fs::path scratch(const std::string& name) {
 }
 
 // DDS domain ids in use (one per test, so ctest -j keeps their traffic apart): 141-145
-// test_broker, 161-167 test_service_e2e, 168 test_deadline, 171-174 test_live_view;
+// test_broker, 150 tests/cli/service_client.sh (no coordinator on it), 151
+// tests/service/manage.sh, 161-167 test_service_e2e, 168 test_deadline, 171-174
+// test_live_view;
 // the benchmarks use 201 (bench_dds) and 202 (bench_routing).
 // RAGMOP_TEST_DOMAIN_OFFSET shifts every test domain id, so the suites of two checkouts
 // run at once on one machine do not meet on the bus.

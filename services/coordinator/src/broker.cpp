@@ -106,6 +106,7 @@ struct JobBroker::Impl {
 
     mutable std::mutex mutex;
     bool stopping = false;
+    std::set<std::string> cancelled_ids;  // cases and studies (ragmop cancel)
     std::uint64_t session = 0;
     std::uint64_t next_job = 1;
     std::map<std::uint64_t, JobRecord> jobs;
@@ -127,6 +128,14 @@ struct JobBroker::Impl {
 
     void log(const std::string& line) {
         if (options.log) *options.log << "coordinator: " << line << std::endl;
+    }
+
+    // Caller holds mutex. A member case "<study>.<case>" is cancelled with its study
+    // (ids have no '.' of their own: Store::add_case, add_study).
+    bool is_cancelled(const std::string& case_id) const {
+        if (cancelled_ids.count(case_id)) return true;
+        const auto dot = case_id.find('.');
+        return dot != std::string::npos && cancelled_ids.count(case_id.substr(0, dot)) > 0;
     }
 
     // Caller holds mutex.
@@ -453,6 +462,18 @@ void JobBroker::stop() {
     impl_->waiter.trigger();
 }
 
+void JobBroker::cancel(const std::string& id) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->cancelled_ids.insert(id);
+    for (auto* q : impl_->rotation)
+        if (impl_->is_cancelled(q->case_id)) q->cv.notify_all();
+}
+
+bool JobBroker::cancelled(const std::string& case_id) const {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    return impl_->is_cancelled(case_id);
+}
+
 std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const std::string& hash,
                                             const std::vector<std::vector<double>>& batch,
                                             const std::function<void(std::size_t, const JobResult&)>& on_result,
@@ -465,6 +486,7 @@ std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const st
     std::vector<std::uint64_t> ids;
     std::unique_lock<std::mutex> lock(impl_->mutex);
     if (impl_->stopping) throw BrokerStopped();
+    if (impl_->is_cancelled(case_id)) throw CaseCancelled(case_id);
     for (std::size_t k = 0; k < batch.size(); ++k) {
         const std::uint64_t id = impl_->next_job++;
         JobRecord rec;
@@ -508,8 +530,9 @@ std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const st
         }
     } leave_on_exit{lock, leave};
     while (remaining > 0) {
-        queue.cv.wait(lock, [&] { return impl_->stopping || !queue.arrived.empty(); });
+        queue.cv.wait(lock, [&] { return impl_->stopping || !queue.arrived.empty() || impl_->is_cancelled(case_id); });
         if (impl_->stopping) throw BrokerStopped();
+        if (impl_->is_cancelled(case_id)) throw CaseCancelled(case_id);
         auto arrived = std::move(queue.arrived);
         queue.arrived.clear();
         lock.unlock();

@@ -1,10 +1,13 @@
 #include "ragmop/coordinator/coordinator.hpp"
 
 #include <atomic>
+#include <ctime>
+#include <deque>
 #include <fstream>
 #include <list>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -16,6 +19,7 @@
 #include "ragmop/coordinator/task_runner.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/json_limits.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/study/run_study.hpp"
 #include "ragmop/study/study.hpp"
 #include "ragmop/transport/topics.hpp"
@@ -93,6 +97,11 @@ struct Coordinator::Impl {
     tp::Writer<tp::CaseResult> results;
     tp::Writer<tp::StudyStatus> study_statuses;
     tp::Writer<tp::StudyResult> study_results;
+    tp::Reader<tp::ControlRequest> controls;
+    tp::Writer<tp::ControlReply> control_replies;
+    std::deque<std::pair<std::string, std::string>> kept_replies;  // keys of the replies still held
+    std::mutex submitted_mutex;
+    std::map<std::string, std::int64_t> submitted;  // case id -> accepted at (UTC s), for `cases --since`
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
     // At most kMaxRunningTasks cases and studies run at once; the rest wait "queued".
@@ -111,8 +120,168 @@ struct Coordinator::Impl {
     Impl(tp::Domain& d, CoordinatorOptions o)
         : domain(d), options(std::move(o)), store_file(store_path(options)), store(store_file), broker(d, with_referee(options.broker, referee)), requests(d),
           replies(d), definitions(d), progress(d), statuses(d), results(d), study_statuses(d), study_results(d),
-          waiter(d) {
+          controls(d), control_replies(d), waiter(d) {
         waiter.attach(requests.condition());
+        waiter.attach(controls.condition());
+    }
+
+    // Every CaseStatus goes out with the time its case was accepted (the first status
+    // of a case, or the store's row for one read back at start).
+    void write_status(tp::CaseStatus s) {
+        {
+            std::lock_guard<std::mutex> lock(submitted_mutex);
+            auto [it, added] = submitted.try_emplace(s.case_id, static_cast<std::int64_t>(std::time(nullptr)));
+            s.submitted_unix_s = it->second;
+        }
+        statuses.write(s);
+    }
+
+    static bool ended(const std::string& state) {
+        return state == "finished" || state == "failed" || state == "cancelled";
+    }
+
+    std::optional<CaseRecord> find_case(const std::string& id) {
+        for (auto& c : store.cases())
+            if (c.case_id == id) return std::move(c);
+        return std::nullopt;
+    }
+
+    // ---- `ragmop cancel` and `ragmop fetch` (ControlRequest) ----
+    void on_control(const tp::ControlRequest& rq) {
+        tp::ControlReply reply{rq.client_id, rq.request_id, false, "", {}, {}};
+        if (rq.action == "cancel")
+            cancel(rq.target_id, reply);
+        else if (rq.action == "files")
+            collect_files(rq.target_id, reply);
+        else
+            reply.message = "unknown request '" + rq.action + "' (this coordinator knows cancel and files)";
+        control_replies.write(reply);
+        // Transient-local (a client whose reader matched late still gets it), but only the
+        // last 16 are held: a fetched report is not kept in memory for ever.
+        kept_replies.emplace_back(rq.client_id, rq.request_id);
+        while (kept_replies.size() > 16) {
+            control_replies.dispose({kept_replies.front().first, kept_replies.front().second, false, "", {}, {}});
+            kept_replies.pop_front();
+        }
+    }
+
+    static std::string cancelled_summary(const std::string& message) {
+        return nlohmann::json{{"status", "cancelled"}, {"message", message}}.dump(2);
+    }
+
+    void mark_case_cancelled(const CaseRecord& c, const std::string& message) {
+        const std::string summary = cancelled_summary(message);
+        store.finish(c.case_id, "cancelled", 1, summary, "cancelled");
+        write_status({c.case_id, c.name, "cancelled", c.iteration, c.payoff, message, c.study_id});
+        results.write({c.case_id, 1, "cancelled", summary});
+    }
+
+    void cancel(const std::string& id, tp::ControlReply& reply) {
+        const std::string message = "cancelled by `ragmop cancel " + id + "`";
+        if (auto st = store.find_study(id)) {
+            if (ended(st->state)) {
+                reply.message = "study " + id + " already ended (" + st->state + "); nothing to cancel";
+                return;
+            }
+            broker.cancel(id);  // first: no job of it is dispatched from here on
+            store.finish_study(id, "cancelled", 1, "", "", message);
+            int members = 0, stopped = 0;
+            for (const auto& c : store.cases()) {
+                if (c.study_id != id) continue;
+                ++members;
+                if (ended(c.state)) continue;
+                mark_case_cancelled(c, message);
+                ++stopped;
+            }
+            std::int32_t total = members;
+            try {
+                total = static_cast<std::int32_t>(
+                    study::study_from_json(parse_json_text(st->study_json, "study " + id), ".").cases.size());
+            } catch (const std::exception&) {
+            }
+            study_statuses.write({id, st->name, "cancelled", total, members - stopped, 0, message});
+            study_results.write({id, 1, cancelled_summary(message), ""});
+            log("study " + id + " cancelled (" + std::to_string(stopped) + " member cases stopped)");
+            reply.ok = true;
+            reply.message = "study " + id + " cancelled: " + std::to_string(stopped) +
+                            " running member cases stopped, no more of its jobs dispatched";
+            return;
+        }
+        const auto c = find_case(id);
+        if (!c) {
+            reply.message = "no case or study '" + id + "' on this coordinator (`ragmop cases` and `ragmop studies` list them)";
+            return;
+        }
+        if (ended(c->state)) {
+            reply.message = "case " + id + " already ended (" + c->state + "); nothing to cancel";
+            return;
+        }
+        broker.cancel(id);
+        mark_case_cancelled(*c, message);
+        log("case " + id + " cancelled");
+        reply.ok = true;
+        reply.message = "case " + id + " cancelled: no more of its jobs dispatched";
+    }
+
+    // The output files of a case (RESULTS/<id>/, a study member's RESULTS/<study>/<case>/)
+    // or of a study (RESULTS/<id>/ with its member folders). Only ids the store knows
+    // reach the file system. Binary files (the PNG copies of the study plots) are left
+    // out: the SVGs and report.html carry the same plots.
+    void collect_files(const std::string& id, tp::ControlReply& reply) {
+        fs::path folder;
+        bool recursive = false;
+        if (store.find_study(id)) {
+            folder = options.results_dir / id;
+            recursive = true;
+        } else if (const auto c = find_case(id)) {
+            if (c->study_id.empty()) folder = options.results_dir / id;
+            else if (is_plain_file_name(c->name)) folder = options.results_dir / c->study_id / c->name;
+        }
+        if (folder.empty()) {
+            reply.message = "no case or study '" + id + "' on this coordinator";
+            return;
+        }
+        constexpr std::uintmax_t kMaxTotal = 48u << 20;
+        std::uintmax_t total = 0;
+        std::vector<std::string> skipped;
+        std::error_code ec;
+        auto take = [&](const fs::directory_entry& e) {
+            if (!e.is_regular_file(ec) || e.is_symlink(ec)) return;
+            const std::string rel = fs::relative(e.path(), folder, ec).generic_string();
+            std::string text;
+            try {
+                text = read_text_file(e.path());
+            } catch (const std::exception&) {
+                skipped.push_back(rel + " (unreadable)");
+                return;
+            }
+            if (text.find('\0') != std::string::npos) {
+                skipped.push_back(rel + " (binary)");
+                return;
+            }
+            if (total + text.size() > kMaxTotal) {
+                skipped.push_back(rel + " (over the 48 MiB reply limit)");
+                return;
+            }
+            total += text.size();
+            reply.file_names.push_back(rel);
+            reply.file_contents.push_back(std::move(text));
+        };
+        if (recursive) {
+            for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) take(*it);
+        } else {
+            for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) take(*it);
+        }
+        if (reply.file_names.empty() && ec) {
+            reply.message = "the results folder " + folder.string() + " of '" + id + "' cannot be read: " + ec.message();
+            return;
+        }
+        reply.ok = true;
+        reply.message = std::to_string(reply.file_names.size()) + " files from " + folder.string();
+        if (!skipped.empty()) {
+            reply.message += "; not sent:";
+            for (const auto& k : skipped) reply.message += " " + k;
+        }
     }
 
     void log(const std::string& line) {
@@ -163,7 +332,7 @@ struct Coordinator::Impl {
         const std::string id = store.add_case(name, hash, rq.case_json, rq.client_id, rq.request_id);
         log("accepted case " + id + " (hash " + hash + ") from " + rq.client_id);
         replies.write({rq.client_id, rq.request_id, true, id, {}, "case", {}});
-        statuses.write({id, name, "queued", 0, 0.0, "", ""});
+        write_status({id, name, "queued", 0, 0.0, "", ""});
         start_case(id, name, hash, rq.case_json);
     }
 
@@ -226,6 +395,7 @@ struct Coordinator::Impl {
     // workers; each attempt's vectors are stored under "<member>@<hash>", so a restarted
     // coordinator replays the whole study bit for bit and flies only what is missing.
     void run_study_one(const std::string& id, const std::string& text) {
+        if (broker.cancelled(id)) return;  // cancelled while queued: already recorded
         const study::Study s = study::study_from_json(parse_json_text(text, "study " + id), ".");
         const std::int32_t total = static_cast<std::int32_t>(s.cases.size());
         store.set_study_state(id, "running");
@@ -245,17 +415,17 @@ struct Coordinator::Impl {
         // (a warm start and its retry from the base nominal), so they only grow.
         std::map<std::string, long> flown_before, flown_last;
         so.on_case_start = [&](const study::StudyCase& c, bool warm) {
-            if (stopping) return;
             const std::string mid = member_id(id, c);
+            if (stopping || broker.cancelled(mid)) return;
             {
                 std::lock_guard<std::mutex> lock(member_mutex);
                 flown_before[mid] = flown_last[mid];
             }
-            statuses.write({mid, c.id, "running", 0, 0.0, warm ? "warm start" : "", id});
+            write_status({mid, c.id, "running", 0, 0.0, warm ? "warm start" : "", id});
         };
         so.on_progress = [&](const study::StudyCase& c, const ProgressLine& p) {
-            if (stopping) return false;
             const std::string mid = member_id(id, c);
+            if (stopping || broker.cancelled(mid)) return false;
             int seq;
             long trajectories;
             {
@@ -268,12 +438,12 @@ struct Coordinator::Impl {
                                       p.e2, trajectories});
             progress.write({mid, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
                             trajectories});
-            statuses.write({mid, c.id, "running", p.iteration, p.payoff, p.step_kind, id});
+            write_status({mid, c.id, "running", p.iteration, p.payoff, p.step_kind, id});
             return true;
         };
         so.on_case_finished = [&](const study::StudyCase& c, const study::StudyRow& row) {
-            if (stopping) return;
             const std::string mid = member_id(id, c);
+            if (stopping || broker.cancelled(mid)) return;  // a cancelled member is recorded by cancel()
             const std::string summary = row.summary.is_null()
                                             ? nlohmann::json{{"status", row.status}, {"message", row.reason}}.dump(2)
                                             : row.summary.dump(2);
@@ -282,7 +452,7 @@ struct Coordinator::Impl {
             const int iteration = ran && row.summary.contains("counters")
                                       ? row.summary["counters"].value("iterations", 0)
                                       : 0;
-            statuses.write({mid, c.id, ran ? "finished" : "failed", iteration, summary_payoff(row.summary), row.status, id});
+            write_status({mid, c.id, ran ? "finished" : "failed", iteration, summary_payoff(row.summary), row.status, id});
             results.write({mid, row.exit_code, row.status, summary});
             std::lock_guard<std::mutex> lock(member_mutex);
             ++finished;
@@ -293,6 +463,7 @@ struct Coordinator::Impl {
                                                     const CaseSettings&) -> std::unique_ptr<optimizer::Evaluator> {
             if (stopping) throw BrokerStopped();
             const std::string mid = member_id(id, c);
+            if (broker.cancelled(mid)) throw CaseCancelled(mid);  // before its row is set running again
             const std::string case_text = doc.dump();
             const std::string hash = tp::content_hash(case_text);
             store.put_study_case(id, mid, c.id, hash, case_text);
@@ -302,6 +473,10 @@ struct Coordinator::Impl {
         const study::StudyReport report = study::run_study(s, factory, so);
         if (stopping) {
             log("study " + id + " interrupted; it resumes when the coordinator restarts");
+            return;
+        }
+        if (broker.cancelled(id)) {
+            log("study " + id + " stopped: cancelled");
             return;
         }
         const std::string table = report.table.dump(2);
@@ -338,7 +513,7 @@ struct Coordinator::Impl {
                                     "; fix that and restart the coordinator: the case resumes)";
         log("case " + id + " stopped: " + message);
         try {
-            statuses.write({id, name, "failed", 0, 0.0, message, ""});
+            write_status({id, name, "failed", 0, 0.0, message, ""});
             results.write({id, 2, "failed", nlohmann::json{{"status", "failed"}, {"message", message}}.dump(2)});
         } catch (const std::exception& e) {
             log("case " + id + ": publishing its failure failed too: " + e.what());
@@ -346,6 +521,7 @@ struct Coordinator::Impl {
     }
 
     void run_one(const std::string& id, const std::string& name, const std::string& hash, const std::string& text) {
+        if (broker.cancelled(id)) return;  // cancelled while queued: already recorded
         const nlohmann::json doc = parse_json_text(text, "case " + id);
         const fs::path out = options.results_dir / id;
         fs::create_directories(out);
@@ -354,7 +530,7 @@ struct Coordinator::Impl {
         referee.define(id, hash, text);
         definitions.write({id, hash, text});
         store.set_state(id, "running");
-        statuses.write({id, name, "running", 0, 0.0, "", ""});
+        write_status({id, name, "running", 0, 0.0, "", ""});
 
         DdsEvaluator evaluator(broker, &store, id, hash);
         std::ofstream printout(out / "printout.txt");
@@ -368,13 +544,15 @@ struct Coordinator::Impl {
                                      p.qy, p.e2, p.trajectories});
             progress.write({id, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
                             p.trajectories});
-            statuses.write({id, name, "running", p.iteration, p.payoff, p.step_kind, ""});
-            return !stopping.load();
+            write_status({id, name, "running", p.iteration, p.payoff, p.step_kind, ""});
+            return !stopping.load() && !broker.cancelled(id);
         };
         RunReport report;
         std::string failure;
         try {
             report = run_case(doc, evaluator, ro);
+        } catch (const CaseCancelled&) {
+            // Recorded and published by cancel(); only the workers' copy goes.
         } catch (const CaseError& e) {
             failure = e.what();
         } catch (const std::invalid_argument& e) {
@@ -388,9 +566,13 @@ struct Coordinator::Impl {
         }
         definitions.dispose({id, hash, ""});
         referee.forget(id, hash);
+        if (broker.cancelled(id)) {
+            log("case " + id + " stopped: cancelled");
+            return;
+        }
         if (!failure.empty()) {
             store.finish(id, "failed", 2, "", failure);
-            statuses.write({id, name, "failed", 0, 0.0, failure, ""});
+            write_status({id, name, "failed", 0, 0.0, failure, ""});
             results.write({id, 2, "failed", nlohmann::json{{"status", "failed"}, {"message", failure}}.dump(2)});
             log("case " + id + " failed: " + failure);
             return;
@@ -405,15 +587,21 @@ struct Coordinator::Impl {
             " re-dispatched, " + std::to_string(counters.ignored) + " stale results ignored)");
         const double payoff = summary_payoff(report.summary);
         const auto its = store.iterations(id);
-        statuses.write({id, name, "finished", its.empty() ? 0 : its.back().iteration, payoff, status, ""});
+        write_status({id, name, "finished", its.empty() ? 0 : its.back().iteration, payoff, status, ""});
         results.write({id, report.exit_code, status, summary});
     }
 
     void resume_and_announce() {
-        for (const auto& c : store.cases()) {
-            if (c.state == "finished" || c.state == "failed") {
-                statuses.write({c.case_id, c.name, c.state, c.iteration, c.payoff, c.message, c.study_id});
-                results.write({c.case_id, c.exit_code, c.state == "failed" ? "failed" : c.message,
+        const auto known = store.cases();
+        {
+            std::lock_guard<std::mutex> lock(submitted_mutex);
+            for (const auto& c : known)
+                if (c.submitted_unix_s > 0) submitted[c.case_id] = c.submitted_unix_s;
+        }
+        for (const auto& c : known) {
+            if (ended(c.state)) {
+                write_status({c.case_id, c.name, c.state, c.iteration, c.payoff, c.message, c.study_id});
+                results.write({c.case_id, c.exit_code, c.state == "finished" ? c.message : c.state,
                                c.summary_json.empty() ? "{}" : c.summary_json});
             } else if (c.study_id.empty()) {
                 start_case(c.case_id, c.name, c.content_hash, c.case_json);
@@ -421,7 +609,7 @@ struct Coordinator::Impl {
             // An unfinished member case resumes with its study.
         }
         for (const auto& st : store.studies()) {
-            if (st.state == "finished" || st.state == "failed") {
+            if (ended(st.state)) {
                 std::int32_t total = 0, converged = 0;
                 if (!st.table_json.empty()) {
                     const auto table = nlohmann::json::parse(st.table_json, nullptr, false);
@@ -443,6 +631,17 @@ struct Coordinator::Impl {
     }
 };
 
+std::vector<std::string> other_coordinators(tp::Domain& domain, std::chrono::milliseconds wait) {
+    tp::Reader<tp::CaseStatus> probe(domain);
+    const auto end = std::chrono::steady_clock::now() + wait;
+    std::vector<std::string> found;
+    while (found.empty() && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(50ms);
+        found = probe.writer_origins();
+    }
+    return found;
+}
+
 Coordinator::Coordinator(tp::Domain& domain, CoordinatorOptions options)
     : impl_(std::make_unique<Impl>(domain, std::move(options))) {}
 
@@ -459,6 +658,8 @@ void Coordinator::run() {
         try {
             for (auto& s : impl_->requests.take())
                 if (s.valid) impl_->on_request(s.data);
+            for (auto& s : impl_->controls.take())
+                if (s.valid) impl_->on_control(s.data);
         } catch (const std::exception& e) {
             impl_->log(std::string("request handling: ") + e.what());
         }

@@ -250,8 +250,8 @@ std::vector<CaseRecord> Store::cases() {
     Statement st(impl_->db,
                  "SELECT c.case_id, c.name, c.content_hash, c.case_json, c.state, c.message, c.exit_code,"
                  " c.summary_json, c.study_id, (SELECT i.iteration FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC"
-                 " LIMIT 1), (SELECT i.payoff FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC LIMIT 1)"
-                 " FROM cases c ORDER BY c.seq");
+                 " LIMIT 1), (SELECT i.payoff FROM iterations i WHERE i.case_id=c.case_id ORDER BY i.seq DESC LIMIT 1),"
+                 " CAST(strftime('%s', c.created) AS INTEGER) FROM cases c ORDER BY c.seq");
     std::vector<CaseRecord> out;
     while (st.step()) {
         CaseRecord r;
@@ -266,6 +266,7 @@ std::vector<CaseRecord> Store::cases() {
         r.study_id = st.col_text(8);
         r.iteration = static_cast<int>(st.col_int(9));
         if (!st.col_null(10)) r.payoff = bits_to_double(st.col_int(10));
+        if (!st.col_null(11)) r.submitted_unix_s = st.col_int(11);
         out.push_back(std::move(r));
     }
     return out;

@@ -34,6 +34,8 @@ TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<CaseResult>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<StudyStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<StudyResult>::qos() { return {true, 1, 1, false}; }
+TopicQos Codec<ControlRequest>::qos() { return {true, 1, 0, false}; }
+TopicQos Codec<ControlReply>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<AddressedJob>::qos() { return Codec<Job>::qos(); }
 
 // ---- conversions ----
@@ -159,9 +161,11 @@ void Codec<CaseStatus>::to_c(const CaseStatus& m, C& c, Scratch&) {
     c.payoff = m.payoff;
     c.message = borrow(m.message);
     c.study_id = borrow(m.study_id);
+    c.submitted_unix_s = m.submitted_unix_s;
 }
 CaseStatus Codec<CaseStatus>::from_c(const C& c) {
-    return {copy(c.case_id), copy(c.name), copy(c.state), c.iteration, c.payoff, copy(c.message), copy(c.study_id)};
+    return {copy(c.case_id), copy(c.name),     copy(c.state),    c.iteration,
+            c.payoff,        copy(c.message), copy(c.study_id), c.submitted_unix_s};
 }
 
 void Codec<CaseResult>::to_c(const CaseResult& m, C& c, Scratch&) {
@@ -195,6 +199,39 @@ void Codec<StudyResult>::to_c(const StudyResult& m, C& c, Scratch&) {
 }
 StudyResult Codec<StudyResult>::from_c(const C& c) {
     return {copy(c.study_id), c.exit_code, copy(c.study_json), copy(c.study_csv)};
+}
+
+void Codec<ControlRequest>::to_c(const ControlRequest& m, C& c, Scratch&) {
+    c.client_id = borrow(m.client_id);
+    c.request_id = borrow(m.request_id);
+    c.action = borrow(m.action);
+    c.target_id = borrow(m.target_id);
+}
+ControlRequest Codec<ControlRequest>::from_c(const C& c) {
+    return {copy(c.client_id), copy(c.request_id), copy(c.action), copy(c.target_id)};
+}
+
+void Codec<ControlReply>::to_c(const ControlReply& m, C& c, Scratch& s) {
+    c.client_id = borrow(m.client_id);
+    c.request_id = borrow(m.request_id);
+    c.ok = m.ok;
+    c.message = borrow(m.message);
+    s.strings.clear();
+    for (const auto& name : m.file_names) s.strings.push_back(borrow(name));
+    c.file_names._maximum = c.file_names._length = static_cast<uint32_t>(s.strings.size());
+    c.file_names._buffer = s.strings.data();
+    c.file_names._release = false;
+    s.more_strings.clear();
+    for (const auto& text : m.file_contents) s.more_strings.push_back(borrow(text));
+    c.file_contents._maximum = c.file_contents._length = static_cast<uint32_t>(s.more_strings.size());
+    c.file_contents._buffer = s.more_strings.data();
+    c.file_contents._release = false;
+}
+ControlReply Codec<ControlReply>::from_c(const C& c) {
+    ControlReply m{copy(c.client_id), copy(c.request_id), c.ok, copy(c.message), {}, {}};
+    for (uint32_t i = 0; i < c.file_names._length; ++i) m.file_names.push_back(copy(c.file_names._buffer[i]));
+    for (uint32_t i = 0; i < c.file_contents._length; ++i) m.file_contents.push_back(copy(c.file_contents._buffer[i]));
+    return m;
 }
 
 void Codec<AddressedJob>::to_c(const AddressedJob& m, C& c, Scratch&) {

@@ -52,6 +52,8 @@ RAGMOP_CODEC(CaseStatus)
 RAGMOP_CODEC(CaseResult)
 RAGMOP_CODEC(StudyStatus)
 RAGMOP_CODEC(StudyResult)
+RAGMOP_CODEC(ControlRequest)
+RAGMOP_CODEC(ControlReply)
 RAGMOP_CODEC(AddressedJob)
 #undef RAGMOP_CODEC
 

@@ -93,6 +93,14 @@ public:
     BrokerStopped() : std::runtime_error("the coordinator is shutting down") {}
 };
 
+// A case (or every member of a study) cancelled with `ragmop cancel`: its batches stop
+// waiting, its queued jobs are dropped and none of its jobs is dispatched again; late
+// results of jobs already on a worker are ignored as stale.
+class CaseCancelled : public std::runtime_error {
+public:
+    explicit CaseCancelled(const std::string& id) : std::runtime_error("cancelled by `ragmop cancel " + id + "`") {}
+};
+
 class JobBroker {
 public:
     JobBroker(transport::Domain& domain, BrokerOptions options = {});
@@ -112,6 +120,11 @@ public:
         const std::string& group = "");
 
     void stop();
+    // Cancels a case id, or a study id with all its member cases ("<study id>.<case>"):
+    // run_batch of any of them throws CaseCancelled, now (a batch waiting) or when next
+    // called. Thread-safe.
+    void cancel(const std::string& id);
+    bool cancelled(const std::string& case_id) const;
     int total_slots() const;  // of the workers known now (at least 1)
     std::vector<WorkerInfo> workers() const;
     BrokerCounters counters() const;

@@ -6,10 +6,12 @@
 // coordinator resumes unfinished cases (deterministic replay, store.hpp).
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "ragmop/coordinator/broker.hpp"
 #include "ragmop/transport/domain.hpp"
@@ -24,6 +26,12 @@ struct CoordinatorOptions {
 };
 
 class Store;
+
+// The DDS participants (as transport::Sample::origin) of coordinators already on the
+// domain: writers of the case-status topic, which only a coordinator has, seen within
+// `wait`. ragmop-coordinator refuses to start beside one: two coordinators would share
+// the workers and answer each other's clients.
+std::vector<std::string> other_coordinators(transport::Domain& domain, std::chrono::milliseconds wait);
 
 class Coordinator {
 public:

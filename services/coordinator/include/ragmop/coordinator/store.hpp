@@ -24,18 +24,19 @@ namespace ragmop::coordinator {
 
 struct CaseRecord {
     std::string case_id, name, content_hash, case_json;
-    std::string state;  // queued | running | finished | failed
+    std::string state;  // queued | running | finished | failed | cancelled
     std::string message;
     int exit_code = 0;
     std::string summary_json;
     int iteration = 0;
     double payoff = 0.0;
     std::string study_id;  // the study a member case belongs to; empty for a lone case
+    std::int64_t submitted_unix_s = 0;  // when the row was created (UTC seconds since 1970)
 };
 
 struct StudyRecord {
     std::string study_id, name, content_hash, study_json;
-    std::string state;  // queued | running | finished | failed
+    std::string state;  // queued | running | finished | failed | cancelled
     std::string message;
     int exit_code = 0;
     std::string table_json, table_csv;  // study.json and study.csv once finished

@@ -79,11 +79,12 @@ struct Progress {
 struct CaseStatus {
     std::string case_id;  // key
     std::string name;
-    std::string state;  // queued | running | finished | failed
+    std::string state;  // queued | running | finished | failed | cancelled
     std::int32_t iteration = 0;
     double payoff = 0.0;
     std::string message;
     std::string study_id;  // empty for a lone case
+    std::int64_t submitted_unix_s = 0;  // when the coordinator accepted it; 0 unknown
 };
 
 struct CaseResult {
@@ -96,7 +97,7 @@ struct CaseResult {
 struct StudyStatus {
     std::string study_id;  // key
     std::string name;
-    std::string state;  // queued | running | finished | failed
+    std::string state;  // queued | running | finished | failed | cancelled
     std::int32_t cases = 0, finished = 0, converged = 0;
     std::string message;
 };
@@ -105,6 +106,21 @@ struct StudyResult {
     std::string study_id;  // key
     std::int32_t exit_code = 0;
     std::string study_json, study_csv;
+};
+
+// `ragmop cancel` (action "cancel") and `ragmop fetch` (action "files") ask the
+// coordinator; it answers on ControlReply under the same key.
+struct ControlRequest {
+    std::string client_id, request_id;  // key
+    std::string action;                 // "cancel" | "files"
+    std::string target_id;              // a case or study id
+};
+
+struct ControlReply {
+    std::string client_id, request_id;  // key
+    bool ok = false;
+    std::string message;
+    std::vector<std::string> file_names, file_contents;  // "files": RESULTS/<id>/ relative names, bytes
 };
 
 // Routing alternative (bench/bench_routing.cpp only; the service uses Job in a

@@ -15,6 +15,8 @@
 // | ragmop_CaseResult      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `submit --wait` after the end still gets it |
 // | ragmop_StudyStatus     | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop studies`               |
 // | ragmop_StudyResult     | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop fetch`: every stored study, republished at start |
+// | ragmop_ControlRequest  | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_ALL    | `ragmop cancel`, the files of `fetch` / `submit --out` |
+// | ragmop_ControlReply    | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | client filters on client_id; the coordinator disposes all but its last 16 |
 // | ragmop_AddressedJob    | VOLATILE        | KEEP_ALL / KEEP_ALL       | bench only: key worker_id + reader topic filter (below) |
 //
 // Job addressing: a per-worker PARTITION rather than a worker key plus a reader-side

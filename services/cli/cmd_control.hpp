@@ -1,0 +1,50 @@
+// The management side of the service commands (issue 14): whether a coordinator
+// answers at all, `ragmop cancel`, the filters of `ragmop cases`, and the case's (or
+// study's) output files for `fetch` and `submit --out`, asked from the coordinator
+// over the ControlRequest / ControlReply topics.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cmd_service.hpp"
+#include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/messages.hpp"
+
+namespace ragmop::cli {
+
+// The line printed when no coordinator is found within timeout_s: what was tried and
+// what to do.
+std::string no_coordinator_message(const std::string& command, double timeout_s, const transport::Domain& domain,
+                                   const std::string& dds_config);
+
+// 0 when `ragmop watch ID` has something to follow: a coordinator answers and (ID not
+// empty) announces a case or study ID. Otherwise prints why and returns 1.
+int check_watch_target(transport::Domain& domain, const ServiceCommandArgs& args);
+
+// Sends one ControlRequest and waits for its reply. nullopt (after printing that no
+// coordinator answered, or did not reply) when there is none within timeout_s.
+std::optional<transport::ControlReply> control_request(transport::Domain& domain, const std::string& command,
+                                                       const std::string& action, const std::string& target,
+                                                       double timeout_s, const std::string& dds_config);
+
+// Writes every file the coordinator holds for id (RESULTS/<id>/) under out_dir; each
+// name must stay inside out_dir. Returns the number written, or -1 after printing why
+// none could be (the caller has already written summary.json / study.json).
+int fetch_files(transport::Domain& domain, const std::string& command, const std::string& id,
+                const std::string& out_dir, double timeout_s, const std::string& dds_config);
+
+// `ragmop cases` filters: --state (comma-separated), --study, --since DURATION.
+struct CaseFilter {
+    std::string states;  // "" any
+    std::string study;   // "" any
+    std::optional<std::int64_t> since_unix_s;
+    bool matches(const transport::CaseStatus& c) const;
+};
+// The filter of the arguments; nullopt after printing the problem (exit 2).
+std::optional<CaseFilter> case_filter(const ServiceCommandArgs& args);
+
+int run_cancel(const ServiceCommandArgs& args);
+
+}  // namespace ragmop::cli

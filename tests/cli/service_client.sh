@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Issue 14, the service commands without a coordinator: `cases`, `studies`, `watch ID`
+# and `cancel ID` say that nobody answered and exit 1 in bounded time (they printed
+# "0 cases" and exited 0, or waited for ever); `submit --out` without `--wait` is a
+# usage error (exit 2; it was silently ignored); a bad `cases` filter exits 2; every
+# program has --version (CMake project version, git describe at configure time).
+# Usage: bash service_client.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+ragmop=${1:?usage: service_client.sh PATH_TO_ragmop SOURCE_DIR}
+src=${2:?usage: service_client.sh PATH_TO_ragmop SOURCE_DIR}
+bin=$(dirname "$ragmop")
+# A domain no test's coordinator uses (tests/service/services.hpp lists them).
+export RAGMOP_DDS_DOMAIN=$((150 + ${RAGMOP_TEST_DOMAIN_OFFSET:-0}))
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+# --- --version on all three programs -----------------------------------------------
+version=$(sed -n 's/^project(ragmop VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")
+for p in ragmop ragmop-coordinator ragmop-worker; do
+    out=$(timeout 10 "$bin/$p" --version 2>&1)
+    rc=$?
+    [ "$rc" -eq 0 ] || fail "$p --version: exit $rc: $out"
+    [[ "$out" == "$p $version"* ]] || fail "$p --version printed '$out', expected '$p $version...'"
+done
+
+# --- no coordinator: an error, in bounded time ----------------------------------------
+expect_nobody() {  # NAME EXPECTED-RC COMMAND...
+    local name=$1 want=$2
+    shift 2
+    timeout 30 "$ragmop" "$@" >"$work/$name.out" 2>"$work/$name.err"
+    local rc=$?
+    [ "$rc" -ne 124 ] || fail "$name: still waiting after 30 s"
+    [ "$rc" -eq "$want" ] || fail "$name: exit $rc, expected $want; stdout: $(cat "$work/$name.out"); stderr: $(cat "$work/$name.err")"
+    grep -q "no coordinator answered within" "$work/$name.err" ||
+        fail "$name: stderr does not say no coordinator answered: $(cat "$work/$name.err")"
+}
+expect_nobody cases 1 cases --listen 1
+expect_nobody studies 1 studies --listen 1
+expect_nobody watch 1 watch no-such-id --timeout 2
+expect_nobody watch-all 1 watch --timeout 2
+expect_nobody cancel 1 cancel no-such-id --timeout 2
+grep -q "0 cases" "$work/cases.out" && fail "cases printed a listing with no coordinator"
+
+# --- usage errors: exit 2 before anything is sent ---------------------------------------
+timeout 10 "$ragmop" submit "$src/configs/cases/two-stage-demo.json" --out "$work/x" >"$work/submit.out" 2>"$work/submit.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "submit --out without --wait: exit $rc, expected 2"
+grep -q -- "--wait" "$work/submit.err" || fail "submit --out without --wait does not name --wait: $(cat "$work/submit.err")"
+[ ! -e "$work/x" ] || fail "submit --out without --wait created the folder"
+
+timeout 10 "$ragmop" cases --state done --listen 1 >/dev/null 2>"$work/state.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "cases --state done: exit $rc, expected 2"
+grep -q "queued, running, finished, failed or cancelled" "$work/state.err" ||
+    fail "cases --state done does not list the states: $(cat "$work/state.err")"
+timeout 10 "$ragmop" cases --since yesterday --listen 1 >/dev/null 2>"$work/since.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "cases --since yesterday: exit $rc, expected 2"
+
+[ "$failures" -eq 0 ] && echo "service_client.sh: all checks passed"
+exit $((failures > 0))
