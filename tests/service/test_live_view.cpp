@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -167,6 +168,36 @@ TEST(LiveView, IterationsAppearWhileTheCaseRunsAndSurviveARestart) {
         EXPECT_FALSE(r->body.empty()) << path;
     }
     EXPECT_NE(http->Get("/api/cases/no-such-case")->body.find("unknown case id 'no-such-case'"), std::string::npos);
+    // Issue 14: the 404 text lists every route, the study ones too.
+    {
+        const std::string body = http->Get("/nothing-here")->body;
+        for (const char* route : {"/api/studies", "/studies/ID/report.html", "/cases/ID/report.html", "/api/workers"})
+            EXPECT_NE(body.find(route), std::string::npos) << route << " not in: " << body;
+    }
+    // Issue 14: a workers panel, and a link to each ended case's report, which is served.
+    {
+        const json workers_now = get_json(*http, "/api/workers");
+        ASSERT_EQ(workers_now.size(), 2u) << workers_now;
+        std::set<std::string> ids;
+        for (const auto& w : workers_now) {
+            ids.insert(w["id"].get<std::string>());
+            EXPECT_EQ(w["slots"], 2) << w;
+        }
+        EXPECT_EQ(ids, (std::set<std::string>{"w1", "w2"}));
+        const std::string page = http->Get("/")->body;
+        EXPECT_NE(page.find("<table id=\"workers\""), std::string::npos);
+        EXPECT_NE(page.find("<td>w2</td>"), std::string::npos);
+        EXPECT_EQ(done["report"], "/cases/" + id + "/report.html");
+        EXPECT_NE(page.find("href=\"/cases/" + id + "/report.html\""), std::string::npos);
+        const auto r = http->Get("/cases/" + id + "/report.html");
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 200);
+        std::ifstream f(dir / "results" / id / "report.html");
+        std::stringstream want;
+        want << f.rdbuf();
+        EXPECT_EQ(r->body, want.str());
+        EXPECT_EQ(http->Get("/cases/no-such-case/report.html")->status, 404);
+    }
 
     // A restarted coordinator has the finished case's history from its store.
     http.reset();

@@ -1,5 +1,25 @@
 
-const columns = ["id", "name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind", "trajectories", "message"];
+const columns = ["id", "name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind", "trajectories", "message", "report"];
+const workerColumns = ["id", "host", "pid", "slots", "free_slots", "jobs_done"];
+async function refreshWorkers() {
+  try {
+    const r = await fetch("/api/workers", {cache: "no-store"});
+    if (!r.ok) return;
+    const workers = await r.json();
+    const rows = workers.map(w => {
+      const tr = document.createElement("tr");
+      for (const k of workerColumns) {
+        const td = document.createElement("td");
+        td.textContent = text(w[k]);
+        tr.appendChild(td);
+      }
+      return tr;
+    });
+    document.querySelector("#workers tbody").replaceChildren(...rows);
+    document.getElementById("no-workers").hidden = workers.length > 0;
+  } catch (e) {
+  }
+}
 function text(v) {
   if (v === null || v === undefined) return "\u2013";
   if (typeof v === "number" && !Number.isInteger(v)) return v.toPrecision(8);
@@ -26,6 +46,15 @@ async function refresh() {
         a.href = "/?case=" + encodeURIComponent(c.id);
         a.textContent = c.id;
         td.appendChild(a);
+      } else if (k === "report") {
+        if (c.report) {
+          const a = document.createElement("a");
+          a.href = c.report;
+          a.textContent = "report.html";
+          td.appendChild(a);
+        } else {
+          td.textContent = text(null);
+        }
       } else {
         td.textContent = text(c[k]);
       }
@@ -44,3 +73,4 @@ async function refresh() {
   document.getElementById("updated").textContent = "updated " + new Date().toLocaleTimeString();
 }
 setInterval(refresh, 1500);
+setInterval(refreshWorkers, 1500);

@@ -58,6 +58,17 @@ struct CaseView {
     std::vector<IterationRecord> history;
 };
 
+struct WorkerView {
+    tp::WorkerStatus status;
+    long order = 0;
+};
+
+json worker_json(const WorkerView& w) {
+    return {{"id", w.status.worker_id},          {"host", w.status.host},         {"pid", w.status.pid},
+            {"slots", w.status.slots},           {"free_slots", w.status.free_slots},
+            {"jobs_done", w.status.jobs_done}};
+}
+
 struct StudyView {
     std::string id, name, state, message;
     long order = 0;
@@ -74,6 +85,10 @@ json study_json(const StudyView& s) {
 json case_json(const CaseView& c) {
     json j = {{"id", c.id},           {"name", c.name},          {"study", c.study}, {"state", c.state},
               {"message", c.message}, {"records", c.history.size()}};
+    // The case's report.html from the results folder (issue 14), once it has ended.
+    j["report"] = c.state == "finished" || c.state == "failed"
+                      ? json("/cases/" + httplib::detail::encode_query_param(c.id) + "/report.html")
+                      : json(nullptr);
     if (c.history.empty()) {
         j["iteration"] = c.status_iteration;
         j["payoff"] = finite_or_null(c.status_payoff);
@@ -130,12 +145,14 @@ struct LiveView::Impl {
     tp::Reader<tp::Progress> progress;
     tp::Reader<tp::CaseStatus> statuses;
     tp::Reader<tp::StudyStatus> study_statuses;
+    tp::Reader<tp::WorkerStatus> worker_statuses;
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
 
     std::mutex mutex;  // guards cases and next_order
     std::map<std::string, CaseView> cases;
     std::map<std::string, StudyView> studies;
+    std::map<std::string, WorkerView> workers;  // alive ones (a lost or exited worker leaves)
     long next_order = 0;
 
     std::mutex svg_mutex;  // guards svg_cache
@@ -146,11 +163,25 @@ struct LiveView::Impl {
     std::thread dds_thread, http_thread;
 
     Impl(tp::Domain& d, LiveViewOptions o)
-        : options(std::move(o)), progress(d), statuses(d), study_statuses(d), waiter(d) {
+        : options(std::move(o)), progress(d), statuses(d), study_statuses(d), worker_statuses(d), waiter(d) {
         waiter.attach(progress.condition());
         waiter.attach(statuses.condition());
         waiter.attach(study_statuses.condition());
+        waiter.attach(worker_statuses.condition());
     }
+
+    void on_worker_status(const tp::Sample<tp::WorkerStatus>& s) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!s.valid || s.state != tp::InstanceState::Alive) {
+            workers.erase(s.data.worker_id);
+            return;
+        }
+        auto [it, added] = workers.try_emplace(s.data.worker_id);
+        if (added) it->second.order = next_order++;
+        it->second.status = s.data;
+    }
+
+    json workers_json() { return ordered_json(workers, &worker_json); }
 
     void log(const std::string& line) {
         if (options.log) *options.log << "live view: " << line << std::endl;
@@ -245,6 +276,7 @@ struct LiveView::Impl {
                     if (s.valid) on_status(s.data);
                 for (auto& s : study_statuses.take())
                     if (s.valid) on_study_status(s.data);
+                for (auto& s : worker_statuses.take()) on_worker_status(s);
             } catch (const std::exception& e) {
                 log(std::string("reading the topics: ") + e.what());
             }
@@ -303,7 +335,7 @@ struct LiveView::Impl {
                        "<h1>RAGMOP coordinator: live view</h1>\n<h2>Cases</h2>\n"
                        "<table id=\"cases\" class=\"num\"><thead><tr><th>case</th><th>name</th><th>study</th><th>state</th>"
                        "<th>iteration</th><th>payoff</th><th>worst error / END</th><th>step</th>"
-                       "<th>trajectories</th><th>message</th></tr></thead><tbody>\n",
+                       "<th>trajectories</th><th>message</th><th>report</th></tr></thead><tbody>\n",
                        report::report_css(), generated::live_view_css);
         for (const auto& c : list) {
             const std::string id = c["id"].get<std::string>();
@@ -313,9 +345,25 @@ struct LiveView::Impl {
             for (const char* k : {"name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind",
                                   "trajectories", "message"})
                 fmt::format_to(it, "<td>{}</td>", format_cell(c[k]));
+            if (c["report"].is_string())
+                fmt::format_to(it, "<td><a href=\"{}\">report.html</a></td>", report::html_escape(c["report"].get<std::string>()));
+            else
+                fmt::format_to(it, "<td>{}</td>", format_cell(nullptr));
             fmt::format_to(it, "</tr>\n");
         }
         fmt::format_to(it, "</tbody></table>\n");
+        // The worker pool (issue 14): who is there, slots, free slots, jobs done.
+        const json worker_list = workers_json();
+        fmt::format_to(it, "<h2>Workers</h2>\n<table id=\"workers\" class=\"num\"><thead><tr><th>worker</th>"
+                           "<th>host</th><th>pid</th><th>slots</th><th>free</th><th>jobs done</th></tr></thead><tbody>\n");
+        for (const auto& w : worker_list) {
+            fmt::format_to(it, "<tr>");
+            for (const char* k : {"id", "host", "pid", "slots", "free_slots", "jobs_done"})
+                fmt::format_to(it, "<td>{}</td>", format_cell(w[k]));
+            fmt::format_to(it, "</tr>\n");
+        }
+        fmt::format_to(it, "</tbody></table>\n<p id=\"no-workers\"{}>No workers: start one with "
+                           "<code>ragmop-worker</code>.</p>\n", worker_list.empty() ? "" : " hidden");
         const json study_list = studies_json();
         if (!study_list.empty()) {
             fmt::format_to(it, "<h2>Studies</h2>\n<table id=\"studies\" class=\"num\"><thead><tr><th>study</th>"
@@ -382,6 +430,30 @@ struct LiveView::Impl {
             }
             res.set_content(html, "text/html; charset=utf-8");
         });
+        server.Get("/api/workers", [this](const httplib::Request&, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-store");
+            res.set_content(workers_json().dump() + "\n", "application/json");
+        });
+        server.Get(R"(/cases/([^/]+)/report\.html)", [this](const httplib::Request& req, httplib::Response& res) {
+            const std::string id = req.matches[1];
+            const auto c = snapshot(id);  // only known ids reach the file system
+            std::string html;
+            if (c && !options.results_dir.empty()) {
+                // A lone case's folder is its id; a study member's is <study>/<case name>.
+                std::filesystem::path folder;
+                if (c->study.empty() && is_plain_file_name(id)) folder = options.results_dir / id;
+                else if (!c->study.empty() && is_plain_file_name(c->study) && is_plain_file_name(c->name))
+                    folder = options.results_dir / c->study / c->name;
+                if (!folder.empty()) html = read_text_file(folder / "report.html");
+            }
+            if (html.empty()) {
+                res.status = 404;
+                res.set_content("no report for case '" + id + "' (unknown, not ended, or the run wrote none; "
+                                "GET /api/cases lists the cases)\n", "text/plain; charset=utf-8");
+                return;
+            }
+            res.set_content(html, "text/html; charset=utf-8");
+        });
         server.Get("/api/cases", [this](const httplib::Request&, httplib::Response& res) {
             res.set_header("Cache-Control", "no-store");
             res.set_content(list_json().dump() + "\n", "application/json");
@@ -413,8 +485,9 @@ struct LiveView::Impl {
         server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req,
                                                                          httplib::Response& res) {
             if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-            res.set_content(fmt::format("{} {}: not found; this server has /, /api/cases, /api/cases/ID and "
-                                        "/cases/ID/convergence.svg\n",
+            res.set_content(fmt::format("{} {}: not found; this server has /, /api/cases, /api/cases/ID, "
+                                        "/cases/ID/convergence.svg, /cases/ID/report.html, /api/studies, "
+                                        "/studies/ID/report.html and /api/workers\n",
                                         res.status, req.path),
                             "text/plain; charset=utf-8");
             return httplib::Server::HandlerResponse::Handled;

@@ -4,7 +4,8 @@
 //
 // LiveView keeps its own picture of the cases in memory: seeded from the store at start
 // (Store::cases, Store::iterations: finished cases keep their history across restarts),
-// then fed by its own Progress and CaseStatus readers on one thread. The HTTP server
+// then fed by its own Progress, CaseStatus, StudyStatus and WorkerStatus readers on one
+// thread. The HTTP server
 // (cpp-httplib) runs on other threads and only copies that picture under a short lock,
 // so a slow or stuck HTTP client never holds up the DDS side.
 //
@@ -18,8 +19,12 @@
 //   GET /cases/ID/convergence.svg     payoff and worst |ψ−target|/END (log) per iteration,
 //                                     drawn by gnuplot (report/convergence_plot.hpp),
 //                                     cached per (case, number of records)
+//   GET /cases/ID/report.html         an ended case's report (RESULTS/ID/report.html, a
+//                                     study member's RESULTS/STUDY/CASE/report.html)
 //   GET /api/studies                  JSON list of the trade studies (StudyStatus topic)
 //   GET /studies/ID/report.html       a finished study's report (RESULTS/ID/report.html)
+//   GET /api/workers                  JSON list of the live workers (WorkerStatus topic);
+//                                     the page shows them in its Workers table
 // An unknown id is a 404 with a message; ids are only looked up in the in-memory map,
 // never used as paths.
 //
