@@ -71,6 +71,7 @@ set(RAGMOP_REPORT_SOURCES
   src/report/plot.cpp
   src/report/progress_display.cpp
   src/report/progress_line.cpp
+  src/report/study_progress.cpp
   src/report/study_report.cpp)
 set(RAGMOP_APP_SOURCES
   src/app/local_evaluator.cpp

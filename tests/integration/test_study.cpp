@@ -87,7 +87,8 @@ TEST(Study, DemoGridTwoByThreeConvergesWithPayloadRisingWithLiftoffWeight) {
             << "azimuth index " << a;
         EXPECT_GT(payoff(r.rows[a + 3]), payoff(r.rows[a])) << "azimuth index " << a;
     }
-    // The table: a header and six rows; the trade factor of the radius in kg per km.
+    // The table: a header and six rows; the trade factor of the radius in kg per m, as in
+    // summary.json (one convention, issue 14).
     std::ifstream csv(dir / "study.csv");
     std::string line, header;
     std::getline(csv, header);
@@ -95,9 +96,12 @@ TEST(Study, DemoGridTwoByThreeConvergesWithPayloadRisingWithLiftoffWeight) {
     while (std::getline(csv, line)) ++rows;
     EXPECT_EQ(rows, 6);
     EXPECT_NE(header.find("liftoff_mass_kg,azimuth_deg"), std::string::npos) << header;
-    EXPECT_NE(header.find("trade_radius_kg_per_km"), std::string::npos) << header;
+    EXPECT_NE(header.find("trade_radius_kg_per_m"), std::string::npos) << header;
     EXPECT_NE(header.find("nominal"), std::string::npos) << header;
-    EXPECT_EQ(r.table["cases"][0]["constraints"][2]["trade_factor"]["unit"], "kg per km");
+    EXPECT_EQ(r.table["cases"][0]["constraints"][2]["trade_factor"]["unit"], "kg per m");
+    // ... and the same number as the case's summary.json (it was 1000 times it).
+    EXPECT_EQ(r.table["cases"][0]["constraints"][2]["trade_factor"]["value"],
+              r.rows[0].summary["constraints"][2]["trade_factor"]["value"]);
     EXPECT_TRUE(std::filesystem::exists(dir / "study.json"));
     if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
         EXPECT_TRUE(std::filesystem::exists(dir / "payoff-vs-liftoff_mass_kg.svg"));

@@ -5,6 +5,8 @@
 // bit for bit (nlohmann compares the parsed doubles exactly).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -251,7 +253,16 @@ TEST(Service, StudyThroughTheCoordinatorGivesTheEmbeddedTableAndIsKept) {
     ASSERT_EQ(s.ragmop({"submit", kStudy, "--wait", "--out", out.string()}, "submit", &log), 0) << log;
     const std::string id = first_line(log);
     EXPECT_EQ(id, "demo-grid-1") << log;
-    EXPECT_NE(log.find(id + ".weight-azimuth-03  it "), std::string::npos) << "per-case progress lines\n" << log;
+    // Issue 14: a compact line per member (start and end), not every iteration of every
+    // member interleaved (about 500 lines).
+    EXPECT_NE(log.find(id + ".weight-azimuth-03  running"), std::string::npos) << "per-case lines\n" << log;
+    EXPECT_NE(log.find(id + ".weight-azimuth-03  ended: converged"), std::string::npos) << log;
+    EXPECT_EQ(log.find("  it "), std::string::npos) << "iteration lines\n" << log;
+    EXPECT_LT(std::count(log.begin(), log.end(), '\n'), 40) << log;
+    // ... and every file the coordinator wrote for it: the study's report, each member's.
+    EXPECT_TRUE(fs::exists(out / "report.html"));
+    EXPECT_TRUE(fs::exists(out / "weight-azimuth-06" / "report.html"));
+    EXPECT_TRUE(fs::exists(out / "weight-azimuth-06" / "trajectory.csv"));
     EXPECT_NE(log.find("study finished: 6 of 6 cases ended, 6 converged"), std::string::npos) << log;
     expect_same_study(out, want, "submitted");
     // The coordinator's own copy of the outputs, as `ragmop study --out` writes them.
@@ -279,6 +290,21 @@ TEST(Service, StudyThroughTheCoordinatorGivesTheEmbeddedTableAndIsKept) {
         auto page = web.Get("/");
         ASSERT_TRUE(page);
         EXPECT_NE(page->body.find("/studies/" + id + "/report.html"), std::string::npos);
+        // Issue 14: the members show their final state (not "running"), each with a link
+        // to its report, which is served.
+        auto cases = web.Get("/api/cases");
+        ASSERT_TRUE(cases);
+        const auto members = nlohmann::json::parse(cases->body);
+        ASSERT_EQ(members.size(), 6u) << cases->body;
+        for (const auto& m : members) {
+            EXPECT_EQ(m.at("state"), "finished") << m.dump();
+            EXPECT_EQ(m.at("study"), id) << m.dump();
+            ASSERT_TRUE(m.at("report").is_string()) << m.dump();
+            auto r = web.Get(m.at("report").get<std::string>());
+            ASSERT_TRUE(r) << m.dump();
+            EXPECT_EQ(r->status, 200) << m.dump();
+            EXPECT_NE(r->body.find("<html"), std::string::npos) << m.dump();
+        }
     }
 
     std::string listing;

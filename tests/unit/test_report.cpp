@@ -14,6 +14,7 @@
 #include "ragmop/report/html_report.hpp"
 #include "ragmop/report/plot.hpp"
 #include "ragmop/report/progress_display.hpp"
+#include "ragmop/report/study_progress.hpp"
 
 namespace ragmop::report {
 namespace {
@@ -262,6 +263,65 @@ TEST(ProgressDisplay, LiveBarOnATerminal) {
     EXPECT_NE(out.str().find(format_progress_line(line, "kg")), std::string::npos);
     EXPECT_NE(out.str().find("\r\x1b[2K"), std::string::npos);
     d.finish();
+}
+
+// Issue 14: `run` prints "iter K of NMAX" (how far the limit is), when NMAX is known.
+TEST(ProgressLine, SaysOfNmaxWhenTheLimitIsKnown) {
+    ProgressLine line;
+    line.iteration = 5;
+    line.step_kind = "optimization";
+    EXPECT_EQ(format_progress_line(line, "kg").find(" of "), std::string::npos);
+    line.max_iterations = 30;
+    EXPECT_EQ(format_progress_line(line, "kg").rfind("iter   5 of 30   optimization", 0), 0u)
+        << format_progress_line(line, "kg");
+    std::ostringstream out;
+    ProgressDisplay d(out, "kg", true);
+    d.update(line);
+    EXPECT_NE(d.status_line().find("iter   6 of 30"), std::string::npos) << d.status_line();
+    d.finish();
+}
+
+// Issue 14: `ragmop study` printed nothing until a case ended. Off a terminal one line
+// when a case starts and none per iteration; on a terminal one line per case, redrawn
+// in place with its iteration of NMAX.
+TEST(StudyProgressDisplay, PlainStartLinesOffATerminalAndNoIterationLines) {
+    std::ostringstream out;
+    ProgressLine line;
+    line.iteration = 3;
+    line.max_iterations = 30;
+    line.step_kind = "optimization";
+    {
+        StudyProgressDisplay d(out, {"a-01", "a-02"}, "kg", false);
+        d.started("a-01", false);
+        for (int k = 0; k < 20; ++k) d.progress("a-01", line);
+        d.started("a-02", true);
+        d.finished("a-01", "converged");
+    }
+    EXPECT_EQ(out.str(), "a-01  started\na-02  started (warm start)\n");
+}
+
+TEST(StudyProgressDisplay, OneLiveLinePerCaseOnATerminal) {
+    std::ostringstream out;
+    StudyProgressDisplay d(out, {"w-01", "w-02", "w-03"}, "kg", true);
+    ASSERT_TRUE(d.interactive());
+    ProgressLine line;
+    line.iteration = 4;
+    line.max_iterations = 30;
+    line.payoff = 5590.5;
+    d.started("w-02", false);
+    d.progress("w-02", line);
+    d.finished("w-02", "converged");
+    d.finish();
+    EXPECT_NE(d.line("w-02").find("converged"), std::string::npos) << d.line("w-02");
+    EXPECT_NE(d.line("w-02").find("iter   4 of 30"), std::string::npos) << d.line("w-02");
+    EXPECT_NE(d.line("w-02").find("payoff 5590.500000 kg"), std::string::npos) << d.line("w-02");
+    EXPECT_NE(d.line("w-01").find("waiting"), std::string::npos) << d.line("w-01");
+    EXPECT_NE(out.str().find("\x1b[3A"), std::string::npos);  // redrawn in place, three lines up
+    // Too many cases for a screen: the plain lines instead.
+    std::vector<std::string> many;
+    for (int k = 0; k < 40; ++k) many.push_back("c-" + std::to_string(k));
+    std::ostringstream out2;
+    EXPECT_FALSE(StudyProgressDisplay(out2, many, "kg", true).interactive());
 }
 
 }  // namespace

@@ -71,7 +71,8 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     const optimizer::OptimizationResult result =
         optimizer::optimize(problem, evaluator, optimizer_options(*settings.optimization),
                             [&](const optimizer::ProgressRecord& r) {
-            const ProgressLine line = progress_line(r);
+            ProgressLine line = progress_line(r);
+            line.max_iterations = settings.optimization->max_iterations;
             if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
             return options.on_progress ? options.on_progress(line) : true;
         });

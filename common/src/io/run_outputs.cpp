@@ -218,7 +218,30 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
         csv += "\n";
     }
     write_file(dir / "iterations.csv", csv);
-    write_file(dir / "converged-case.json", case_with_parameters(case_doc, cp, result.parameters).dump(2) + "\n");
+    nlohmann::json next = case_with_parameters(case_doc, cp, result.parameters);
+    next["description"] = converged_case_description(summary, case_doc);
+    write_file(dir / "converged-case.json", next.dump(2) + "\n");
+}
+
+std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc) {
+    const std::string status = summary.value("status", std::string("?"));
+    const std::string message = summary.value("message", std::string());
+    std::string text;
+    if (status == "converged") {
+        text = "OPTIMISED parameters: the converged iterate of `ragmop run`";
+        const nlohmann::json& p = summary.value("payoff", nlohmann::json::object());
+        if (p.is_object() && p.contains("value") && p["value"].is_number())
+            text += fmt::format(" ({} {:.10g} {})", p.value("name", std::string("payoff")), p["value"].get<double>(),
+                                p.value("unit", std::string()));
+        text += "; use it as the nominal of a next run.";
+    } else {
+        text = "NOT an optimum: the parameters where `ragmop run` stopped (status " + status +
+               (message.empty() ? std::string() : ": " + message) +
+               "); a restart nominal at best, its trajectory need not meet the constraints.";
+    }
+    const std::string before = case_doc.is_object() ? case_doc.value("description", std::string()) : std::string();
+    if (!before.empty()) text += " Input case: " + before;
+    return text;
 }
 
 }  // namespace ragmop

@@ -365,7 +365,7 @@ private:
             report.kind = StepKind::Optimization;  // the converged point: no step taken
             report.betcon = true;
             result_.updates.push_back(report);
-            return final_evaluation("converged: first-order optimality " + number(opt.measure) + " <= " +
+            return final_evaluation("first-order optimality " + number(opt.measure) + " <= " +
                                     number(o_.optimality_tolerance) + " with every constraint within END");
         }
         if (feasible) return optimization(eq, influence, ws, report, opt);
@@ -499,7 +499,7 @@ private:
         report.betcon = converged;
         result_.updates.push_back(report);
         if (emit(report.kind, max_abs(eq.pcon), 0.0, e2)) return true;
-        if (converged) return final_evaluation("converged on the restoration step after a QY search (BETCON)");
+        if (converged) return final_evaluation("on the restoration step after a QY search (BETCON)");
 
         // Infeasibility: the worst END-normalised error must keep falling.
         if (!stall_reference_) stall_reference_ = worst_before;
@@ -557,7 +557,7 @@ private:
             report.iteration = counters_.iterations;
             report.betcon = !first_order() && pcon_small(eq);
             result_.updates.push_back(report);
-            if (report.betcon) return final_evaluation("converged: " + s.report.outcome + " with all Pcon small");
+            if (report.betcon) return final_evaluation(s.report.outcome + " with all Pcon small");
             if (!h_fresh_) {
                 // A DFP-built H may have lost the descent property in practice; retry
                 // once from the same point with a normalised H and the same partials.
@@ -582,7 +582,7 @@ private:
         report.betcon = converged;
         result_.updates.push_back(report);
         if (emit(StepKind::Optimization, max_abs(eq.pcon), s.qy, 0.0)) return true;
-        if (converged) return final_evaluation("converged at the end of a QY search");
+        if (converged) return final_evaluation("at the end of a QY search");
         return false;
     }
 

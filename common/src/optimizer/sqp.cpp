@@ -359,7 +359,7 @@ private:
             if (central && current_.feasible && current_optimality_->measure <= o_.optimality_tolerance) {
                 emit(StepKind::Final, 0.0);
                 finish(OptimizationStatus::Converged,
-                       "converged: first-order optimality " + number(current_optimality_->measure) + " <= " +
+                       "first-order optimality " + number(current_optimality_->measure) + " <= " +
                            number(o_.optimality_tolerance) + " with every constraint within END");
             }
         }

@@ -31,7 +31,8 @@ std::string ProgressDisplay::status_locked() const {
         bar = fmt::format("[{}]        ", std::string(bar_width, '.'));
     }
     if (!last_) return fmt::format("iter   -  {:<18s} {}", "starting", bar);
-    return fmt::format("iter {:3d}  {:<18s} {}  payoff {:.6f} {}  worst |psi|/END {:.3e}", last_->iteration + 1,
+    const std::string of = last_->max_iterations > 0 ? fmt::format(" of {}", last_->max_iterations) : std::string();
+    return fmt::format("iter {:3d}{}  {:<18s} {}  payoff {:.6f} {}  worst |psi|/END {:.3e}", last_->iteration + 1, of,
                        "next batch", bar, last_->payoff, unit_, last_->worst_error_in_end);
 }
 

@@ -31,10 +31,10 @@ using nlohmann::json;
 double number_or_nan(const json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
 
-// A trade factor in engineering units: payoff per km rather than per m.
-std::pair<double, std::string> engineering_trade_factor(double value, const std::string& payoff_unit,
-                                                        const std::string& unit) {
-    if (unit == "m") return {value * 1000.0, payoff_unit + " per km"};
+// A trade factor in the one convention of summary.json, study.json and study.csv
+// (issue 14: the study files had kg per km beside summary.json's kg per m): payoff unit
+// per SI unit of the constraint, as the optimizer gives it.
+std::pair<double, std::string> si_trade_factor(double value, const std::string& payoff_unit, const std::string& unit) {
     return {value, payoff_unit + " per " + unit};
 }
 
@@ -122,7 +122,7 @@ json row_json(const StudyRow& row) {
                          {"tolerance", c.value("tolerance", json())},
                          {"unit", c.value("unit", std::string())}};
             if (c.contains("trade_factor")) {
-                const auto [tf, unit] = engineering_trade_factor(number_or_nan(c["trade_factor"].value("value", json())),
+                const auto [tf, unit] = si_trade_factor(number_or_nan(c["trade_factor"].value("value", json())),
                                                                  p.value("unit", std::string()),
                                                                  c.value("unit", std::string()));
                 item["trade_factor"] = {{"value", finite_or_null(tf)}, {"unit", unit}};
@@ -265,7 +265,7 @@ std::string study_csv(const Study& study, const StudyReport& report) {
     csv += ",iterations,trajectories,trajectories_total,wall_time_s,nominal,warm_start_failure";
     for (const auto& [name, unit] : constraints)
         csv += ",trade_" + name + "_" +
-               unit_token(engineering_trade_factor(0.0, payoff_unit, unit).second);
+               unit_token(si_trade_factor(0.0, payoff_unit, unit).second);
     csv += "\n";
     const json& rows = report.table["cases"];
     for (std::size_t i = 0; i < rows.size(); ++i) {

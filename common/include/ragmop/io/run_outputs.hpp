@@ -23,6 +23,11 @@ void write_run_printouts(std::ostream& out, const CaseProblem& problem, const op
 nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CaseProblem& problem,
                                     const std::vector<double>& parameters);
 
+// converged-case.json's "description": what its parameters are (the optimum of a
+// converged run, or where a run that did not converge stopped: not an optimum), then
+// the input case's own description.
+std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc);
+
 // Writes summary.json, trajectory.csv, iterations.csv and converged-case.json into dir.
 void write_run_files(const std::filesystem::path& dir, const nlohmann::json& case_doc, const CaseProblem& problem,
                      const optimizer::OptimizationResult& result, const FlightResult& flight,

@@ -16,9 +16,11 @@ struct ProgressLine {
     double qy = 0.0;
     double e2 = 0.0;
     long trajectories = 0;          // flown so far
+    int max_iterations = 0;         // NMAX, the iteration limit (0: not known)
 };
 
-// The progress line printed per iteration (and shown by `ragmop watch`).
+// The progress line printed per iteration (and shown by `ragmop watch`): "iter K of
+// NMAX ..." when the limit is known.
 std::string format_progress_line(const ProgressLine& line, const std::string& payoff_unit);
 
 }  // namespace ragmop

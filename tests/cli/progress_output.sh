@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Issue 14, progress and output of `ragmop run` and `ragmop study` off a terminal:
+# the progress lines say "iter K of NMAX"; the status is printed once ("converged:
+# converged: ..." was printed twice over on stderr, in the printout's STATUS line and in
+# the report header); converged-case.json's description says what it holds (the
+# optimised parameters, or for a run that did not converge that they are not an
+# optimum); `study` prints a line when each case starts and no iteration lines.
+# Usage: bash progress_output.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+ragmop=${1:?usage: progress_output.sh PATH_TO_ragmop SOURCE_DIR}
+src=${2:?usage: progress_output.sh PATH_TO_ragmop SOURCE_DIR}
+demo="$src/configs/cases/two-stage-demo.json"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+# --- a converged run ------------------------------------------------------------------
+timeout 120 "$ragmop" run "$demo" --out "$work/run" --workers 2 >"$work/run.out" 2>"$work/run.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "run: exit $rc: $(tail -3 "$work/run.err")"
+nmax=$(sed -n 's/.*"max_iterations": *\([0-9]*\).*/\1/p' "$demo" | head -1)
+grep -q "^iter   1 of $nmax " "$work/run.out" || fail "no 'iter 1 of $nmax' progress line: $(grep -m2 '^iter' "$work/run.out")"
+for f in "$work/run.err" "$work/run.out" "$work/run/report.html"; do
+    grep -q "converged: converged" "$f" && fail "$(basename "$f") says 'converged: converged': $(grep -m1 'converged: converged' "$f")"
+done
+grep -q "^ragmop run: converged: first-order optimality" "$work/run.err" || fail "status line: $(cat "$work/run.err")"
+grep -q "^STATUS converged: first-order optimality" "$work/run.out" || fail "printout STATUS: $(grep STATUS "$work/run.out")"
+grep -q '"description": "OPTIMISED parameters: the converged iterate' "$work/run/converged-case.json" ||
+    fail "converged-case.json description: $(grep -m1 description "$work/run/converged-case.json")"
+
+# --- a run stopped at its iteration limit -------------------------------------------------
+sed 's/"max_iterations": *[0-9]*/"max_iterations": 1/' "$demo" >"$work/short.json"
+timeout 120 "$ragmop" run "$work/short.json" --out "$work/short" --workers 2 >"$work/short.out" 2>"$work/short.err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "run with NMAX 1: exit $rc, expected 1"
+grep -q '"description": "NOT an optimum: the parameters where `ragmop run` stopped (status max_iterations' \
+    "$work/short/converged-case.json" ||
+    fail "unconverged converged-case.json description: $(grep -m1 description "$work/short/converged-case.json")"
+"$ragmop" validate "$work/short/converged-case.json" >/dev/null 2>"$work/valid.err" ||
+    fail "the unconverged converged-case.json is not a valid case: $(cat "$work/valid.err")"
+
+# --- study off a terminal: a line per case start, no iteration lines ---------------------
+timeout 300 "$ragmop" study "$src/configs/studies/demo-grid.json" --out "$work/study" --workers 2 \
+    >"$work/study.out" 2>"$work/study.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "study: exit $rc: $(tail -3 "$work/study.err")"
+started=$(grep -c "^weight-azimuth-0[1-6]  started$" "$work/study.out")
+[ "$started" -eq 6 ] || fail "study printed $started start lines, expected 6: $(cat "$work/study.out")"
+grep -q "iter" "$work/study.out" "$work/study.err" && fail "study printed iteration lines off a terminal"
+
+[ "$failures" -eq 0 ] && echo "progress_output.sh: all checks passed"
+exit $((failures > 0))
