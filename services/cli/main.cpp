@@ -1,4 +1,4 @@
-// `ragmop`: the analyst's command line (interfaces.md). Exit codes: 0 success, 1 the
+// `ragmop`: the analyst's command line (README "Commands"). Exit codes: 0 success, 1 the
 // run ended but did not succeed (trajectory failed / not converged), 2 invalid input or
 // usage. Every failure prints one line saying what went wrong.
 #include <CLI/CLI.hpp>
@@ -14,9 +14,12 @@
 #include "cmd_import.hpp"
 #include "cmd_report.hpp"
 #include "cmd_study.hpp"
+#include "file_kind.hpp"
+#include "ragmop/version.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"RAGMOP: rocket ascent trajectory optimizer (NASA MSFC 1972, rebuilt)"};
+    app.set_version_flag("--version", std::string("ragmop ") + ragmop::kVersion);
     app.require_subcommand(1);
 
     std::string case_path;
@@ -46,6 +49,8 @@ int main(int argc, char** argv) {
                                         "(default out/STUDY-NAME)");
     study->add_option("--workers", workers, "shared worker slots (default two per core)")
         ->check(CLI::NonNegativeNumber);
+    bool force = false;
+    study->add_flag("--force", force, "overwrite the results of an earlier run in the output folder");
 
     std::string deck_path;
     int import_case = 0;
@@ -73,12 +78,15 @@ int main(int argc, char** argv) {
     }
 
     if (const int rc = service_commands.run_selected(); rc >= 0) return rc;
+    for (auto* sub : {validate, simulate, run})
+        if (*sub && ragmop::cli::wrong_file_kind(case_path, sub->get_name(), false)) return 2;
+    if (*study && ragmop::cli::wrong_file_kind(study_path, "study", true)) return 2;
     if (*validate) return ragmop::cli::run_validate(case_path);
     if (*simulate) return ragmop::cli::run_simulate(case_path, out_dir, quiet);
     if (*import) return ragmop::cli::run_import(deck_path, import_case);
     if (*report) return ragmop::cli::run_report(run_dir);
     if (*plot) return ragmop::cli::run_plot(run_dir, plot_x, plot_y, plot_format, plot_out);
     if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet, tables);
-    if (*study) return ragmop::cli::run_study_command(study_path, out_dir, workers);
+    if (*study) return ragmop::cli::run_study_command(study_path, out_dir, workers, force);
     return 2;
 }

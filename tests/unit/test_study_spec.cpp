@@ -78,14 +78,14 @@ TEST(StudySpec, WarmStartChainsRunAlongTheLastAxis) {
 TEST(StudySpec, ReportsEveryProblemWithItsPointerAndRunsNothing) {
     json doc = grid_study(false);
     doc["colour"] = "red";                                               // unknown key
-    doc["variations"][0]["grid"][1]["range"]["to"] = 80;                 // to < from
+    doc["variations"][0]["grid"][1]["linked"] = {{{"pointer", "/launch/altitude_m"}, {"values", {0.0}}}};  // 1 of 3
     doc["variations"][0]["grid"][0]["values"][1] = -5.0;                 // an invalid generated case
     doc["variations"][1]["name"] = "g";                                  // duplicate variation name
     doc["variations"][1]["pointer"] = "/launch/nowhere/x";               // parent does not exist
     doc["variations"].push_back({{"name", "bad name!"}, {"pointer", "/launch/azimuth_deg"}});  // pattern + no values
     const auto issues = study::validate_study(doc, ".");
     EXPECT_TRUE(has_pointer(issues, "/colour")) << all(issues);
-    EXPECT_TRUE(has_pointer(issues, "/variations/0/grid/1/range/to")) << all(issues);
+    EXPECT_TRUE(has_pointer(issues, "/variations/0/grid/1/linked/0")) << all(issues);
     EXPECT_TRUE(has_pointer(issues, "/variations/1/name")) << all(issues);
     EXPECT_TRUE(has_pointer(issues, "/variations/1/pointer")) << all(issues);
     EXPECT_TRUE(has_pointer(issues, "/variations/2/name")) << all(issues);
@@ -107,6 +107,72 @@ TEST(StudySpec, ReportsEveryProblemWithItsPointerAndRunsNothing) {
     json plain = grid_study(false);
     plain["base"].erase("optimization");
     EXPECT_TRUE(has_pointer(study::validate_study(plain, "."), "/base"));
+}
+
+// Issue 14: a range whose 'to' is below its 'from' runs downwards (it was refused), in
+// sweep order, so a warm-start chain runs downwards too.
+TEST(StudySpec, RangesRunDownwardsWhenToIsBelowFrom) {
+    json doc = grid_study(true);
+    doc["variations"][0]["grid"][1]["range"] = {{"from", 95}, {"to", 85}, {"step", 5}};
+    doc["variations"][1] = {{"name", "w"}, {"pointer", "/launch/liftoff_mass_kg"},
+                            {"range", {{"from", 121000.0}, {"to", 119999.0}, {"step", 500.0}}}};
+    doc["variations"][0]["grid"][0]["name"] = "w0";
+    const study::Study s = study::study_from_json(doc, ".");
+    ASSERT_EQ(s.cases.size(), 6u + 3u);
+    EXPECT_EQ(s.cases[0].values["az"], 95);
+    EXPECT_EQ(s.cases[1].values["az"], 90);
+    EXPECT_EQ(s.cases[2].values["az"], 85);
+    EXPECT_EQ(s.cases[2].previous, 1);  // the chain follows the sweep order
+    EXPECT_EQ(s.cases[6].values["w"], 121000.0);
+    EXPECT_EQ(s.cases[8].values["w"], 120000.0);  // 119 500 is below 'to'
+    EXPECT_EQ(s.cases[8].doc["launch"]["liftoff_mass_kg"], 120000.0);
+}
+
+// Issue 14: a linked variation sets two or more pointers together (orbit altitude moves
+// the radius and the velocity targets): one case per value, not a grid over them.
+TEST(StudySpec, LinkedPointersMoveTogetherWithTheirAxis) {
+    json doc = grid_study(false);
+    doc["variations"] = {
+        {{"name", "altitude"},
+         {"pointer", "/optimization/terminal/2/target"},
+         {"values", {6568165.0, 6578165.0, 6588165.0}},
+         {"linked", {{{"name", "v_target"}, {"pointer", "/optimization/terminal/0/target"},
+                      {"values", {7790.2, 7784.27, 7778.4}}}}}},
+        {{"name", "g"},
+         {"grid",
+          {{{"name", "w"}, {"pointer", "/launch/liftoff_mass_kg"}, {"values", {119000.0, 120000.0}}},
+           {{"name", "az"}, {"pointer", "/launch/azimuth_deg"}, {"range", {{"from", 85}, {"to", 95}, {"step", 5}}},
+            {"linked", {{{"pointer", "/launch/geodetic_latitude_deg"}, {"values", {28.0, 28.5, 29.0}}}}}}}}}};
+    const study::Study s = study::study_from_json(doc, ".");
+    ASSERT_EQ(s.cases.size(), 3u + 6u);
+    for (std::size_t k = 0; k < 3; ++k) {
+        const json& t = s.cases[k].doc["optimization"]["terminal"];
+        EXPECT_EQ(t[2]["target"], doc["variations"][0]["values"][k]) << k;
+        EXPECT_EQ(t[0]["target"], doc["variations"][0]["linked"][0]["values"][k]) << k;
+        EXPECT_EQ(s.cases[k].values["v_target"], doc["variations"][0]["linked"][0]["values"][k]) << k;
+    }
+    // On a grid axis: the linked pointer follows that axis.
+    EXPECT_EQ(s.cases[3 + 4].values["az"], 90);
+    EXPECT_EQ(s.cases[3 + 4].doc["launch"]["geodetic_latitude_deg"], 28.5);
+    EXPECT_EQ(s.cases[3 + 4].values.size(), 2u);  // an unnamed linked pointer is not listed
+
+    // Problems, each at its pointer: a count that does not pair up, a pointer varied
+    // twice, an unknown key, a generated case's problem at the linked value.
+    json bad = doc;
+    bad["variations"][0]["linked"][0]["values"] = {7790.2, 7784.27};
+    bad["variations"][0]["linked"].push_back({{"pointer", "/optimization/terminal/2/target"}, {"values", {1, 2, 3}}});
+    bad["variations"][0]["linked"].push_back({{"pointer", "/launch/altitude_m"}, {"values", {0, 0, 0}}, {"colour", 1}});
+    bad["variations"][1]["linked"] = {{{"pointer", "/launch/altitude_m"}, {"values", {0.0}}}};
+    const auto issues = study::validate_study(bad, ".");
+    EXPECT_TRUE(has_pointer(issues, "/variations/0/linked/0")) << all(issues);
+    EXPECT_TRUE(has_pointer(issues, "/variations/0/linked/1/pointer")) << all(issues);
+    EXPECT_TRUE(has_pointer(issues, "/variations/0/linked/2/colour")) << all(issues);
+    EXPECT_TRUE(has_pointer(issues, "/variations/1")) << all(issues);  // 'linked' on a grid, not an axis
+    json bad_value = doc;
+    bad_value["variations"][0]["linked"].push_back(
+        {{"pointer", "/launch/liftoff_mass_kg"}, {"values", {120000.0, -5.0, 120000.0}}});
+    const auto value_issues = study::validate_study(bad_value, ".");
+    EXPECT_TRUE(has_pointer(value_issues, "/variations/0/linked/1/values/1")) << all(value_issues);
 }
 
 // Issue 16 item 6: eight axes of 256 values are 2^64 cases; the product wrapped to 0 and

@@ -80,6 +80,16 @@ void unknown_keys(const json& object, const std::set<std::string>& allowed, cons
     }
 }
 
+void linked_unknown_keys(const json& axis, const std::string& pointer, Issues& out) {
+    if (!axis.is_object() || !axis.contains("linked") || !axis["linked"].is_array()) return;
+    for (std::size_t k = 0; k < axis["linked"].size(); ++k) {
+        const json& l = axis["linked"][k];
+        const std::string lp = pointer + "/linked/" + std::to_string(k);
+        unknown_keys(l, {"name", "pointer", "values", "range"}, lp, out);
+        if (l.is_object() && l.contains("range")) unknown_keys(l["range"], {"from", "to", "step"}, lp + "/range", out);
+    }
+}
+
 void all_unknown_keys(const json& doc, Issues& out) {
     if (!doc.is_object()) return;
     unknown_keys(doc, {"schema_version", "name", "description", "base", "warm_start", "variations"}, "", out);
@@ -88,16 +98,18 @@ void all_unknown_keys(const json& doc, Issues& out) {
     for (std::size_t i = 0; i < v->size(); ++i) {
         const json& var = (*v)[i];
         const std::string p = "/variations/" + std::to_string(i);
-        unknown_keys(var, {"name", "pointer", "values", "range", "grid"}, p, out);
+        unknown_keys(var, {"name", "pointer", "values", "range", "grid", "linked"}, p, out);
         if (var.is_object() && var.contains("range"))
             unknown_keys(var["range"], {"from", "to", "step"}, p + "/range", out);
+        linked_unknown_keys(var, p, out);
         if (!var.is_object() || !var.contains("grid") || !var["grid"].is_array()) continue;
         for (std::size_t a = 0; a < var["grid"].size(); ++a) {
             const json& axis = var["grid"][a];
             const std::string ap = p + "/grid/" + std::to_string(a);
-            unknown_keys(axis, {"name", "pointer", "values", "range"}, ap, out);
+            unknown_keys(axis, {"name", "pointer", "values", "range", "linked"}, ap, out);
             if (axis.is_object() && axis.contains("range"))
                 unknown_keys(axis["range"], {"from", "to", "step"}, ap + "/range", out);
+            linked_unknown_keys(axis, ap, out);
         }
     }
 }
@@ -119,11 +131,10 @@ std::vector<json> axis_values(const json& axis, const std::string& pointer, Issu
     if (!r["from"].is_number() || !r["to"].is_number() || !r["step"].is_number()) return {};
     const double from = r["from"].get<double>(), to = r["to"].get<double>(), step = r["step"].get<double>();
     if (!(step > 0.0)) return {};  // the schema reports it
-    if (to < from) {
-        out.push_back({pointer + "/range/to", "must be >= from " + r["from"].dump() + " (got " + r["to"].dump() + ")"});
-        return {};
-    }
-    const double count = std::floor((to - from) / step + 1e-9) + 1.0;
+    // A range runs downwards when 'to' is below 'from' (step is the distance between
+    // values, always positive).
+    const bool down = to < from;
+    const double count = std::floor(std::abs(to - from) / step + 1e-9) + 1.0;
     if (count > 1000.0) {
         out.push_back({pointer + "/range/step", "gives " + std::to_string(static_cast<long long>(count)) +
                                                     " values; at most 1000 per axis"});
@@ -131,11 +142,51 @@ std::vector<json> axis_values(const json& axis, const std::string& pointer, Issu
     }
     const bool integral = r["from"].is_number_integer() && r["step"].is_number_integer();
     std::vector<json> values;
+    const long long sign = down ? -1 : 1;
     for (long long k = 0; k < static_cast<long long>(count); ++k) {
-        if (integral) values.emplace_back(r["from"].get<long long>() + k * r["step"].get<long long>());
-        else values.emplace_back(from + static_cast<double>(k) * step);
+        if (integral) values.emplace_back(r["from"].get<long long>() + sign * k * r["step"].get<long long>());
+        else values.emplace_back(from + static_cast<double>(sign * k) * step);
     }
     return values;
+}
+
+void check_pointer(const json& base, const std::string& pointer, const std::string& at, Issues& out);
+
+// The axis's "linked" pointers: each with as many values as the axis, none repeating a
+// pointer already varied in the variation.
+void linked_pointers(const json& base, const json& node, const std::string& ap, StudyAxis& axis,
+                     const std::vector<StudyAxis>& earlier, Issues& out) {
+    if (!node.contains("linked")) return;
+    if (!node["linked"].is_array()) {
+        out.push_back({ap + "/linked", "must be a list of {pointer, values or range} set together with the axis"});
+        return;
+    }
+    std::set<std::string> used = {axis.pointer};
+    for (const auto& a : earlier) {
+        used.insert(a.pointer);
+        for (const auto& l : a.linked) used.insert(l.pointer);
+    }
+    for (std::size_t k = 0; k < node["linked"].size(); ++k) {
+        const json& ln = node["linked"][k];
+        const std::string lp = ap + "/linked/" + std::to_string(k);
+        if (!ln.is_object() || !ln.contains("pointer") || !ln["pointer"].is_string()) {
+            if (ln.is_object()) out.push_back({lp + "/pointer", "missing required key 'pointer'"});
+            continue;
+        }
+        LinkedPointer l;
+        l.study_pointer = lp;
+        l.pointer = ln["pointer"];
+        if (ln.contains("name") && ln["name"].is_string()) l.name = ln["name"];
+        check_pointer(base, l.pointer, lp + "/pointer", out);
+        if (!used.insert(l.pointer).second)
+            out.push_back({lp + "/pointer", "pointer " + l.pointer + " is already varied in this variation"});
+        l.values = axis_values(ln, lp, out);
+        if (!l.values.empty() && !axis.values.empty() && l.values.size() != axis.values.size())
+            out.push_back({lp, "has " + std::to_string(l.values.size()) + " values and the axis it is linked to " +
+                                   std::to_string(axis.values.size()) +
+                                   "; linked values pair with the axis's values one to one"});
+        axis.linked.push_back(std::move(l));
+    }
 }
 
 void check_pointer(const json& base, const std::string& pointer, const std::string& at, Issues& out) {
@@ -226,9 +277,9 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
         std::vector<std::pair<const json*, std::string>> axis_nodes;
         if (var.contains("grid")) {
             v.grid = true;
-            if (var.contains("pointer") || var.contains("values") || var.contains("range"))
-                out.push_back({vp, "a grid variation takes its pointers and values in 'grid'; remove 'pointer', "
-                                   "'values' and 'range'"});
+            if (var.contains("pointer") || var.contains("values") || var.contains("range") || var.contains("linked"))
+                out.push_back({vp, "a grid variation takes its pointers and values in 'grid' (and 'linked' on a grid "
+                                   "axis); remove 'pointer', 'values', 'range' and 'linked' here"});
             if (var["grid"].is_array())
                 for (std::size_t a = 0; a < var["grid"].size(); ++a)
                     axis_nodes.emplace_back(&var["grid"][a], vp + "/grid/" + std::to_string(a));
@@ -249,14 +300,23 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
                                                  "unique in the study"});
             check_pointer(s.base, axis.pointer, ap + "/pointer", out);
             axis.values = axis_values(*node, ap, out);
-            for (const auto& other : v.axes)
+            for (const auto& other : v.axes) {
                 if (other.pointer == axis.pointer)
                     out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already swept by axis '" +
                                                         other.name + "' of this grid"});
+                for (const auto& l : other.linked)
+                    if (l.pointer == axis.pointer)
+                        out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already set by " +
+                                                            l.study_pointer});
+            }
+            linked_pointers(s.base, *node, ap, axis, v.axes, out);
             v.axes.push_back(std::move(axis));
         }
         bool well_formed = !v.axes.empty();
-        for (const auto& a : v.axes) well_formed = well_formed && !a.values.empty() && !a.name.empty();
+        for (const auto& a : v.axes) {
+            well_formed = well_formed && !a.values.empty() && !a.name.empty();
+            for (const auto& l : a.linked) well_formed = well_formed && l.values.size() == a.values.size();
+        }
         for (std::size_t k = issues_before; k < out.size(); ++k)
             if (out[k].pointer.rfind(vp, 0) == 0) well_formed = false;
         expandable.push_back(well_formed);
@@ -309,21 +369,32 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
                 const json& value = v.axes[a].values[c.value_index[a]];
                 c.doc[json::json_pointer(v.axes[a].pointer)] = value;
                 c.values[v.axes[a].name] = value;
+                for (const auto& l : v.axes[a].linked) {
+                    c.doc[json::json_pointer(l.pointer)] = l.values[c.value_index[a]];
+                    if (!l.name.empty()) c.values[l.name] = l.values[c.value_index[a]];
+                }
             }
             if (c.doc.contains("name") && c.doc["name"].is_string())
                 c.doc["name"] = c.doc["name"].get<std::string>() + " / " + s.name + " " + c.id;
             for (const auto& issue : validate_case(c.doc)) {
                 std::string at = "/variations/" + std::to_string(vi);
+                auto under = [&](const std::string& p) { return issue.pointer == p || issue.pointer.rfind(p + "/", 0) == 0; };
                 for (std::size_t a = 0; a < v.axes.size(); ++a) {
-                    const std::string& p = v.axes[a].pointer;
-                    if (issue.pointer == p || issue.pointer.rfind(p + "/", 0) == 0) {
-                        const json& node = doc["variations"][vi];
-                        const json& axis_node = v.grid ? node["grid"][a] : node;
-                        at = v.axes[a].study_pointer + (axis_node.contains("values")
-                                                            ? "/values/" + std::to_string(c.value_index[a])
-                                                            : std::string("/range"));
+                    const json& node = doc["variations"][vi];
+                    const json& axis_node = v.grid ? node["grid"][a] : node;
+                    const std::string index = "/values/" + std::to_string(c.value_index[a]);
+                    if (under(v.axes[a].pointer)) {
+                        at = v.axes[a].study_pointer + (axis_node.contains("values") ? index : std::string("/range"));
                         break;
                     }
+                    bool found = false;
+                    for (std::size_t k = 0; k < v.axes[a].linked.size() && !found; ++k)
+                        if (under(v.axes[a].linked[k].pointer)) {
+                            found = true;
+                            at = v.axes[a].linked[k].study_pointer +
+                                 (axis_node["linked"][k].contains("values") ? index : std::string("/range"));
+                        }
+                    if (found) break;
                 }
                 if (!seen.emplace(at, issue.pointer, issue.message).second) continue;
                 out.push_back({at, "case " + c.id + " " + c.values.dump() + ": " + format_issue(issue)});

@@ -25,11 +25,22 @@
 
 namespace ragmop::study {
 
+// A pointer varied together with an axis (issue 14, "linked"): its k-th value goes with
+// the axis's k-th value, e.g. an orbit altitude that moves both the radius and the
+// velocity target.
+struct LinkedPointer {
+    std::string name;                   // optional: then also a key of StudyCase::values
+    std::string pointer;
+    std::string study_pointer;          // e.g. "/variations/0/linked/1"
+    std::vector<nlohmann::json> values; // as many as the axis's
+};
+
 struct StudyAxis {
     std::string name;                   // unique in the study; a CSV column and a plot name
     std::string pointer;                // into the case, e.g. "/launch/azimuth_deg"
     std::string study_pointer;          // where the axis sits in the study, e.g. "/variations/0/grid/1"
     std::vector<nlohmann::json> values; // in sweep order
+    std::vector<LinkedPointer> linked;  // set together with it
 };
 
 struct StudyVariation {
