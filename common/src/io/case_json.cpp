@@ -137,7 +137,10 @@ std::string strip_exception_id(const std::string& what) {
 
 json parse_once(const std::string& text, const std::string& source, DuplicateKeys& dup) {
     try {
-        return json::parse(text, [&dup](int, json::parse_event_t e, json& parsed) { return dup.on(e, parsed); });
+        // JSON with comments (// line and /* block */, as configs/schema/case-format.md
+        // shows them) is accepted: ignore_comments.
+        return json::parse(
+            text, [&dup](int, json::parse_event_t e, json& parsed) { return dup.on(e, parsed); }, true, true);
     } catch (const json::parse_error& e) {
         throw CaseError({{"", source + " is not valid JSON: " + strip_exception_id(e.what())}});
     }

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Issue 14, docs that match: the README's Commands table covers `report`, `plot`,
+# `--quiet`, `cancel`, `--version` and the study's default output folder with its
+# rerun rule; the coordinator's per-case printout.txt and report.html are documented;
+# user-facing files (README, docs/, configs/) cite no developer documents or build
+# folders; the `//` comments of configs/schema/case-format.md are accepted by the
+# parser, and a malformed comment is a parse error that says so.
+# Usage: bash docs.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+ragmop=${1:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
+src=${2:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+commands=$(sed -n '/^## Commands/,/^Exit codes/p' "$src/README.md")
+for want in '`ragmop report DIR`' '`ragmop plot DIR' '--quiet' 'out/STUDY-NAME' '--force' '`ragmop cancel ID`' \
+    '--version' '--state' '--since'; do
+    grep -qF -- "$want" <<<"$commands" || fail "the README's Commands table does not mention $want"
+done
+for want in 'printout.txt' 'report.html' '/api/workers' '/cases/CASE-ID/report.html'; do
+    sed -n '/^## Distributed runs/,/^## Trade studies/p' "$src/README.md" | grep -qF -- "$want" ||
+        fail "the README's Distributed runs section does not document $want"
+done
+grep -q "payload of about 36 229 kg" "$src/README.md" || fail "the README does not state the main job's expected payload"
+grep -q "manual" <<<"$(grep -A8 'payload of about 36 229 kg' "$src/README.md")" ||
+    fail "the README does not compare the main job with the manual's sample"
+
+# User-facing text: no developer documents, build folders or commits.
+hits=$(grep -rnE 'interfaces\.md|build-fit|CMake break|working tree|commit [0-9a-f]{7}' "$src/README.md" "$src/docs" \
+    "$src/configs" 2>/dev/null)
+[ -z "$hits" ] || fail "user-facing text cites developer documents or builds:
+$hits"
+
+# JSON with comments.
+{
+    echo '// a case with comments, as configs/schema/case-format.md shows them'
+    sed 's|^\(  "name": .*,\)$|\1  // the case name\n  /* a block\n     comment */|' "$src/configs/cases/two-stage-demo.json"
+} >"$work/commented.json"
+grep -q '// the case name' "$work/commented.json" || fail "test set-up: no comment inserted"
+timeout 30 "$ragmop" validate "$work/commented.json" >"$work/out" 2>"$work/err" ||
+    fail "a case with // and /* */ comments is not valid: $(cat "$work/err")"
+{
+    echo '/ not a comment'
+    cat "$src/configs/cases/two-stage-demo.json"
+} >"$work/bad-comment.json"
+timeout 30 "$ragmop" validate "$work/bad-comment.json" >"$work/out" 2>"$work/err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "a malformed comment: exit $rc, expected 2"
+grep -q "invalid comment" "$work/err" || fail "a malformed comment's error does not say so: $(cat "$work/err")"
+
+[ "$failures" -eq 0 ] && echo "docs.sh: all checks passed"
+exit $((failures > 0))
