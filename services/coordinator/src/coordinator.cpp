@@ -136,6 +136,13 @@ struct Coordinator::Impl {
         statuses.write(s);
     }
 
+    // The note of a running case's status: its step, and after the optimizer's last
+    // record what still takes time (the final trajectory and report.html) — the case
+    // is "running" with step "final" until then, not stuck (issue 14).
+    static std::string step_note(const std::string& step_kind) {
+        return step_kind == "final" ? "final: flying the final trajectory and writing the outputs" : step_kind;
+    }
+
     static bool ended(const std::string& state) {
         return state == "finished" || state == "failed" || state == "cancelled";
     }
@@ -438,7 +445,7 @@ struct Coordinator::Impl {
                                       p.e2, trajectories});
             progress.write({mid, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
                             trajectories});
-            write_status({mid, c.id, "running", p.iteration, p.payoff, p.step_kind, id});
+            write_status({mid, c.id, "running", p.iteration, p.payoff, step_note(p.step_kind), id});
             return true;
         };
         so.on_case_finished = [&](const study::StudyCase& c, const study::StudyRow& row) {
@@ -544,7 +551,7 @@ struct Coordinator::Impl {
                                      p.qy, p.e2, p.trajectories});
             progress.write({id, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
                             p.trajectories});
-            write_status({id, name, "running", p.iteration, p.payoff, p.step_kind, ""});
+            write_status({id, name, "running", p.iteration, p.payoff, step_note(p.step_kind), ""});
             return !stopping.load() && !broker.cancelled(id);
         };
         RunReport report;
