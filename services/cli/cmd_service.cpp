@@ -44,10 +44,11 @@ std::string client_id() {
 }
 
 std::string format_progress(const tp::Progress& p) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%s  it %3d  %-18s  payoff %.6g  err/END %.3g  Pcon %.3g  QY %.4g  E2 %.3g  traj %lld",
-                  p.case_id.c_str(), p.iteration, p.step_kind.c_str(), p.payoff, p.worst_error_in_end, p.max_pcon,
-                  p.qy, p.e2, static_cast<long long>(p.trajectories));
+    char line[288];
+    const std::string of = p.max_iterations > 0 ? " of " + std::to_string(p.max_iterations) : std::string();
+    std::snprintf(line, sizeof line, "%s  it %3d%s  %-18s  payoff %.6g  err/END %.3g  Pcon %.3g  QY %.4g  E2 %.3g  traj %lld",
+                  p.case_id.c_str(), p.iteration, of.c_str(), p.step_kind.c_str(), p.payoff, p.worst_error_in_end,
+                  p.max_pcon, p.qy, p.e2, static_cast<long long>(p.trajectories));
     return line;
 }
 
@@ -143,6 +144,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
                 line.qy = s.data.qy;
                 line.e2 = s.data.e2;
                 line.trajectories = static_cast<long>(s.data.trajectories);
+                line.max_iterations = s.data.max_iterations;
                 display->update(line);
             } else if (is_study) {
                 // A study: one line when a member starts and one when it ends (issue 14:

@@ -4,7 +4,8 @@
 # id exits 1 saying so; `submit --wait --out` and `fetch` return every file the
 # coordinator wrote for the case; `ragmop cancel` stops a running case (no more of its
 # jobs dispatched, "cancelled" in the store: a restarted coordinator does not resume
-# it) and a study; `cases --state/--study/--since` filter the listing.
+# it) and a study; `cases --state/--study/--since` filter the listing; `watch` lines say
+# "it K of NMAX".
 # Usage: bash manage.sh BIN_DIR SOURCE_DIR
 set -u
 bin=${1:?usage: manage.sh BIN_DIR SOURCE_DIR}
@@ -88,6 +89,8 @@ second=$(head -1 "$work/submit2.out")
 timeout 60 "$bin/ragmop" watch "$second" >"$work/watch2.out" 2>&1 &
 watcher=$!
 wait_for "$work/watch2.out" " it   1 " 60 || fail "case $second did not start: $(cat "$work/watch2.out")"
+nmax=$(sed -n 's/.*"max_iterations": *\([0-9]*\).*/\1/p' "$demo" | head -1)
+grep -q " it   1 of $nmax " "$work/watch2.out" || fail "watch lines do not say 'of NMAX': $(head -2 "$work/watch2.out")"
 timeout 30 "$bin/ragmop" cancel "$second" >"$work/cancel.out" 2>"$work/cancel.err"
 rc=$?
 [ "$rc" -eq 0 ] || fail "cancel: exit $rc: $(cat "$work/cancel.err")"

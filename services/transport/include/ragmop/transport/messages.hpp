@@ -74,6 +74,7 @@ struct Progress {
     double qy = 0.0;
     double e2 = 0.0;
     std::int64_t trajectories = 0;
+    std::int32_t max_iterations = 0;  // NMAX (0: not known)
 };
 
 struct CaseStatus {
