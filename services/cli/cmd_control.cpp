@@ -101,7 +101,8 @@ int check_watch_target(tp::Domain& domain, const ServiceCommandArgs& args) {
 
 std::optional<tp::ControlReply> control_request(tp::Domain& domain, const std::string& command,
                                                 const std::string& action, const std::string& target,
-                                                double timeout_s, const std::string& dds_config) {
+                                                double timeout_s, const std::string& dds_config,
+                                                const std::string& coordinator) {
     tp::Reader<tp::ControlReply> replies(domain);
     tp::Writer<tp::ControlRequest> requests(domain);
     const tp::ControlRequest rq{request_client_id(), "1", action, target};
@@ -119,7 +120,8 @@ std::optional<tp::ControlReply> control_request(tp::Domain& domain, const std::s
     while (Clock::now() < deadline) {
         waiter.wait(200ms);
         for (auto& s : replies.take())
-            if (s.valid && s.data.client_id == rq.client_id && s.data.request_id == rq.request_id)
+            if (s.valid && s.data.client_id == rq.client_id && s.data.request_id == rq.request_id &&
+                (coordinator.empty() || s.origin == coordinator))
                 return std::move(s.data);
     }
     std::cerr << "ragmop " << command << ": the coordinator did not reply within " << timeout_s
@@ -128,8 +130,8 @@ std::optional<tp::ControlReply> control_request(tp::Domain& domain, const std::s
 }
 
 int fetch_files(tp::Domain& domain, const std::string& command, const std::string& id, const std::string& out_dir,
-                double timeout_s, const std::string& dds_config) {
-    const auto reply = control_request(domain, command, "files", id, timeout_s, dds_config);
+                double timeout_s, const std::string& dds_config, const std::string& coordinator) {
+    const auto reply = control_request(domain, command, "files", id, timeout_s, dds_config, coordinator);
     if (!reply) return -1;
     if (!reply->ok) {
         std::cerr << "ragmop " << command << ": the coordinator sent no files for " << id << ": " << reply->message

@@ -25,15 +25,19 @@ int check_watch_target(transport::Domain& domain, const ServiceCommandArgs& args
 
 // Sends one ControlRequest and waits for its reply. nullopt (after printing that no
 // coordinator answered, or did not reply) when there is none within timeout_s.
+// coordinator: when given, only a reply from that DDS participant (Sample::origin) is
+// believed (issue 16: a stranger on the open domain could answer in its place).
 std::optional<transport::ControlReply> control_request(transport::Domain& domain, const std::string& command,
                                                        const std::string& action, const std::string& target,
-                                                       double timeout_s, const std::string& dds_config);
+                                                       double timeout_s, const std::string& dds_config,
+                                                       const std::string& coordinator = "");
 
 // Writes every file the coordinator holds for id (RESULTS/<id>/) under out_dir; each
 // name must stay inside out_dir. Returns the number written, or -1 after printing why
 // none could be (the caller has already written summary.json / study.json).
 int fetch_files(transport::Domain& domain, const std::string& command, const std::string& id,
-                const std::string& out_dir, double timeout_s, const std::string& dds_config);
+                const std::string& out_dir, double timeout_s, const std::string& dds_config,
+                const std::string& coordinator = "");
 
 // `ragmop cases` filters: --state (comma-separated), --study, --since DURATION.
 struct CaseFilter {

@@ -413,7 +413,8 @@ int run_submit(const ServiceCommandArgs& args) {
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";
     if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, result->origin); rc != 0) return rc;
-    if (!args.out_dir.empty() && fetch_files(domain, "submit", reply->case_id, args.out_dir, 30.0, args.dds_config) < 0)
+    if (!args.out_dir.empty() && fetch_files(domain, "submit", reply->case_id, args.out_dir, 30.0, args.dds_config,
+                                             result->origin) < 0)
         std::cerr << "ragmop submit: only the summaries were written to " << args.out_dir << "\n";
     return result->exit_code();
 }
@@ -470,7 +471,9 @@ int run_fetch(const ServiceCommandArgs& args) {
     }
     const std::string out_dir = args.out_dir.empty() ? args.case_id : args.out_dir;
     if (const int rc = write_outcome(domain, *found, out_dir, args.listen_s); rc != 0) return rc;
-    if (fetch_files(domain, "fetch", args.case_id, out_dir, std::max(10.0, args.listen_s), args.dds_config) < 0)
+    // The files from the participant that announced the result (origins has one entry here).
+    if (fetch_files(domain, "fetch", args.case_id, out_dir, std::max(10.0, args.listen_s), args.dds_config,
+                    origins.empty() ? std::string() : *origins.begin()) < 0)
         std::cerr << "ragmop fetch: only the summaries were written to " << out_dir << "\n";
     std::cerr << args.case_id << ": " << found->status() << "; written to " << out_dir << "\n";
     return 0;
