@@ -130,7 +130,7 @@ role() {
 role coordinator "ragmop_*" "ragmop_*"
 role worker "ragmop_JobResult ragmop_WorkerStatus" "ragmop_Job ragmop_CaseDefinition"
 role client "ragmop_*Request" \
-  "ragmop_CaseReply ragmop_CaseStatus ragmop_CaseResult ragmop_Progress ragmop_StudyStatus ragmop_StudyResult ragmop_WorkerStatus"
+  "ragmop_CaseReply ragmop_ControlReply ragmop_CaseStatus ragmop_CaseResult ragmop_Progress ragmop_StudyStatus ragmop_StudyResult ragmop_WorkerStatus"
 
 echo "make-test-pki: test CA and coordinator, worker, client identities in $DIR" \
      "(start each program with --secure $DIR, or copy $DIR/<role> to a machine and pass --secure that folder)"
