@@ -243,6 +243,48 @@ TEST(Engine, TypedFailures) {
     }
 }
 
+// Issue 13 item 7: every CVODE error is the typed integrator_failure outcome, never an
+// exception out of fly(). A negative relative tolerance is refused by CVodeSVtolerances
+// (set-up); zero tolerances give error weights of 1/0, refused by CVode at the first
+// step (SUNDIALS CVODE guide, "CVodeSVtolerances", "ewt" checks). The same engine then
+// flies a good case exactly as a fresh engine does.
+TEST(Engine, CvodeErrorsAreTypedIntegratorFailures) {
+    const CaseSettings good_cs = single_stage(3e6, 900.0, 2e5, 150.0);
+    Vehicle good(good_cs);
+    const FlightResult ref = fly(good, good.nominal_parameters());
+    ASSERT_TRUE(ref.ok()) << ref.message;
+
+    TrajectoryEngine engine;
+    {
+        CaseSettings cs = good_cs;
+        cs.integrator.relative_tolerance = -1.0;
+        Vehicle v(cs);
+        FlightResult r;
+        ASSERT_NO_THROW(r = engine.fly(v, v.nominal_parameters()));
+        EXPECT_EQ(r.status, FlightStatus::IntegratorFailure);
+        EXPECT_STREQ(flight_status_name(r.status), "integrator_failure");
+        EXPECT_NE(r.message.find("CVodeSVtolerances"), std::string::npos) << r.message;
+    }
+    {
+        CaseSettings cs = good_cs;
+        cs.integrator.relative_tolerance = 0.0;
+        cs.integrator.absolute_tolerance_position_m = 0.0;
+        cs.integrator.absolute_tolerance_velocity_m_s = 0.0;
+        cs.integrator.absolute_tolerance_mass_kg = 0.0;
+        Vehicle v(cs);
+        FlightResult r;
+        ASSERT_NO_THROW(r = engine.fly(v, v.nominal_parameters()));
+        EXPECT_EQ(r.status, FlightStatus::IntegratorFailure);
+        EXPECT_NE(r.message.find("CV_ILL_INPUT"), std::string::npos) << r.message;
+    }
+    const FlightResult again = engine.fly(good, good.nominal_parameters());
+    ASSERT_TRUE(again.ok()) << again.message;
+    EXPECT_EQ(again.final_point.mass_kg, ref.final_point.mass_kg);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(again.final_point.position_m[k], ref.final_point.position_m[k]);
+    EXPECT_EQ(again.points.size(), ref.points.size());
+    EXPECT_EQ(again.counters.rhs_evaluations, ref.counters.rhs_evaluations);
+}
+
 // Build once, fly many: concurrent flights of one vehicle on several threads give
 // bit-identical results to a flight on this thread.
 TEST(Engine, ConcurrentFlightsAreBitIdentical) {

@@ -223,29 +223,13 @@ void cvode_silent(int, const char*, const char*, char* msg, void* user) {
     *last = msg;
 }
 
-}  // namespace
-
-struct TrajectoryEngine::Impl {
-    // Declaration order is construction order; destruction runs backwards (CVODE memory
-    // first, the context last), whatever step of the constructor threw.
-    sundials::Context ctx{new_context()};
-    sundials::Vector y{N_VNew_Serial(kStateSize, ctx)};
-    sundials::Vector abstol{N_VNew_Serial(kStateSize, ctx)};
-    sundials::Vector dky{N_VNew_Serial(kStateSize, ctx)};
-    sundials::NonlinearSolver nls{y ? SUNNonlinSol_FixedPoint(y, 0, ctx) : nullptr};
-    sundials::Cvode cvode{CVodeCreate(CV_ADAMS, ctx)};
-    bool initialised = false;
-    const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
-    std::string last_error;
-
-    Impl() {
+// The CVODE integrator (Adams, §3.4) and every SUNDIALS handle it owns. Every failed
+// SUNDIALS call throws IntegratorError (check_flag, the one conversion point); the
+// flight turns it into FlightStatus::IntegratorFailure.
+class CvodeIntegrator {
+public:
+    CvodeIntegrator() {
         if (!y || !abstol || !dky || !nls || !cvode) throw IntegratorError("CVODE allocation failed");
-    }
-
-    static SUNContext new_context() {
-        SUNContext c = nullptr;
-        if (SUNContext_Create(nullptr, &c) != 0) throw IntegratorError("SUNContext_Create failed");
-        return c;
     }
 
     void begin(Flight& f) {
@@ -258,11 +242,14 @@ struct TrajectoryEngine::Impl {
         if (!initialised) {
             N_VConst(0.0, y);
             check_flag(CVodeInit(cvode, cvode_rhs, 0.0, y), "CVodeInit");
+            initialised = true;
+        }
+        if (!configured) {
             check_flag(CVodeSetNonlinearSolver(cvode, nls), "CVodeSetNonlinearSolver");
             check_flag(CVodeSetErrHandlerFn(cvode, cvode_silent, &last_error), "CVodeSetErrHandlerFn");
             check_flag(CVodeRootInit(cvode, kRootCount, cvode_roots), "CVodeRootInit");
             check_flag(CVodeSetNoInactiveRootWarn(cvode), "CVodeSetNoInactiveRootWarn");
-            initialised = true;
+            configured = true;
         }
         check_flag(CVodeSetUserData(cvode, &f), "CVodeSetUserData");
         check_flag(CVodeSVtolerances(cvode, is.relative_tolerance, abstol), "CVodeSVtolerances");
@@ -282,13 +269,14 @@ struct TrajectoryEngine::Impl {
     StepOutcome step(double t_stop) {
         StepOutcome out;
         sunrealtype t = 0.0;
+        last_error.clear();
         const int flag = CVode(cvode, t_stop, y, &t, CV_ONE_STEP);
         out.t = t;
         std::copy(NV_DATA_S(y), NV_DATA_S(y) + kStateSize, out.y.begin());
         if (flag == CV_ROOT_RETURN) {
             out.kind = StepKind::Root;
             int info[kRootCount];
-            CVodeGetRootInfo(cvode, info);
+            check_flag(CVodeGetRootInfo(cvode, info), "CVodeGetRootInfo");
             std::copy(std::begin(info), std::end(info), out.roots.begin());
         } else if (flag == CV_TSTOP_RETURN) {
             out.kind = StepKind::StopTime;
@@ -307,12 +295,33 @@ struct TrajectoryEngine::Impl {
 
     void counters(FlightCounters& c) {
         long n = 0;
-        CVodeGetNumRhsEvals(cvode, &n);
+        check_flag(CVodeGetNumRhsEvals(cvode, &n), "CVodeGetNumRhsEvals");
         c.rhs_evaluations += n;
-        CVodeGetNumSteps(cvode, &n);
+        check_flag(CVodeGetNumSteps(cvode, &n), "CVodeGetNumSteps");
         c.steps += n;
     }
+
+private:
+    static SUNContext new_context() {
+        SUNContext c = nullptr;
+        if (SUNContext_Create(nullptr, &c) != 0) throw IntegratorError("SUNContext_Create failed");
+        return c;
+    }
+
+    // Declaration order is construction order; destruction runs backwards (CVODE memory
+    // first, the context last), whatever step of the constructor threw.
+    sundials::Context ctx{new_context()};
+    sundials::Vector y{N_VNew_Serial(kStateSize, ctx)};
+    sundials::Vector abstol{N_VNew_Serial(kStateSize, ctx)};
+    sundials::Vector dky{N_VNew_Serial(kStateSize, ctx)};
+    sundials::NonlinearSolver nls{y ? SUNNonlinSol_FixedPoint(y, 0, ctx) : nullptr};
+    sundials::Cvode cvode{CVodeCreate(CV_ADAMS, ctx)};
+    bool initialised = false;  // CVodeInit done (once per engine)
+    bool configured = false;   // solver, error handler and roots attached
+    std::string last_error;
 };
+
+}  // namespace
 
 namespace {
 
@@ -405,9 +414,434 @@ struct Rk4 {
     }
 };
 
+// ---------------------------------------------------------------------------------------
+// The flight loop as events (style.md: Orekit's event handlers). Each root or stop time
+// is handled by a function that returns what the loop does next; the loop itself keeps
+// no flags. Order of operations is that of AFORUN/ATHREV: a handler that changes the
+// vehicle's configuration inside a thrust event (g-limit throttling) does so before the
+// restart; the attitude-phase changes of ATILT are applied after the segment's
+// integrator counters are read and the flight is checked for a model failure.
+
+// What an event asks the flight loop to do next.
+enum class EventAction {
+    Continue,        // a print-only trigger: carry on with the same integration
+    Restart,         // a discontinuity inside the thrust event: re-initialise the integrator
+    EndThrustEvent,  // the current thrust event ends here (end_thrust_event)
+    Fail,            // the flight ends; the status and message are set
+};
+
+// The discontinuity a Restart applies (ATILT): end of the vertical rise or END TILT.
+enum class Transition { None, BeginTilt, EndTilt };
+
+struct EventResponse {
+    EventAction action = EventAction::Continue;
+    Transition transition = Transition::None;
+};
+
+// The known times that end one integration segment (restart to restart).
+struct StopTimes {
+    double event_end = kInf;  // end of a time-ended thrust event
+    double tlift = kInf;      // end of the vertical rise (TLIFT)
+    double ttilt = kInf;      // END TILT (TTILT)
+    double limit = kInf;      // integrator.max_flight_time_s
+    double stop() const { return std::min({event_end, tlift, ttilt, limit}); }
+};
+
+// What ending a thrust event leads to.
+enum class EventEndResult { NextEvent, Injection, Failed };
+
+class FlightRun {
+public:
+    FlightRun(Flight& f, CvodeIntegrator& cvode, const std::atomic<bool>* cancel)
+        : f_(f), cvode_(cvode), cancel_(cancel), cs_(f.cs()), res_(f.result), seg_(f.seg),
+          adams_(cs_.integrator.kind == IntegratorKind::Adams),
+          n_events_(static_cast<int>(cs_.events.size())), tlift_(cs_.control.vertical_rise_end_s) {}
+
+    void run() {
+        if (!initial_state()) return;
+        t_limit_ = cs_.launch.time_s + cs_.integrator.max_flight_time_s;
+        next_print_ = next_print_after(t_);
+        if (adams_) cvode_.begin(f_);
+        rk_.f = &f_;
+        while (true) {
+            const StopTimes stops = stop_times();
+            const double t_stop = stops.stop();
+            if (adams_) cvode_.restart(t_, y_, t_stop);
+            rk_.t = t_;
+            rk_.y = y_;
+            rk_.t_stop = t_stop;
+            ++res_.counters.restarts;
+            const EventResponse r = integrate_segment(stops);
+            if (adams_) {
+                cvode_.counters(res_.counters);
+            } else {
+                res_.counters.rhs_evaluations = rk_.rhs;
+                res_.counters.steps = rk_.steps;
+            }
+            if (r.action == EventAction::Fail || f_.model_failure) {
+                if (f_.model_failure && res_.status == FlightStatus::Completed)
+                    fail(FlightStatus::InvalidState, "a model evaluation failed (vehicle mass exhausted or non-finite forces)");
+                return;
+            }
+            if (r.action == EventAction::Restart) {
+                if (!apply(r.transition)) return;
+                continue;
+            }
+            const EventEndResult e = end_thrust_event();
+            if (e == EventEndResult::Failed) return;
+            if (e == EventEndResult::Injection) break;
+        }
+        if (!res_.points.empty() || res_.status == FlightStatus::Completed) {
+            res_.status = FlightStatus::Completed;
+            res_.message = "injection at t = " + std::to_string(res_.final_point.time_s) + " s";
+        }
+    }
+
+private:
+    void fail(FlightStatus st, const std::string& why) {
+        res_.status = st;
+        res_.message = why;
+    }
+    double print_interval() const { return f_.event(seg_.event).print_interval_s; }
+    double next_print_after(double tt) const {
+        return (std::floor(tt / print_interval() + 1e-12) + 1.0) * print_interval();
+    }
+
+    // Lift-off from the pad with the earth's rotation, or a jump start (VIV): the state,
+    // the first stage and thrust event, the lift-off check and the first record.
+    bool initial_state() {
+        int first_event = 0;
+        EventKind start_caption = EventKind::Liftoff;
+        const double mass0 = cs_.jump_start ? cs_.jump_start->mass_kg : f_.params.liftoff_mass_kg;
+        t_ = cs_.launch.time_s;
+        if (cs_.jump_start) {
+            const JumpStartSettings& j = *cs_.jump_start;
+            first_event = j.thrust_event - 1;
+            t_ = j.time_s;
+            for (int i = 0; i < 3; ++i) {
+                y_[kRx + i] = j.position_m[i];
+                y_[kVx + i] = j.velocity_m_s[i];
+            }
+            y_[kIdealV] = j.ideal_velocity_m_s;
+            y_[kBackPressureLoss] = j.back_pressure_loss_m_s;
+            y_[kGimbalLoss] = j.gimbal_loss_m_s;
+            start_caption = EventKind::Ignition;
+        } else {
+            const Vec3 v0 = f_.frame.omega_P.cross(f_.frame.site_P);
+            for (int i = 0; i < 3; ++i) {
+                y_[kRx + i] = f_.frame.site_P[i];
+                y_[kVx + i] = v0[i];
+            }
+        }
+
+        seg_.root_active.fill(false);
+        seg_.root_active[kRootAlt10] = seg_.root_active[kRootAlt14] = seg_.root_active[kRootMach1] = true;
+        seg_.root_active[kRootCrash] = true;
+        seg_.phase = t_ < tlift_ ? AttitudePhase::VerticalRise : AttitudePhase::Programmed;
+        seg_.root_active[kRootMaxQ] = seg_.phase == AttitudePhase::Programmed;
+        // Earlier events' jettisons and SRM release for a jump start.
+        for (int k = 0; k < first_event; ++k) {
+            seg_.jettisoned_kg += cs_.events[static_cast<std::size_t>(k)].jettison_mass_kg;
+            if (cs_.events[static_cast<std::size_t>(k)].use_srm && !cs_.events[static_cast<std::size_t>(k) + 1].use_srm)
+                seg_.srm_released = true;
+        }
+        if (cs_.jump_start) seg_.jettisoned_kg = 0.0;  // already out of the jump-start mass
+        {
+            const int stage = cs_.events[static_cast<std::size_t>(first_event)].stage - 1;
+            double stage_time = t_;
+            for (int k = first_event - 1; k >= 0 && cs_.events[static_cast<std::size_t>(k)].stage - 1 == stage; --k)
+                stage_time -= f_.params.duration_s[static_cast<std::size_t>(k)];
+            try {
+                f_.enter_stage(stage, stage_time, mass0, 0.0, 0.0);
+            } catch (const std::invalid_argument& e) {
+                fail(FlightStatus::InvalidState, e.what());
+                return false;
+            }
+            f_.enter_event(first_event, t_, y_);
+            if (cs_.jump_start && cs_.jump_start->liquid_fuel_kg > 0) {
+                seg_.has_fuel_budget = true;
+                seg_.fuel_budget_kg = cs_.jump_start->liquid_fuel_kg;
+                seg_.fuel_used_at_burn_start_kg = 0.0;
+                seg_.root_active[kRootFuel] = f_.event(first_event).end_on == EventEnd::Fuel;
+            }
+        }
+
+        if (seg_.phase == AttitudePhase::VerticalRise)
+            seg_.vertical_pitch_offset_rad = f_.dyn.vertical_rise_pitch_offset(t_, y_, seg_);
+        {
+            Derived d;
+            if (!f_.eval(t_, y_, d)) {
+                fail(FlightStatus::InvalidState, "the initial state cannot be evaluated (mass or models invalid)");
+                return false;
+            }
+            if (!cs_.jump_start) {
+                // The vehicle lifts off only if it out-accelerates the pad itself, which
+                // moves on its circle about the earth's axis.
+                const Vec3 up = f_.frame.site_P.normalized();
+                const Vec3 pad_accel = f_.frame.omega_P.cross(f_.frame.omega_P.cross(f_.frame.site_P));
+                if (d.accel.dot(up) <= pad_accel.dot(up)) {
+                    fail(FlightStatus::NoLiftoff,
+                         "the vehicle does not lift off: thrust " + std::to_string(d.thrust) + " N against weight " +
+                             std::to_string(d.mass * cs_.earth.g0_m_s2) + " N (thrust-to-weight " +
+                             std::to_string(d.thrust / (d.mass * cs_.earth.g0_m_s2)) + ")");
+                    res_.final_point = make_point(f_.dyn, d, y_, seg_, start_caption);
+                    return false;
+                }
+            }
+        }
+        f_.record(t_, y_, start_caption);
+        for (int i = 0; i < 3; ++i) {
+            res_.pole_P[i] = f_.frame.pole_P[i];
+            for (int j = 0; j < 3; ++j) res_.dcm_PE[3 * i + j] = f_.frame.dcm_PE(i, j);
+        }
+        res_.event_end_points.resize(static_cast<std::size_t>(first_event));
+        res_.event_start_points.resize(static_cast<std::size_t>(first_event));
+        f_.boundary(t_, y_, res_.event_start_points);
+        return true;
+    }
+
+    StopTimes stop_times() const {
+        StopTimes s;
+        const ThrustEventSettings& ev = f_.event(seg_.event);
+        if (ev.end_on == EventEnd::Time)
+            s.event_end = seg_.event_start_s + f_.params.duration_s[static_cast<std::size_t>(seg_.event)];
+        if (seg_.phase == AttitudePhase::VerticalRise) s.tlift = tlift_;
+        const bool tilt_pending = cs_.control.tilt_end_s && cs_.control.alpha_mode != AlphaMode::Optimized &&
+                                  seg_.stage == 0 && !seg_.alpha_control && !tilt_done_ && t_ < *cs_.control.tilt_end_s;
+        if (tilt_pending) s.ttilt = std::max(*cs_.control.tilt_end_s, tlift_);
+        s.limit = t_limit_;
+        return s;
+    }
+
+    // Integrates from the last restart until an event asks for something other than
+    // Continue; periodic prints and the step maxima are recorded on the way.
+    EventResponse integrate_segment(const StopTimes& stops) {
+        const ThrustEventSettings& ev = f_.event(seg_.event);
+        const double t_stop = stops.stop();
+        // The extreme quantities at the start of the current step (after a restart the
+        // state may have jumped: they are evaluated afresh).
+        std::optional<ExtremeSample> step_start_extremes, previous_step_start;
+        while (true) {
+            if (t_ >= t_stop) return on_stop_time(stops);  // a zero-length segment
+            const double t_step_start = t_;
+            const State y_step_start = y_;
+            if (!step_start_extremes) {
+                ExtremeSample v{t_, {}};
+                if (f_.extremes_at(t_, y_, v.f)) step_start_extremes = v;
+            }
+            StepOutcome out = adams_ ? cvode_.step(t_stop) : rk_.step(ev.step_s, next_print_);
+            if (f_.model_failure) {
+                fail(FlightStatus::InvalidState, "a model evaluation failed near t = " + std::to_string(out.t) +
+                                                     " s (vehicle mass exhausted or non-finite forces)");
+                return {EventAction::Fail};
+            }
+            if (out.kind == StepKind::Failure) {
+                fail(FlightStatus::IntegratorFailure, "integration failed near t = " + std::to_string(t_) + " s: " + out.error);
+                return {EventAction::Fail};
+            }
+            if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
+                fail(FlightStatus::Cancelled, "cancelled at t = " + std::to_string(out.t) + " s (shutting down)");
+                return {EventAction::Fail};
+            }
+            if (++steps_taken_ > cs_.integrator.max_steps) {
+                fail(FlightStatus::StepLimit, "integrator step limit (" + std::to_string(cs_.integrator.max_steps) +
+                                                  ") reached at t = " + std::to_string(out.t) + " s");
+                return {EventAction::Fail};
+            }
+            // Periodic prints inside the step (dense output for Adams; RK4 lands on them).
+            while (next_print_ <= out.t && next_print_ < t_stop) {
+                State yp = out.y;
+                if (adams_ && next_print_ < out.t) cvode_.interpolate(next_print_, yp);
+                f_.record(next_print_, yp, EventKind::None);
+                next_print_ = next_print_after(next_print_);
+            }
+            t_ = out.t;
+            y_ = out.y;
+            {
+                Derived d;
+                if (f_.eval(t_, y_, d)) {
+                    const ExtremeSample end_values{t_, Flight::extreme_values(d)};
+                    if (step_start_extremes) {
+                        const ExtremeSampler sample = [&](double ts, ExtremeValues& v) {
+                            State ys = y_step_start;
+                            const bool ok = adams_ ? cvode_.interpolate(ts, ys)
+                                                   : rk_.advance(t_step_start, y_step_start, ts - t_step_start, ys);
+                            return ok && f_.extremes_at(ts, ys, v);
+                        };
+                        f_.locate_extremes(previous_step_start ? &*previous_step_start : nullptr,
+                                           *step_start_extremes, end_values, sample);
+                    }
+                    f_.note_extremes(d);
+                    previous_step_start = step_start_extremes;
+                    step_start_extremes = end_values;
+                } else {
+                    step_start_extremes.reset();
+                    previous_step_start.reset();
+                }
+            }
+            if (out.kind == StepKind::Root) {
+                const EventResponse r = on_root(out.roots, ev);
+                if (r.action != EventAction::Continue) return r;
+            } else if (out.kind == StepKind::StopTime) {
+                return on_stop_time(stops);
+            }
+        }
+    }
+
+    // A root of the event functions at (t_, y_): crash, print triggers, fuel depletion,
+    // VRCUT, g-limit onset (dynamics.hpp RootIndex).
+    EventResponse on_root(const std::array<int, kRootCount>& r, const ThrustEventSettings& ev) {
+        if (r[kRootCrash] && seg_.root_active[kRootCrash]) {
+            f_.record(t_, y_, EventKind::None);
+            fail(FlightStatus::Crashed, "the vehicle fell back to the ground at t = " + std::to_string(t_) + " s");
+            return {EventAction::Fail};
+        }
+        auto one_shot = [&](RootIndex i, EventKind kind) {
+            if (r[i] && seg_.root_active[i]) {
+                seg_.root_active[i] = false;
+                f_.record(t_, y_, kind);
+            }
+        };
+        one_shot(kRootAlt10, EventKind::Altitude10km);
+        one_shot(kRootAlt14, EventKind::Altitude14km);
+        one_shot(kRootMach1, EventKind::MachOne);
+        one_shot(kRootMaxQ, EventKind::MaxQ);
+        if (r[kRootFuel] && seg_.root_active[kRootFuel]) return {EventAction::EndThrustEvent};
+        if (r[kRootRelativeVelocity] && seg_.root_active[kRootRelativeVelocity]) return {EventAction::EndThrustEvent};
+        if (r[kRootGLimit] && seg_.root_active[kRootGLimit]) {
+            seg_.root_active[kRootGLimit] = false;
+            // Continuous throttling changes the right-hand side from here (the caption's
+            // point is already throttled); a discrete g-limit ends the event.
+            const bool discrete = ev.g_limit_mode == GLimitMode::Discrete;
+            if (!discrete) seg_.throttling = true;
+            f_.record(t_, y_, EventKind::BeginGLimit);
+            return {discrete ? EventAction::EndThrustEvent : EventAction::Restart};
+        }
+        return {EventAction::Continue};
+    }
+
+    // A stop time reached at t_: the flight time limit, TLIFT, TTILT or the end of a
+    // time-ended thrust event, in that order.
+    EventResponse on_stop_time(const StopTimes& stops) {
+        if (t_ >= stops.limit) {
+            fail(FlightStatus::TimeLimit, "flight time limit (" + std::to_string(cs_.integrator.max_flight_time_s) +
+                                              " s) reached at t = " + std::to_string(t_) +
+                                              " s before the last thrust event ended");
+            return {EventAction::Fail};
+        }
+        if (t_ >= stops.tlift) return {EventAction::Restart, Transition::BeginTilt};
+        if (t_ >= stops.ttilt) return {EventAction::Restart, Transition::EndTilt};
+        return {EventAction::EndThrustEvent};
+    }
+
+    bool apply(Transition transition) {
+        if (transition == Transition::BeginTilt) {
+            // End of the vertical rise (ATILT): the booster polynomials start from the
+            // attitude held.
+            Derived held;
+            f_.eval(t_, y_, held);
+            try {
+                f_.begin_programmed_attitude(held.chi_p, held.chi_y);
+            } catch (const std::invalid_argument& e) {
+                fail(FlightStatus::InvalidState, e.what());
+                return false;
+            }
+            seg_.root_active[kRootMaxQ] = true;
+            f_.record(t_, y_, EventKind::BeginTilt);
+        } else if (transition == Transition::EndTilt) {
+            // END TILT (ATILT): the angle-of-attack program of FACT takes over.
+            tilt_done_ = true;
+            seg_.alpha_control = true;
+            f_.record(t_, y_, EventKind::EndTilt);
+        }
+        return true;
+    }
+
+    // End of thrust event seg_.event at t_ (ATHREV): injection after the last one;
+    // otherwise jettison, flyback fuel, staging and the next event's configuration.
+    EventEndResult end_thrust_event() {
+        const int k = seg_.event;
+        const ThrustEventSettings& ev = f_.event(k);
+        if (next_print_ <= t_ + 1e-9 && std::abs(next_print_ - t_) < 1e-9) next_print_ = next_print_after(t_);
+        f_.record(t_, y_, EventKind::None);
+        f_.boundary(t_, y_, res_.event_end_points);
+        Derived before;
+        const bool have_before = f_.eval(t_, y_, before);
+        if (k + 1 >= n_events_) {
+            f_.record(t_, y_, EventKind::Injection);
+            if (have_before) {
+                State rate;
+                f_.dyn.derivatives(before, rate);
+                for (int i = 0; i < 6; ++i) res_.final_state_rate[i] = rate[static_cast<std::size_t>(i)];
+                // dm/dt: liquid flow plus the SRM overboard rate (spline slope).
+                res_.final_state_rate[6] = -before.liquid_flow - before.srm_overboard_rate;
+            }
+            return EventEndResult::Injection;
+        }
+        seg_.jettisoned_kg += ev.jettison_mass_kg;
+        const ThrustEventSettings& next = f_.event(k + 1);
+        if (ev.use_srm && !next.use_srm) seg_.srm_released = true;
+        const bool staging = next.stage != ev.stage;
+        if (staging && ev.stage == 1 && cs_.flyback.enabled && !res_.event_end_points.empty()) {
+            // Appendix E: the booster's flyback fuel (Breguet, range from the staging
+            // state) leaves with the jettisoned booster.
+            const TrajectoryPoint& st = res_.event_end_points.back();
+            res_.flyback_fuel_kg = flyback_fuel_kg(cs_.flyback, st.relative_flight_path_rad, st.relative_velocity_m_s,
+                                                   st.altitude_m, &res_.flyback_range_m);
+            seg_.jettisoned_kg += res_.flyback_fuel_kg;
+        }
+        if (staging) {
+            Derived now;
+            f_.eval(t_, y_, now);
+            try {
+                f_.enter_stage(next.stage - 1, t_, now.mass, have_before ? before.chi_p : 0.0,
+                               have_before ? before.chi_y : 0.0);
+            } catch (const std::invalid_argument& e) {
+                fail(FlightStatus::InvalidState, e.what());
+                return EventEndResult::Failed;
+            }
+            if (!cs_.parallel_burn) seg_.has_fuel_budget = false;
+            seg_.alpha_control = false;
+        }
+        f_.enter_event(k + 1, t_, y_);
+        // A new event can turn q over: mark max q at the boundary (ATHREV).
+        if (seg_.root_active[kRootMaxQ] && have_before) {
+            Derived after;
+            if (f_.eval(t_, y_, after) && before.dq_dt > 0 && after.dq_dt <= 0) {
+                seg_.root_active[kRootMaxQ] = false;
+                f_.record(t_, y_, EventKind::MaxQ);
+            }
+        }
+        f_.record(t_, y_, staging ? EventKind::Separation : EventKind::ThrustEvent);
+        f_.boundary(t_, y_, res_.event_start_points);
+        next_print_ = next_print_after(t_);
+        return EventEndResult::NextEvent;
+    }
+
+    Flight& f_;
+    CvodeIntegrator& cvode_;
+    const std::atomic<bool>* cancel_;
+    const CaseSettings& cs_;
+    FlightResult& res_;
+    Segment& seg_;
+    const bool adams_;
+    const int n_events_;
+    const double tlift_;
+    Rk4 rk_;
+    double t_ = 0.0;
+    State y_{};
+    double t_limit_ = kInf;
+    double next_print_ = kInf;
+    long steps_taken_ = 0;
+    bool tilt_done_ = false;
+};
+
 }  // namespace
 
-// ---------------------------------------------------------------------------------------
+struct TrajectoryEngine::Impl {
+    CvodeIntegrator cvode;
+    const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
+};
 
 TrajectoryEngine::TrajectoryEngine() : impl_(std::make_unique<Impl>()) {}
 TrajectoryEngine::~TrajectoryEngine() = default;
@@ -420,364 +854,15 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
     // A jump start fixes the mass bookkeeping from its own state mass.
     const double mass0 = cs.jump_start ? cs.jump_start->mass_kg : params.liftoff_mass_kg;
     Flight f(vehicle, params, options, mass0);
-    const int n_events = static_cast<int>(cs.events.size());
-    const bool adams = cs.integrator.kind == IntegratorKind::Adams;
-    FlightResult& res = f.result;
-    auto fail = [&](FlightStatus st, const std::string& why) {
-        res.status = st;
-        res.message = why;
-    };
-
-    // Initial state: lift-off from the pad with the earth's rotation, or a jump start.
-    State y{};
-    double t = cs.launch.time_s;
-    int first_event = 0;
-    EventKind start_caption = EventKind::Liftoff;
-    if (cs.jump_start) {
-        const JumpStartSettings& j = *cs.jump_start;
-        first_event = j.thrust_event - 1;
-        t = j.time_s;
-        for (int i = 0; i < 3; ++i) {
-            y[kRx + i] = j.position_m[i];
-            y[kVx + i] = j.velocity_m_s[i];
-        }
-        y[kIdealV] = j.ideal_velocity_m_s;
-        y[kBackPressureLoss] = j.back_pressure_loss_m_s;
-        y[kGimbalLoss] = j.gimbal_loss_m_s;
-        start_caption = EventKind::Ignition;
-    } else {
-        const Vec3 v0 = f.frame.omega_P.cross(f.frame.site_P);
-        for (int i = 0; i < 3; ++i) {
-            y[kRx + i] = f.frame.site_P[i];
-            y[kVx + i] = v0[i];
-        }
+    FlightRun run(f, impl_->cvode, impl_->cancel);
+    try {
+        run.run();
+    } catch (const IntegratorError& e) {
+        // Every failed SUNDIALS call ends here, as the typed outcome.
+        f.result.status = FlightStatus::IntegratorFailure;
+        f.result.message = e.what();
     }
-
-    Segment& seg = f.seg;
-    seg.root_active.fill(false);
-    seg.root_active[kRootAlt10] = seg.root_active[kRootAlt14] = seg.root_active[kRootMach1] = true;
-    seg.root_active[kRootCrash] = true;
-    const double tlift = cs.control.vertical_rise_end_s;
-    seg.phase = t < tlift ? AttitudePhase::VerticalRise : AttitudePhase::Programmed;
-    seg.root_active[kRootMaxQ] = seg.phase == AttitudePhase::Programmed;
-    // Earlier events' jettisons and SRM release for a jump start.
-    for (int k = 0; k < first_event; ++k) {
-        seg.jettisoned_kg += cs.events[static_cast<std::size_t>(k)].jettison_mass_kg;
-        if (cs.events[static_cast<std::size_t>(k)].use_srm && !cs.events[static_cast<std::size_t>(k) + 1].use_srm)
-            seg.srm_released = true;
-    }
-    if (cs.jump_start) seg.jettisoned_kg = 0.0;  // already out of the jump-start mass
-    {
-        const int stage = cs.events[static_cast<std::size_t>(first_event)].stage - 1;
-        double stage_time = t;
-        for (int k = first_event - 1; k >= 0 && cs.events[static_cast<std::size_t>(k)].stage - 1 == stage; --k)
-            stage_time -= params.duration_s[static_cast<std::size_t>(k)];
-        try {
-            f.enter_stage(stage, stage_time, mass0, 0.0, 0.0);
-        } catch (const std::invalid_argument& e) {
-            fail(FlightStatus::InvalidState, e.what());
-            return res;
-        }
-        f.enter_event(first_event, t, y);
-        if (cs.jump_start && cs.jump_start->liquid_fuel_kg > 0) {
-            seg.has_fuel_budget = true;
-            seg.fuel_budget_kg = cs.jump_start->liquid_fuel_kg;
-            seg.fuel_used_at_burn_start_kg = 0.0;
-            seg.root_active[kRootFuel] = f.event(first_event).end_on == EventEnd::Fuel;
-        }
-    }
-
-    if (seg.phase == AttitudePhase::VerticalRise)
-        seg.vertical_pitch_offset_rad = f.dyn.vertical_rise_pitch_offset(t, y, seg);
-    {
-        Derived d;
-        if (!f.eval(t, y, d)) {
-            fail(FlightStatus::InvalidState, "the initial state cannot be evaluated (mass or models invalid)");
-            return res;
-        }
-        if (!cs.jump_start) {
-            // The vehicle lifts off only if it out-accelerates the pad itself, which moves
-            // on its circle about the earth's axis.
-            const Vec3 up = f.frame.site_P.normalized();
-            const Vec3 pad_accel = f.frame.omega_P.cross(f.frame.omega_P.cross(f.frame.site_P));
-            if (d.accel.dot(up) <= pad_accel.dot(up)) {
-                fail(FlightStatus::NoLiftoff,
-                     "the vehicle does not lift off: thrust " + std::to_string(d.thrust) + " N against weight " +
-                         std::to_string(d.mass * cs.earth.g0_m_s2) + " N (thrust-to-weight " +
-                         std::to_string(d.thrust / (d.mass * cs.earth.g0_m_s2)) + ")");
-                res.final_point = make_point(f.dyn, d, y, seg, start_caption);
-                return res;
-            }
-        }
-    }
-    f.record(t, y, start_caption);
-    for (int i = 0; i < 3; ++i) {
-        res.pole_P[i] = f.frame.pole_P[i];
-        for (int j = 0; j < 3; ++j) res.dcm_PE[3 * i + j] = f.frame.dcm_PE(i, j);
-    }
-    res.event_end_points.resize(static_cast<std::size_t>(first_event));
-    res.event_start_points.resize(static_cast<std::size_t>(first_event));
-    f.boundary(t, y, res.event_start_points);
-
-    const double t_limit = cs.launch.time_s + cs.integrator.max_flight_time_s;
-    const long max_steps = cs.integrator.max_steps;
-    long steps_taken = 0;
-    auto print_interval = [&]() { return f.event(seg.event).print_interval_s; };
-    auto next_print_after = [&](double tt) { return (std::floor(tt / print_interval() + 1e-12) + 1.0) * print_interval(); };
-    double next_print = next_print_after(t);
-
-    if (adams) impl_->begin(f);
-    Rk4 rk;
-    rk.f = &f;
-
-    enum class EndReason { None, Time, Fuel, GLimitDiscrete, RelativeVelocity };
-    bool tilt_done = false;
-
-    while (true) {
-        const ThrustEventSettings& ev = f.event(seg.event);
-        const double t_event_end = ev.end_on == EventEnd::Time
-                                       ? seg.event_start_s + params.duration_s[static_cast<std::size_t>(seg.event)]
-                                       : kInf;
-        const double t_tlift = seg.phase == AttitudePhase::VerticalRise ? tlift : kInf;
-        const bool tilt_pending = cs.control.tilt_end_s && cs.control.alpha_mode != AlphaMode::Optimized &&
-                                  seg.stage == 0 && !seg.alpha_control && !tilt_done && t < *cs.control.tilt_end_s;
-        const double t_ttilt = tilt_pending ? std::max(*cs.control.tilt_end_s, tlift) : kInf;
-        const double t_stop = std::min({t_event_end, t_tlift, t_ttilt, t_limit});
-        if (t_stop <= t) {
-            // Zero-length segment (e.g. a zero duration): handle its end at once.
-        }
-        if (adams) impl_->restart(t, y, t_stop);
-        rk.t = t;
-        rk.y = y;
-        rk.t_stop = t_stop;
-        ++res.counters.restarts;
-
-        EndReason end = EndReason::None;
-        bool restart = false;   // a discontinuity that is not an event end
-        bool begin_tilt = false;
-        bool end_tilt = false;
-        bool failed = false;
-        // The extreme quantities at the start of the current step (after a restart the
-        // state may have jumped: they are evaluated afresh).
-        std::optional<ExtremeSample> step_start_extremes, previous_step_start;
-        while (!restart && end == EndReason::None && !failed) {
-            if (t >= t_stop) {
-                StepOutcome fake;
-                fake.kind = StepKind::StopTime;
-                fake.t = t;
-                fake.y = y;
-                // fall through the stop-time handling below
-                if (t >= t_limit) { fail(FlightStatus::TimeLimit, "flight time limit reached at t = " + std::to_string(t) + " s before the last thrust event ended"); failed = true; break; }
-                if (t >= t_tlift) { begin_tilt = true; restart = true; break; }
-                if (t >= t_ttilt) { end_tilt = true; restart = true; break; }
-                end = EndReason::Time;
-                break;
-            }
-            const double t_step_start = t;
-            const State y_step_start = y;
-            if (!step_start_extremes) {
-                ExtremeSample v{t, {}};
-                if (f.extremes_at(t, y, v.f)) step_start_extremes = v;
-            }
-            StepOutcome out = adams ? impl_->step(t_stop) : rk.step(ev.step_s, next_print);
-            if (f.model_failure) {
-                fail(FlightStatus::InvalidState, "a model evaluation failed near t = " + std::to_string(out.t) +
-                                                     " s (vehicle mass exhausted or non-finite forces)");
-                failed = true;
-                break;
-            }
-            if (out.kind == StepKind::Failure) {
-                fail(FlightStatus::IntegratorFailure, "integration failed near t = " + std::to_string(t) + " s: " + out.error);
-                failed = true;
-                break;
-            }
-            if (impl_->cancel != nullptr && impl_->cancel->load(std::memory_order_relaxed)) {
-                fail(FlightStatus::Cancelled, "cancelled at t = " + std::to_string(out.t) + " s (shutting down)");
-                failed = true;
-                break;
-            }
-            if (++steps_taken > max_steps) {
-                fail(FlightStatus::StepLimit, "integrator step limit (" + std::to_string(max_steps) + ") reached at t = " + std::to_string(out.t) + " s");
-                failed = true;
-                break;
-            }
-            // Periodic prints inside the step (dense output for Adams; RK4 lands on them).
-            while (next_print <= out.t && next_print < t_stop) {
-                State yp = out.y;
-                if (adams && next_print < out.t) impl_->interpolate(next_print, yp);
-                f.record(next_print, yp, EventKind::None);
-                next_print = next_print_after(next_print);
-            }
-            t = out.t;
-            y = out.y;
-            {
-                Derived d;
-                if (f.eval(t, y, d)) {
-                    const ExtremeSample end_values{t, Flight::extreme_values(d)};
-                    if (step_start_extremes) {
-                        const ExtremeSampler sample = [&](double ts, ExtremeValues& v) {
-                            State ys = y_step_start;
-                            const bool ok = adams ? impl_->interpolate(ts, ys)
-                                                  : rk.advance(t_step_start, y_step_start, ts - t_step_start, ys);
-                            return ok && f.extremes_at(ts, ys, v);
-                        };
-                        f.locate_extremes(previous_step_start ? &*previous_step_start : nullptr,
-                                          *step_start_extremes, end_values, sample);
-                    }
-                    f.note_extremes(d);
-                    previous_step_start = step_start_extremes;
-                    step_start_extremes = end_values;
-                } else {
-                    step_start_extremes.reset();
-                    previous_step_start.reset();
-                }
-            }
-            if (out.kind == StepKind::Root) {
-                const auto& r = out.roots;
-                if (r[kRootCrash] && seg.root_active[kRootCrash]) {
-                    f.record(t, y, EventKind::None);
-                    fail(FlightStatus::Crashed, "the vehicle fell back to the ground at t = " + std::to_string(t) + " s");
-                    failed = true;
-                    break;
-                }
-                auto one_shot = [&](RootIndex i, EventKind kind) {
-                    if (r[i] && seg.root_active[i]) {
-                        seg.root_active[i] = false;
-                        f.record(t, y, kind);
-                    }
-                };
-                one_shot(kRootAlt10, EventKind::Altitude10km);
-                one_shot(kRootAlt14, EventKind::Altitude14km);
-                one_shot(kRootMach1, EventKind::MachOne);
-                one_shot(kRootMaxQ, EventKind::MaxQ);
-                if (r[kRootFuel] && seg.root_active[kRootFuel]) {
-                    end = EndReason::Fuel;
-                } else if (r[kRootRelativeVelocity] && seg.root_active[kRootRelativeVelocity]) {
-                    end = EndReason::RelativeVelocity;
-                } else if (r[kRootGLimit] && seg.root_active[kRootGLimit]) {
-                    seg.root_active[kRootGLimit] = false;
-                    if (ev.g_limit_mode == GLimitMode::Discrete) {
-                        f.record(t, y, EventKind::BeginGLimit);
-                        end = EndReason::GLimitDiscrete;
-                    } else {
-                        seg.throttling = true;
-                        f.record(t, y, EventKind::BeginGLimit);
-                        restart = true;
-                    }
-                }
-                if (adams && !restart && end == EndReason::None) {
-                    // Print-only triggers: carry on without a restart.
-                }
-            } else if (out.kind == StepKind::StopTime) {
-                if (t >= t_limit) {
-                    fail(FlightStatus::TimeLimit, "flight time limit (" + std::to_string(cs.integrator.max_flight_time_s) +
-                                                      " s) reached before the last thrust event ended");
-                    failed = true;
-                } else if (t >= t_tlift) {
-                    begin_tilt = true;
-                    restart = true;
-                } else if (t >= t_ttilt) {
-                    end_tilt = true;
-                    restart = true;
-                } else {
-                    end = EndReason::Time;
-                }
-            }
-        }
-        if (adams) impl_->counters(res.counters);
-        else {
-            res.counters.rhs_evaluations = rk.rhs;
-            res.counters.steps = rk.steps;
-        }
-        if (failed || f.model_failure) {
-            if (f.model_failure && res.status == FlightStatus::Completed)
-                fail(FlightStatus::InvalidState, "a model evaluation failed (vehicle mass exhausted or non-finite forces)");
-            return res;
-        }
-        if (begin_tilt) {
-            Derived held;
-            f.eval(t, y, held);
-            try {
-                f.begin_programmed_attitude(held.chi_p, held.chi_y);
-            } catch (const std::invalid_argument& e) {
-                fail(FlightStatus::InvalidState, e.what());
-                return res;
-            }
-            seg.root_active[kRootMaxQ] = true;
-            f.record(t, y, EventKind::BeginTilt);
-            continue;
-        }
-        if (end_tilt) {
-            // END TILT (ATILT): the angle-of-attack program of FACT takes over.
-            tilt_done = true;
-            seg.alpha_control = true;
-            f.record(t, y, EventKind::EndTilt);
-            continue;
-        }
-        if (restart) continue;
-
-        // End of thrust event seg.event.
-        const int k = seg.event;
-        if (next_print <= t + 1e-9 && std::abs(next_print - t) < 1e-9) next_print = next_print_after(t);
-        f.record(t, y, EventKind::None);
-        f.boundary(t, y, res.event_end_points);
-        Derived before;
-        const bool have_before = f.eval(t, y, before);
-        if (k + 1 >= n_events) {
-            f.record(t, y, EventKind::Injection);
-            if (have_before) {
-                State rate;
-                f.dyn.derivatives(before, rate);
-                for (int i = 0; i < 6; ++i) res.final_state_rate[i] = rate[static_cast<std::size_t>(i)];
-                // dm/dt: liquid flow plus the SRM overboard rate (spline slope).
-                res.final_state_rate[6] = -before.liquid_flow - before.srm_overboard_rate;
-            }
-            break;
-        }
-        seg.jettisoned_kg += ev.jettison_mass_kg;
-        const ThrustEventSettings& next = f.event(k + 1);
-        if (ev.use_srm && !next.use_srm) seg.srm_released = true;
-        const bool staging = next.stage != ev.stage;
-        if (staging && ev.stage == 1 && cs.flyback.enabled && !res.event_end_points.empty()) {
-            // Appendix E: the booster's flyback fuel (Breguet, range from the staging
-            // state) leaves with the jettisoned booster.
-            const TrajectoryPoint& st = res.event_end_points.back();
-            res.flyback_fuel_kg = flyback_fuel_kg(cs.flyback, st.relative_flight_path_rad, st.relative_velocity_m_s,
-                                                  st.altitude_m, &res.flyback_range_m);
-            seg.jettisoned_kg += res.flyback_fuel_kg;
-        }
-        if (staging) {
-            Derived now;
-            f.eval(t, y, now);
-            try {
-                f.enter_stage(next.stage - 1, t, now.mass, have_before ? before.chi_p : 0.0,
-                              have_before ? before.chi_y : 0.0);
-            } catch (const std::invalid_argument& e) {
-                fail(FlightStatus::InvalidState, e.what());
-                return res;
-            }
-            if (!cs.parallel_burn) seg.has_fuel_budget = false;
-            seg.alpha_control = false;
-        }
-        f.enter_event(k + 1, t, y);
-        // A new event can turn q over: mark max q at the boundary (ATHREV).
-        if (seg.root_active[kRootMaxQ] && have_before) {
-            Derived after;
-            if (f.eval(t, y, after) && before.dq_dt > 0 && after.dq_dt <= 0) {
-                seg.root_active[kRootMaxQ] = false;
-                f.record(t, y, EventKind::MaxQ);
-            }
-        }
-        f.record(t, y, staging ? EventKind::Separation : EventKind::ThrustEvent);
-        f.boundary(t, y, res.event_start_points);
-        next_print = next_print_after(t);
-    }
-
-    if (!res.points.empty() || res.status == FlightStatus::Completed) {
-        res.status = FlightStatus::Completed;
-        res.message = "injection at t = " + std::to_string(res.final_point.time_s) + " s";
-    }
-    return res;
+    return std::move(f.result);
 }
 
 FlightResult fly(const Vehicle& vehicle, const FlightParameters& parameters, const FlightOptions& options) {
