@@ -68,7 +68,7 @@ std::string no_coordinator_message(const std::string& command, double timeout_s,
                                    const std::string& dds_config) {
     std::ostringstream m;
     m << "ragmop " << command << ": no coordinator answered within " << timeout_s << " s (DDS domain "
-      << domain.domain_id() << ", configuration " << tp::describe_config({dds_config})
+      << domain.domain_id() << ", configuration " << tp::describe_config({dds_config, {}, tp::Role::Client})
       << "); start ragmop-coordinator or pass the right --dds-config";
     return m.str();
 }

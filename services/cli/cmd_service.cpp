@@ -464,12 +464,12 @@ int run_fetch(const ServiceCommandArgs& args) {
         std::this_thread::sleep_for(50ms);
         for (const auto& s : results.take())
             if (s.valid && s.data.case_id == args.case_id) {
-                found = Outcome{s.data, std::nullopt};
+                found = Outcome{s.data, std::nullopt, s.origin};
                 origins.insert(s.origin);
             }
         for (const auto& s : study_results.take())
             if (s.valid && s.data.study_id == args.case_id) {
-                found = Outcome{std::nullopt, s.data};
+                found = Outcome{std::nullopt, s.data, s.origin};
                 origins.insert(s.origin);
             }
         if (found && !grace_end) grace_end = Clock::now() + 500ms;

@@ -29,7 +29,7 @@ int refuse_beside_another(ragmop::transport::Domain& domain, const std::string& 
     if (others.empty()) return 0;
     std::cerr << "ragmop-coordinator: another ragmop-coordinator (DDS participant " << others.front()
               << ") already serves DDS domain " << domain.domain_id() << " (configuration "
-              << ragmop::transport::describe_config({config})
+              << ragmop::transport::describe_config({config, {}, ragmop::transport::Role::Coordinator})
               << "); refusing to start a second one there. Stop it first, or give this one another domain "
                  "(RAGMOP_DDS_DOMAIN=N) or --dds-config."
               << std::endl;

@@ -26,8 +26,10 @@ for want in 'printout.txt' 'report.html' '/api/workers' '/cases/CASE-ID/report.h
     sed -n '/^## Distributed runs/,/^## Trade studies/p' "$src/README.md" | grep -qF -- "$want" ||
         fail "the README's Distributed runs section does not document $want"
 done
-grep -q "payload of about 36 229 kg" "$src/README.md" || fail "the README does not state the main job's expected payload"
-grep -q "manual" <<<"$(grep -A8 'payload of about 36 229 kg' "$src/README.md")" ||
+# The stated payload (36 2xx kg on the reconstructed sample: within 0.1 % of any
+# converged answer of the first-order test) and the manual beside it.
+grep -qE "payload of about 36 2[0-9]{2} kg" "$src/README.md" || fail "the README does not state the main job's expected payload"
+grep -q "manual" <<<"$(grep -E -A8 'payload of about 36 2[0-9]{2} kg' "$src/README.md")" ||
     fail "the README does not compare the main job with the manual's sample"
 
 # User-facing text: no developer documents, build folders or commits.
