@@ -8,20 +8,21 @@
 // Run: build/bin/ragmop_bench --benchmark_filter=BM_Optimize
 // One iteration per configuration: a run is seconds long and deterministic.
 //
-// Measured 2026-12-18 on the shared 2-core machine (load average 7–10 from other
-// builds, so wall times and speed-ups are pessimistic and noisy), opt-sqp branch
-// (gradient projection still on the manual's Pcon test there):
+// Measured 2026-12-18 14:38 on the 2-core machine (load average 15-27 from builds, so
+// wall times are noisy; trajectories are exact), main after the SQP changes of that day:
 //   case           method  traj  iters  payload kg  wall 1/2/4 slots (s)  speed-up 2/4
-//   sample         GP        64      5   35 303.6   0.68 / 0.91 / 1.07    0.75 / 0.64
-//   sample         SQP      206     18   36 229.2   3.62 / 3.79 / 3.86    0.96 / 0.94
-//   poor nominal   GP        69      7   35 275.3   1.14 / 1.07 / 1.07    1.07 / 1.07
-//   poor nominal   SQP      180     16   36 239.0   2.88 / 2.67 / 2.30    1.08 / 1.25
-//   two-stage demo GP       727     85    5 594.65  0.56 / 0.96 / 0.94    0.59 / 0.60
-//   two-stage demo SQP       56      7    5 594.71  0.034/ 0.052/ 0.055   0.67 / 0.63
-//   max-q demo     (configs/cases/two-stage-demo-max-q.json not on this branch: skipped)
-// SQP's converged iterate on the sample is 36 228.4 kg from both nominals (the returned
-// best feasible points, 36 229.2 and 36 239.0 kg, add END slack); GP's Pcon stop is
-// 2.6 % short of it.
+//   sample         GP       313     26   36 238.6   1.81 / 1.13 / 1.21    1.60 / 1.50
+//   sample         SQP       95      7   36 231.9   0.70 / 0.43 / 0.45    1.65 / 1.57
+//   poor nominal   GP       397     30   36 236.8   2.78 / 1.81 / 1.96    1.53 / 1.41  (NMAX 30)
+//   poor nominal   SQP      117      9   36 230.1   0.85 / 0.52 / 0.59    1.62 / 1.44
+//   two-stage demo GP       281     24    5 595.6   0.17 / 0.13 / 0.12    1.39 / 1.50
+//   two-stage demo SQP       54      5    5 594.7   0.033/ 0.020/ 0.022   1.62 / 1.50
+//   max-q demo     GP        57      4    5 585.4   0.035/ 0.022/ 0.023   1.59 / 1.53
+//   max-q demo     SQP       61      5    5 585.5   0.040/ 0.024/ 0.024   1.69 / 1.65
+// Two slots (one per core) are as fast as or faster than four on every case: the
+// embedded default is one per core (ThreadPoolEvaluator::embedded_default_slots).
+// Corrected to the targets (φ − Σ tf_i e_i) the sample's answers agree: SQP 36 228.35 kg
+// from both nominals; the raw payoffs differ by the END slack each run keeps.
 #include <benchmark/benchmark.h>
 
 #include <chrono>

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     auto* run = app.add_subcommand("run", "optimise the case on the embedded default (local worker slots)");
     run->add_option("CASE", case_path, "case JSON file with an optimization block")->required();
     run->add_option("--out", out_dir, "write summary.json, trajectory.csv, iterations.csv, converged-case.json here");
-    run->add_option("--workers", workers, "worker slots (default two per core)")->check(CLI::NonNegativeNumber);
+    run->add_option("--workers", workers, "worker slots (default one per core)")->check(CLI::NonNegativeNumber);
     run->add_flag("--quiet", quiet, "print only the progress lines");
     bool tables = false;
     run->add_flag("--tables", tables, "also write the BOPTBL tables (DIR/tables.txt, DIR/table-NN.csv; needs --out)");
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     study->add_option("STUDY", study_path, "study JSON file (configs/schema/study.schema.json)")->required();
     study->add_option("--out", out_dir, "write study.csv, study.json, plots and one folder per case here "
                                         "(default out/STUDY-NAME)");
-    study->add_option("--workers", workers, "shared worker slots (default two per core)")
+    study->add_option("--workers", workers, "shared worker slots (default one per core)")
         ->check(CLI::NonNegativeNumber);
     bool force = false;
     study->add_flag("--force", force, "overwrite the results of an earlier run in the output folder");

@@ -13,7 +13,7 @@ class LocalEvaluator final : public optimizer::Evaluator {
 public:
     LocalEvaluator(const CaseSettings& settings, int slots, BatchProgress progress)
         : problem_(settings),
-          engines_(static_cast<std::size_t>(slots > 0 ? slots : optimizer::ThreadPoolEvaluator::default_slots())),
+          engines_(static_cast<std::size_t>(slots > 0 ? slots : optimizer::ThreadPoolEvaluator::embedded_default_slots())),
           progress_(std::move(progress)),
           pool_([this](const std::vector<double>& p, int slot) {
                     auto r = problem_.evaluate(p, engines_[static_cast<std::size_t>(slot)]);

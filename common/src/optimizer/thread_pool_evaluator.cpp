@@ -114,4 +114,8 @@ int ThreadPoolEvaluator::default_slots() {
     return std::max(1, static_cast<int>(hc) * 2);
 }
 
+int ThreadPoolEvaluator::embedded_default_slots() {
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 }  // namespace ragmop::optimizer

@@ -164,7 +164,7 @@ private:
 }  // namespace
 
 SharedPool::SharedPool(int slots) : impl_(std::make_shared<Impl>()) {
-    impl_->slot_count = slots > 0 ? slots : optimizer::ThreadPoolEvaluator::default_slots();
+    impl_->slot_count = slots > 0 ? slots : optimizer::ThreadPoolEvaluator::embedded_default_slots();
     impl_->threads.reserve(static_cast<std::size_t>(impl_->slot_count));
     Impl* impl = impl_.get();
     for (int s = 0; s < impl_->slot_count; ++s) impl_->threads.emplace_back([impl, s] { impl->worker(s); });

@@ -1,4 +1,4 @@
-// The embedded evaluator of `ragmop run`: in-process worker slots (default two per core),
+// The embedded evaluator of `ragmop run`: in-process worker slots (default one per core),
 // each with its own trajectory engine, sharing one built vehicle. Chosen over local
 // worker processes on loopback DDS for the zero-set-up default because it needs no
 // discovery, no serialisation and no process management, and — the optimizer being
@@ -16,7 +16,7 @@ namespace ragmop {
 // Called from worker threads as each trajectory of a batch finishes (done of total).
 using BatchProgress = std::function<void(int done, int total)>;
 
-// slots <= 0: two per core. Throws what CaseProblem throws for a case it cannot pose.
+// slots <= 0: one per core. Throws what CaseProblem throws for a case it cannot pose.
 std::unique_ptr<optimizer::Evaluator> make_local_evaluator(const CaseSettings& settings, int slots = 0,
                                                            BatchProgress on_batch_progress = {});
 

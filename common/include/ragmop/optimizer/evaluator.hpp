@@ -52,6 +52,13 @@ public:
 
     // Two per core (the design's worker default), at least 1.
     static int default_slots();
+    // The embedded default of `ragmop run` and `ragmop study`: one per core, at least 1.
+    // Measured (bench_optimize.cpp, 2 cores): the §9.5 sample with SQP takes 700 / 426 /
+    // 445 ms on 1 / 2 / 4 slots and its poor nominal 847 / 521 / 588 ms — in-process
+    // slots beyond the cores only fly ladder trials that are discarded (97 against 103
+    // evaluations for the same 95 trajectories). Worker processes keep two per core:
+    // over DDS a slot also waits on the bus.
+    static int embedded_default_slots();
 
 private:
     struct Impl;

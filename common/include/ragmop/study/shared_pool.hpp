@@ -32,7 +32,7 @@ public:
     // Runs one job on worker thread `slot` (0 <= slot < slots()).
     using Function = std::function<optimizer::EvaluationResult(const std::vector<double>& parameters, int slot)>;
 
-    // slots <= 0: ThreadPoolEvaluator::default_slots() (two per core).
+    // slots <= 0: ThreadPoolEvaluator::embedded_default_slots() (one per core).
     explicit SharedPool(int slots = 0);
     ~SharedPool();  // every facade must have been destroyed first
     SharedPool(const SharedPool&) = delete;
