@@ -63,6 +63,19 @@ void expect_constraints_met(const nlohmann::json& summary) {
             << c["name"];
 }
 
+// The summary's payoff corrected to the targets, φ − Σ tf_i e_i (tf_i its multipliers,
+// e_i its constraint errors): two correct answers can differ uncorrected by the END
+// slack each keeps.
+double corrected(const nlohmann::json& s) {
+    double phi = s["payoff"]["value"].get<double>();
+    const auto& m = s["optimality"]["multipliers"];
+    const auto& c = s["constraints"];
+    for (std::size_t i = 0; i < c.size() && i < m.size(); ++i)
+        if (m[i]["value"].is_number() && c[i]["error"].is_number())
+            phi -= m[i]["value"].get<double>() * c[i]["error"].get<double>();
+    return phi;
+}
+
 }  // namespace
 
 // Figure 9-26/9-27: payload 75 691–75 768 lb, TAUT(5) ≈ 387.46 s, CPTBL(2) ≈ 7.05°,
@@ -140,15 +153,6 @@ TEST(OptimizeCases, SampleProblemConvergesFromAPoorNominal) {
     // e_i its constraint errors): each run returns its best feasible point, and the room
     // inside END is itself worth more than 0.02 % here (the 100 m radius END at 0.088 kg/m
     // is 8.8 kg), so two correct answers can differ by that much uncorrected.
-    const auto corrected = [](const nlohmann::json& s) {
-        double phi = s["payoff"]["value"].get<double>();
-        const auto& m = s["optimality"]["multipliers"];
-        const auto& c = s["constraints"];
-        for (std::size_t i = 0; i < c.size() && i < m.size(); ++i)
-            if (m[i]["value"].is_number() && c[i]["error"].is_number())
-                phi -= m[i]["value"].get<double>() * c[i]["error"].get<double>();
-        return phi;
-    };
     const double good_phi = corrected(good.summary);
     EXPECT_NEAR(corrected(poor.summary), good_phi, 2e-4 * good_phi)
         << "uncorrected: poor " << poor.summary["payoff"]["value"] << ", good " << good.summary["payoff"]["value"];
@@ -218,15 +222,6 @@ TEST(OptimizeCases, VacuumTwoStageReachesItsOrbit) {
 // payload within 0.02 %, compared corrected to the targets (φ − Σ tf_i e_i, see
 // SampleProblemConvergesFromAPoorNominal).
 TEST(OptimizeCases, EveryDemoGridCaseConvergesWhereRestartsAndPoorNominalsAgree) {
-    const auto corrected = [](const nlohmann::json& s) {
-        double phi = s["payoff"]["value"].get<double>();
-        const auto& m = s["optimality"]["multipliers"];
-        const auto& c = s["constraints"];
-        for (std::size_t i = 0; i < c.size() && i < m.size(); ++i)
-            if (m[i]["value"].is_number() && c[i]["error"].is_number())
-                phi -= m[i]["value"].get<double>() * c[i]["error"].get<double>();
-        return phi;
-    };
     for (double mass : {120000.0, 121000.0}) {
         for (double azimuth : {85.0, 90.0, 95.0}) {
             const std::string label = std::to_string(mass) + " kg, " + std::to_string(azimuth) + " deg";
