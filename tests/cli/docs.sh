@@ -9,13 +9,7 @@
 set -u
 ragmop=${1:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
 src=${2:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 commands=$(sed -n '/^## Commands/,/^Exit codes/p' "$src/README.md")
 for want in '`ragmop report DIR`' '`ragmop plot DIR' '--quiet' 'out/STUDY-NAME' '--force' '`ragmop cancel ID`' \

@@ -9,14 +9,7 @@ set -u
 ragmop=${1:?usage: import.sh PATH_TO_ragmop SOURCE_DIR}
 source_dir=${2:?usage: import.sh PATH_TO_ragmop SOURCE_DIR}
 decks="$source_dir/tests/data/decks"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 # run ARGS...: sets rc, out, err
 run() {

@@ -10,13 +10,7 @@ set -u
 ragmop=${1:?usage: progress_output.sh PATH_TO_ragmop SOURCE_DIR}
 src=${2:?usage: progress_output.sh PATH_TO_ragmop SOURCE_DIR}
 demo="$src/configs/cases/two-stage-demo.json"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 # --- a converged run ------------------------------------------------------------------
 timeout 120 "$ragmop" run "$demo" --out "$work/run" --workers 2 >"$work/run.out" 2>"$work/run.err"

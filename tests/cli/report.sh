@@ -7,14 +7,7 @@ set -u
 
 ragmop=${1:?usage: report.sh PATH_TO_ragmop SOURCE_DIR}
 source_dir=${2:?usage: report.sh PATH_TO_ragmop SOURCE_DIR}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 "$ragmop" run "$source_dir/configs/cases/shuttle-1972-sample.json" --out "$work/r" --quiet >"$work/run.out" 2>&1 \
     || fail "run of the sample failed: $(tail -3 "$work/run.out")"

@@ -11,13 +11,7 @@ src=${2:?usage: service_client.sh PATH_TO_ragmop SOURCE_DIR}
 bin=$(dirname "$ragmop")
 # A domain no test's coordinator uses (tests/service/services.hpp lists them).
 export RAGMOP_DDS_DOMAIN=$((150 + ${RAGMOP_TEST_DOMAIN_OFFSET:-0}))
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 # --- --version on all three programs -----------------------------------------------
 version=$(sed -n 's/^project(ragmop VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")

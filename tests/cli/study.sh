@@ -10,14 +10,7 @@ set -u
 
 ragmop=${1:?usage: study.sh PATH_TO_ragmop SOURCE_DIR}
 source_dir=${2:?usage: study.sh PATH_TO_ragmop SOURCE_DIR}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 # --- the shipped demo grid ------------------------------------------------------------
 "$ragmop" study "$source_dir/configs/studies/demo-grid.json" --out "$work/grid" --workers 2 >"$work/out" 2>"$work/err"

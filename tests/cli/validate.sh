@@ -8,14 +8,7 @@ set -u
 ragmop=${1:?usage: validate.sh PATH_TO_ragmop SOURCE_DIR}
 source_dir=${2:?usage: validate.sh PATH_TO_ragmop SOURCE_DIR}
 cases="$source_dir/tests/data/cases"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 # run FILE: sets rc, out, err
 run() {
