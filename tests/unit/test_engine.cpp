@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "ragmop/core/units.hpp"
+#include "ragmop/io/run_outputs.hpp"
 #include "ragmop/models/earth.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/trajectory/orbit.hpp"
@@ -305,6 +306,48 @@ TEST(Engine, ConcurrentFlightsAreBitIdentical) {
         for (int k = 0; k < 3; ++k) EXPECT_EQ(r.final_point.position_m[k], ref.final_point.position_m[k]);
         EXPECT_EQ(r.final_point.mass_kg, ref.final_point.mass_kg);
         EXPECT_EQ(r.counters.rhs_evaluations, ref.counters.rhs_evaluations);
+    }
+}
+
+// Issue 14 (plots from a dense output): FlightOptions::record_steps adds the end of every
+// accepted step and changes nothing else, bit for bit, with either integrator; dense_points
+// keeps every print and event row, in time order, among the steps.
+TEST(Engine, RecordStepsAddsEveryStepAndChangesNothingElse) {
+    for (const IntegratorKind kind : {IntegratorKind::Adams, IntegratorKind::RungeKutta4}) {
+        CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+        cs.integrator.kind = kind;
+        cs.events[0].step_s = 0.5;
+        cs.events[0].print_interval_s = 20.0;
+        Vehicle v(cs);
+        FlightOptions dense;
+        dense.record_steps = true;
+        const FlightResult plain = fly(v, v.nominal_parameters());
+        const FlightResult with = fly(v, v.nominal_parameters(), dense);
+        ASSERT_TRUE(plain.ok() && with.ok());
+        EXPECT_TRUE(plain.step_points.empty());
+        ASSERT_EQ(with.points.size(), plain.points.size());
+        for (std::size_t i = 0; i < plain.points.size(); ++i) {
+            EXPECT_EQ(with.points[i].time_s, plain.points[i].time_s);
+            EXPECT_EQ(with.points[i].mass_kg, plain.points[i].mass_kg);
+            EXPECT_EQ(with.points[i].radius_m, plain.points[i].radius_m);
+            EXPECT_EQ(with.points[i].inertial_velocity_m_s, plain.points[i].inertial_velocity_m_s);
+        }
+        EXPECT_EQ(with.final_point.radius_m, plain.final_point.radius_m);
+        EXPECT_EQ(with.max_dynamic_pressure_Pa, plain.max_dynamic_pressure_Pa);
+        EXPECT_EQ(with.counters.rhs_evaluations, plain.counters.rhs_evaluations);
+        // 150 s of flight: at least one step per 5 s, far more rows than the 20 s prints.
+        EXPECT_GT(with.step_points.size(), 30u);
+        EXPECT_GT(with.step_points.size(), 3 * plain.points.size());
+        const std::vector<TrajectoryPoint> rows = dense_points(with);
+        EXPECT_GT(rows.size(), with.step_points.size());
+        std::size_t printed = 0;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            if (i > 0) EXPECT_LE(rows[i - 1].time_s, rows[i].time_s);
+            if (printed < with.points.size() && rows[i].time_s == with.points[printed].time_s &&
+                rows[i].event == with.points[printed].event && rows[i].mass_kg == with.points[printed].mass_kg)
+                ++printed;
+        }
+        EXPECT_EQ(printed, with.points.size());
     }
 }
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "ragmop/core/units.hpp"
@@ -248,6 +249,39 @@ std::string converged_case_description(const nlohmann::json& summary, const nloh
     const std::string before = case_doc.is_object() ? case_doc.value("description", std::string()) : std::string();
     if (!before.empty()) text += " Input case: " + before;
     return text;
+}
+
+std::vector<TrajectoryPoint> dense_points(const FlightResult& flight) {
+    std::vector<TrajectoryPoint> out;
+    out.reserve(flight.points.size() + flight.step_points.size());
+    std::size_t i = 0, k = 0;
+    const auto& rec = flight.points;
+    const auto& steps = flight.step_points;
+    auto near_record = [&](double t) {
+        return (i < rec.size() && std::abs(rec[i].time_s - t) < 1e-9) ||
+               (i > 0 && std::abs(rec[i - 1].time_s - t) < 1e-9);
+    };
+    while (i < rec.size() || k < steps.size()) {
+        if (k >= steps.size() || (i < rec.size() && rec[i].time_s <= steps[k].time_s)) {
+            out.push_back(rec[i++]);
+        } else {
+            if (!near_record(steps[k].time_s)) out.push_back(steps[k]);
+            ++k;
+        }
+    }
+    return out;
+}
+
+void write_plot_trajectories(const std::filesystem::path& dir, const FlightResult& flight,
+                             const FlightResult* nominal) {
+    std::ostringstream text;
+    write_trajectory_csv(text, dense_points(flight));
+    write_file(dir / "trajectory-dense.csv", text.str());
+    if (nominal) {
+        std::ostringstream n;
+        write_trajectory_csv(n, dense_points(*nominal));
+        write_file(dir / "nominal-trajectory-dense.csv", n.str());
+    }
 }
 
 }  // namespace ragmop

@@ -207,9 +207,9 @@ EvaluationResult CaseProblem::evaluate(const std::vector<double>& parameters, Tr
     return out;
 }
 
-FlightResult CaseProblem::fly_full(const std::vector<double>& parameters) const {
+FlightResult CaseProblem::fly_full(const std::vector<double>& parameters, const FlightOptions& options) const {
     TrajectoryEngine engine;
-    return engine.fly(impl_->vehicle, flight_parameters(parameters));
+    return engine.fly(impl_->vehicle, flight_parameters(parameters), options);
 }
 
 }  // namespace ragmop

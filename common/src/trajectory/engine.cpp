@@ -672,6 +672,7 @@ private:
                                            *step_start_extremes, end_values, sample);
                     }
                     f_.note_extremes(d);
+                    if (f_.options.record_steps) res_.step_points.push_back(make_point(f_.dyn, d, y_, seg_, EventKind::None));
                     previous_step_start = step_start_extremes;
                     step_start_extremes = end_values;
                 } else {

@@ -33,4 +33,17 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
                      const optimizer::OptimizationResult& result, const FlightResult& flight,
                      const nlohmann::json& summary);
 
+// The rows of a plot-only trajectory (issue 14: curves from a dense output, not from the
+// 10-20 s print interval): the flight's print and event points merged in time order with
+// its integrator steps (FlightOptions::record_steps); a step at a print or event time is
+// left out (the printed row stands).
+std::vector<TrajectoryPoint> dense_points(const FlightResult& flight);
+
+// The plot-only files of a run (trajectory.csv and printout.txt are unchanged by them):
+// trajectory-dense.csv (dense_points of the final flight) and, when a nominal flight is
+// given, nominal-trajectory-dense.csv (the flight of the initial parameters, for the
+// report's nominal-against-optimised comparison).
+void write_plot_trajectories(const std::filesystem::path& dir, const FlightResult& flight,
+                             const FlightResult* nominal);
+
 }  // namespace ragmop

@@ -42,8 +42,9 @@ public:
     // with ok = false and the typed reason in `failure`.
     optimizer::EvaluationResult evaluate(const std::vector<double>& parameters, TrajectoryEngine& engine) const;
 
-    // The full trajectory (all print points) for the final printout and outputs.
-    FlightResult fly_full(const std::vector<double>& parameters) const;
+    // The full trajectory (all print points) for the final printout and outputs; options
+    // may add the integrator steps for plots (FlightOptions::record_steps).
+    FlightResult fly_full(const std::vector<double>& parameters, const FlightOptions& options = {}) const;
 
 private:
     struct Impl;

@@ -25,6 +25,10 @@ namespace ragmop {
 struct FlightOptions {
     bool record_prints = true;   // periodic print points (PRINT interval)
     bool record_events = true;   // event points (captions)
+    // The state at the end of every accepted integrator step into FlightResult::step_points
+    // (issue 14: plots from a dense output). Recording only reads the state: the flight,
+    // its print points and its results are the same bits with or without it.
+    bool record_steps = false;
 };
 
 class TrajectoryEngine {

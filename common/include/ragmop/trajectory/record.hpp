@@ -129,6 +129,9 @@ struct FlightResult {
     FlightStatus status = FlightStatus::Completed;
     std::string message;                // why it ended, for a person
     std::vector<TrajectoryPoint> points;  // print times and events, in time order
+    // With FlightOptions::record_steps: the state at the end of every accepted
+    // integrator step (event None), in time order; for plots only.
+    std::vector<TrajectoryPoint> step_points;
     TrajectoryPoint final_point;          // injection (or the last state reached)
     // Always recorded, whatever the print options: the state at the end of every
     // thrust event flown (before its jettison), and at the start of every event (after
