@@ -36,6 +36,13 @@ grep -q '"description": "NOT an optimum: the parameters where `ragmop run` stopp
     fail "unconverged converged-case.json description: $(grep -m1 description "$work/short/converged-case.json")"
 "$ragmop" validate "$work/short/converged-case.json" >/dev/null 2>"$work/valid.err" ||
     fail "the unconverged converged-case.json is not a valid case: $(cat "$work/valid.err")"
+# Issue 14: a run that did not converge still writes report.html, the reason at its top.
+[ -s "$work/short/report.html" ] || fail "the run stopped at NMAX 1 wrote no report.html"
+grep -q '<div class="failure" id="failure"><b>Not converged (max_iterations)</b>' "$work/short/report.html" ||
+    fail "report.html of the unconverged run does not start with the failure reason"
+[ "$(grep -o 'id="failure"' "$work/short/report.html" | wc -l)" -eq 1 ] || fail "report.html: failure box not once"
+before_input=$(sed -n '1,/<h2>Input<\/h2>/p' "$work/short/report.html" | grep -c 'id="failure"')
+[ "$before_input" -eq 1 ] || fail "report.html: the failure reason is not above the input summary"
 
 # --- study off a terminal: a line per case start, no iteration lines ---------------------
 timeout 300 "$ragmop" study "$src/configs/studies/demo-grid.json" --out "$work/study" --workers 2 \

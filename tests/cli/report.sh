@@ -37,7 +37,24 @@ rows=$(($(wc -l <"$work/r/trajectory.csv") - 1))
 [ -s "$work/r/report.html" ] || fail "report wrote no report.html"
 if command -v gnuplot >/dev/null; then
     svgs=$(grep -o '<svg' "$work/r/report.html" | wc -l)
-    [ "$svgs" -eq 13 ] || fail "report.html has $svgs <svg> elements, expected 13"
+    # 12 trajectory plots, 4 nominal-against-optimised, 2 convergence, 2 per-iteration histories
+    [ "$svgs" -eq 20 ] || fail "report.html has $svgs <svg> elements, expected 20"
+    [ -s "$work/r/trajectory-dense.csv" ] || fail "run wrote no trajectory-dense.csv (the plots' dense output)"
+    [ -s "$work/r/nominal-trajectory-dense.csv" ] || fail "run wrote no nominal-trajectory-dense.csv"
+    dense=$(($(wc -l <"$work/r/trajectory-dense.csv") - 1))
+    [ "$dense" -gt $((2 * rows)) ] || fail "trajectory-dense.csv has $dense rows, trajectory.csv $rows: not denser"
+fi
+
+# --- report: one gnuplot process per report (issue 14: 13 processes cost more than the
+# optimisation of a small case) -----------------------------------------------------------
+if command -v gnuplot >/dev/null; then
+    mkdir -p "$work/bin"
+    real_gnuplot=$(command -v gnuplot)
+    printf '#!/bin/sh\necho x >>"%s"\nexec "%s" "$@"\n' "$work/gnuplot-calls" "$real_gnuplot" >"$work/bin/gnuplot"
+    chmod +x "$work/bin/gnuplot"
+    PATH="$work/bin:$PATH" "$ragmop" report "$work/r" >/dev/null 2>"$work/err" || fail "report with a counting gnuplot: $(cat "$work/err")"
+    calls=$(wc -l <"$work/gnuplot-calls" 2>/dev/null || echo 0)
+    [ "$calls" -eq 1 ] || fail "report started $calls gnuplot processes, expected one for all its plots"
 fi
 
 # --- run --tables: the same tables at the end of the run ---------------------------------

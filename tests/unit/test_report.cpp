@@ -3,10 +3,16 @@
 // its header always matches trajectory_csv_columns().
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "ragmop/core/units.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
@@ -158,7 +164,7 @@ TEST(Plot, ColumnLabelsAndScript) {
     EXPECT_FALSE(p.markers[1].at_point);
     const std::string script = gnuplot_script(p, PlotFormat::Svg, "d.dat", "o.svg");
     EXPECT_NE(script.find("set terminal svg"), std::string::npos);
-    EXPECT_NE(script.find("'THRUST EVENT 2'"), std::string::npos);
+    EXPECT_NE(script.find("'2 THRUST EVENT 2'"), std::string::npos);  // the legend strip
     EXPECT_NE(script.find("index 1 using 1:2"), std::string::npos);
 
     const Plot track = trajectory_plot(t, "longitude_deg", {"geodetic_latitude_deg"});
@@ -177,6 +183,338 @@ TEST(Plot, RendersSvgAndPngWithGnuplot) {
     EXPECT_EQ(inl.find("id='gp"), std::string::npos);
     const std::string png = render_plot(p, PlotFormat::Png);
     EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+// Issue 14: a report's plots in ONE gnuplot process (one script, one output per plot).
+TEST(Plot, BatchScriptResetsBetweenPlotsAndWritesEachOutput) {
+    const CsvTable t = parse_csv(fixture_csv());
+    const std::vector<Plot> plots = {trajectory_plot(t, "time_s", {"altitude_m"}),
+                                     trajectory_plot(t, "time_s", {"mass_kg"})};
+    const std::string script = gnuplot_batch_script(plots, PlotFormat::Svg, {"a.dat", "b.dat"}, {"a.svg", "b.svg"});
+    auto count = [&](const std::string& what) {
+        std::size_t n = 0;
+        for (std::size_t pos = 0; (pos = script.find(what, pos)) != std::string::npos; ++pos) ++n;
+        return n;
+    };
+    EXPECT_EQ(count("reset\n"), 2u);
+    EXPECT_EQ(count("set terminal svg"), 2u);
+    EXPECT_NE(script.find("set output 'a.svg'"), std::string::npos);
+    EXPECT_NE(script.find("set output 'b.svg'"), std::string::npos);
+    EXPECT_LT(script.find("'a.dat'"), script.find("set output 'b.svg'"));
+    EXPECT_GT(script.find("'b.dat'"), script.find("set output 'b.svg'"));
+}
+
+TEST(Plot, BatchRenderDrawsEveryPlotAndNamesTheOneThatFails) {
+    if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian: gnuplot-nox)";
+    const CsvTable t = parse_csv(fixture_csv());
+    Plot bad = trajectory_plot(t, "time_s", {"altitude_m"});
+    for (auto& y : bad.series[0].y) y = -1.0;  // nothing to draw on a log axis: gnuplot stops
+    bad.log_y = true;
+    const auto drawn = render_plots({trajectory_plot(t, "time_s", {"altitude_m"}), bad,
+                                     trajectory_plot(t, "time_s", {"mass_kg"})},
+                                    PlotFormat::Svg);
+    ASSERT_EQ(drawn.size(), 3u);
+    EXPECT_NE(drawn[0].output.find("<svg"), std::string::npos);
+    EXPECT_TRUE(drawn[0].error.empty());
+    EXPECT_TRUE(drawn[1].output.empty());
+    EXPECT_NE(drawn[1].error.find("gnuplot failed"), std::string::npos) << drawn[1].error;
+    EXPECT_NE(drawn[2].output.find("<svg"), std::string::npos);
+}
+
+// --- issue 14: plots that read at a glance ---------------------------------------------
+
+// The two-stage demo's events (its trajectory.csv): lift-off and begin tilt 8 s apart,
+// Mach one, 10 km, max q and 14 km within 26 s, on a 480 s flight; a ground track whose
+// first six events lie within a few hundredths of a degree.
+CsvTable clustered_events() {
+    std::string csv = "time_s,event,thrust_event,altitude_m,range_m,longitude_deg,geodetic_latitude_deg,thrust_N,mass_kg,"
+                      "dynamic_pressure_Pa\n";
+    const std::vector<std::pair<double, std::string>> events = {
+        {0, "liftoff"}, {8, "begin_tilt"}, {50.7263, "mach_one"}, {65.4571, "10_km"}, {68.3952, "max_q"},
+        {76.0118, "14_km"}, {129, "separation"}, {480, "injection"}};
+    std::vector<std::pair<double, std::string>> rows;
+    for (double t = 0; t <= 480; t += 20) rows.emplace_back(t, "");
+    for (const auto& e : events) rows.push_back(e);
+    std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [t, name] : rows) {
+        const double h = 200000.0 * (t / 480) * (t / 480) - 0.4;  // starts a little below 0
+        const double lon = -80.565 + 0.00001 * t * t, lat = 28.661 + 0.000002 * t * t;
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", t, name, t < 129 ? 1 : 2, h, 4.0 * t * t, lon, lat,
+                           t < 129 ? 3.0e6 : 4.0e5, 120000.0 - 200.0 * t, 30000.0 * std::exp(-std::pow((t - 68) / 30, 2)));
+    }
+    return parse_csv(csv);
+}
+
+// Every <text> the svg terminal wrote at font-size `size`, as a box in pixels (the
+// terminal's translate(x,y) origin, rotate(-90) for vertical text, text-anchor; a glyph
+// 0.6 em wide, 1 em high).
+struct TextBox {
+    std::string text;
+    double x0, y0, x1, y1;
+};
+std::vector<TextBox> svg_text_boxes(const std::string& svg, double size) {
+    static const std::regex re(
+        R"re(<g transform="translate\(([-\d.]+),([-\d.]+)\)( rotate\(-90\))?"[^>]*font-size="([\d.]+)"[^>]*text-anchor="(\w+)">\s*<text>([^<]*)</text>)re");
+    std::vector<TextBox> out;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator(); ++it) {
+        const auto& m = *it;
+        const double fs = std::stod(m[4]);
+        if (std::abs(fs - size) > 0.01) continue;
+        const double x = std::stod(m[1]), y = std::stod(m[2]);
+        const double w = 0.6 * fs * static_cast<double>(m[6].str().size());
+        const std::string anchor = m[5];
+        const double a0 = anchor == "middle" ? -w / 2 : anchor == "end" ? -w : 0;  // along the text
+        if (m[3].matched)  // reads upwards: "along" is -y
+            out.push_back({m[6], x - fs, y - (a0 + w), x, y - a0});
+        else
+            out.push_back({m[6], x + a0, y - fs, x + a0 + w, y});
+    }
+    return out;
+}
+
+std::string overlaps(const std::vector<TextBox>& boxes) {
+    std::string out;
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+        for (std::size_t j = i + 1; j < boxes.size(); ++j) {
+            const auto &a = boxes[i], &b = boxes[j];
+            if (a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) out += "'" + a.text + "' on '" + b.text + "'; ";
+        }
+    return out;
+}
+
+TEST(Plot, EventLabelsDoNotOverlapOnTheSvg) {
+    if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian: gnuplot-nox)";
+    const CsvTable t = clustered_events();
+    for (const auto& [x, y] : std::vector<std::pair<std::string, std::string>>{
+             {"time_s", "altitude_m"}, {"longitude_deg", "geodetic_latitude_deg"}, {"range_m", "altitude_m"}}) {
+        const Plot p = trajectory_plot(t, x, {y});
+        ASSERT_EQ(p.markers.size(), 8u) << x;
+        const std::string svg = render_plot(p, PlotFormat::Svg);
+        const auto boxes = svg_text_boxes(svg, 9.0);  // the event tags' font
+        EXPECT_FALSE(boxes.empty()) << x;
+        EXPECT_EQ(overlaps(boxes), "") << y << " against " << x;
+        // Every event is named once in the legend strip.
+        EXPECT_NE(svg.find(">1 LIFT-OFF<"), std::string::npos) << x;
+        EXPECT_NE(svg.find(">5 Q MAXIMUM<"), std::string::npos) << x;
+    }
+}
+
+TEST(Plot, StaggeredTagsForCloseEventsOneTagForACluster) {
+    const CsvTable t = clustered_events();
+    const auto tags = event_tags(trajectory_plot(t, "time_s", {"altitude_m"}));
+    ASSERT_EQ(tags.size(), 8u);
+    EXPECT_EQ(tags[3].text, "4");  // 10 km at 65.5 s
+    EXPECT_NE(tags[3].row, tags[4].row);  // max q 2.9 s later: another row
+    EXPECT_EQ(tags[7].row, 0);             // injection, alone
+    const auto track = event_tags(trajectory_plot(t, "longitude_deg", {"geodetic_latitude_deg"}));
+    ASSERT_FALSE(track.empty());
+    EXPECT_LT(track.size(), 8u);
+    EXPECT_EQ(track.front().text.rfind("1-", 0), 0u) << track.front().text;
+}
+
+TEST(Plot, DenseCurvesEventsFromThePrintedRows) {
+    const CsvTable t = clustered_events();
+    std::string csv = "time_s,event,thrust_event,altitude_m\n";
+    for (int i = 0; i <= 960; ++i) csv += fmt::format("{},,1,{}\n", 0.5 * i, 1000.0 * i);
+    const CsvTable dense = parse_csv(csv);
+    const Plot p = trajectory_plot(t, "time_s", {"altitude_m"}, "", &dense);
+    ASSERT_EQ(p.series.size(), 1u);
+    EXPECT_EQ(p.series[0].x.size(), 961u);
+    EXPECT_EQ(p.markers.size(), 8u);
+    // A column the dense table lacks: the printed rows.
+    EXPECT_EQ(trajectory_plot(t, "time_s", {"mass_kg"}, "", &dense).series[0].x.size(), t.rows.size());
+}
+
+TEST(Plot, KilometresAndAltitudeFromZero) {
+    const CsvTable t = clustered_events();
+    const Plot p = trajectory_plot(t, "time_s", {"altitude_m"});
+    EXPECT_EQ(p.y_label, "altitude [km]");
+    EXPECT_DOUBLE_EQ(p.y_scale, 1e-3);
+    EXPECT_NEAR(p.series[0].y.back(), 200.0, 1e-3);
+    // The fixture starts 0.4 m below ground: still no axis below zero.
+    EXPECT_EQ(p.y_min, 0.0);
+    // Angles keep autoscale (a latitude axis from 0 would flatten the ground track).
+    EXPECT_TRUE(std::isnan(trajectory_plot(t, "longitude_deg", {"geodetic_latitude_deg"}).y_min));
+    const Plot track = trajectory_plot(t, "range_m", {"altitude_m"});
+    EXPECT_EQ(track.x_label, "range [km]");
+    EXPECT_EQ(plot_unit("m", 9999).unit, "m");
+    EXPECT_EQ(plot_unit("N", 3e6).unit, "kN");
+    EXPECT_EQ(plot_unit("N", 3e7).unit, "MN");
+    EXPECT_EQ(plot_unit("Pa", 45000).unit, "kPa");
+    // Non-negative quantities start at zero.
+    const Plot q = trajectory_plot(t, "time_s", {"dynamic_pressure_Pa"});
+    EXPECT_EQ(q.y_min, 0.0);
+    EXPECT_NE(gnuplot_script(q, PlotFormat::Svg, "d", "o").find("set yrange [0:*]"), std::string::npos);
+}
+
+TEST(Plot, SecondAxisForASecondUnitPanelsForMore) {
+    const CsvTable t = clustered_events();
+    const Plot two = trajectory_plot(t, "time_s", {"thrust_N", "mass_kg"});
+    ASSERT_EQ(two.series.size(), 2u);
+    EXPECT_FALSE(two.series[0].right_axis);
+    EXPECT_TRUE(two.series[1].right_axis);
+    EXPECT_EQ(two.y_label, "thrust [kN]");
+    EXPECT_EQ(two.y2_label, "mass [kg]");
+    const std::string s2 = gnuplot_script(two, PlotFormat::Svg, "d", "o");
+    EXPECT_NE(s2.find("set y2label 'mass [kg]'"), std::string::npos);
+    EXPECT_NE(s2.find("axes x1y2"), std::string::npos);
+    // Room for the y2 tick labels: the graph ends 90 px (of 900) before the strip.
+    EXPECT_NE(s2.find("set lmargin at screen 0.1000"), std::string::npos);
+    const std::size_t rm = s2.find("set rmargin at screen ");
+    ASSERT_NE(rm, std::string::npos);
+    EXPECT_LE(std::stod(s2.substr(rm + 22, 6)), 0.9);
+
+    const Plot three = trajectory_plot(t, "time_s", {"thrust_N", "mass_kg", "altitude_m"});
+    EXPECT_EQ(three.panel_labels, (std::vector<std::string>{"thrust [kN]", "mass [kg]", "altitude [km]"}));
+    EXPECT_EQ(three.series[2].panel, 2);
+    const std::string s3 = gnuplot_script(three, PlotFormat::Svg, "d", "o");
+    EXPECT_NE(s3.find("set multiplot layout 3,1"), std::string::npos);
+    EXPECT_NE(s3.find("set title 'altitude [km]'"), std::string::npos);  // each panel titled with its unit
+    if (have_gnuplot()) {
+        EXPECT_NE(render_plot(three, PlotFormat::Svg).find("<svg"), std::string::npos);
+    }
+}
+
+TEST(Report, ConstraintBoundsAndTerminalTargetsDrawnOnTheirPlots) {
+    RunFolder run;
+    run.trajectory = parse_csv(fixture_csv());
+    run.summary = nlohmann::json::parse(R"({"constraints":[
+        {"name":"inertial_velocity","where":"terminal","target":7784.27,"unit":"m/s","value":7784.25,"tolerance":0.5},
+        {"name":"inertial_flight_path_angle","where":"terminal","target":0.0,"unit":"deg","value":0,"tolerance":0.01},
+        {"name":"radius","where":"terminal","target":6373500.0,"unit":"m","value":6373297.8,"tolerance":100},
+        {"name":"max_dynamic_pressure","where":"terminal","upper":45000.0,"unit":"Pa","value":44000,"tolerance":50},
+        {"name":"max_axial_acceleration","where":"terminal","upper":4.0,"unit":"g","value":3,"tolerance":0.01}]})");
+    run.case_doc = nlohmann::json::parse(R"({"control":{"q_alpha_limit_Pa_deg":143640.777}})");
+    const auto plots = standard_plots(run);
+    auto find_plot = [&](const std::string& title) -> const Plot& {
+        for (const auto& p : plots)
+            if (p.title == title) return p;
+        throw std::out_of_range(title);
+    };
+    auto limit = [&](const Plot& p, const std::string& prefix) -> const PlotSeries* {
+        for (const auto& s : p.series)
+            if (s.style == PlotSeries::Style::Limit && s.title.rfind(prefix, 0) == 0) return &s;
+        return nullptr;
+    };
+    const PlotSeries* v = limit(find_plot("Inertial and relative velocity"), "inertial_velocity terminal target 7784.27");
+    ASSERT_NE(v, nullptr);
+    EXPECT_DOUBLE_EQ(v->y.front(), 7784.27);
+    ASSERT_NE(limit(find_plot("Flight-path angle"), "inertial_flight_path_angle terminal target 0"), nullptr);
+    const PlotSeries* q = limit(find_plot("Dynamic pressure"), "max_dynamic_pressure terminal upper bound 45000 Pa");
+    ASSERT_NE(q, nullptr);
+    EXPECT_DOUBLE_EQ(q->y.front(), 45000.0 * find_plot("Dynamic pressure").y_scale);
+    ASSERT_NE(limit(find_plot("Axial acceleration"), "max_axial_acceleration terminal upper bound 4"), nullptr);
+    // The radius target as an altitude over the final point: 6373500 - (6373297.8 - 200).
+    const PlotSeries* r = limit(find_plot("Altitude"), "radius terminal target 6373500 m");
+    ASSERT_NE(r, nullptr);
+    EXPECT_NEAR(r->y.front() / find_plot("Altitude").y_scale, 402.2, 1e-6);
+    const Plot& qa = find_plot("q-alpha and q-beta");
+    const PlotSeries* l = limit(qa, "limit +143641 Pa deg");
+    ASSERT_NE(l, nullptr);
+    EXPECT_NEAR(l->y.front() / qa.y_scale, 143640.777, 1e-6);
+    ASSERT_NE(limit(qa, "limit -143641 Pa deg"), nullptr);
+    find_plot("Altitude against downrange");  // issue 14: added
+}
+
+// A run folder as `ragmop run` writes it, for the input summary, the comparison and the
+// histories: parameters with bounds, a nominal flight, iterations.csv with the parameter
+// and constraint-error columns.
+void write_full_run(const std::filesystem::path& dir, const std::string& status) {
+    write(dir / "trajectory.csv", fixture_csv());
+    write(dir / "nominal-trajectory-dense.csv", fixture_csv());  // the nominal flight
+    write(dir / "summary.json", R"j({"status":")j" + status + R"j(","message":"iteration limit (1) reached: worst error 3.2 > END",
+        "payoff":{"name":"payload","value":5594.6645147557865,"unit":"kg"},
+        "constraints":[{"name":"inertial_velocity","where":"terminal","target":7784.27,"value":7784.252571585461,
+                        "error":-0.01742841453960864,"tolerance":0.5,"unit":"m/s"}],
+        "parameters":[{"name":"TAUT(1)","value":129.0,"unit":"s","optimized":false},
+                      {"name":"TAUT(2)","value":337.04802903195895,"unit":"s","optimized":true},
+                      {"name":"CPTBL(2)","value":26.123456789,"unit":"deg","optimized":true}],
+        "events":[{"name":"liftoff","time_s":0,"thrust_event":1},{"name":"thrust_event","time_s":4.0,"thrust_event":2}],
+        "injection":{"altitude_m":204573.83295482118,"eccentricity":5.653622839240728e-06,"inclination_deg":28.350855717304675}})j");
+    write(dir / "converged-case.json", R"j({"name":"fixture","launch":{"azimuth_deg":90.0,"liftoff_mass_kg":120000.0},
+        "stages":[{"name":"stage 1"},{"name":"stage 2"}],
+        "thrust_events":[{"stage":1,"duration_s":129.0,"liquid_engines":4},{"stage":2,"duration_s":337.04802903195895}],
+        "optimization":{"parameters":["TAUT(2)","CPTBL(2)"],"payoff":{"name":"payload","maximize":true},
+                        "terminal":[{"name":"inertial_velocity","target":7784.27,"tolerance":0.5}],
+                        "bounds":{"TAUT(2)":{"lower":300.0,"upper":338.3}}}})j");
+    write(dir / "iterations.csv",
+          "iteration,step_kind,payoff,worst_error_in_end,max_pcon,qy,e2,trajectories,TAUT(2)_s,CPTBL(2)_deg,"
+          "error_inertial_velocity_m/s\n"
+          "0,nominal,5869.3989749998145,447.4,,0,0,1,333.33,28,-223.71966016004444\n"
+          "1,restoration,5500.2622281672811,0.9,,1,0,7,338.3255,27.99,-0.4536732822043632\n"
+          "2,final,5594.6645147557865,0.03,,0,0,9,337.04802903195895,26.123456789,-0.01742841453960864\n");
+}
+
+TEST(Report, InputSummaryComparisonAndHistories) {
+    TempFolder dir;
+    write_full_run(dir.path, "converged");
+    const RunFolder run = load_run_folder(dir.path);
+    ASSERT_TRUE(run.nominal_dense.has_value());
+    const std::string input = input_summary_html(run);
+    // Design variables: initial (iterations.csv row 0), bounds, optimised, change.
+    EXPECT_NE(input.find("<tr><th>TAUT(2)</th><td>s</td><td>333.330</td><td>300.000</td><td>338.300</td><td>337.048</td>"
+                         "<td>3.72</td></tr>"),
+              std::string::npos)
+        << input;
+    EXPECT_NE(input.find("<th>CPTBL(2)</th><td>deg</td><td>28.0000</td><td>&ndash;</td><td>&ndash;</td><td>26.1235</td>"),
+              std::string::npos);
+    EXPECT_EQ(input.find("TAUT(1)"), std::string::npos);  // fixed, not a design variable
+    EXPECT_NE(input.find("Vehicle: 2 stage(s)"), std::string::npos);
+    EXPECT_NE(input.find("Thrust events"), std::string::npos);
+    EXPECT_NE(input.find("terminal constraint</th><td>inertial_velocity = 7784.27 (tolerance 0.5)"), std::string::npos);
+    const std::string compare = comparison_html(run);
+    EXPECT_NE(compare.find("<th>payload</th><td>5869.4</td><td>5594.7</td><td>-275</td><td>kg</td>"), std::string::npos)
+        << compare;
+    EXPECT_NE(compare.find("<th>inertial_velocity</th><td>-224</td><td>-0.0174</td>"), std::string::npos) << compare;
+    EXPECT_NE(compare.find("<th>THRUST EVENT 2</th><td>4.000</td><td>4.000</td><td>0</td>"), std::string::npos) << compare;
+    const auto overlays = comparison_plots(run);
+    ASSERT_EQ(overlays.size(), 4u);
+    EXPECT_EQ(overlays[0].series.size(), 2u);
+    EXPECT_EQ(overlays[0].series[1].title, "nominal (initial parameters)");
+    const auto histories = history_plots(run);
+    ASSERT_EQ(histories.size(), 2u);
+    EXPECT_EQ(histories[0].panel_labels,
+              (std::vector<std::string>{"TAUT(2) [s] (dashed: bounds)", "CPTBL(2) [deg] (dashed: bounds)"}));
+    EXPECT_EQ(histories[0].series[0].y, (std::vector<double>{333.33, 338.3255, 337.04802903195895}));
+    std::size_t bounds = 0;
+    for (const auto& s : histories[0].series) bounds += s.style == PlotSeries::Style::Limit ? 1 : 0;
+    EXPECT_EQ(bounds, 2u);  // TAUT(2)'s lower and upper
+    EXPECT_EQ(histories[1].y_label, "error inertial_velocity [m/s] (dashed: +/- tolerance)");  // one panel
+    EXPECT_TRUE(histories[1].integer_x);
+    // The payoff axis of the convergence plot carries the payoff's unit.
+    EXPECT_EQ(convergence_plots(*run.iterations, "payload [kg]")[0].y_label, "payload [kg]");
+}
+
+TEST(Report, MeaningfulDigitsPerQuantity) {
+    EXPECT_EQ(format_quantity(5594.6645147557865, "kg"), "5594.7");
+    EXPECT_EQ(format_quantity(6578162.830638538, "m"), "6578162.8");
+    EXPECT_EQ(format_quantity(7784.252571585461, "m/s"), "7784.253");
+    EXPECT_EQ(format_quantity(-0.00010459742294856513, "deg"), "-0.0001");
+    EXPECT_EQ(format_quantity(49920.95817605678, "Pa"), "49921");
+    EXPECT_EQ(format_quantity(5.653622839240728e-06, ""), "5.65362e-06");
+    EXPECT_EQ(format_quantity(1e-7, "kg"), "1e-07");  // tiny: its digits, not 0.0
+    EXPECT_EQ(format_deviation(-2.1693614618852735), "-2.17");
+    const std::string tables = summary_tables_html(nlohmann::json::parse(
+        R"({"payoff":{"name":"payload","value":5594.6645147557865,"unit":"kg"},
+            "injection":{"altitude_m":204573.83295482118,"inclination_deg":28.350855717304675},
+            "losses_m_s":{"gravity":879.0155349420014}})"));
+    EXPECT_NE(tables.find("<td>5594.7</td>"), std::string::npos);
+    EXPECT_NE(tables.find("<td>204573.8</td>"), std::string::npos);
+    EXPECT_NE(tables.find("<td>28.3509</td>"), std::string::npos);
+    EXPECT_NE(tables.find("<td>879.016</td>"), std::string::npos);
+    EXPECT_EQ(tables.find("5594.664514"), std::string::npos);
+}
+
+TEST(Report, FailedRunReportSaysWhyAtTheTop) {
+    TempFolder dir;
+    write_full_run(dir.path, "max_iterations");
+    const std::string html = render_report_html(load_run_folder(dir.path)).html;
+    const std::size_t failure = html.find("<div class=\"failure\" id=\"failure\"><b>Not converged (max_iterations)</b>: "
+                                          "iteration limit (1) reached: worst error 3.2 &gt; END");
+    ASSERT_NE(failure, std::string::npos);
+    EXPECT_LT(failure, html.find("<h2>Input</h2>"));
+    write_full_run(dir.path, "converged");
+    EXPECT_EQ(render_report_html(load_run_folder(dir.path)).html.find("id=\"failure\""), std::string::npos);
 }
 
 TEST(Report, ConvergencePlotsSeparateStepKinds) {
@@ -207,10 +545,10 @@ TEST(Report, HtmlIsSelfContainedWithEveryPlot) {
     write(dir.path / "iterations.csv", "iteration,step_kind,payoff,worst_error_in_end\n0,nominal,1,2\n1,restoration,2,1\n");
     const HtmlReport r = write_report_html(dir.path);
     EXPECT_TRUE(r.warnings.empty());
-    EXPECT_EQ(r.plots, 13);  // 11 trajectory plots + 2 convergence plots
+    EXPECT_EQ(r.plots, 14);  // 12 trajectory plots + 2 convergence plots
     std::size_t svgs = 0;
     for (std::size_t pos = 0; (pos = r.html.find("<svg", pos)) != std::string::npos; ++pos) ++svgs;
-    EXPECT_EQ(svgs, 13u);
+    EXPECT_EQ(svgs, 14u);
     EXPECT_EQ(r.html.find("<script"), std::string::npos);
     EXPECT_EQ(r.html.find("http://www.w3.org/1999/xhtml"), std::string::npos);
     EXPECT_EQ(r.html.find("<link"), std::string::npos);

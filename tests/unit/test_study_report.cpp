@@ -95,10 +95,10 @@ TEST(StudyReport, TableRowsStatusesAndEmbeddedPlots) {
     EXPECT_NE(html.find("mass &lt;sweep&gt;"), std::string::npos);
     EXPECT_EQ(html.find("<rising>"), std::string::npos);
     // One column per constraint error, with its unit; the payoff with its unit.
-    EXPECT_NE(html.find("<th>error inertial_velocity [m/s]</th>"), std::string::npos);
-    EXPECT_NE(html.find("<th>error radius [m]</th>"), std::string::npos);
+    EXPECT_NE(html.find("<abbr title=\"error inertial_velocity [m/s]\">error v_I [m/s]</abbr>"), std::string::npos);
+    EXPECT_NE(html.find("<abbr title=\"error radius [m]\">error r [m]</abbr>"), std::string::npos);
     EXPECT_NE(html.find("<th>payload [kg]</th>"), std::string::npos);
-    EXPECT_NE(html.find("<td>5500</td>"), std::string::npos);
+    EXPECT_NE(html.find("<td>5500.0</td>"), std::string::npos);
     EXPECT_NE(html.find("1 of 2"), std::string::npos);  // counters: converged of cases
     // Plots: inline SVG for the numeric axis, a note for the text axis; nothing by reference.
     EXPECT_EQ(r.plots, plots ? 1 : 0);
@@ -108,6 +108,73 @@ TEST(StudyReport, TableRowsStatusesAndEmbeddedPlots) {
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_NE(html.find("no plot of payoff against site_name"), std::string::npos);
     EXPECT_EQ(r.warnings.size(), plots ? 1u : 2u);
+}
+
+// Issue 14: the case table of the demo grid overflowed a 1 400 px page. It now sits in a
+// horizontally scrolling box, its headings are short (full names as tooltips), and its
+// numbers carry the digits that mean something: the estimated width of the table (7 px a
+// character at the report's 0.9 em of a 16 px font, 1 em of padding and border a cell;
+// the reason column at its 22 em cap) stays inside 1 400 px for the demo grid's columns.
+TEST(StudyReport, CaseTableFitsA1400PxPage) {
+    json t = table();
+    for (auto& r : t["cases"]) {
+        r["values"] = {{"liftoff_mass_kg", 121000.0}, {"azimuth_deg", 95.0}};
+        r["payoff"] = {{"name", "payload"}, {"value", 5594.6645147557865}, {"unit", "kg"}};
+        r["constraints"] = {
+            {{"name", "inertial_velocity"}, {"error", -0.01742841453960864}, {"unit", "m/s"}},
+            {{"name", "inertial_flight_path_angle"}, {"error", -0.00010459742294856513}, {"unit", "deg"}},
+            {{"name", "radius"}, {"error", -2.1693614618852735}, {"unit", "m"}}};
+        r["nominal"] = "base";
+    }
+    t["variations"] = {{{"name", "weight-azimuth"},
+                        {"grid", true},
+                        {"axes",
+                         {{{"name", "liftoff_mass_kg"}, {"pointer", "/launch/liftoff_mass_kg"}, {"values", {120000.0}}},
+                          {{"name", "azimuth_deg"}, {"pointer", "/launch/azimuth_deg"}, {"values", {95.0}}}}}}};
+    TempFolder dir;
+    const std::string html = render_study_report_html(t, dir.path).html;
+    EXPECT_NE(html.find("<div class=\"table-scroll\"><table id=\"cases\""), std::string::npos);
+    EXPECT_NE(html.find(".table-scroll{max-width:100%;overflow-x:auto}"), std::string::npos);
+    EXPECT_NE(html.find("<td>5594.7</td>"), std::string::npos);     // payload to 0.1 kg
+    EXPECT_NE(html.find("<td>-0.0174</td>"), std::string::npos);    // errors to 3 digits
+    EXPECT_EQ(html.find("5594.6645"), std::string::npos);
+    // Estimated width: per column the widest of its heading's longest word and its cells.
+    const std::size_t start = html.find("<table id=\"cases\"");
+    const std::string tab = html.substr(start, html.find("</table>", start) - start);
+    std::vector<std::size_t> widest;
+    std::size_t col = 0;
+    auto visible = [](std::string cellhtml) {
+        std::string out;
+        bool tag = false;
+        for (char c : cellhtml) {
+            if (c == '<') tag = true;
+            else if (c == '>') tag = false;
+            else if (!tag) out += c;
+        }
+        return out;
+    };
+    for (std::size_t p = 0; (p = tab.find_first_of("<", p)) != std::string::npos; ++p) {
+        if (tab.compare(p, 3, "<tr") == 0) col = 0;
+        const bool th = tab.compare(p, 3, "<th") == 0, td = tab.compare(p, 3, "<td") == 0;
+        if (!th && !td) continue;
+        const std::size_t open_end = tab.find('>', p) + 1;
+        const std::size_t close = tab.find(th ? "</th>" : "</td>", open_end);
+        const bool reason = tab.compare(p, 16, "<td class=\"reason") == 0;
+        const std::string text = visible(tab.substr(open_end, close - open_end));
+        std::size_t w = 0;
+        if (reason) w = 22 * 16 / 7;  // 22 em at most
+        else if (th) {  // headings wrap at spaces
+            std::size_t word = 0;
+            for (char c : text + " ") word = c == ' ' ? (w = std::max(w, word), 0) : word + 1;
+        } else w = text.size();
+        if (widest.size() <= col) widest.resize(col + 1, 0);
+        widest[col] = std::max(widest[col], w);
+        ++col;
+    }
+    double px = 0;
+    for (std::size_t w : widest) px += 7.0 * static_cast<double>(w) + 14.4 + 1;
+    EXPECT_EQ(widest.size(), 13u);
+    EXPECT_LT(px, 1400 - 2 * 24) << "estimated case table width " << px << " px";
 }
 
 TEST(ConvergencePlot, OverviewHasBothQuantitiesAndTheLimit) {

@@ -78,7 +78,10 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         });
 
     // The final trajectory of the best known point, with every print point.
-    const FlightResult flight = cp.fly_full(result.parameters);
+    // record_steps only reads the state: the print points are the same bits without it.
+    FlightOptions dense;
+    dense.record_steps = options.out_dir.has_value();
+    const FlightResult flight = cp.fly_full(result.parameters, dense);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     if (options.print_text) {
@@ -93,12 +96,19 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     report.exit_code = result.status == optimizer::OptimizationStatus::Converged ? 0 : 1;
     if (options.out_dir) {
         write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
-        if (report.exit_code == 0) {
-            // The self-contained HTML report of a converged case (plots need gnuplot; a
-            // missing plot is a warning, the report is written regardless).
-            const auto html = report::write_report_html(*options.out_dir);
-            for (const auto& w : html.warnings) text << "report.html: plot not drawn: " << w << "\n";
+        {
+            // Plot-only trajectories: the final flight's steps, and the nominal's flight
+            // (the initial parameters) for the report's comparison.
+            std::vector<double> initial;
+            for (const auto& p : problem.parameters) initial.push_back(p.initial);
+            const FlightResult nominal = cp.fly_full(initial, dense);
+            write_plot_trajectories(*options.out_dir, flight, &nominal);
         }
+        // The self-contained HTML report, converged or not (issue 14: a user needs the
+        // report most when the run failed; it says why at the top). Plots need gnuplot; a
+        // missing plot is a warning, the report is written regardless.
+        const auto html = report::write_report_html(*options.out_dir);
+        for (const auto& w : html.warnings) text << "report.html: plot not drawn: " << w << "\n";
     }
     return report;
 }

@@ -71,13 +71,14 @@ std::vector<ConvergencePoint> convergence_points(const CsvTable& iterations) {
     return points;
 }
 
-std::vector<Plot> convergence_plots(const std::vector<ConvergencePoint>& points) {
+std::vector<Plot> convergence_plots(const std::vector<ConvergencePoint>& points, const std::string& payoff_label) {
     std::vector<Plot> plots;
     for (const Quantity q : {Quantity::Payoff, Quantity::WorstError}) {
         Plot p;
         p.title = q == Quantity::Payoff ? "Payoff per iteration" : "Worst constraint error per iteration";
         p.x_label = "iteration";
-        p.y_label = q == Quantity::Payoff ? "payoff" : "worst |psi - target| / END";
+        p.integer_x = true;
+        p.y_label = q == Quantity::Payoff ? payoff_label : "worst |psi - target| / END";
         p.log_y = q == Quantity::WorstError;
         p.height_px = 380;
         add_series(p, points, q, p.log_y, false, "path", "#bbbbbb", true);

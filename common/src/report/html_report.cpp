@@ -6,6 +6,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -43,6 +44,42 @@ std::string cell(const json& v) {
     return escape(v.dump());
 }
 
+// Issue 14 (tables printed 10 significant digits): a value to the digits that mean
+// something for its unit: mass and length to 0.1 kg / 0.1 m (payload and radius
+// tolerances are tens of kg and m), velocity to mm/s, angles to 1e-4 deg (a flight-path
+// angle tolerance is 0.01 deg), times to ms, pressures to 1 Pa, accelerations to 0.001 g;
+// anything else to 6 significant digits.
+std::string quantity_text_impl(double v, const std::string& unit) {
+    if (!std::isfinite(v)) return fmt::format("{}", v);
+    static const std::pair<const char*, int> decimals[] = {
+        {"kg", 1}, {"m", 1}, {"km", 3}, {"m/s", 3}, {"deg", 4}, {"s", 3}, {"Pa", 0}, {"Pa deg", 0},
+        {"Pa*deg", 0}, {"g", 3}, {"kg/s", 2}, {"N", 0}};
+    for (const auto& [u, d] : decimals)
+        if (unit == u) {
+            // Large values keep their integer digits, tiny ones their significant digits.
+            if (v != 0 && std::abs(v) < std::pow(10.0, -d)) return fmt::format("{:.3g}", v);
+            return fmt::format("{:.{}f}", v, d);
+        }
+    return fmt::format("{:.6g}", v);
+}
+
+// A deviation (error, change) to 3 significant digits: its size is what matters.
+std::string deviation_text_impl(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) : "&ndash;"; }
+
+std::string quantity_text(double v, const std::string& unit) { return quantity_text_impl(v, unit); }
+std::string deviation_text(double v) { return deviation_text_impl(v); }
+
+std::string quantity_cell(const json& v, const std::string& unit) {
+    if (v.is_number_float()) return escape(quantity_text(v.get<double>(), unit));
+    return cell(v);
+}
+
+// The unit of a summary.json key from its suffix ("apogee_altitude_m" -> "m").
+std::string key_unit(const std::string& key) {
+    std::string u = column_unit(key);
+    return u == "Pa deg" ? "Pa*deg" : u;
+}
+
 json read_json(const std::filesystem::path& p, bool required) {
     std::ifstream f(p);
     if (!f) {
@@ -52,6 +89,13 @@ json read_json(const std::filesystem::path& p, bool required) {
     json doc = json::parse(f, nullptr, false);
     if (doc.is_discarded()) throw std::runtime_error(p.string() + ": not valid JSON");
     return doc;
+}
+
+// value to `digits` significant digits, trailing zeros dropped.
+std::string number_text(double value, int digits) { return fmt::format("{:.{}g}", value, digits); }
+
+void replace_all(std::string& s, const std::string& from, const std::string& to) {
+    for (std::size_t pos = 0; (pos = s.find(from, pos)) != std::string::npos; pos += to.size()) s.replace(pos, from.size(), to);
 }
 
 double number_or(const json& doc, const json::json_pointer& ptr, double fallback) {
@@ -70,11 +114,14 @@ PlotSeries limit_line(const std::string& title, double x0, double x1, double val
     return s;
 }
 
-void key_value_table(fmt::memory_buffer& buf, const std::string& caption, const json& obj) {
+void key_value_table(fmt::memory_buffer& buf, const std::string& caption, const json& obj,
+                     const std::string& unit = "") {
     if (!obj.is_object() || obj.empty()) return;
     auto it = std::back_inserter(buf);
-    fmt::format_to(it, "<table><caption>{}</caption>\n", escape(caption));
-    for (const auto& [k, v] : obj.items()) fmt::format_to(it, "<tr><th>{}</th><td>{}</td></tr>\n", escape(k), cell(v));
+    fmt::format_to(it, "<table class=\"num\"><caption>{}</caption>\n", escape(caption));
+    for (const auto& [k, v] : obj.items())
+        fmt::format_to(it, "<tr><th>{}</th><td>{}</td></tr>\n", escape(k),
+                       quantity_cell(v, unit.empty() ? key_unit(k) : unit));
     fmt::format_to(it, "</table>\n");
 }
 
@@ -104,7 +151,8 @@ caption{font-weight:bold;text-align:left;padding:.2em 0}
 th,td{border:1px solid #ccc;padding:.2em .5em;text-align:left}td{font-variant-numeric:tabular-nums}
 table.num td{text-align:right}.ok{color:#060}.bad{color:#a00;font-weight:bold}
 figure{margin:1em 0}figure svg{width:100%;height:auto;border:1px solid #eee}
-.warn{color:#a00}.status{font-size:1.1em}details{margin:.3em 0}summary{cursor:pointer})";
+.warn{color:#a00}.status{font-size:1.1em}details{margin:.3em 0}summary{cursor:pointer}
+.failure{border:2px solid #a00;background:#fff0f0;padding:.6em 1em;margin:1em 0;font-size:1.05em})";
 
 }  // namespace
 
@@ -119,17 +167,31 @@ RunFolder load_run_folder(const std::filesystem::path& dir) {
     run.summary = read_json(dir / "summary.json", false);
     run.case_doc = read_json(dir / "converged-case.json", false);
     if (std::filesystem::exists(dir / "iterations.csv")) run.iterations = read_csv_file(dir / "iterations.csv");
+    // Plot-only trajectories (run_outputs.hpp write_plot_trajectories); older folders lack them.
+    for (auto [file, into] : {std::pair{"trajectory-dense.csv", &run.dense},
+                              std::pair{"nominal-trajectory-dense.csv", &run.nominal_dense}})
+        if (std::filesystem::exists(dir / file)) {
+            *into = read_csv_file(dir / file);
+            if (!(*into)->find("time_s") || !(*into)->find("thrust_event")) into->reset();
+        }
     return run;
 }
 
 std::vector<Plot> standard_plots(const RunFolder& run) {
     const CsvTable& t = run.trajectory;
+    const CsvTable* dense = run.dense ? &*run.dense : nullptr;
+    const CsvTable& curves = dense ? *dense : t;
     std::vector<Plot> plots;
+    // The plot of each left-axis column, for the limit and target lines.
+    std::map<std::string, std::size_t> plot_of;
     auto add = [&](std::vector<std::string> ys, const std::string& title, const std::string& x = "time_s") {
-        plots.push_back(trajectory_plot(t, x, ys, title));
+        plots.push_back(trajectory_plot(t, x, ys, title, dense));
+        if (x == "time_s")
+            for (const auto& y : ys)
+                if (column_unit(y) == column_unit(ys.front())) plot_of.emplace(y, plots.size() - 1);
         return &plots.back();
     };
-    const std::vector<double> time = t.numbers("time_s");
+    const std::vector<double> time = curves.numbers("time_s");
     double t0 = 0, t1 = 0;
     for (double v : time)
         if (std::isfinite(v)) t0 = std::min(t0, v), t1 = std::max(t1, v);
@@ -141,12 +203,12 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
     add({"dynamic_pressure_Pa"}, "Dynamic pressure");
     {
         Plot* p = add({"q_alpha_Pa_deg", "q_beta_Pa_deg"}, "q-alpha and q-beta");
-        p->y_label = "q alpha, q beta [Pa deg]";
-        const double limit =
-            number_or(run.case_doc, json::json_pointer("/control/q_alpha_limit_Pa_deg"), std::numeric_limits<double>::infinity());
+        p->y_min = std::nan("");  // signed
+        const double limit = number_or(run.case_doc, json::json_pointer("/control/q_alpha_limit_Pa_deg"),
+                                       std::numeric_limits<double>::infinity());
         if (std::isfinite(limit) && limit > 0) {
-            p->series.push_back(limit_line(fmt::format("limit +{:g} Pa deg", limit), t0, t1, limit));
-            p->series.push_back(limit_line(fmt::format("limit -{:g} Pa deg", limit), t0, t1, -limit));
+            p->series.push_back(limit_line(fmt::format("limit +{} Pa deg", number_text(limit, 6)), t0, t1, limit * p->y_scale));
+            p->series.push_back(limit_line(fmt::format("limit -{} Pa deg", number_text(limit, 6)), t0, t1, -limit * p->y_scale));
         }
     }
     add({"alpha_deg", "beta_deg"}, "Angle of attack and sideslip")->y_label = "alpha, beta [deg]";
@@ -155,7 +217,7 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
         // The g limit of the thrust event in force at each row (thrust_events[k-1].g_limit).
         if (run.case_doc.contains("thrust_events") && run.case_doc["thrust_events"].is_array()) {
             const json& events = run.case_doc["thrust_events"];
-            const std::vector<double> k = t.numbers("thrust_event");
+            const std::vector<double> k = curves.numbers("thrust_event");
             PlotSeries s;
             s.style = PlotSeries::Style::Limit;
             s.title = "g limit";
@@ -174,29 +236,64 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
             if (any) p->series.push_back(std::move(s));
         }
     }
-    {
-        Plot* p = add({"thrust_N"}, "Thrust and mass");
-        PlotSeries mass;
-        mass.title = column_label("mass_kg");
-        mass.x = time;
-        mass.y = t.numbers("mass_kg");
-        mass.right_axis = true;
-        p->series.push_back(std::move(mass));
-        p->y2_label = "mass [kg]";
-    }
+    add({"thrust_N", "mass_kg"}, "Thrust and mass");
     add({"chi_pitch_deg", "chi_yaw_deg"}, "Attitude angles chi-p, chi-y")->y_label = "attitude [deg]";
     add({"pitch_gimbal_deg", "yaw_gimbal_deg"}, "Gimbal angles")->y_label = "gimbal angle [deg]";
+    add({"altitude_m"}, "Altitude against downrange", "range_m");
     add({"geodetic_latitude_deg"}, "Ground track", "longitude_deg");
+
+    // Constraint bounds and terminal targets (summary.json) as lines on their plots.
+    const std::vector<double> radius = t.numbers("radius_m"), altitude = t.numbers("altitude_m");
+    const double local_radius = radius.empty() ? std::nan("") : radius.back() - altitude.back();
+    for (const json& c : run.summary.value("constraints", json::array())) {
+        if (!c.is_object()) continue;
+        const std::string name = c.value("name", ""), unit = c.value("unit", ""), where = c.value("where", "");
+        std::string column;
+        double offset = 0;  // plotted = value - offset (radius drawn as altitude)
+        std::string note;
+        if (name == "max_dynamic_pressure") column = "dynamic_pressure_Pa";
+        else if (name == "max_q_alpha") column = "q_alpha_Pa_deg";
+        else if (name == "max_axial_acceleration") column = "axial_acceleration_g";
+        else if (name == "radius" && std::isfinite(local_radius)) {
+            column = "altitude_m";
+            offset = local_radius;
+            note = ", as altitude over the final point";
+        } else {
+            std::string suffix = unit;
+            replace_all(suffix, "/", "_");
+            replace_all(suffix, "*", "_");
+            replace_all(suffix, " ", "_");
+            column = name + (suffix.empty() ? "" : "_" + suffix);
+        }
+        const auto found = plot_of.find(column);
+        if (found == plot_of.end()) continue;
+        Plot& p = plots[found->second];
+        const std::string kind = where == "terminal" ? "terminal " : where.empty() ? "" : where + " ";
+        auto line = [&](const char* what, const json& v) {
+            if (!v.is_number()) return;
+            const double value = v.get<double>();
+            PlotSeries s = limit_line(fmt::format("{} {}{} {} {}{}", name, kind, what, number_text(value, 8), unit, note),
+                                      t0, t1, (value - offset) * p.y_scale);
+            s.colour = std::string(what) == "target" ? "#2ca02c" : "#c00000";
+            p.series.push_back(std::move(s));
+        };
+        line("target", c.value("target", json()));
+        line("lower bound", c.value("lower", json()));
+        line("upper bound", c.value("upper", json()));
+    }
     return plots;
 }
 
-std::vector<Plot> convergence_plots(const CsvTable& iterations) {
+std::vector<Plot> convergence_plots(const CsvTable& iterations, const std::string& payoff_label) {
     const auto points = convergence_points(iterations);
     if (points.empty()) return {};
-    return convergence_plots(points);
+    return convergence_plots(points, payoff_label);
 }
 
 std::string html_escape(const std::string& s) { return escape(s); }
+
+std::string format_quantity(double value, const std::string& unit) { return quantity_text_impl(value, unit); }
+std::string format_deviation(double value) { return deviation_text_impl(value); }
 
 const char* report_css() { return css; }
 
@@ -207,7 +304,8 @@ std::string summary_tables_html(const json& s) {
         const json& p = s["payoff"];
         fmt::format_to(it, "<table><caption>Payoff</caption><tr><th>name</th><th>value</th><th>unit</th></tr>"
                            "<tr><td>{}</td><td>{}</td><td>{}</td></tr></table>\n",
-                       cell(p.value("name", json())), cell(p.value("value", json())), cell(p.value("unit", json())));
+                       cell(p.value("name", json())), quantity_cell(p.value("value", json()), p.value("unit", "")),
+                       cell(p.value("unit", json())));
     }
     if (s.contains("constraints") && s["constraints"].is_array() && !s["constraints"].empty()) {
         fmt::format_to(it, "<table class=\"num\"><caption>Constraints</caption><tr><th>name</th><th>where</th>"
@@ -224,16 +322,19 @@ std::string summary_tables_html(const json& s) {
             const double err = c.contains("error") ? num("error") : v - target;
             json target_cell = c.value("target", json());
             if (target_cell.is_null() && (c.contains("lower") || c.contains("upper"))) {
-                const std::string lo = c.contains("lower") ? fmt::format("{}", num("lower")) : "";
-                const std::string up = c.contains("upper") ? fmt::format("{}", num("upper")) : "";
+                const std::string lo = c.contains("lower") ? fmt::format("{:g}", num("lower")) : "";
+                const std::string up = c.contains("upper") ? fmt::format("{:g}", num("upper")) : "";
                 target_cell = lo.empty() ? "<= " + up : up.empty() ? ">= " + lo : lo + " .. " + up;
             }
             const bool met = std::isfinite(err) && std::isfinite(tol) && std::abs(err) <= tol;
             fmt::format_to(it,
                            "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
                            "<td class=\"{}\">{}</td></tr>\n",
-                           cell(c.value("name", json())), cell(c.value("where", json())), cell(c.value("value", json())),
-                           cell(target_cell), cell(json(err)), cell(c.value("tolerance", json())),
+                           cell(c.value("name", json())), cell(c.value("where", json())),
+                           quantity_cell(c.value("value", json()), c.value("unit", "")),
+                           target_cell.is_number() ? escape(fmt::format("{:g}", target_cell.get<double>())) : cell(target_cell),
+                           deviation_text(err),
+                           c.value("tolerance", json()).is_number() ? escape(fmt::format("{:g}", num("tolerance"))) : cell(json()),
                            cell(c.value("unit", json())), met ? "ok" : "bad", met ? "yes" : "no");
         }
         fmt::format_to(it, "</table>\n");
@@ -243,7 +344,7 @@ std::string summary_tables_html(const json& s) {
                            "<th>unit</th><th>optimised</th></tr>\n");
         for (const json& p : s["parameters"])
             fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(p.value("name", json())),
-                           cell(p.value("value", json())), cell(p.value("unit", json())),
+                           quantity_cell(p.value("value", json()), p.value("unit", "")), cell(p.value("unit", json())),
                            cell(p.value("optimized", json())));
         fmt::format_to(it, "</table>\n");
     }
@@ -253,15 +354,272 @@ std::string summary_tables_html(const json& s) {
         for (const json& e : s["events"])
             fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n",
                            escape(boptbl_event_caption(e.value("name", ""), e.value("thrust_event", 0))),
-                           cell(e.value("time_s", json())), cell(e.value("thrust_event", json())));
+                           quantity_cell(e.value("time_s", json()), "s"), cell(e.value("thrust_event", json())));
         fmt::format_to(it, "</table>\n");
     }
     static const std::pair<const char*, const char*> objects[] = {
         {"injection", "Injection orbit"}, {"weights", "Weights"},   {"liftoff", "Liftoff"},
         {"extremes", "Extremes"},         {"losses_m_s", "Velocity losses [m/s]"}, {"counters", "Counters"}};
     for (const auto& [key, caption] : objects)
-        if (s.contains(key)) key_value_table(buf, caption, s[key]);
+        if (s.contains(key)) key_value_table(buf, caption, s[key], std::string(key) == "losses_m_s" ? "m/s" : "");
     return fmt::to_string(buf);
+}
+
+namespace {
+
+// A column of iterations.csv named NAME_UNIT for a summary entry (parameter or
+// constraint error), or nullopt.
+std::optional<std::size_t> history_column(const CsvTable& it, const std::string& prefix, const json& entry) {
+    return it.find(prefix + entry.value("name", std::string()) + "_" + entry.value("unit", std::string()));
+}
+
+double first_value(const CsvTable& t, std::size_t column) {
+    return t.rows.empty() ? std::nan("") : t.number(0, column);
+}
+
+// The event times of a trajectory table: (caption, time) in row order.
+std::vector<std::pair<std::string, double>> event_times(const CsvTable& t) {
+    std::vector<std::pair<std::string, double>> out;
+    const std::size_t ev = t.index("event"), te = t.index("thrust_event"), time = t.index("time_s");
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        const std::string& name = t.text(r, ev);
+        if (name.empty()) continue;
+        const double k = t.number(r, te);
+        out.emplace_back(boptbl_event_caption(name, std::isfinite(k) ? static_cast<int>(k) : 0), t.number(r, time));
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string input_summary_html(const RunFolder& run) {
+    fmt::memory_buffer buf;
+    auto it = std::back_inserter(buf);
+    const json& c = run.case_doc;
+    if (c.contains("launch") && c["launch"].is_object()) key_value_table(buf, "Launch", c["launch"]);
+    if (c.contains("stages") && c["stages"].is_array() && !c["stages"].empty()) {
+        fmt::format_to(it, "<table><caption>Vehicle: {} stage(s)</caption><tr><th>stage</th><th>name</th></tr>\n",
+                       c["stages"].size());
+        int n = 1;
+        for (const json& st : c["stages"])
+            fmt::format_to(it, "<tr><td>{}</td><td>{}</td></tr>\n", n++,
+                           escape(st.is_object() ? st.value("name", std::string()) : std::string()));
+        fmt::format_to(it, "</table>\n");
+    }
+    if (c.contains("thrust_events") && c["thrust_events"].is_array() && !c["thrust_events"].empty()) {
+        static const std::pair<const char*, const char*> cols[] = {
+            {"stage", ""}, {"duration_s", "s"}, {"end_on", ""}, {"liquid_engines", ""}, {"srm_engines", ""},
+            {"thrust_vac_per_engine_N", "N"}, {"mass_flow_per_engine_kg_s", "kg/s"}, {"jettison_mass_kg", "kg"}};
+        fmt::format_to(it, "<table class=\"num\"><caption>Thrust events (burn times as flown)</caption><tr><th>event</th>");
+        for (const auto& [k, u] : cols) fmt::format_to(it, "<th>{}</th>", escape(column_label(k)));
+        fmt::format_to(it, "</tr>\n");
+        int n = 1;
+        for (const json& e : c["thrust_events"]) {
+            fmt::format_to(it, "<tr><th>{}</th>", n++);
+            for (const auto& [k, u] : cols)
+                fmt::format_to(it, "<td>{}</td>", e.is_object() && e.contains(k) ? quantity_cell(e[k], u) : "&ndash;");
+            fmt::format_to(it, "</tr>\n");
+        }
+        fmt::format_to(it, "</table>\n");
+    }
+    // The design variables: initial value (the nominal, iterations.csv's first row),
+    // bounds (optimization.bounds), optimised value (summary.json).
+    const json opt = c.value("optimization", json::object());
+    const json bounds = opt.is_object() ? opt.value("bounds", json::object()) : json::object();
+    const json params = run.summary.value("parameters", json::array());
+    bool any = false;
+    for (const json& p : params) any = any || (p.is_object() && p.value("optimized", false));
+    if (any) {
+        fmt::format_to(it, "<table class=\"num\" id=\"design-variables\"><caption>Design variables</caption>"
+                           "<tr><th>parameter</th><th>unit</th><th>initial (nominal)</th><th>lower bound</th>"
+                           "<th>upper bound</th><th>optimised</th><th>change</th></tr>\n");
+        for (const json& p : params) {
+            if (!p.is_object() || !p.value("optimized", false)) continue;
+            const std::string name = p.value("name", std::string()), unit = p.value("unit", std::string());
+            double initial = std::nan("");
+            if (run.iterations)
+                if (auto col = history_column(*run.iterations, "", p)) initial = first_value(*run.iterations, *col);
+            const json b = bounds.is_object() ? bounds.value(name, json::object()) : json::object();
+            const double value = p.value("value", json()).is_number() ? p["value"].get<double>() : std::nan("");
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                           escape(name), escape(unit), escape(quantity_text(initial, unit)),
+                           b.is_object() && b.contains("lower") ? quantity_cell(b["lower"], unit) : "&ndash;",
+                           b.is_object() && b.contains("upper") ? quantity_cell(b["upper"], unit) : "&ndash;",
+                           escape(quantity_text(value, unit)), deviation_text(value - initial));
+        }
+        fmt::format_to(it, "</table>\n");
+    }
+    if (opt.is_object() && !opt.empty()) {
+        fmt::format_to(it, "<table><caption>Optimisation</caption>");
+        fmt::format_to(it, "<tr><th>method</th><td>{}</td></tr>", escape(opt.value("method", std::string("gradient_projection"))));
+        if (opt.contains("payoff") && opt["payoff"].is_object())
+            fmt::format_to(it, "<tr><th>payoff</th><td>{} ({})</td></tr>", escape(opt["payoff"].value("name", std::string())),
+                           opt["payoff"].value("maximize", true) ? "maximised" : "minimised");
+        if (opt.contains("max_iterations"))
+            fmt::format_to(it, "<tr><th>max iterations</th><td>{}</td></tr>", cell(opt["max_iterations"]));
+        for (const char* where : {"terminal", "intermediate"})
+            for (const json& k : opt.value(where, json::array())) {
+                if (!k.is_object()) continue;
+                std::string bound;
+                if (k.contains("target")) bound = "= " + cell(k["target"]);
+                if (k.contains("lower")) bound += ">= " + cell(k["lower"]) + " ";
+                if (k.contains("upper")) bound += "<= " + cell(k["upper"]);
+                fmt::format_to(it, "<tr><th>{} constraint</th><td>{} {} (tolerance {})</td></tr>", where,
+                               escape(k.value("name", std::string())), bound, cell(k.value("tolerance", json())));
+            }
+        fmt::format_to(it, "</table>\n");
+    }
+    return fmt::to_string(buf);
+}
+
+std::string comparison_html(const RunFolder& run) {
+    fmt::memory_buffer buf;
+    auto it = std::back_inserter(buf);
+    // Payoff: the nominal's (iterations.csv row 0) against the result's.
+    const json payoff = run.summary.value("payoff", json::object());
+    if (run.iterations && run.iterations->find("payoff") && payoff.is_object() && payoff.contains("value")) {
+        const std::string unit = payoff.value("unit", std::string());
+        const double nominal = first_value(*run.iterations, run.iterations->index("payoff"));
+        const double result = payoff["value"].is_number() ? payoff["value"].get<double>() : std::nan("");
+        fmt::format_to(it, "<table class=\"num\" id=\"compare-payoff\"><caption>Payoff</caption><tr><th></th><th>nominal</th>"
+                           "<th>optimised</th><th>change</th><th>unit</th></tr><tr><th>{}</th><td>{}</td><td>{}</td>"
+                           "<td>{}</td><td>{}</td></tr></table>\n",
+                       escape(payoff.value("name", std::string("payoff"))), escape(quantity_text(nominal, unit)),
+                       escape(quantity_text(result, unit)), deviation_text(result - nominal), escape(unit));
+    }
+    // Constraints: the nominal's errors against the result's.
+    const json constraints = run.summary.value("constraints", json::array());
+    if (run.iterations && !constraints.empty()) {
+        fmt::format_to(it, "<table class=\"num\"><caption>Constraint errors</caption><tr><th>constraint</th>"
+                           "<th>nominal</th><th>optimised</th><th>tolerance</th><th>unit</th></tr>\n");
+        for (const json& c : constraints) {
+            const auto col = history_column(*run.iterations, "error_", c);
+            const double nominal = col ? first_value(*run.iterations, *col) : std::nan("");
+            const double err = c.value("error", json()).is_number() ? c["error"].get<double>() : std::nan("");
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                           escape(c.value("name", std::string())), deviation_text(nominal), deviation_text(err),
+                           cell(c.value("tolerance", json())), escape(c.value("unit", std::string())));
+        }
+        fmt::format_to(it, "</table>\n");
+    }
+    // Event times.
+    if (run.nominal_dense) {
+        const auto nominal = event_times(*run.nominal_dense), result = event_times(run.trajectory);
+        fmt::format_to(it, "<table class=\"num\" id=\"compare-events\"><caption>Event times [s]</caption><tr><th>event</th>"
+                           "<th>nominal</th><th>optimised</th><th>change</th></tr>\n");
+        std::vector<bool> used(nominal.size(), false);
+        for (const auto& [caption, t] : result) {
+            double tn = std::nan("");
+            for (std::size_t i = 0; i < nominal.size(); ++i)
+                if (!used[i] && nominal[i].first == caption) {
+                    tn = nominal[i].second;
+                    used[i] = true;
+                    break;
+                }
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td></tr>\n", escape(caption),
+                           std::isfinite(tn) ? quantity_text(tn, "s") : "&ndash;", quantity_text(t, "s"),
+                           deviation_text(t - tn));
+        }
+        fmt::format_to(it, "</table>\n");
+    }
+    return fmt::to_string(buf);
+}
+
+std::vector<Plot> comparison_plots(const RunFolder& run) {
+    std::vector<Plot> plots;
+    if (!run.nominal_dense) return plots;
+    const CsvTable* dense = run.dense ? &*run.dense : nullptr;
+    const CsvTable& curves = dense ? *dense : run.trajectory;
+    const CsvTable& nominal = *run.nominal_dense;
+    struct Spec {
+        const char* x;
+        const char* y;
+        const char* title;
+    };
+    for (const Spec& s : {Spec{"time_s", "altitude_m", "Altitude: nominal and optimised"},
+                          Spec{"time_s", "inertial_velocity_m_s", "Inertial velocity: nominal and optimised"},
+                          Spec{"time_s", "inertial_flight_path_angle_deg", "Flight-path angle: nominal and optimised"},
+                          Spec{"range_m", "altitude_m", "Altitude against downrange: nominal and optimised"}}) {
+        if (!curves.find(s.x) || !curves.find(s.y) || !nominal.find(s.x) || !nominal.find(s.y)) continue;
+        Plot p = trajectory_plot(run.trajectory, s.x, {s.y}, s.title, dense);
+        p.series[0].title = "optimised";
+        PlotSeries n;
+        n.title = "nominal (initial parameters)";
+        n.style = PlotSeries::Style::Dashed;
+        n.colour = "#888888";
+        n.x = nominal.numbers(s.x);
+        n.y = nominal.numbers(s.y);
+        for (double& v : n.x) v *= p.x_scale;
+        for (double& v : n.y) v *= p.y_scale;
+        if (std::isfinite(p.y_min)) {
+            double largest = 0;
+            for (double v : n.y)
+                if (std::isfinite(v)) largest = std::max(largest, std::abs(v));
+            for (double v : n.y)
+                if (v < p.y_min - 0.005 * largest) p.y_min = std::nan("");
+        }
+        p.series.push_back(std::move(n));
+        p.height_px = 400;
+        plots.push_back(std::move(p));
+    }
+    return plots;
+}
+
+std::vector<Plot> history_plots(const RunFolder& run) {
+    std::vector<Plot> plots;
+    if (!run.iterations || !run.iterations->find("iteration")) return plots;
+    const CsvTable& t = *run.iterations;
+    const std::vector<double> iter = t.numbers("iteration");
+    const json bounds = run.case_doc.contains("optimization") && run.case_doc["optimization"].is_object()
+                            ? run.case_doc["optimization"].value("bounds", json::object())
+                            : json::object();
+    auto panel_plot = [&](const std::string& title, const char* prefix, const json& entries, bool parameters) {
+        Plot p;
+        p.title = title;
+        p.x_label = "iteration";
+        p.integer_x = true;
+        for (const json& e : entries) {
+            if (!e.is_object() || (parameters && !e.value("optimized", false))) continue;
+            const auto col = history_column(t, prefix, e);
+            if (!col) continue;
+            const int panel = static_cast<int>(p.panel_labels.size());
+            const std::string name = e.value("name", std::string()), unit = e.value("unit", std::string());
+            p.panel_labels.push_back((parameters ? name : "error " + name) + " [" + unit + "]" +
+                                     (parameters ? " (dashed: bounds)" : " (dashed: +/- tolerance)"));
+            PlotSeries s;
+            s.style = PlotSeries::Style::LinesPoints;
+            s.panel = panel;
+            s.x = iter;
+            for (std::size_t r = 0; r < t.rows.size(); ++r) s.y.push_back(t.number(r, *col));
+            p.series.push_back(std::move(s));
+            const double x0 = iter.empty() ? 0 : iter.front(), x1 = iter.empty() ? 1 : iter.back();
+            auto limit = [&](double v) {
+                PlotSeries l = limit_line("", x0, x1, v);  // the panel title says what; no key entry
+                l.panel = panel;
+                p.series.push_back(std::move(l));
+            };
+            if (parameters) {
+                const json b = bounds.is_object() ? bounds.value(name, json::object()) : json::object();
+                if (b.is_object() && b.contains("lower") && b["lower"].is_number()) limit(b["lower"].get<double>());
+                if (b.is_object() && b.contains("upper") && b["upper"].is_number()) limit(b["upper"].get<double>());
+            } else if (e.contains("tolerance") && e["tolerance"].is_number()) {
+                const double tol = e["tolerance"].get<double>();
+                limit(tol);
+                limit(-tol);
+            }
+        }
+        if (p.panel_labels.empty()) return;
+        if (p.panel_labels.size() == 1) {  // one panel: an ordinary plot
+            p.y_label = p.panel_labels.front();
+            p.panel_labels.clear();
+            for (auto& s : p.series) s.panel = 0;
+        }
+        p.height_px = 160 * static_cast<int>(std::max<std::size_t>(1, p.panel_labels.size())) + 140;
+        plots.push_back(std::move(p));
+    };
+    panel_plot("Design parameters per iteration", "", run.summary.value("parameters", json::array()), true);
+    panel_plot("Constraint errors per iteration", "error_", run.summary.value("constraints", json::array()), false);
+    return plots;
 }
 
 HtmlReport render_report_html(const RunFolder& run) {
@@ -273,27 +631,54 @@ HtmlReport render_report_html(const RunFolder& run) {
                        "<style>{}</style></head>\n<body>\n<h1>RAGMOP report: {}</h1>\n",
                    escape(name), css, escape(name));
     const std::string status = run.summary.value("status", "unknown");
-    fmt::format_to(it, "<p class=\"status\">Status: <b class=\"{}\">{}</b> &mdash; {}</p>\n",
-                   status == "converged" ? "ok" : "bad", escape(status), escape(run.summary.value("message", "")));
+    const std::string message = run.summary.value("message", "");
+    // Issue 14: a failed or infeasible run gets its report too, the reason first.
+    if (status != "converged")
+        fmt::format_to(it, "<div class=\"failure\" id=\"failure\"><b>Not converged ({})</b>: {}<br>The tables and plots "
+                           "below are of the parameters where the run stopped, not of an optimum.</div>\n",
+                       escape(status), escape(message.empty() ? std::string("no reason recorded") : message));
+    fmt::format_to(it, "<p class=\"status\">Status: <b class=\"{}\">{}</b>{}{}</p>\n", status == "converged" ? "ok" : "bad",
+                   escape(status), message.empty() ? "" : " &mdash; ", escape(message));
 
+    fmt::format_to(it, "<h2>Input</h2>\n{}", input_summary_html(run));
     fmt::format_to(it, "<h2>Summary</h2>\n{}", summary_tables_html(run.summary));
 
-    int index = 0;
-    auto figure = [&](const Plot& p) {
-        try {
-            const std::string svg = render_plot(p, PlotFormat::Svg);
-            fmt::format_to(it, "<figure>{}</figure>\n", inline_svg(svg, fmt::format("p{}-", index++)));
+    // Every plot of the page drawn by one gnuplot process (render_plots), then pasted in
+    // section order.
+    std::vector<Plot> plots = standard_plots(run);
+    const std::size_t n_trajectory = plots.size();
+    for (Plot& p : comparison_plots(run)) plots.push_back(std::move(p));
+    const std::size_t n_comparison = plots.size();
+    if (run.iterations) {
+        const json payoff = run.summary.value("payoff", json::object());
+        const std::string label = payoff.is_object() && payoff.contains("name")
+                                      ? payoff.value("name", std::string("payoff")) + " [" +
+                                            payoff.value("unit", std::string()) + "]"
+                                      : std::string("payoff");
+        for (Plot& p : convergence_plots(convergence_points(*run.iterations), label)) plots.push_back(std::move(p));
+        for (Plot& p : history_plots(run)) plots.push_back(std::move(p));
+    }
+    const std::vector<RenderedPlot> drawn = render_plots(plots, PlotFormat::Svg);
+    auto figure = [&](std::size_t i) {
+        if (drawn[i].error.empty()) {
+            fmt::format_to(it, "<figure>{}</figure>\n", inline_svg(drawn[i].output, fmt::format("p{}-", i)));
             ++report.plots;
-        } catch (const PlotError& e) {
-            report.warnings.push_back(p.title + ": " + e.what());
-            fmt::format_to(it, "<p class=\"warn\">{}: not drawn ({})</p>\n", escape(p.title), escape(e.what()));
+        } else {
+            report.warnings.push_back(plots[i].title + ": " + drawn[i].error);
+            fmt::format_to(it, "<p class=\"warn\">{}: not drawn ({})</p>\n", escape(plots[i].title),
+                           escape(drawn[i].error));
         }
     };
     fmt::format_to(it, "<h2>Trajectory</h2>\n");
-    for (const Plot& p : standard_plots(run)) figure(p);
+    for (std::size_t i = 0; i < n_trajectory; ++i) figure(i);
+    const std::string compare = comparison_html(run);
+    if (!compare.empty() || n_comparison > n_trajectory) {
+        fmt::format_to(it, "<h2>Nominal against optimised</h2>\n{}", compare);
+        for (std::size_t i = n_trajectory; i < n_comparison; ++i) figure(i);
+    }
     if (run.iterations) {
         fmt::format_to(it, "<h2>Convergence history</h2>\n");
-        for (const Plot& p : convergence_plots(*run.iterations)) figure(p);
+        for (std::size_t i = n_comparison; i < plots.size(); ++i) figure(i);
     }
     fmt::format_to(it, "<h2>Trajectory tables (BØPTBL, MKS)</h2>\n");
     try {

@@ -29,6 +29,39 @@ std::string text_of(const json& obj, const char* key) {
     return obj.is_object() && obj.contains(key) && obj[key].is_string() ? obj[key].get<std::string>() : std::string();
 }
 
+// A short column heading for a long quantity name (issue 14: the case table overflowed
+// a 1 400 px page), the full name kept as the tooltip: the usual symbols for the usual
+// targets, otherwise each word cut to four letters.
+std::string abbreviation(const std::string& name) {
+    static const std::pair<const char*, const char*> known[] = {
+        {"inertial_velocity", "v_I"},         {"relative_velocity", "v_R"},
+        {"inertial_flight_path_angle", "gamma_I"}, {"relative_flight_path_angle", "gamma_R"},
+        {"radius", "r"},                      {"altitude", "h"},
+        {"inclination", "i"},                 {"max_dynamic_pressure", "max q"},
+        {"max_q_alpha", "max q-alpha"},       {"max_axial_acceleration", "max accel."},
+        {"liftoff_mass_kg", "W0 [kg]"},       {"azimuth_deg", "azimuth [deg]"}};
+    for (const auto& [full, shortened] : known)
+        if (name == full) return shortened;
+    if (name.size() <= 12) return name;
+    std::string out, word;
+    auto flush = [&] {
+        if (word.empty()) return;
+        out += (out.empty() ? "" : " ") + (word.size() > 4 ? word.substr(0, 4) + "." : word);
+        word.clear();
+    };
+    for (char c : name) {
+        if (c == '_' || c == ' ') flush();
+        else word += c;
+    }
+    flush();
+    return out;
+}
+
+std::string heading(const std::string& shown, const std::string& full) {
+    if (shown == full) return "<th>" + html_escape(full) + "</th>";
+    return "<th><abbr title=\"" + html_escape(full) + "\">" + html_escape(shown) + "</abbr></th>";
+}
+
 struct ConstraintColumn {
     std::string name, unit;
     bool operator==(const ConstraintColumn&) const = default;
@@ -48,7 +81,9 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
     fmt::format_to(it,
                    "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>RAGMOP study: {}</title>\n"
                    "<style>{}\nbody{{max-width:none}}figure,p{{max-width:1100px}}table#cases td{{white-space:nowrap}}"
-                   "table#cases td.reason{{white-space:normal;min-width:20em;max-width:32em;text-align:left}}"
+                   "table#cases td.reason{{white-space:normal;min-width:12em;max-width:22em;text-align:left}}"
+                   "table#cases th{{white-space:normal;vertical-align:bottom}}abbr{{text-decoration:none}}"
+                   ".table-scroll{{max-width:100%;overflow-x:auto}}table#cases{{display:table;margin:0}}"
                    "</style></head>\n<body>\n"
                    "<h1>RAGMOP study: {}</h1>\n",
                    html_escape(name), report_css(), html_escape(name));
@@ -112,13 +147,18 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
             if (std::find(constraints.begin(), constraints.end(), col) == constraints.end()) constraints.push_back(col);
         }
     }
-    fmt::format_to(it, "<h2>Cases</h2>\n<table id=\"cases\" class=\"num\"><tr><th>case</th>");
-    for (const auto& a : axis_names) fmt::format_to(it, "<th>{}</th>", html_escape(a));
+    // In a scrolling box (a wide table scrolls inside the page, the page keeps its width),
+    // headings abbreviated with the full name as tooltip.
+    fmt::format_to(it, "<h2>Cases</h2>\n<div class=\"table-scroll\"><table id=\"cases\" class=\"num\"><tr><th>case</th>");
+    for (const auto& a : axis_names) fmt::format_to(it, "{}", heading(abbreviation(a), a));
     fmt::format_to(it, "<th>status</th><th>reason</th><th>{} [{}]</th>",
                    html_escape(payoff_name.empty() ? "payoff" : payoff_name), html_escape(payoff_unit));
     for (const auto& c : constraints)
-        fmt::format_to(it, "<th>error {} [{}]</th>", html_escape(c.name), html_escape(c.unit));
-    fmt::format_to(it, "<th>iterations</th><th>trajectories</th><th>all attempts</th><th>nominal</th></tr>\n");
+        fmt::format_to(it, "{}", heading("error " + abbreviation(c.name) + " [" + c.unit + "]",
+                                         "error " + c.name + " [" + c.unit + "]"));
+    fmt::format_to(it, "{}{}{}{}</tr>\n", heading("iter.", "iterations"), heading("traj.", "trajectories"),
+                   heading("all traj.", "trajectories over all attempts"),
+                   heading("nominal", "nominal"));
     for (const json& row : cases) {
         const std::string id = text_of(row, "case"), status = text_of(row, "status");
         std::string link = html_escape(id);
@@ -131,21 +171,20 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
         for (const auto& a : axis_names) fmt::format_to(it, "<td>{}</td>", cell(values.value(a, json())));
         fmt::format_to(it, "<td class=\"{}\">{}</td><td class=\"reason\">{}</td>",
                        status == "converged" ? "ok" : "bad", html_escape(status), html_escape(text_of(row, "reason")));
-        fmt::format_to(it, "<td>{}</td>",
-                       row.contains("payoff") && row["payoff"].is_object() ? cell(row["payoff"].value("value", json()))
-                                                                            : cell(json()));
+        const json pv = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("value", json()) : json();
+        fmt::format_to(it, "<td>{}</td>", pv.is_number() ? html_escape(format_quantity(pv.get<double>(), payoff_unit)) : cell(pv));
         for (const auto& col : constraints) {
             json err;
             for (const json& c : row.value("constraints", json::array()))
                 if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit) err = c.value("error", json());
-            fmt::format_to(it, "<td>{}</td>", cell(err));
+            fmt::format_to(it, "<td>{}</td>", err.is_number() ? format_deviation(err.get<double>()) : cell(err));
         }
         fmt::format_to(it, "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(row.value("iterations", json())),
                        cell(row.value("trajectories", json())), cell(row.value("trajectories_total", json())),
                        cell(row.value("nominal", json())));
         ++report.rows;
     }
-    fmt::format_to(it, "</table>\n</body></html>\n");
+    fmt::format_to(it, "</table></div>\n</body></html>\n");
     report.html = fmt::to_string(buf);
     return report;
 }

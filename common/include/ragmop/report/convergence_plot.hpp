@@ -24,8 +24,10 @@ struct ConvergencePoint {
 // A missing payoff or worst_error_in_end column gives NaN values.
 std::vector<ConvergencePoint> convergence_points(const CsvTable& iterations);
 
-// Two plots: payoff per iteration, and worst error per iteration (log scale).
-std::vector<Plot> convergence_plots(const std::vector<ConvergencePoint>& points);
+// Two plots: payoff per iteration (its axis labelled payoff_label, e.g. "payload [kg]"),
+// and worst error per iteration (log scale).
+std::vector<Plot> convergence_plots(const std::vector<ConvergencePoint>& points,
+                                    const std::string& payoff_label = "payoff");
 
 // One plot: payoff on the left axis (solid line, filled markers), worst error on the
 // right axis (log scale; dashed line, open markers) with the convergence limit

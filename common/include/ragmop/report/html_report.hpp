@@ -26,6 +26,10 @@ struct RunFolder {
     nlohmann::json case_doc = nlohmann::json::object();   // converged-case.json
     CsvTable trajectory;                                  // trajectory.csv
     std::optional<CsvTable> iterations;                   // iterations.csv
+    // Plot-only (issue 14): every integrator step of the final flight, and of the flight
+    // of the nominal (initial) parameters; the plots use them when present.
+    std::optional<CsvTable> dense;                        // trajectory-dense.csv
+    std::optional<CsvTable> nominal_dense;                // nominal-trajectory-dense.csv
 };
 
 // Throws std::runtime_error naming the file that is missing or malformed.
@@ -33,16 +37,41 @@ RunFolder load_run_folder(const std::filesystem::path& dir);
 
 // Altitude, velocities, flight-path angles, q, qα/qβ (with ±control.q_alpha_limit_Pa_deg
 // when finite), α/β, axial acceleration (with each thrust event's g_limit.value_g), thrust
-// and mass, attitude angles, gimbal angles, ground track; events marked on each.
+// and mass, attitude angles, gimbal angles, altitude against downrange, ground track;
+// events marked on each; curves from trajectory-dense.csv when the folder has it. Each
+// constraint of summary.json with a plotted quantity is drawn as lines on that plot: the
+// max-q bound on q, max_q_alpha on qα, max_axial_acceleration on the acceleration, each
+// terminal target or bound (the radius one as an altitude over the final point).
 std::vector<Plot> standard_plots(const RunFolder& run);
 // Payoff and worst |ψ−target|/END per iteration, one marker per step kind (nominal,
 // restoration, optimization, final): convergence_plot.hpp on the rows of iterations.csv.
 // Empty when the table lacks the iteration or step_kind column.
-std::vector<Plot> convergence_plots(const CsvTable& iterations);
+// payoff_label names the payoff axis with its unit ("payload [kg]").
+std::vector<Plot> convergence_plots(const CsvTable& iterations, const std::string& payoff_label = "payoff");
+
+// Issue 14, the run report's input summary: launch, vehicle stages, thrust events,
+// design variables (initial value from iterations.csv's first row, bounds from
+// optimization.bounds, optimised value from summary.json) and the optimisation set-up.
+std::string input_summary_html(const RunFolder& run);
+// Nominal against optimised: payoff, constraint errors, event times (tables) and the
+// altitude, velocity, flight-path angle and altitude-downrange curves of both flights
+// (plots, from nominal-trajectory-dense.csv; none without it).
+std::string comparison_html(const RunFolder& run);
+std::vector<Plot> comparison_plots(const RunFolder& run);
+// Per-iteration histories from iterations.csv: one panel per optimised parameter (with
+// its bounds) and one per constraint error (with ±tolerance).
+std::vector<Plot> history_plots(const RunFolder& run);
 
 // The summary tables (status, payoff, constraints with targets and errors, parameters,
 // weights, injection orbit, events, extremes, losses, counters) as an HTML fragment.
 std::string summary_tables_html(const nlohmann::json& summary);
+
+// Issue 14 (tables printed 10 significant digits everywhere): a value to the digits that
+// mean something for its unit (kg and m to 0.1, m/s and s and g to 0.001, deg to 1e-4, Pa
+// to 1; other units 6 significant digits), and a deviation (error, change) to 3
+// significant digits ("&ndash;" when not finite).
+std::string format_quantity(double value, const std::string& unit);
+std::string format_deviation(double value);
 
 // &, <, >, " as entities: text and attribute values of the HTML pages.
 std::string html_escape(const std::string& s);
