@@ -11,6 +11,14 @@
 #   study2  the same with --workers 2
 # Timed, so a bench (tests are not timed): run it by hand on an otherwise idle machine
 # and record the figures. Needs gnuplot (docker/install-deps.sh installs it).
+#
+# Issue 14, 2026-12-18, 2 cores shared with other builds (load average 9-13, so the
+# 2-worker study cannot show its parallel gain), best of 3:
+#             before (13 gnuplot runs/report)   after (1 gnuplot run/report, 20 plots)
+#   run       1.30 s                            0.52 s
+#   report    1.09 s                            0.58 s
+#   study1    8.20 s                            2.58 s
+#   study2    8.74 s                            2.51 s
 set -u
 ragmop=${1:?usage: report_timing.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: report_timing.sh RAGMOP SOURCE_DIR [REPEATS]}

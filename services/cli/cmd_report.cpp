@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "ragmop/report/boptbl.hpp"
@@ -81,7 +82,18 @@ int run_plot(const std::string& dir, const std::string& x, const std::string& y_
         out = (std::filesystem::path(dir) / (stem + "-vs-" + x + "." + format)).string();
     }
     try {
-        const report::Plot plot = report::trajectory_plot(trajectory, x, ys);
+        // Curves from the dense output when the run wrote it (issue 14), events from
+        // trajectory.csv.
+        std::optional<report::CsvTable> dense;
+        const auto dense_file = std::filesystem::path(dir) / "trajectory-dense.csv";
+        if (std::filesystem::is_regular_file(dense_file)) {
+            try {
+                dense = report::read_csv_file(dense_file);
+            } catch (const std::exception&) {
+                dense.reset();  // unreadable: the printed rows serve
+            }
+        }
+        const report::Plot plot = report::trajectory_plot(trajectory, x, ys, "", dense ? &*dense : nullptr);
         const std::string bytes =
             report::render_plot(plot, format == "svg" ? report::PlotFormat::Svg : report::PlotFormat::Png);
         std::ofstream f(out, std::ios::binary | std::ios::trunc);

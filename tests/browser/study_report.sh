@@ -44,6 +44,22 @@ if grep -Eo '<(img|script|link|object|iframe)[^>]*' "$work/s/report.html" | grep
     fail "report.html references external resources: $(grep -Eo '<(img|script|link|object|iframe)[^>]*' "$work/s/report.html" | head -3)"
 fi
 
+# --- issue 14: nothing overflows a 1 400 px page ------------------------------------------
+# A copy of the report with a measuring script (the report itself has none): after layout
+# in a 1 400 px window the page is no wider than the window, and the case table's box
+# (scrolling inside itself if it must) is no wider than the page.
+sed 's|</body>|<script>document.body.insertAdjacentHTML("beforeend", "<p id=\\"measure\\">" + document.documentElement.scrollWidth + " " + document.documentElement.clientWidth + " " + document.querySelector(".table-scroll").getBoundingClientRect().right + "</p>")</script></body>|' \
+    "$work/s/report.html" >"$work/s/measure.html"
+browse "$work/measure.dom" "$work/measure.err" --window-size=1400,900 --dump-dom "file://$work/s/measure.html" ||
+    fail "chromium --dump-dom of the measuring copy exited $?"
+read -r page_w view_w box_right < <(sed -n 's|.*<p id="measure">\([0-9.]*\) \([0-9.]*\) \([0-9.]*\)</p>.*|\1 \2 \3|p' "$work/measure.dom")
+if [ -z "${page_w:-}" ]; then
+    fail "no measurement from the measuring copy"
+else
+    [ "$page_w" -le "$view_w" ] || fail "the study report is $page_w px wide in a $view_w px window (overflow)"
+    [ "${box_right%.*}" -le "$view_w" ] || fail "the case table's box ends at $box_right px, the window is $view_w px"
+fi
+
 # --- the screenshot: not blank -----------------------------------------------------------
 check_screenshot "$url" 1200 2000
 

@@ -84,6 +84,18 @@ if command -v gnuplot >/dev/null; then
     [ "$(cat "$work/out")" = "$svg" ] || fail "plot printed '$(cat "$work/out")', expected $svg"
     grep -q '<svg' "$svg" 2>/dev/null || fail "plot wrote no SVG at $svg"
 
+    # Issue 14: two units, two labelled axes (mass no longer flat beside thrust); three
+    # units, one panel each, each titled with its unit.
+    "$ragmop" plot "$work/r" --x time_s --y thrust_N,mass_kg --out "$work/tm.svg" >/dev/null 2>"$work/err" ||
+        fail "plot thrust_N,mass_kg: $(cat "$work/err")"
+    grep -Eq '>thrust \[(kN|MN)\]<' "$work/tm.svg" || fail "plot thrust_N,mass_kg: no 'thrust [kN or MN]' axis label"
+    grep -q '>mass \[kg\]<' "$work/tm.svg" || fail "plot thrust_N,mass_kg: no 'mass [kg]' axis label"
+    "$ragmop" plot "$work/r" --x time_s --y thrust_N,mass_kg,altitude_m --out "$work/three.svg" >/dev/null 2>"$work/err" ||
+        fail "plot of three units: $(cat "$work/err")"
+    for label in 'thrust \[(kN|MN)\]' 'mass \[kg\]' 'altitude \[km\]'; do
+        grep -Eq ">$label<" "$work/three.svg" || fail "plot of three units: no panel titled '$label'"
+    done
+
     "$ragmop" plot "$work/r" --x longitude_deg --y geodetic_latitude_deg,impact_latitude_deg --format png \
         --out "$work/track.png" >/dev/null 2>"$work/err"
     rc=$?
