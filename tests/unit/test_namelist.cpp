@@ -53,6 +53,24 @@ TEST(NamelistSyntax, RepeatCountsAndBlanksAroundTheStar) {
     EXPECT_EQ(t.pos(4).column, 20);  // the repeated constant's column
 }
 
+// Found by fuzz_deck: a repeat count or subscript beyond a long's range was cast from
+// double to long (undefined behaviour; on x86 it wrapped negative and the values were
+// silently dropped). Both are errors now, reported once, in bounded time.
+TEST(NamelistSyntax, HugeRepeatCountsAndSubscriptsAreErrorsNotOverflows) {
+    Deck d = parse_deck(" $INPUT\n TAUT = 99999999999999999999999*1.,\n $END\n");
+    EXPECT_FALSE(d.ok());
+    EXPECT_TRUE(has(d.diagnostics, "deck:2:9: integer '99999999999999999999999' exceeds the 1108's 36-bit range"))
+        << all(d.diagnostics);
+    EXPECT_TRUE(has(d.diagnostics, "deck:2:33: too many values for 'TAUT(15)': element 16 is beyond its dimension"))
+        << all(d.diagnostics);
+    EXPECT_EQ(d.diagnostics.size(), 2u) << all(d.diagnostics);
+
+    d = parse_deck(" $INPUT\n TAUT(99999999999999999999999) = 1.,\n $END\n");
+    EXPECT_FALSE(d.ok());
+    EXPECT_TRUE(has(d.diagnostics, "subscript 99999999999999999999999 is beyond every RAGMOP array (at most 1000000)"))
+        << all(d.diagnostics);
+}
+
 TEST(NamelistSyntax, SubscriptedStartLoadsConsecutiveElements) {
     const Deck d = parse_deck(" $INPUT\n TAUT(5) = 387.4, 12.,\n GLIM(5) = 3.,\n $END\n");
     ASSERT_TRUE(d.ok()) << all(d.diagnostics);
@@ -266,6 +284,16 @@ TEST(NamelistImport, MissingNoevntAndJumpStartsAreErrors) {
     r = import_deck(deck_with(" JUMP = 2,"));
     EXPECT_FALSE(r.ok());
     EXPECT_TRUE(has(r.diagnostics, "deck:4:9: JUMP = 2: jump starts are not imported")) << all(r.diagnostics);
+}
+
+// Found by fuzz_deck: a HEAD with bytes that are not UTF-8 made the import throw while
+// writing the case JSON. They are printable ASCII now, with a warning.
+TEST(NamelistImport, NonAsciiHeadBytesBecomeQuestionMarksWithAWarning) {
+    const ImportResult r = import_deck(deck_with(" HEAD = 'SRM\xBA\xFFONE',"));
+    ASSERT_TRUE(r.ok()) << all(r.diagnostics);
+    EXPECT_EQ(r.case_json.at("name"), "SRM??ONE");
+    EXPECT_TRUE(has(r.diagnostics, "warning: HEAD holds bytes that are not printable ASCII")) << all(r.diagnostics);
+    EXPECT_NO_THROW((void)r.case_json.dump());
 }
 
 TEST(NamelistImport, IgnoredInputsAreWarnedAbout) {

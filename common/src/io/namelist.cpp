@@ -21,6 +21,7 @@ constexpr double kLbm = units::lbm;         // lb (mass) -> kg
 constexpr double kLbf = units::lbf;         // lb (force) -> N
 constexpr double kFt = units::ft;           // ft/s -> m/s
 constexpr double kQ = units::lbf_per_ft2;   // lb deg/ft^2 -> Pa deg
+constexpr double kMaxSubscript = 1.0e6;  // far above every dimension of Table 9-8
 
 // Dimensions follow Tables 9-9..9-11 where they and §9.2 differ (XREF/ZREF (2), KDT (30)),
 // except VIV: Table 9-9 prints 8 but §9.2 uses VIV(8-10), so §9.2's (15) is kept.
@@ -565,6 +566,13 @@ private:
                     bad = true;
                     break;
                 }
+                // No RAGMOP array has a dimension near this; casting a larger double to long is undefined.
+                if (s.number > kMaxSubscript) {
+                    error(s.pos, "subscript " + s.text + " is beyond every RAGMOP array (at most " +
+                                     std::to_string(static_cast<long>(kMaxSubscript)) + ")");
+                    bad = true;
+                    break;
+                }
                 subs.push_back(static_cast<long>(s.number));
                 if (peek().kind == Tok::Comma && peek().text != "eol") { next(); continue; }
                 if (peek().kind == Tok::RParen) { next(); break; }
@@ -653,7 +661,10 @@ private:
                     error(value.pos, "a repeat count K in K*constant must be an unsigned integer >= 1 (rule 3b)");
                     repeat = 0;
                 } else {
-                    repeat = static_cast<long>(value.number);
+                    // More repeats than elements left only overflows; capping keeps the cast defined and the
+                    // loop below bounded (it reports the overflow once) for counts like 1e300*0.
+                    const double left = static_cast<double>(spec->size()) - static_cast<double>(index) + 1.0;
+                    repeat = static_cast<long>(std::min(value.number, std::max(left, 1.0)));
                 }
                 next();  // '*'
                 const Token& after = peek();

@@ -33,6 +33,13 @@ double function_to_si(int code) {
 // Table 9-1 names: evaluation/functions (function_name); Table 9-2 names: optimizer/kdb
 // through io/case_json (kdb_parameter_name). One table each.
 
+// `text` with every byte outside printable ASCII as '?' (JSON strings must be UTF-8).
+std::string printable(std::string text) {
+    for (char& c : text)
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+    return text;
+}
+
 // Converted values keep 12 significant digits: the deck's reals carry at most 9 (Univac
 // single precision) or 18 (double), and this drops binary noise such as 37421.370525000004.
 double round12(double x) {
@@ -577,13 +584,19 @@ ojson Builder::build() {
         if (c == ' ' && (name.empty() || name.back() == ' ')) continue;
         name += c;
     }
+    // A card holds printable ASCII only; any other byte (not UTF-8 text in the case JSON
+    // either) is written as '?'.
+    if (std::string clean = printable(name); clean != name) {
+        warn(head.first, "HEAD holds bytes that are not printable ASCII (a card has none); each is written as '?'");
+        name = std::move(clean);
+    }
     while (!name.empty() && name.back() == ' ') name.pop_back();
-    if (name.empty()) name = std::filesystem::path(opt_.source).stem().string();
+    if (name.empty()) name = printable(std::filesystem::path(opt_.source).stem().string());
     if (name.empty()) name = "imported";
     doc["name"] = name;
     prov_["/name"] = {"HEAD", head.first};
     std::ostringstream desc;
-    desc << "Imported by 'ragmop import' from " << std::filesystem::path(opt_.source).filename().string()
+    desc << "Imported by 'ragmop import' from " << printable(std::filesystem::path(opt_.source).filename().string())
          << ", $INPUT case " << case_no_;
     const Variable& cas = V("CASE");
     if (cas.is_given(1)) desc << " (CASE = " << fmt(cas.at(1)) << ")";
