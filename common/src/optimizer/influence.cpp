@@ -10,18 +10,13 @@ namespace {
 
 struct Job {
     int parameter;
-    int side;  // +1 or -1
+    int side;  // +1 (offset hi) or -1 (offset lo)
 };
 
-// The two offsets (hi > lo, one of them possibly 0 = the base run) of β_j's difference.
-// A perturbation that would leave the parameter's bounds (issue 11: nothing is flown
-// outside them) is mirrored: forward becomes backward at an upper bound, a central
-// difference becomes one-sided from the side that stays inside.
-struct Offsets {
-    double hi = 0.0, lo = 0.0;
-};
-
-Offsets offsets(const ParameterSpec& p, double value, double dj, bool central) {
+// BADLX's offsets. A perturbation that would leave the parameter's bounds (issue 11:
+// nothing is flown outside them) is mirrored: forward becomes backward at an upper
+// bound, a central difference becomes one-sided from the side that stays inside.
+Offsets manual_offsets(const ParameterSpec& p, double value, double dj, bool central) {
     const double d = std::abs(dj);
     const bool up_ok = !p.upper || value + d <= *p.upper;
     const bool down_ok = !p.lower || value - d >= *p.lower;
@@ -43,39 +38,51 @@ Offsets offsets(const ParameterSpec& p, double value, double dj, bool central) {
 
 InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, const std::vector<double>& beta,
                                         const EvaluationResult& base, bool central, BatchRunner& runner) {
+    return difference_batch(problem, beta, base, central, runner, DifferencePlan{&manual_offsets, false, false});
+}
+
+InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std::vector<double>& beta,
+                                  const EvaluationResult& base, bool central, BatchRunner& runner,
+                                  const DifferencePlan& plan) {
     const int n = static_cast<int>(problem.parameters.size());
     const int m = static_cast<int>(problem.constraints.size());
     InfluenceOutcome out;
     InfluenceCoefficients& ic = out.coefficients;
     ic.kind = central ? DifferenceKind::Central : DifferenceKind::Forward;
     ic.partials = DenseMatrix(n, 1 + m, 0.0);
-    ic.perturbations.resize(static_cast<std::size_t>(n));
+    ic.perturbations.assign(static_cast<std::size_t>(n), 0.0);
     ic.analytic.assign(static_cast<std::size_t>(n), false);
 
     const int analytic = (problem.last_burn_time_parameter >= 0 && base.last_burn_partials)
                              ? problem.last_burn_time_parameter
                              : -1;
     std::vector<int> pending;
+    std::vector<double> step(static_cast<std::size_t>(n), 0.0);  // signed, halved on the retry round
     for (int j = 0; j < n; ++j) {
-        ic.perturbations[static_cast<std::size_t>(j)] = problem.parameters[static_cast<std::size_t>(j)].perturbation;
+        const auto ju = static_cast<std::size_t>(j);
+        step[ju] = problem.parameters[ju].perturbation;
+        if (!plan.record_offset) ic.perturbations[ju] = step[ju];
         if (j == analytic) {
-            ic.analytic[static_cast<std::size_t>(j)] = true;
+            ic.analytic[ju] = true;
             for (int c = 0; c <= m; ++c) ic.partials(j, c) = (*base.last_burn_partials)[static_cast<std::size_t>(c)];
         } else {
             pending.push_back(j);
         }
     }
 
-    // Two rounds: the manual perturbations, then half of them for the parameters whose
-    // runs failed (§ "a failed perturbation run is retried once at half the step").
+    // Two rounds: the perturbations, then half of them for the parameters whose runs
+    // failed (§ "a failed perturbation run is retried once at half the step").
     std::vector<std::string> last_failure(static_cast<std::size_t>(n));
+    std::vector<Offsets> offsets(static_cast<std::size_t>(n));
     for (int round = 0; round < 2 && !pending.empty(); ++round) {
         std::vector<Job> jobs;
         std::vector<std::vector<double>> batch;
         for (int j : pending) {
-            if (round == 1) ic.perturbations[static_cast<std::size_t>(j)] *= 0.5;
             const auto ju = static_cast<std::size_t>(j);
-            const Offsets off = offsets(problem.parameters[ju], beta[ju], ic.perturbations[ju], central);
+            if (round == 1) step[ju] *= 0.5;
+            offsets[ju] = plan.offsets(problem.parameters[ju], beta[ju], step[ju], central);
+            const Offsets& off = offsets[ju];
+            ic.perturbations[ju] = plan.record_offset ? (off.hi != 0.0 ? off.hi : off.lo) : step[ju];
             for (int side : {+1, -1}) {
                 const double o = side > 0 ? off.hi : off.lo;
                 if (o == 0.0) continue;
@@ -106,11 +113,16 @@ InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, cons
                 retry.push_back(j);
                 continue;
             }
-            const Offsets off = offsets(problem.parameters[ju], beta[ju], ic.perturbations[ju], central);
+            const Offsets& off = offsets[ju];
             if (off.hi == off.lo) {
-                out.failure = "the bounds of " + problem.parameters[ju].name +
-                              " are closer than its perturbation: no influence coefficient can be flown inside them";
-                return out;
+                if (!plan.retry_without_room) {
+                    out.failure = "the bounds of " + problem.parameters[ju].name +
+                                  " are closer than its perturbation: no influence coefficient can be flown inside them";
+                    return out;
+                }
+                last_failure[ju] = "no room inside the bounds to perturb it";
+                retry.push_back(j);
+                continue;
             }
             const EvaluationResult& hi = plus[ju] ? *plus[ju] : base;
             const EvaluationResult& lo = minus[ju] ? *minus[ju] : base;

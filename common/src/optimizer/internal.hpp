@@ -47,6 +47,32 @@ struct InfluenceOutcome {
 InfluenceOutcome influence_coefficients(const OptimizationProblem& problem, const std::vector<double>& beta,
                                         const EvaluationResult& base, bool central, BatchRunner& runner);
 
+// The two offsets (hi > lo, either possibly 0 = the base run) of one parameter's
+// difference; hi == lo means no difference fits inside the parameter's bounds.
+struct Offsets {
+    double hi = 0.0, lo = 0.0;
+};
+
+// How a gradient batch differences each parameter (BADLX's in influence.cpp, the SQP
+// method's bounds-aware one in sqp_gradient.cpp).
+struct DifferencePlan {
+    // The offsets for a parameter at `value` with the signed step `perturbation` (the
+    // manual's ΔP, halved on the retry round).
+    Offsets (*offsets)(const ParameterSpec& parameter, double value, double perturbation, bool central) = nullptr;
+    // No room inside the bounds: end the batch with a failure (BADLX), or retry at half
+    // the step like a failed run (SQP).
+    bool retry_without_room = false;
+    // Record the offset flown as the parameter's perturbation (SQP), else the signed step.
+    bool record_offset = false;
+};
+
+// The shared gradient batch: the analytic last-burn-time row where the problem has one,
+// every other parameter differenced as `plan` says, all runs of a round in one batch,
+// the failed ones retried once at half the step.
+InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std::vector<double>& beta,
+                                  const EvaluationResult& base, bool central, BatchRunner& runner,
+                                  const DifferencePlan& plan);
+
 // ANEWCH: matrix products, multipliers, total derivative, Pcon and both step directions.
 // Everything is for the minimised J = σφ.
 struct UpdateEquations {

@@ -39,8 +39,6 @@ std::string number(double v) {
     return s.str();
 }
 
-struct Finished {};
-
 // One constraint bound as a row in END units: c = sign (value - offset) / END.
 struct Row {
     int constraint = 0;
@@ -105,10 +103,9 @@ public:
     OptimizationResult execute() {
         try {
             nominal();
-            for (;;) iterate();
-        } catch (const Finished&) {
+            while (!done_) iterate();
         } catch (const detail::EvaluatorFailure& e) {
-            finish_without_throw(OptimizationStatus::EvaluationFailed, e.what());
+            finish(OptimizationStatus::EvaluationFailed, e.what());
         }
         return std::move(result_);
     }
@@ -203,7 +200,11 @@ private:
                    "stopped by the progress callback after iteration " + std::to_string(counters_.iterations));
     }
 
-    void finish_without_throw(OptimizationStatus status, std::string message) {
+    // Ends the run (the first call wins; every caller returns right after it, and the
+    // main loop stops on done_).
+    void finish(OptimizationStatus status, std::string message) {
+        if (done_) return;
+        done_ = true;
         const Point* out = &current_;
         std::optional<Optimality> optimality = current_optimality_;
         const bool better_seen =
@@ -251,11 +252,6 @@ private:
         }
     }
 
-    [[noreturn]] void finish(OptimizationStatus status, std::string message) {
-        finish_without_throw(status, std::move(message));
-        throw Finished{};
-    }
-
     // ---- the flow ----------------------------------------------------------------------
 
     void nominal() {
@@ -264,19 +260,25 @@ private:
         EvaluationResult r = runner_.run_one(beta_of(x));
         ++counters_.trajectories;
         current_ = make_point(x, std::move(r));
-        if (!current_.result.ok)
+        if (!current_.result.ok) {
             finish(OptimizationStatus::EvaluationFailed, "the nominal trajectory failed: " + current_.result.failure);
+            return;
+        }
         note(current_);
         ever_feasible_ = current_.feasible;
         emit(StepKind::Nominal, 0.0);
         if (p_.max_iterations == 0) finish(OptimizationStatus::MaxIterations, "NMAX = 0: the nominal only");
     }
 
-    Derivatives derivatives(const Point& pt) {
+    // Empty when the gradient batch failed (the run is then finished).
+    std::optional<Derivatives> derivatives(const Point& pt) {
         const bool central = pt.worst <= kCentralWithin;
         auto io = detail::bounded_influence_coefficients(p_, pt.beta, pt.result, central, runner_);
         counters_.trajectories += io.consumed;
-        if (!io.ok) finish(OptimizationStatus::Infeasible, io.failure);
+        if (!io.ok) {
+            finish(OptimizationStatus::Infeasible, io.failure);
+            return std::nullopt;
+        }
         Derivatives d;
         d.influence = std::move(io.coefficients);
         const DenseMatrix& pm = d.influence.partials;
@@ -357,6 +359,7 @@ private:
     void iterate() {
         if (!derivatives_) {
             derivatives_ = derivatives(current_);
+            if (!derivatives_) return;
             result_.influence = derivatives_->influence;
             if (pending_secant_) {
                 bfgs_update(pending_secant_->s, lagrangian_gradient(*derivatives_, pending_secant_->multipliers) -
@@ -373,12 +376,15 @@ private:
                 finish(OptimizationStatus::Converged,
                        "first-order optimality " + number(current_optimality_->measure) + " <= " +
                            number(o_.optimality_tolerance) + " with every constraint within END");
+                return;
             }
         }
-        if (counters_.iterations >= p_.max_iterations)
+        if (counters_.iterations >= p_.max_iterations) {
             finish(OptimizationStatus::MaxIterations,
                    "no convergence within " + std::to_string(p_.max_iterations) + " SQP iterations; optimality " +
                        number(current_optimality_->measure) + ", worst error " + number(current_.worst) + " END");
+            return;
+        }
 
         const Derivatives& d = *derivatives_;
         const auto rows = static_cast<Eigen::Index>(rows_.size());
@@ -587,8 +593,10 @@ private:
                 finish(OptimizationStatus::Stalled, why + " with first-order optimality " +
                                                         number(current_optimality_->measure) + " above " +
                                                         number(o_.optimality_tolerance));
-            finish(OptimizationStatus::Infeasible, why + " from a point " + number(current_.worst) +
-                                                       " END outside the constraints");
+            else
+                finish(OptimizationStatus::Infeasible, why + " from a point " + number(current_.worst) +
+                                                           " END outside the constraints");
+            return;
         }
 
         // Feasibility correction: an accepted step that left constraints outside END is
@@ -656,6 +664,7 @@ private:
     double trust_ = kInitialTrust;
     double nu_ = 0.0;
     bool ever_feasible_ = false;
+    bool done_ = false;  // finish() was called
 
     Point current_;
     EvaluationResult last_trial_result_;  // the first trial of the last ladder batch

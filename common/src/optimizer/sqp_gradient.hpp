@@ -1,9 +1,9 @@
 // The SQP method's gradient batch (sqp.hpp): influence coefficients like BADLX
-// (influence.cpp) but bounds-aware per parameter — a parameter whose central pair or
-// forward step would leave its bounds is differenced one-sided inward, with the step
-// cut to the room left when even that does not fit — because the optimizer never flies
-// a point outside the bounds. influence.cpp takes one difference kind for all
-// parameters, so it cannot be reused for this.
+// (influence.cpp's difference_batch, the same batch and retry) but bounds-aware per
+// parameter — a parameter whose central pair or forward step would leave its bounds is
+// differenced one-sided inward, with the step cut to the room left when even that does
+// not fit, and a parameter with no room at all is retried rather than ending the run —
+// because the optimizer never flies a point outside the bounds.
 #pragma once
 
 #include <vector>
