@@ -9,14 +9,13 @@
 #include <fstream>
 #include <functional>
 
+#include "netns.hpp"
 #include "process.hpp"
 #include "services.hpp"
 
 using namespace ragmop::test;
 
 namespace {
-
-int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
 int count(const std::string& text, const std::string& what) {
     int n = 0;
@@ -44,67 +43,34 @@ TEST(Service, WorkerLinkDownMidBatchAndBack) {
     // Names carry the checkout's domain offset: two checkouts' suites never share them.
     const char* off = std::getenv("RAGMOP_TEST_DOMAIN_OFFSET");
     const std::string tag = "rglf" + std::to_string(std::abs(off ? std::atoi(off) : 0) % 1000);
-    const std::string nc = tag + "-c", n1 = tag + "-w1", n2 = tag + "-w2";
-    auto cleanup = [&] {
-        for (const auto& n : {nc, n1, n2}) sh("ip netns del " + n);
-    };
-    cleanup();
-    if (sh("ip netns add " + nc) != 0)
-        GTEST_SKIP() << "cannot create network namespaces here (needs root and iproute2); link-fault test skipped";
-    struct Guard {
-        std::function<void()> f;
-        ~Guard() { f(); }
-    } guard{cleanup};
-    const std::vector<std::string> setup = {
-        "ip netns add " + n1, "ip netns add " + n2,
-        "ip -n " + nc + " link add br0 type bridge", "ip -n " + nc + " link set br0 up",
-        "ip -n " + nc + " addr add 10.214.0.1/24 dev br0", "ip -n " + nc + " link set lo up",
-        "ip -n " + nc + " link add c1 type veth peer name eth0 netns " + n1,
-        "ip -n " + nc + " link add c2 type veth peer name eth0 netns " + n2,
-        "ip -n " + nc + " link set c1 master br0", "ip -n " + nc + " link set c2 master br0",
-        "ip -n " + nc + " link set c1 up", "ip -n " + nc + " link set c2 up",
-        "ip -n " + n1 + " addr add 10.214.0.2/24 dev eth0", "ip -n " + n1 + " link set eth0 up",
-        "ip -n " + n1 + " link set lo up",
-        "ip -n " + n2 + " addr add 10.214.0.3/24 dev eth0", "ip -n " + n2 + " link set eth0 up",
-        "ip -n " + n2 + " link set lo up"};
-    for (const auto& c : setup)
-        if (sh(c) != 0) GTEST_SKIP() << "cannot set up namespaces (" << c << " failed); link-fault test skipped";
+    ThreeHostNet net(tag, "10.214.0");
+    if (!net.failure().empty()) GTEST_SKIP() << net.failure() << "; link-fault test skipped";
 
     Services s{scratch("link-fault")};
     // SPDPInterval 1 s: a peer whose link came back is heard again within a second.
-    auto config = [&](const std::string& me) {
-        const auto p = s.dir / ("dds-" + me + ".xml");
-        std::ofstream(p) << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
-                            "<Interfaces><NetworkInterface address=\"" << me << "\"/></Interfaces>"
-                            "<AllowMulticast>false</AllowMulticast></General><Discovery>"
-                            "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>8</MaxAutoParticipantIndex>"
-                            "<SPDPInterval>1s</SPDPInterval>"
-                            "<Peers><Peer address=\"10.214.0.1\"/><Peer address=\"10.214.0.2\"/>"
-                            "<Peer address=\"10.214.0.3\"/></Peers></Discovery></Domain></CycloneDDS>\n";
-        return p.string();
-    };
-    const auto c_cfg = config("10.214.0.1"), w1_cfg = config("10.214.0.2"), w2_cfg = config("10.214.0.3");
+    const auto c_cfg = net.dds_config(s.dir, 0, "<SPDPInterval>1s</SPDPInterval>");
+    const auto w1_cfg = net.dds_config(s.dir, 1, "<SPDPInterval>1s</SPDPInterval>");
+    const auto w2_cfg = net.dds_config(s.dir, 2, "<SPDPInterval>1s</SPDPInterval>");
     unsetenv("RAGMOP_DDS_DOMAIN");  // each namespace is a network of its own
-    std::string ip = "/usr/sbin/ip";
-    if (!fs::exists(ip)) ip = "/sbin/ip";
-    s.prefix = {ip, "netns", "exec", nc};
+    s.prefix = net.exec(0);
     s.start_coordinator({"--dds-config", c_cfg});
     // --test-slow-ms: each job takes a little longer and is logged when it starts, so the
     // link goes down while w2 holds one.
-    s.start_worker(2, 20, {ip, "netns", "exec", n1}, {"--dds-config", w1_cfg});
-    Process& w2 = s.start_worker(2, 20, {ip, "netns", "exec", n2}, {"--dds-config", w2_cfg});
+    s.start_worker(2, 20, net.exec(1), {"--dds-config", w1_cfg});
+    Process& w2 = s.start_worker(2, 20, net.exec(2), {"--dds-config", w2_cfg});
     ASSERT_TRUE(s.wait_workers_joined(60s)) << s.coordinator->log();
 
     const auto out = s.dir / "out";
-    Process submit({ip, "netns", "exec", nc, bin("ragmop"), "submit", kCase, "--wait", "--out", out.string(),
-                    "--dds-config", c_cfg},
-                   (s.dir / "submit.log").string());
+    std::vector<std::string> submit_args = net.exec(0);
+    submit_args.insert(submit_args.end(),
+                       {bin("ragmop"), "submit", kCase, "--wait", "--out", out.string(), "--dds-config", c_cfg});
+    Process submit(submit_args, (s.dir / "submit.log").string());
     ASSERT_TRUE(wait_log(w2, [](const std::string& l) { return l.find("testing: job") != std::string::npos; }, 60s))
         << w2.log();
-    ASSERT_EQ(sh("ip -n " + nc + " link set c2 down"), 0);
+    ASSERT_EQ(ThreeHostNet::sh("ip -n " + net.name(0) + " link set " + ThreeHostNet::link(2) + " down"), 0);
     const bool lost = wait_log(*s.coordinator,
                                [](const std::string& l) { return l.find("worker w2 lost") != std::string::npos; }, 30s);
-    ASSERT_EQ(sh("ip -n " + nc + " link set c2 up"), 0);
+    ASSERT_EQ(ThreeHostNet::sh("ip -n " + net.name(0) + " link set " + ThreeHostNet::link(2) + " up"), 0);
     ASSERT_TRUE(lost) << s.coordinator->log();
     EXPECT_TRUE(wait_log(*s.coordinator,
                          [](const std::string& l) { return count(l, "worker w2 joined") >= 2; }, 60s))

@@ -18,6 +18,7 @@
 
 #include <httplib.h>
 
+#include "netns.hpp"
 #include "services.hpp"
 
 using namespace std::chrono_literals;
@@ -151,50 +152,17 @@ TEST(Service, RejectsInvalidCaseAndNonJsonAndKeepsServing) {
 // by veth pairs; unicast peers on 10.213.0.x only, multicast off.
 TEST(Service, MultiHostOverNetworkNamespaces) {
     const auto& want = embedded_summary();
-    auto sh = [](const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); };
-    const std::vector<std::string> ns = {"rgmt-c", "rgmt-w1", "rgmt-w2"};
-    auto cleanup = [&] {
-        for (const auto& n : ns) sh("ip netns del " + n);
-    };
-    cleanup();
-    bool ok = sh("ip netns add rgmt-c") == 0;
-    if (!ok) GTEST_SKIP() << "cannot create network namespaces here (needs root and iproute2); multi-host test skipped";
-    struct Guard {
-        std::function<void()> f;
-        ~Guard() { f(); }
-    } guard{cleanup};
-    const std::vector<std::string> setup = {
-        "ip netns add rgmt-w1", "ip netns add rgmt-w2",
-        "ip -n rgmt-c link add br0 type bridge", "ip -n rgmt-c link set br0 up",
-        "ip -n rgmt-c addr add 10.213.0.1/24 dev br0", "ip -n rgmt-c link set lo up",
-        "ip -n rgmt-c link add c1 type veth peer name eth0 netns rgmt-w1",
-        "ip -n rgmt-c link add c2 type veth peer name eth0 netns rgmt-w2",
-        "ip -n rgmt-c link set c1 master br0", "ip -n rgmt-c link set c2 master br0",
-        "ip -n rgmt-c link set c1 up", "ip -n rgmt-c link set c2 up",
-        "ip -n rgmt-w1 addr add 10.213.0.2/24 dev eth0", "ip -n rgmt-w1 link set eth0 up",
-        "ip -n rgmt-w1 link set lo up",
-        "ip -n rgmt-w2 addr add 10.213.0.3/24 dev eth0", "ip -n rgmt-w2 link set eth0 up",
-        "ip -n rgmt-w2 link set lo up"};
-    for (const auto& c : setup)
-        if (sh(c) != 0) GTEST_SKIP() << "cannot set up namespaces (" << c << " failed); multi-host test skipped";
+    // Names carry the checkout's domain offset: two checkouts' suites never share them.
+    const char* off = std::getenv("RAGMOP_TEST_DOMAIN_OFFSET");
+    ThreeHostNet net("rgmt" + std::to_string(std::abs(off ? std::atoi(off) : 0) % 1000), "10.213.0");
+    if (!net.failure().empty()) GTEST_SKIP() << net.failure() << "; multi-host test skipped";
     Services s{scratch("e2e-multihost")};
-    auto config = [&](const std::string& me) {
-        const auto p = s.dir / ("dds-" + me + ".xml");
-        std::ofstream(p) << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
-                            "<Interfaces><NetworkInterface address=\"" << me << "\"/></Interfaces>"
-                            "<AllowMulticast>false</AllowMulticast></General><Discovery>"
-                            "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>8</MaxAutoParticipantIndex>"
-                            "<Peers><Peer address=\"10.213.0.1\"/><Peer address=\"10.213.0.2\"/>"
-                            "<Peer address=\"10.213.0.3\"/></Peers></Discovery></Domain></CycloneDDS>\n";
-        return p.string();
-    };
-    const auto c_cfg = config("10.213.0.1"), w1_cfg = config("10.213.0.2"), w2_cfg = config("10.213.0.3");
+    const auto c_cfg = net.dds_config(s.dir, 0), w1_cfg = net.dds_config(s.dir, 1), w2_cfg = net.dds_config(s.dir, 2);
     unsetenv("RAGMOP_DDS_DOMAIN");
-    s.prefix = {"/usr/sbin/ip", "netns", "exec", "rgmt-c"};
-    if (!fs::exists(s.prefix[0])) s.prefix[0] = "/sbin/ip";
+    s.prefix = net.exec(0);
     s.start_coordinator({"--dds-config", c_cfg});
-    s.start_worker(2, 0, {s.prefix[0], "netns", "exec", "rgmt-w1"}, {"--dds-config", w1_cfg});
-    s.start_worker(2, 0, {s.prefix[0], "netns", "exec", "rgmt-w2"}, {"--dds-config", w2_cfg});
+    s.start_worker(2, 0, net.exec(1), {"--dds-config", w1_cfg});
+    s.start_worker(2, 0, net.exec(2), {"--dds-config", w2_cfg});
     const auto out = s.dir / "out";
     std::string log;
     s.ragmop({"submit", kCase, "--wait", "--out", out.string(), "--dds-config", c_cfg}, "submit", &log);

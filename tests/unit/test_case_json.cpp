@@ -12,12 +12,16 @@
 #include <vector>
 
 #include "ragmop/io/case_json.hpp"
+#include "validation_issues.hpp"
 
 namespace ragmop::generated {
 extern const std::string_view case_schema_text;
 }
 
 namespace {
+
+using ragmop::test::dump;
+using ragmop::test::has_issue;
 
 using nlohmann::json;
 using ragmop::CaseError;
@@ -36,19 +40,6 @@ json minimal_case() {
       "thrust_events": [{"liquid_engines": 1, "thrust_vac_per_engine_N": 20000.0,
                          "mass_flow_per_engine_kg_s": 5.0, "fuel_kg": 500.0}]
     })");
-}
-
-std::string dump(const std::vector<ValidationIssue>& issues) {
-    std::string out;
-    for (const auto& i : issues) out += ragmop::format_issue(i) + "\n";
-    return out;
-}
-
-// The issue at `pointer` whose message contains `text`, if any.
-bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& pointer, const std::string& text) {
-    for (const auto& i : issues)
-        if (i.pointer == pointer && i.message.find(text) != std::string::npos) return true;
-    return false;
 }
 
 std::filesystem::path temp_file(const std::string& name, const std::string& content) {

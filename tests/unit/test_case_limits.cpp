@@ -12,9 +12,13 @@
 
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "validation_issues.hpp"
 #include "ragmop/problem/case_problem.hpp"
 
 namespace {
+
+using ragmop::test::dump;
+using ragmop::test::has_issue;
 
 using nlohmann::json;
 using ragmop::ValidationIssue;
@@ -23,18 +27,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 const std::filesystem::path kSource = RAGMOP_SOURCE_DIR;
 
 json demo() { return ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string()); }
-
-std::string dump(const std::vector<ValidationIssue>& issues) {
-    std::string out;
-    for (const auto& i : issues) out += ragmop::format_issue(i) + "\n";
-    return out;
-}
-
-bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& pointer, const std::string& text) {
-    for (const auto& i : issues)
-        if (i.pointer == pointer && i.message.find(text) != std::string::npos) return true;
-    return false;
-}
 
 }  // namespace
 

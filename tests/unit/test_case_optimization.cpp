@@ -11,8 +11,12 @@
 
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "validation_issues.hpp"
 
 namespace {
+
+using ragmop::test::dump;
+using ragmop::test::has_issue;
 
 using nlohmann::json;
 using ragmop::ValidationIssue;
@@ -38,18 +42,6 @@ json with_optimization() {
       ]
     })json");
     return d;
-}
-
-std::string dump(const std::vector<ValidationIssue>& issues) {
-    std::string out;
-    for (const auto& i : issues) out += ragmop::format_issue(i) + "\n";
-    return out;
-}
-
-bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& pointer, const std::string& text) {
-    for (const auto& i : issues)
-        if (i.pointer == pointer && i.message.find(text) != std::string::npos) return true;
-    return false;
 }
 
 #define EXPECT_ISSUE(doc, pointer, text)                                         \
