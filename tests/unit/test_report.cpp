@@ -367,9 +367,11 @@ TEST(Plot, SecondAxisForASecondUnitPanelsForMore) {
     const Plot three = trajectory_plot(t, "time_s", {"thrust_N", "mass_kg", "altitude_m"});
     EXPECT_EQ(three.panel_labels, (std::vector<std::string>{"thrust [kN]", "mass [kg]", "altitude [km]"}));
     EXPECT_EQ(three.series[2].panel, 2);
+    // Every panel of a magnitude from zero (altitude too, though it starts 0.4 m below).
+    EXPECT_EQ(three.panel_y_min, (std::vector<double>{0.0, 0.0, 0.0}));
     const std::string s3 = gnuplot_script(three, PlotFormat::Svg, "d", "o");
     EXPECT_NE(s3.find("set multiplot layout 3,1"), std::string::npos);
-    EXPECT_NE(s3.find("set title 'altitude [km]'"), std::string::npos);  // each panel titled with its unit
+    EXPECT_NE(s3.find("set title 'altitude [km]' font ',10'\nset yrange [0:*]"), std::string::npos);  // titled, from 0
     if (have_gnuplot()) {
         EXPECT_NE(render_plot(three, PlotFormat::Svg).find("<svg"), std::string::npos);
     }

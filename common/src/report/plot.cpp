@@ -247,6 +247,7 @@ Plot trajectory_plot(const CsvTable& trajectory, const std::string& x_column, co
     }
     if (panels) {
         plot.panel_labels = labels;
+        for (std::size_t g = 0; g < units.size(); ++g) plot.panel_y_min.push_back(non_negative[g] ? 0.0 : std::nan(""));
         plot.height_px = std::max(plot.height_px, 200 * static_cast<int>(units.size()) + 100);
     } else if (!units.empty()) {
         plot.y_label = labels[0];
@@ -455,10 +456,13 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
     } else {
         // Each panel titled with its quantity (a y label would not fit a short panel), the
         // key inside, the x label under the last panel only.
-        fmt::format_to(it, "set multiplot layout {},1 title {}\nset ylabel ''\nset key inside top right font ',9'\n",
+        fmt::format_to(it, "set multiplot layout {},1 title {}\nset ylabel ''\nset key inside top right opaque font ',9'\n",
                        n_panels, quoted(plot.title));
         for (std::size_t p = 0; p < n_panels; ++p) {
             fmt::format_to(it, "set title {} font ',10'\n", quoted(plot.panel_labels[p]));
+            const double lo = p < plot.panel_y_min.size() ? plot.panel_y_min[p] : std::nan("");
+            if (std::isfinite(lo)) fmt::format_to(it, "set yrange [{:.10g}:*]\n", lo);
+            else fmt::format_to(it, "set autoscale y\n");
             fmt::format_to(it, "set xlabel {}\n", p + 1 == n_panels ? quoted(plot.x_label) : "''");
             if (p > 0) {  // the tags and the legend strip once, on the top panel
                 fmt::format_to(it, "unset label\nunset arrow\n");

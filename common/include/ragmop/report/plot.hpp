@@ -54,6 +54,7 @@ struct Plot {
     // More than one entry: one panel per entry (its title), stacked, sharing x; series
     // go to the panel they name.
     std::vector<std::string> panel_labels;
+    std::vector<double> panel_y_min;  // per panel, as y_min (missing or NaN: autoscale)
     bool integer_x = false;  // x is a count (iterations): whole-number tics
 };
 
