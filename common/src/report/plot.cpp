@@ -411,9 +411,14 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
                 fmt::format_to(it, "set label {} {} at first {:.10g}, first {:.10g} left offset 0.4,0.5 font ',9' "
                                    "tc rgb '#333333'\n",
                                n++, quoted(t.text), t.x, t.y);
-            else if (top_panel)
-                fmt::format_to(it, "set label {} {} at first {:.10g}, graph {:.4f} center font ',9' tc rgb '#333333'\n",
-                               n++, quoted(t.text), t.x, 1.0 - (kTagRowPx * (t.row + 0.8)) / frame.height_px);
+            else if (top_panel) {
+                // A tag at the graph's edge is set inside it, clear of the axis.
+                const double half = 0.5 * kTagCharPx * static_cast<double>(t.text.size()) + 2;
+                const double px = frame.px(t.x);
+                const char* justify = px < half ? "left offset 0.3,0" : px > frame.width_px - half ? "right offset -0.3,0" : "center";
+                fmt::format_to(it, "set label {} {} at first {:.10g}, graph {:.4f} {} font ',9' tc rgb '#333333'\n",
+                               n++, quoted(t.text), t.x, 1.0 - (kTagRowPx * (t.row + 0.8)) / frame.height_px, justify);
+            }
         }
     };
     auto legend_strip = [&] {
