@@ -48,13 +48,29 @@ std::string client_id() {
     return std::string(host) + "-" + std::to_string(getpid()) + "-" + suffix;
 }
 
-std::string format_progress(const tp::Progress& p) {
-    char line[288];
-    const std::string of = p.max_iterations > 0 ? " of " + std::to_string(p.max_iterations) : std::string();
-    std::snprintf(line, sizeof line, "%s  it %3d%s  %-18s  payoff %.6g  err/END %.3g  Pcon %.3g  QY %.4g  E2 %.3g  traj %lld",
-                  p.case_id.c_str(), p.iteration, of.c_str(), p.step_kind.c_str(), p.payoff, p.worst_error_in_end,
-                  p.max_pcon, p.qy, p.e2, static_cast<long long>(p.trajectories));
+// The progress sample as the CLI's progress line shows it.
+ProgressLine progress_line(const tp::Progress& p) {
+    ProgressLine line;
+    line.iteration = p.iteration;
+    line.step_kind = p.step_kind;
+    line.payoff = p.payoff;
+    line.worst_error_in_end = p.worst_error_in_end;
+    line.max_pcon = p.max_pcon;
+    line.qy = p.qy;
+    line.e2 = p.e2;
+    line.trajectories = static_cast<long>(p.trajectories);
+    line.max_iterations = p.max_iterations;
+    line.sqp = p.sqp;
+    if (p.optimality >= 0.0) line.optimality = p.optimality;
     return line;
+}
+
+std::string format_progress(const tp::Progress& p) {
+    char line[160];
+    const std::string of = p.max_iterations > 0 ? " of " + std::to_string(p.max_iterations) : std::string();
+    std::snprintf(line, sizeof line, "%s  it %3d%s  %-18s  payoff %.6g  err/END %.3g  ", p.case_id.c_str(), p.iteration,
+                  of.c_str(), p.step_kind.c_str(), p.payoff, p.worst_error_in_end);
+    return line + format_method_columns(progress_line(p)) + "  traj " + std::to_string(p.trajectories);
 }
 
 bool is_member_of(const std::string& case_id, const std::string& study_id) {
@@ -140,17 +156,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
             if (is_member_of(s.data.case_id, id)) is_study = true;
             if (tty && !is_study && !display) display.emplace(std::cout, "", true);
             if (display) {
-                ProgressLine line;
-                line.iteration = s.data.iteration;
-                line.step_kind = s.data.step_kind;
-                line.payoff = s.data.payoff;
-                line.worst_error_in_end = s.data.worst_error_in_end;
-                line.max_pcon = s.data.max_pcon;
-                line.qy = s.data.qy;
-                line.e2 = s.data.e2;
-                line.trajectories = static_cast<long>(s.data.trajectories);
-                line.max_iterations = s.data.max_iterations;
-                display->update(line);
+                display->update(progress_line(s.data));
             } else if (is_study) {
                 // A study: one line when a member starts and one when it ends (issue 14:
                 // its members' iteration lines were some 500 interleaved lines).

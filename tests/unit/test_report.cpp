@@ -265,6 +265,30 @@ TEST(ProgressDisplay, LiveBarOnATerminal) {
     d.finish();
 }
 
+// Each method's line shows its own quantities: gradient projection max Pcon, QY and
+// E2; SQP its first-order optimality measure (its convergence test) and step length,
+// not the zeros of the other method's columns.
+TEST(ProgressLine, ShowsTheMethodsOwnQuantities) {
+    ProgressLine line;
+    line.iteration = 3;
+    line.step_kind = "optimization";
+    line.max_pcon = 0.25;
+    line.qy = 0.5;
+    line.e2 = 1.5;
+    EXPECT_NE(format_progress_line(line, "kg").find("max Pcon 2.500e-01  QY 5.0000e-01  E2  1.500"), std::string::npos)
+        << format_progress_line(line, "kg");
+    line.sqp = true;
+    line.max_pcon = 0.0;
+    line.e2 = 0.0;
+    EXPECT_NE(format_progress_line(line, "kg").find("optimality         -  alpha 5.000e-01"), std::string::npos)
+        << format_progress_line(line, "kg");
+    line.optimality = 8.25e-6;
+    const std::string text = format_progress_line(line, "kg");
+    EXPECT_NE(text.find("optimality 8.250e-06  alpha 5.000e-01  trajectories"), std::string::npos) << text;
+    EXPECT_EQ(text.find("Pcon"), std::string::npos) << text;
+    EXPECT_EQ(text.find("E2"), std::string::npos) << text;
+}
+
 // Issue 14: `run` prints "iter K of NMAX" (how far the limit is), when NMAX is known.
 TEST(ProgressLine, SaysOfNmaxWhenTheLimitIsKnown) {
     ProgressLine line;

@@ -187,6 +187,11 @@ TEST(Sqp, LinearEqualitiesReachTheKktPoint) {
     EXPECT_NEAR(r.trade_factors[1], -2.0 * mu1, 1e-4);
     EXPECT_EQ(r.history.front().kind, StepKind::Nominal);
     EXPECT_EQ(r.history.back().kind, StepKind::Final);
+    // Every record carries the optimality measure at its iterate (published after the
+    // iterate's gradient batch); the final one is the converged measure.
+    for (const auto& h : r.history) EXPECT_TRUE(h.optimality) << h.iteration;
+    ASSERT_TRUE(r.history.back().optimality);
+    EXPECT_EQ(*r.history.back().optimality, r.optimality->measure);
 }
 
 // Equality, curved: maximise x0 + x1 - (x2 - 0.5)² on x0² + 2x1² + x2² = 3.25. KKT:

@@ -22,8 +22,10 @@ namespace ragmop {
 
 namespace {
 
-ProgressLine progress_line(const optimizer::ProgressRecord& r) {
+ProgressLine progress_line(const optimizer::ProgressRecord& r, optimizer::Method method) {
     ProgressLine p;
+    p.sqp = method == optimizer::Method::Sqp;
+    p.optimality = r.optimality;
     p.iteration = r.iteration;
     p.step_kind = optimizer::to_string(r.kind);
     p.payoff = r.payoff;
@@ -68,10 +70,10 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
              << (settings.optimization->method == OptimizationMethod::Sqp ? "sqp" : "gradient_projection") << ", "
              << evaluator.slots() << " worker slots\n";
     }
+    const optimizer::OptimizerOptions optimizer_settings = optimizer_options(*settings.optimization);
     const optimizer::OptimizationResult result =
-        optimizer::optimize(problem, evaluator, optimizer_options(*settings.optimization),
-                            [&](const optimizer::ProgressRecord& r) {
-            ProgressLine line = progress_line(r);
+        optimizer::optimize(problem, evaluator, optimizer_settings, [&](const optimizer::ProgressRecord& r) {
+            ProgressLine line = progress_line(r, optimizer_settings.method);
             line.max_iterations = settings.optimization->max_iterations;
             if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
             return options.on_progress ? options.on_progress(line) : true;

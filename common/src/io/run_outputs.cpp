@@ -210,15 +210,17 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
     write_file(dir / "summary.json", summary.dump(2) + "\n");
     write_trajectory_csv_file(dir / "trajectory.csv", flight);
     const optimizer::OptimizationProblem& problem = cp.problem();
-    std::string csv = "iteration,step_kind,payoff,worst_error_in_end,max_pcon,qy,e2,trajectories";
+    // max_pcon, e2: gradient projection (empty / 0 for SQP); optimality: SQP's
+    // first-order measure at the iterate (empty for gradient projection); qy: QY, or SQP's α.
+    std::string csv = "iteration,step_kind,payoff,worst_error_in_end,max_pcon,qy,e2,optimality,trajectories";
     for (const auto& p : problem.parameters) csv += "," + p.name + "_" + p.unit;
     for (const auto& c : problem.constraints) csv += ",error_" + function_name(c.code) + "_" + c.unit;
     csv += "\n";
     for (const auto& r : result.history) {
-        csv += fmt::format("{},{},{:.17g},{:.17g},{},{:.17g},{:.17g},{}", r.iteration, optimizer::to_string(r.kind),
+        csv += fmt::format("{},{},{:.17g},{:.17g},{},{:.17g},{:.17g},{},{}", r.iteration, optimizer::to_string(r.kind),
                            r.payoff, r.worst_constraint_error,
                            r.max_abs_pcon ? fmt::format("{:.17g}", *r.max_abs_pcon) : std::string(), r.qy, r.e2,
-                           r.trajectories);
+                           r.optimality ? fmt::format("{:.17g}", *r.optimality) : std::string(), r.trajectories);
         for (double v : r.parameters) csv += fmt::format(",{:.17g}", v);
         for (double v : r.constraint_errors) csv += fmt::format(",{:.17g}", v);
         csv += "\n";

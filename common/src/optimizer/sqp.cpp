@@ -184,6 +184,9 @@ private:
 
     // ---- records -----------------------------------------------------------------------
 
+    // The record of the current iterate. It is published (history, progress callback)
+    // once the iterate's gradient batch gives its first-order optimality measure, or
+    // without it when the run ends first.
     void emit(StepKind kind, double alpha) {
         ProgressRecord r;
         r.iteration = counters_.iterations;
@@ -194,6 +197,14 @@ private:
         r.trajectories = counters_.trajectories;
         r.parameters = current_.beta;
         r.constraint_errors = current_.errors;
+        pending_record_ = std::move(r);
+    }
+
+    void publish(std::optional<double> optimality) {
+        if (!pending_record_) return;
+        ProgressRecord r = std::move(*pending_record_);
+        pending_record_.reset();
+        r.optimality = optimality;
         result_.history.push_back(r);
         if (progress_ && !progress_(r))
             finish(OptimizationStatus::Aborted,
@@ -205,6 +216,7 @@ private:
     void finish(OptimizationStatus status, std::string message) {
         if (done_) return;
         done_ = true;
+        publish(std::nullopt);  // a stop it asks for is moot: the run ends here
         const Point* out = &current_;
         std::optional<Optimality> optimality = current_optimality_;
         const bool better_seen =
@@ -368,11 +380,15 @@ private:
             }
             current_optimality_ = optimality_at(current_, *derivatives_);
             note(current_, current_optimality_);
+            publish(current_optimality_->measure);
+            if (done_) return;
             // Convergence is only judged on central differences (forward ones, far from
             // the constraints, are not accurate enough for the measure).
             const bool central = derivatives_->influence.kind == DifferenceKind::Central;
             if (central && current_.feasible && current_optimality_->measure <= o_.optimality_tolerance) {
                 emit(StepKind::Final, 0.0);
+                publish(current_optimality_->measure);
+                if (done_) return;
                 finish(OptimizationStatus::Converged,
                        "first-order optimality " + number(current_optimality_->measure) + " <= " +
                            number(o_.optimality_tolerance) + " with every constraint within END");
@@ -665,6 +681,7 @@ private:
     double nu_ = 0.0;
     bool ever_feasible_ = false;
     bool done_ = false;  // finish() was called
+    std::optional<ProgressRecord> pending_record_;  // emitted, not yet published
 
     Point current_;
     EvaluationResult last_trial_result_;  // the first trial of the last ladder batch

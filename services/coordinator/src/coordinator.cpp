@@ -444,7 +444,7 @@ struct Coordinator::Impl {
             store.put_iteration(mid, {seq, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy,
                                       p.e2, trajectories});
             progress.write({mid, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
-                            trajectories, p.max_iterations});
+                            trajectories, p.max_iterations, p.sqp, p.optimality.value_or(-1.0)});
             write_status({mid, c.id, "running", p.iteration, p.payoff, step_note(p.step_kind), id});
             return true;
         };
@@ -550,7 +550,7 @@ struct Coordinator::Impl {
             store.put_iteration(id, {sequence++, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon,
                                      p.qy, p.e2, p.trajectories});
             progress.write({id, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
-                            p.trajectories, p.max_iterations});
+                            p.trajectories, p.max_iterations, p.sqp, p.optimality.value_or(-1.0)});
             write_status({id, name, "running", p.iteration, p.payoff, step_note(p.step_kind), ""});
             return !stopping.load() && !broker.cancelled(id);
         };

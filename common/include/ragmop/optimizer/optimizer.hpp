@@ -191,8 +191,12 @@ struct ProgressRecord {
     // max |Pcon_i| of the influence coefficients that produced the update (none for
     // the nominal and final records).
     std::optional<double> max_abs_pcon;
-    double qy = 0.0;  // E1 of the printout
+    double qy = 0.0;  // E1 of the printout; SQP: the step length α taken
     double e2 = 0.0;
+    // SQP: the first-order optimality measure at this iterate (its convergence test);
+    // none for gradient projection, and for an iterate the run ended at before its
+    // gradient batch.
+    std::optional<double> optimality;
     // Trajectories the sequential algorithm flew so far; independent of the slot count
     // (discarded ladder trials are in OptimizationCounters::evaluations only).
     int trajectories = 0;

@@ -3,6 +3,7 @@
 // above it) share it without report including app.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace ragmop {
@@ -12,15 +13,22 @@ struct ProgressLine {
     std::string step_kind;          // "nominal", "restoration", "restoration_scaled", "optimization", "final"
     double payoff = 0.0;            // in the payoff's unit (e.g. kg)
     double worst_error_in_end = 0.0;  // max_i |ψ_i − target_i| / END_i
-    double max_pcon = 0.0;
-    double qy = 0.0;
-    double e2 = 0.0;
+    double max_pcon = 0.0;          // gradient projection
+    double qy = 0.0;                // gradient projection: QY; SQP: the step length α
+    double e2 = 0.0;                // gradient projection
     long trajectories = 0;          // flown so far
     int max_iterations = 0;         // NMAX, the iteration limit (0: not known)
+    bool sqp = false;               // the SQP method (its columns are optimality and α)
+    std::optional<double> optimality;  // SQP: first-order optimality measure at the iterate
 };
 
 // The progress line printed per iteration (and shown by `ragmop watch`): "iter K of
-// NMAX ..." when the limit is known.
+// NMAX ..." when the limit is known; then the method's own quantities: max Pcon, QY and
+// E2 for gradient projection, the optimality measure and step length for SQP.
 std::string format_progress_line(const ProgressLine& line, const std::string& payoff_unit);
+
+// The method's columns alone ("max Pcon … QY … E2 …" or "optimality … alpha …"), for
+// the compact lines of `ragmop watch`.
+std::string format_method_columns(const ProgressLine& line);
 
 }  // namespace ragmop

@@ -75,6 +75,8 @@ struct Progress {
     double e2 = 0.0;
     std::int64_t trajectories = 0;
     std::int32_t max_iterations = 0;  // NMAX (0: not known)
+    bool sqp = false;                 // SQP: qy is the step length α
+    double optimality = -1.0;         // SQP: first-order optimality at the iterate; < 0: none
 };
 
 struct CaseStatus {
