@@ -45,6 +45,9 @@ find_package(valijson REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# Random123 (counter-based random numbers of the dispersion analysis) is header-only and
+# ships no CMake package in Debian (librandom123-dev): find its headers.
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 # cpp-httplib (the coordinator's live view, its service test) is a compiled library in
 # Debian: pkg-config gives the CPPHTTPLIB_* defines it was built with, so the header and
 # the library agree. GLOBAL: tests/service links it too.

@@ -7,7 +7,7 @@
 #
 #   base (core, math) <- models <- vehicle <- trajectory <- evaluation <-+
 #   base <- optimizer (sees only the Evaluator interface) <--------------+- problem
-#   problem <- io <- report <- app <- study            ragmop_core = all of them
+#   problem <- io <- report <- app <- study <- dispersions   ragmop_core = all of them
 
 set(RAGMOP_MATH_SOURCES src/math/interpolation.cpp)
 set(RAGMOP_MODELS_SOURCES
@@ -80,6 +80,10 @@ set(RAGMOP_STUDY_SOURCES
   src/study/run_study.cpp
   src/study/shared_pool.cpp
   src/study/study.cpp)
+set(RAGMOP_DISPERSIONS_SOURCES
+  src/dispersions/dispersion_report.cpp
+  src/dispersions/dispersions.cpp
+  src/dispersions/run_dispersions.cpp)
 
 # The schemas are compiled into the library so that validation never depends on where
 # the program is run from. ragmop_embed(INPUT SYMBOL OUT_VAR): a generated .cpp holding
@@ -96,6 +100,8 @@ function(ragmop_embed input symbol out_var)
 endfunction()
 ragmop_embed(${PROJECT_SOURCE_DIR}/configs/schema/case.schema.json case_schema_text RAGMOP_SCHEMA_CPP)
 ragmop_embed(${PROJECT_SOURCE_DIR}/configs/schema/study.schema.json study_schema_text RAGMOP_STUDY_SCHEMA_CPP)
+ragmop_embed(${PROJECT_SOURCE_DIR}/configs/schema/dispersions.schema.json dispersions_schema_text
+  RAGMOP_DISPERSIONS_SCHEMA_CPP)
 
 # The include rule of the layers, checked on every build (and by ctest -R layering).
 file(GLOB_RECURSE RAGMOP_LAYERED_FILES CONFIGURE_DEPENDS
@@ -133,7 +139,11 @@ ragmop_layer(ragmop_report SOURCES ${RAGMOP_REPORT_SOURCES} PUBLIC ragmop_io)
 ragmop_layer(ragmop_app SOURCES ${RAGMOP_APP_SOURCES} PUBLIC ragmop_report)
 ragmop_layer(ragmop_study SOURCES ${RAGMOP_STUDY_SOURCES} ${RAGMOP_STUDY_SCHEMA_CPP} PUBLIC ragmop_app
   PRIVATE valijson)
+# Monte Carlo dispersions (issue 15): above study/, whose SharedPool flies the samples.
+ragmop_layer(ragmop_dispersions SOURCES ${RAGMOP_DISPERSIONS_SOURCES} ${RAGMOP_DISPERSIONS_SCHEMA_CPP}
+  PUBLIC ragmop_study PRIVATE valijson)
+target_include_directories(ragmop_dispersions SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
 
 # What the services, tests and benchmarks link: every layer.
 add_library(ragmop_core INTERFACE)
-target_link_libraries(ragmop_core INTERFACE ragmop_study)
+target_link_libraries(ragmop_core INTERFACE ragmop_dispersions)

@@ -13,6 +13,7 @@ set(allowed_io ${allowed_problem} io)
 set(allowed_report ${allowed_io} report)
 set(allowed_app ${allowed_report} app)
 set(allowed_study ${allowed_app} study)
+set(allowed_dispersions ${allowed_study} dispersions)
 
 file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/include/ragmop/*.hpp ${ROOT}/src/*.cpp ${ROOT}/src/*.hpp)
 set(errors "")

@@ -12,6 +12,7 @@ PACKAGES=(
   nlohmann-json3-dev       # case JSON
   libvalijson-dev          # JSON Schema validation of cases
   libcli11-dev             # command-line parsing
+  librandom123-dev         # counter-based random numbers (Philox) of the dispersion analysis
   libfmt-dev               # formatting of printouts
   libgtest-dev libgmock-dev  # unit and integration tests
   libbenchmark-dev         # bench/

@@ -379,6 +379,13 @@ int run_submit(const ServiceCommandArgs& args) {
     std::string payload = text.str();
     {
         auto doc = nlohmann::json::parse(payload, nullptr, false, true);  // comments allowed, as for a case
+        if (doc.is_object() && doc.contains("inputs") && doc.contains("samples") && !doc.contains("stages")) {
+            // Issue 15 item 6 is not built yet: say so instead of a page of case errors.
+            std::cerr << "ragmop submit: " << args.case_path << " is a dispersion analysis; the coordinator does not "
+                      << "run those yet: run it on the embedded default with `ragmop dispersions " << args.case_path
+                      << " [--workers N]`; nothing was sent\n";
+            return 2;
+        }
         if (doc.is_object() && doc.contains("variations")) {
             if (!inline_study_base(doc, args.case_path)) return 2;
             payload = doc.dump(2);

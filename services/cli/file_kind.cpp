@@ -15,6 +15,12 @@ bool wrong_file_kind(const std::string& path, const std::string& command, bool w
         return false;
     }
     if (!doc.is_object()) return false;
+    if (doc.contains("inputs") && doc.contains("samples") && !doc.contains("stages")) {
+        std::cerr << "ragmop " << command << ": " << path
+                  << " is a dispersion analysis (it has \"inputs\" and \"samples\"): run it with `ragmop dispersions "
+                  << path << "`\n";
+        return true;
+    }
     const bool study = doc.contains("variations");
     const bool a_case = !study && (doc.contains("stages") || doc.contains("launch"));
     if (!want_study && study) {

@@ -14,6 +14,7 @@
 #include "cmd_import.hpp"
 #include "cmd_report.hpp"
 #include "cmd_study.hpp"
+#include "cmd_dispersions.hpp"
 #include "file_kind.hpp"
 #include "ragmop/version.hpp"
 
@@ -52,6 +53,15 @@ int main(int argc, char** argv) {
     bool force = false;
     study->add_flag("--force", force, "overwrite the results of an earlier run in the output folder");
 
+    std::string dispersions_path;
+    auto* dispersions = app.add_subcommand("dispersions", "Monte Carlo dispersion analysis of a case on the embedded default");
+    dispersions->add_option("FILE", dispersions_path, "dispersion JSON file (configs/schema/dispersions.schema.json)")
+        ->required();
+    dispersions->add_option("--out", out_dir, "write samples.csv, statistics.json and report.html here (default out/NAME)");
+    dispersions->add_option("--workers", workers, "shared worker slots (default one per core)")
+        ->check(CLI::NonNegativeNumber);
+    dispersions->add_flag("--force", force, "overwrite the results of an earlier analysis in the output folder");
+
     std::string deck_path;
     int import_case = 0;
     auto* import = app.add_subcommand("import", "convert a legacy $INPUT ... $END namelist deck to case JSON on stdout");
@@ -88,5 +98,6 @@ int main(int argc, char** argv) {
     if (*plot) return ragmop::cli::run_plot(run_dir, plot_x, plot_y, plot_format, plot_out);
     if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet, tables);
     if (*study) return ragmop::cli::run_study_command(study_path, out_dir, workers, force);
+    if (*dispersions) return ragmop::cli::run_dispersions_command(dispersions_path, out_dir, workers, force);
     return 2;
 }

@@ -1,0 +1,251 @@
+#include "ragmop/dispersions/dispersion_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <iterator>
+
+#include "ragmop/io/text_file.hpp"
+#include "ragmop/report/html_report.hpp"
+#include "ragmop/report/plot.hpp"
+
+namespace ragmop::dispersions {
+
+namespace {
+
+using nlohmann::json;
+using report::html_escape;
+using report::Plot;
+using report::PlotSeries;
+
+// A histogram as a step outline: sqrt(n) bins (10 to 40) between the extremes.
+Plot histogram(const std::string& title, const std::string& x_label, std::vector<double> v, double base) {
+    Plot p;
+    p.title = title;
+    p.x_label = x_label;
+    p.y_label = "samples";
+    p.width_px = 560;
+    p.height_px = 360;
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return p;
+    const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+    double lo = *lo_it, hi = *hi_it;
+    if (!(hi > lo)) {
+        const double w = std::max(1e-9, std::abs(lo) * 1e-9);
+        lo -= w;
+        hi += w;
+    }
+    const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(v.size()))), 10, 40);
+    std::vector<int> count(static_cast<std::size_t>(bins), 0);
+    for (double x : v) {
+        int b = static_cast<int>((x - lo) / (hi - lo) * bins);
+        count[static_cast<std::size_t>(std::clamp(b, 0, bins - 1))]++;
+    }
+    PlotSeries s;
+    s.title = fmt::format("{} samples", v.size());
+    s.colour = "#1f5fa8";
+    const double w = (hi - lo) / bins;
+    s.x.push_back(lo);
+    s.y.push_back(0);
+    for (int b = 0; b < bins; ++b) {
+        s.x.push_back(lo + b * w);
+        s.y.push_back(count[static_cast<std::size_t>(b)]);
+        s.x.push_back(lo + (b + 1) * w);
+        s.y.push_back(count[static_cast<std::size_t>(b)]);
+    }
+    s.x.push_back(hi);
+    s.y.push_back(0);
+    p.series.push_back(std::move(s));
+    if (std::isfinite(base)) p.markers.push_back({base, 0, "base", false});
+    return p;
+}
+
+Plot scatter(const DispersionReport& r, std::size_t a, std::size_t b) {
+    const TerminalError& ta = r.terminal[a];
+    const TerminalError& tb = r.terminal[b];
+    Plot p;
+    p.title = "injection errors: " + ta.name + " and " + tb.name;
+    p.x_label = ta.name + " error [" + ta.unit + "]";
+    p.y_label = tb.name + " error [" + tb.unit + "]";
+    p.width_px = 560;
+    p.height_px = 420;
+    PlotSeries s;
+    s.title = "samples";
+    s.style = PlotSeries::Style::Points;
+    s.colour = "#1f5fa8";
+    for (const auto& o : r.outcomes)
+        if (o.flown && o.terminal_errors.size() > std::max(a, b)) {
+            s.x.push_back(o.terminal_errors[a]);
+            s.y.push_back(o.terminal_errors[b]);
+        }
+    p.series.push_back(std::move(s));
+    PlotSeries box;
+    box.title = "tolerance (END)";
+    box.colour = "#c00000";
+    box.x = {-ta.tolerance, ta.tolerance, ta.tolerance, -ta.tolerance, -ta.tolerance};
+    box.y = {-tb.tolerance, -tb.tolerance, tb.tolerance, tb.tolerance, -tb.tolerance};
+    p.series.push_back(std::move(box));
+    return p;
+}
+
+Plot envelope_plot(const json& env, const std::string& title, const std::string& y_label, double y_scale) {
+    Plot p;
+    p.title = title;
+    p.x_label = "time [s]";
+    p.y_label = y_label;
+    auto series = [&](const char* key, const std::string& name, PlotSeries::Style style, const std::string& colour) {
+        PlotSeries s;
+        s.title = name;
+        s.style = style;
+        s.colour = colour;
+        const json& t = env["time_s"];
+        const json& y = env[key];
+        for (std::size_t i = 0; i < t.size() && i < y.size(); ++i) {
+            s.x.push_back(t[i].get<double>());
+            s.y.push_back(y[i].is_number() ? y[i].get<double>() / y_scale : NAN);
+        }
+        p.series.push_back(std::move(s));
+    };
+    series("min", "min", PlotSeries::Style::Dashed, "#7f7f7f");
+    series("p2.275", "2.275 %", PlotSeries::Style::Lines, "#1f5fa8");
+    series("p50", "median", PlotSeries::Style::Lines, "#000000");
+    series("p97.725", "97.725 %", PlotSeries::Style::Lines, "#1f5fa8");
+    series("max", "max", PlotSeries::Style::Dashed, "#7f7f7f");
+    series("base", "base case", PlotSeries::Style::Lines, "#c00000");
+    return p;
+}
+
+std::string cell(const json& v, const char* fmt_spec = "{:.6g}") {
+    return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : std::string("&ndash;");
+}
+
+}  // namespace
+
+DispersionHtmlReport render_dispersion_report_html(const Dispersions& d, const DispersionReport& r) {
+    DispersionHtmlReport out;
+    const json& st = r.statistics;
+    std::string body;
+    auto it = std::back_inserter(body);
+    fmt::format_to(it, "<h1>Dispersion analysis {}</h1>\n<p>{}</p>\n", html_escape(d.name), html_escape(d.description));
+    fmt::format_to(it,
+                   "<table><tr><th>base case</th><td>{}</td></tr><tr><th>mode</th><td>{}</td></tr>"
+                   "<tr><th>samples</th><td>{}</td></tr><tr><th>seed</th><td>{}</td></tr>"
+                   "<tr><th>flown to injection</th><td>{}</td></tr><tr><th>reached orbit</th><td>{} ({:.4f})</td></tr>",
+                   html_escape(d.base_source), to_string(d.mode), st["samples"].get<std::size_t>(), d.seed,
+                   st["samples_flown"].get<std::size_t>(), st["samples_reached_orbit"].get<std::size_t>(),
+                   st["fraction_reached_orbit"].get<double>());
+    const json& res = st["propellant_reserve"];
+    fmt::format_to(it, "<tr><th>3-sigma reserve (covers 99.865 %)</th><td>{} kg</td></tr>",
+                   cell(res["dispersion_reserve_kg"], "{:.1f}"));
+    if (res["fprfac"].is_object())
+        fmt::format_to(it, "<tr><th>FPRFAC reserve (fpr_fraction {})</th><td>{} kg (DELVP {} m/s); covers {} of the samples</td></tr>",
+                       cell(res["fprfac"]["fpr_fraction"]), cell(res["fprfac"]["fpr_kg"], "{:.1f}"),
+                       cell(res["fprfac"]["reserve_delta_v_m_s"], "{:.2f}"), cell(res["fprfac"]["fraction_covered"], "{:.4f}"));
+    fmt::format_to(it, "</table>\n<p>Reserve basis: {}.</p>\n", html_escape(res["basis"].get<std::string>()));
+
+    fmt::format_to(it, "<h2>Dispersed inputs</h2>\n<table><tr><th>input</th><th>pointer or group</th><th>values moved</th>"
+                       "<th>expected mean</th><th>expected sigma</th><th>sampled mean</th><th>sampled sigma</th></tr>\n");
+    for (const auto& in : st["inputs"])
+        fmt::format_to(it, "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                       html_escape(in["name"].get<std::string>()), html_escape(in["source"].get<std::string>()),
+                       in["values_moved"].get<std::size_t>(), cell(in["expected_mean"]), cell(in["expected_sigma"]),
+                       cell(in["sampled"]["mean"]), cell(in["sampled"]["sigma"]));
+    fmt::format_to(it, "</table>\n<h2>Outcomes</h2>\n<table><tr><th>outcome</th><th>base</th><th>mean</th><th>sigma</th>"
+                       "<th>0.135 %</th><th>2.275 %</th><th>50 %</th><th>97.725 %</th><th>99.865 %</th></tr>\n");
+    auto stats_row = [&](const std::string& name, const json& s, const json& base) {
+        fmt::format_to(it, "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                       html_escape(name), cell(base), cell(s["mean"]), cell(s["sigma"]), cell(s["p0.135"]), cell(s["p2.275"]),
+                       cell(s["p50"]), cell(s["p97.725"]), cell(s["p99.865"]));
+    };
+    for (const auto& [name, s] : st["outcomes"].items()) stats_row(name, s, s["base"]);
+    for (const auto& e : st["injection_errors"])
+        stats_row(e["name"].get<std::string>() + " error [" + e["unit"].get<std::string>() + "] (tolerance " +
+                      cell(e["tolerance"]) + ")",
+                  e, json(nullptr));
+    body += "</table>\n";
+
+    std::vector<std::pair<std::string, Plot>> plots;
+    auto values = [&](double (*get)(const SampleOutcome&)) {
+        std::vector<double> v;
+        for (const auto& o : r.outcomes)
+            if (o.flown) v.push_back(get(o));
+        return v;
+    };
+    const bool reopt = d.mode == Mode::Reoptimized;
+    plots.emplace_back("hist-payload", histogram(reopt ? "payload (re-optimised)" : "payload", "payload [kg]",
+                                                 values([](const SampleOutcome& o) { return o.payload_kg; }),
+                                                 r.base.payload_kg));
+    plots.emplace_back("hist-margin",
+                       histogram(reopt ? "payload loss against the base" : "propellant to make up the velocity shortfall",
+                                 "kg", values([](const SampleOutcome& o) { return o.propellant_margin_kg; }),
+                                 r.base_fpr_kg));
+    plots.emplace_back("hist-velocity", histogram("injection inertial velocity", "velocity [m/s]",
+                                                  values([](const SampleOutcome& o) { return o.inertial_velocity_m_s; }),
+                                                  r.base.inertial_velocity_m_s));
+    plots.emplace_back("hist-perigee", histogram("perigee height", "height [m]",
+                                                 values([](const SampleOutcome& o) { return o.perigee_altitude_m; }),
+                                                 r.base.perigee_altitude_m));
+    plots.emplace_back("hist-maxq", histogram("maximum dynamic pressure", "max q [Pa]",
+                                              values([](const SampleOutcome& o) { return o.max_q_Pa; }), r.base.max_q_Pa));
+    plots.emplace_back("hist-qalpha", histogram("maximum q-alpha", "max q alpha [Pa deg]",
+                                                values([](const SampleOutcome& o) { return o.max_q_alpha_Pa_deg; }),
+                                                r.base.max_q_alpha_Pa_deg));
+    plots.emplace_back("hist-accel", histogram("maximum axial acceleration", "max acceleration [g]",
+                                               values([](const SampleOutcome& o) { return o.max_acceleration_g; }),
+                                               r.base.max_acceleration_g));
+    for (std::size_t i = 0; i < r.terminal.size(); ++i) {
+        std::vector<double> v;
+        for (const auto& o : r.outcomes)
+            if (o.flown && i < o.terminal_errors.size()) v.push_back(o.terminal_errors[i]);
+        plots.emplace_back("hist-error-" + std::to_string(i),
+                           histogram("injection error: " + r.terminal[i].name,
+                                     r.terminal[i].name + " error [" + r.terminal[i].unit + "]", v, 0.0));
+    }
+    for (std::size_t a = 0; a < r.terminal.size(); ++a)
+        for (std::size_t b = a + 1; b < r.terminal.size(); ++b)
+            plots.emplace_back(fmt::format("scatter-{}-{}", a, b), scatter(r, a, b));
+    plots.emplace_back("envelope-altitude", envelope_plot(st["envelopes"]["altitude_m"],
+                                                          "altitude envelope of the dispersed flights", "altitude [km]", 1000.0));
+    plots.emplace_back("envelope-q", envelope_plot(st["envelopes"]["dynamic_pressure_Pa"],
+                                                   "dynamic-pressure envelope of the dispersed flights", "q [kPa]", 1000.0));
+
+    body += "<h2>Plots</h2>\n";
+    int index = 0;
+    for (const auto& [id, plot] : plots) {
+        try {
+            const std::string svg = report::render_plot(plot, report::PlotFormat::Svg);
+            fmt::format_to(it, "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>\n", id,
+                           report::inline_svg(svg, fmt::format("d{}-", index++)), html_escape(plot.title));
+            ++out.plots;
+        } catch (const std::exception& e) {
+            out.warnings.push_back(plot.title + ": " + e.what());
+            fmt::format_to(it, "<p class=\"note\">{}: not drawn ({})</p>\n", html_escape(plot.title), html_escape(e.what()));
+        }
+    }
+
+    body += "<h2>Samples that did not reach orbit</h2>\n<table><tr><th>sample</th><th>status</th><th>reason</th></tr>\n";
+    int listed = 0, failed = 0;
+    for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+        if (r.outcomes[k].reached_orbit) continue;
+        ++failed;
+        if (listed++ < 200)
+            fmt::format_to(it, "<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", k, html_escape(r.outcomes[k].status),
+                           html_escape(r.outcomes[k].reason));
+    }
+    fmt::format_to(it, "</table>\n<p>{} sample{} did not reach orbit{}; every row is in samples.csv.</p>\n", failed,
+                   failed == 1 ? "" : "s", listed < failed ? " (the first 200 listed)" : "");
+
+    out.html = fmt::format("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{} dispersions</title>"
+                           "<style>{}\nfigure{{display:inline-block;margin:0.5em}}</style></head>\n<body>\n{}</body></html>\n",
+                           html_escape(d.name), report::report_css(), body);
+    return out;
+}
+
+DispersionHtmlReport write_dispersion_report_html(const std::filesystem::path& dir, const Dispersions& d,
+                                                  const DispersionReport& report) {
+    DispersionHtmlReport out = render_dispersion_report_html(d, report);
+    write_text_file(dir / "report.html", out.html);
+    return out;
+}
+
+}  // namespace ragmop::dispersions
