@@ -3,7 +3,8 @@
 # DIR/samples.csv (one row per sample), DIR/statistics.json and DIR/report.html and is
 # the same for 1 and 2 slots; invalid dispersion files (unknown pointer, negative sigma,
 # bounds reversed) exit 2 with one `JSON-POINTER: message` line per problem and run
-# nothing; a folder holding statistics.json is not overwritten without --force.
+# nothing; a folder holding statistics.json is not overwritten without --force; the
+# shipped base is the converged-case.json `ragmop run` writes for the 9.5 sample.
 # Usage: bash dispersions.sh PATH_TO_ragmop SOURCE_DIR
 set -u
 
@@ -74,6 +75,12 @@ check_invalid negative-sigma '[{"name": "a", "group": "liquid_thrust", "distribu
     /inputs/0/distribution/sigma
 check_invalid reversed-bounds '[{"name": "a", "group": "isp", "distribution": {"type": "uniform", "lower": 0.01, "upper": -0.01}}]' \
     /inputs/0/distribution/upper
+
+# --- the shipped base is what `ragmop run` of the 9.5 sample converges to ------------
+"$ragmop" run "$source_dir/configs/cases/shuttle-1972-sample.json" --out "$work/conv" --quiet >/dev/null 2>"$work/err" ||
+    fail "ragmop run of the sample: $(tail -2 "$work/err")"
+cmp -s "$work/conv/converged-case.json" "$source_dir/configs/dispersions/shuttle-1972-sample-converged.json" ||
+    fail "configs/dispersions/shuttle-1972-sample-converged.json is not the converged-case.json of ragmop run of the sample: regenerate it"
 
 # --- a dispersion file given to run names the command to use --------------------------
 "$ragmop" run "$example" >"$work/out" 2>"$work/err"

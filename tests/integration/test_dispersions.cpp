@@ -5,8 +5,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "ragmop/app/local_evaluator.hpp"
+#include "ragmop/app/run_case.hpp"
 #include "ragmop/dispersions/dispersions.hpp"
 #include "ragmop/dispersions/run_dispersions.hpp"
 #include "ragmop/io/case_json.hpp"
@@ -69,6 +72,34 @@ TEST(DispersionsIntegration, ZeroSigmaSamplesAreTheBaseCaseBitForBit) {
         EXPECT_EQ(o.history_time_s.size(), flight.points.size());
         for (std::size_t i = 0; i < o.terminal_errors.size(); ++i)
             EXPECT_TRUE(same_bits(o.terminal_errors[i], r.base.terminal_errors[i]));
+    }
+}
+
+// Re-optimised with every sigma zero: each sample is `ragmop run` of the base case, its
+// payload and iterations those of run_case on the base document, bit for bit.
+TEST(DispersionsIntegration, ZeroSigmaReoptimizedSamplesAreTheBaseRun) {
+    const json inputs = json::array({
+        {{"name", "thrust"}, {"group", "liquid_thrust"}, {"distribution", normal(0.0)}},
+        {{"name", "rho"}, {"group", "atmosphere_density"}, {"distribution", normal(0.0)}},
+    });
+    const Dispersions d =
+        dispersions_from_json(sample_file(inputs, 2, "reoptimized", "configs/cases/two-stage-demo.json"), ".");
+    study::SharedPool pool(2);
+    const DispersionReport r = run_dispersions(d, pool, {});
+
+    const json doc = read_json_file(kSource + "/configs/cases/two-stage-demo.json");
+    auto evaluator = make_local_evaluator(case_from_json(doc), 2);
+    RunOptions options;
+    options.print_text = false;
+    options.print_progress = false;
+    std::ostringstream sink;
+    options.text = &sink;
+    const RunReport base = run_case(doc, *evaluator, options);
+    ASSERT_EQ(base.exit_code, 0);
+    for (const SampleOutcome& o : r.outcomes) {
+        ASSERT_TRUE(o.reached_orbit) << o.status << ": " << o.reason;
+        EXPECT_TRUE(same_bits(o.payload_kg, base.summary["payoff"]["value"].get<double>()));
+        EXPECT_EQ(o.iterations, base.summary["counters"]["iterations"].get<int>());
     }
 }
 

@@ -8,6 +8,7 @@
 
 #include "ragmop/dispersions/dispersions.hpp"
 #include "ragmop/dispersions/run_dispersions.hpp"
+#include "validation_issues.hpp"
 
 namespace ragmop::dispersions {
 namespace {
@@ -43,17 +44,8 @@ json file_with(const json& inputs, const json& extra = json::object()) {
     return doc;
 }
 
-bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& pointer, const std::string& words) {
-    for (const auto& i : issues)
-        if (i.pointer == pointer && i.message.find(words) != std::string::npos) return true;
-    return false;
-}
-
-std::string dump(const std::vector<ValidationIssue>& issues) {
-    std::string s;
-    for (const auto& i : issues) s += format_issue(i) + "\n";
-    return s;
-}
+using test::dump;
+using test::has_issue;
 
 TEST(Dispersions, TheVacuumBaseIsValid) {
     const auto issues = validate_dispersions(
@@ -196,9 +188,12 @@ TEST(Dispersions, ApplyingDeltas) {
         {{"name", "isp"}, {"group", "isp"}, {"distribution", {{"type", "normal"}, {"sigma", 0.0}}}},
         {{"name", "w"}, {"pointer", "/launch/liftoff_mass_kg"}, {"distribution", {{"type", "normal"}, {"sigma", 0.0}}}},
     });
-    const Dispersions d = dispersions_from_json(file_with(inputs), ".");
+    json file = file_with(inputs);
+    file["base"]["thrust_events"][0]["throttle_isp_s"] = 400.0;
+    const Dispersions d = dispersions_from_json(file, ".");
     EXPECT_EQ(sample_case(d, sample_deltas(d, 3)), d.base);
     const json moved = sample_case(d, {0.5, 0.25, -100.0});
+    EXPECT_DOUBLE_EQ(moved["thrust_events"][0]["throttle_isp_s"].get<double>(), 500.0);
     EXPECT_DOUBLE_EQ(moved["thrust_events"][0]["thrust_vac_per_engine_N"].get<double>(), 1.5e6);
     EXPECT_DOUBLE_EQ(moved["thrust_events"][0]["mass_flow_per_engine_kg_s"].get<double>(), 300.0 / 1.25);
     EXPECT_DOUBLE_EQ(moved["launch"]["liftoff_mass_kg"].get<double>(), 9900.0);

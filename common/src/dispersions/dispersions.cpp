@@ -147,6 +147,9 @@ std::vector<Target> group_targets(const json& base, const std::string& group, in
         each_event("mass_flow_per_engine_kg_s", apply);
     } else if (group == "isp") {
         each_event("mass_flow_per_engine_kg_s", Apply::InverseScale);
+        for (std::size_t i = 0; i < events.size(); ++i)  // CISP, where given, is the same engine's Isp
+            if (event_in_stage(events[i]) && events[i].value("throttle_isp_s", 0.0) > 0.0)
+                out.push_back({"/thrust_events/" + std::to_string(i) + "/throttle_isp_s", Apply::Scale});
     } else if (group == "srm_thrust") {
         add_targets(base, "/srm/thrust_sl_N", apply, out);
     } else if (group == "aero_axial" || group == "aero_normal") {
