@@ -467,15 +467,27 @@ double Distribution::expected_sigma() const {
     return 0.0;
 }
 
+namespace {
+// parse with a JSON type error it did not foresee reported as an issue, never thrown.
+Dispersions parse_guarded(const json& doc, const std::filesystem::path& base_dir, Issues& out) {
+    try {
+        return parse(doc, base_dir, out);
+    } catch (const json::exception& e) {
+        out.push_back({"", std::string("the dispersion file cannot be read as one: ") + e.what()});
+        return {};
+    }
+}
+}  // namespace
+
 std::vector<ValidationIssue> validate_dispersions(const json& doc, const std::filesystem::path& base_dir) {
     Issues out;
-    parse(doc, base_dir, out);
+    parse_guarded(doc, base_dir, out);
     return out;
 }
 
 Dispersions dispersions_from_json(const json& doc, const std::filesystem::path& base_dir) {
     Issues out;
-    Dispersions d = parse(doc, base_dir, out);
+    Dispersions d = parse_guarded(doc, base_dir, out);
     if (!out.empty()) throw CaseError(std::move(out));
     return d;
 }
