@@ -342,7 +342,9 @@ TEST(Engine, RecordStepsAddsEveryStepAndChangesNothingElse) {
         EXPECT_GT(rows.size(), with.step_points.size());
         std::size_t printed = 0;
         for (std::size_t i = 0; i < rows.size(); ++i) {
-            if (i > 0) EXPECT_LE(rows[i - 1].time_s, rows[i].time_s);
+            if (i > 0) {
+                EXPECT_LE(rows[i - 1].time_s, rows[i].time_s);
+            }
             if (printed < with.points.size() && rows[i].time_s == with.points[printed].time_s &&
                 rows[i].event == with.points[printed].event && rows[i].mass_kg == with.points[printed].mass_kg)
                 ++printed;
