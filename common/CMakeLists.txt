@@ -9,8 +9,9 @@
 #   base <- optimizer (sees only the Evaluator interface) <--------------+- problem
 #   problem <- io <- report <- app <- study            ragmop_core = all of them
 
-set(RAGMOP_MATH_SOURCES src/math/interpolation.cpp)
+set(RAGMOP_MATH_SOURCES src/math/interpolation.cpp src/math/mach_alpha_table.cpp)
 set(RAGMOP_MODELS_SOURCES
+  src/models/aerodynamics.cpp
   src/models/atmosphere.cpp
   src/models/earth.cpp
   src/models/moment_balance.cpp

@@ -151,6 +151,7 @@ private:
             same_length(aero, p + "/aero", "mach",
                         {"ca0", "ca_alpha_per_deg", "cn0", "cn_alpha_per_deg", "cy_beta_per_deg", "cm0",
                          "cm_alpha_per_deg", "cl_beta_per_deg", "cn_beta_per_deg", "alpha_schedule_deg"});
+            wind_axis_aero(aero, p + "/aero");
             const json* base = member(st, "base_force");
             increasing(base, p + "/base_force", "altitude_m");
             same_length(base, p + "/base_force", "altitude_m", {"force_N"});
@@ -161,6 +162,40 @@ private:
             attitude(member(st, "pitch"), p + "/pitch", k == 0 ? 4 : 2,
                      k == 0 ? "stage 1 (CPTBL)" : "stage " + n + " (CPOTBL)");
             attitude(member(st, "yaw"), p + "/yaw", 2, "stage " + n);
+        }
+    }
+
+    // Wind-axis CD/CL (issue 13): no body-axis CA/CN beside them, alpha_deg increasing,
+    // cd and cl one row per Mach number and one entry per angle of attack in each row.
+    void wind_axis_aero(const json* aero, const std::string& ptr) {
+        const json* w = member(aero, "wind_axis");
+        if (!w || !w->is_object()) return;
+        for (const char* key : {"ca0", "ca_alpha_per_deg", "cn0", "cn_alpha_per_deg"})
+            if (member(aero, key))
+                add(child(ptr, key), std::string("body-axis ") + key +
+                                         " and wind_axis (CD, CL) are alternatives for the axial and normal force; "
+                                         "give either ca0/ca_alpha_per_deg/cn0/cn_alpha_per_deg or wind_axis, not both");
+        const std::string wp = child(ptr, "wind_axis");
+        increasing(w, wp, "alpha_deg");
+        const json* mach = member(aero, "mach");
+        const json* alpha = member(w, "alpha_deg");
+        for (const char* key : {"cd", "cl"}) {
+            const json* t = member(w, key);
+            if (!t || !t->is_array()) continue;
+            if (mach && mach->is_array() && t->size() != mach->size()) {
+                add(child(wp, key), "has " + std::to_string(t->size()) + (t->size() == 1 ? " row" : " rows") +
+                                        " but aero.mach has " + std::to_string(mach->size()) +
+                                        "; give one row per Mach number");
+                continue;
+            }
+            if (!alpha || !alpha->is_array()) continue;
+            for (std::size_t i = 0; i < t->size(); ++i) {
+                const json& row = (*t)[i];
+                if (!row.is_array() || row.size() == alpha->size()) continue;
+                add(child(child(wp, key), i), "has " + entries(row.size()) + " but alpha_deg has " +
+                                                  std::to_string(alpha->size()) +
+                                                  "; give one entry per angle of attack");
+            }
         }
     }
 
@@ -309,6 +344,12 @@ private:
         if (alpha_control && (!tilt_node || tilt_node->is_null()))
             add("/control/tilt_end_s", "missing: alpha_mode \"" + *mode +
                                            "\" is flown after the programmed tilt-over, so its end (TTILT) is required");
+        const json* stages = member(&doc_, "stages");
+        const json* first = stages && stages->is_array() && !stages->empty() ? &(*stages)[0] : nullptr;
+        if (mode == "zero_normal_force" && member(member(first, "aero"), "wind_axis"))
+            add("/control/alpha_mode", "\"zero_normal_force\" (FACT = 1) flies alpha = -CN0/CN_alpha of stage 1's "
+                                       "body-axis tables, but /stages/0/aero gives wind_axis CD/CL; use \"zero_alpha\", "
+                                       "\"mach_schedule\" or \"optimized\", or body-axis ca0/cn0 tables");
     }
 
     void check_jump_start() {

@@ -86,6 +86,18 @@ StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_m
         t.cn_beta_per_rad = column(a, "cn_beta_per_deg", n, per_rad);
         if (a.contains("alpha_schedule_deg") || alpha_mode == AlphaMode::MachSchedule)
             t.alpha_schedule_rad = column(a, "alpha_schedule_deg", n, kRadPerDeg);
+        if (a.contains("wind_axis")) {
+            const json& w = a["wind_axis"];
+            WindAxisAeroTable wt;
+            wt.alpha_rad = doubles(w.at("alpha_deg"), kRadPerDeg);
+            for (const auto& row : w.at("cd")) wt.cd.push_back(doubles(row));
+            if (w.contains("cl")) {
+                for (const auto& row : w["cl"]) wt.cl.push_back(doubles(row));
+            } else {
+                wt.cl.assign(n, std::vector<double>(wt.alpha_rad.size(), 0.0));
+            }
+            t.wind_axis = std::move(wt);
+        }
     }
     st.reference_length_m = s.at("reference_length_m").get<double>();
     st.aero_reference_point = point_xz(s.at("aero_reference_point_m"));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ragmop/models/aerodynamics.hpp"
 #include "ragmop/models/moment_balance.hpp"
 
 namespace ragmop::detail {
@@ -323,17 +324,32 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     attitude(t, seg, stage, coef, d);
 
     // Aerodynamic forces (§3.2.3.1): FAN along −x', FAA along −y', side force along +z'.
+    // Wind-axis tables (issue 13) give CD, CL at (M, α) instead of CA, CN: drag along −V_R,
+    // lift normal to it in the plane of α, the CYβ side force normal to both, resolved
+    // into these body components (models/aerodynamics.hpp).
     // Moments about the reference point from CM0, CMα, CLβ, CNβ (§3.2.6.1), moved to the
     // c.g. with the force acting at the reference point.
     d.ca = d.cn = d.cy = 0.0;
+    d.cd = d.cl = 0.0;
     d.f_axial = d.f_normal = d.f_side = 0.0;
     d.aero_moment_body.setZero();
     const double qs = d.q * ev.reference_area_m2;
     const double base = stage.base_force.empty() ? 0.0 : stage.base_force(d.altitude_m, base_cursor_);
     if (stage.has_aero) {
-        d.ca = coef[kCA0] + coef[kCAalpha] * d.alpha;
-        d.cn = coef[kCN0] + coef[kCNalpha] * d.alpha;
-        d.cy = coef[kCYbeta] * d.beta;
+        if (stage.has_wind_axis_aero) {
+            double w[kWindAxisQuantities];
+            stage.wind_axis_aero.evaluate(d.mach, d.alpha, wind_axis_mach_cursor_, wind_axis_alpha_cursor_, w);
+            d.cd = w[kWindCD];
+            d.cl = w[kWindCL];
+            const Vec3 c = wind_axis_force_coefficients_body(d.cd, d.cl, coef[kCYbeta] * d.beta, d.alpha, d.beta);
+            d.cn = -c.x();
+            d.ca = -c.y();
+            d.cy = c.z();
+        } else {
+            d.ca = coef[kCA0] + coef[kCAalpha] * d.alpha;
+            d.cn = coef[kCN0] + coef[kCNalpha] * d.alpha;
+            d.cy = coef[kCYbeta] * d.beta;
+        }
         d.f_normal = d.cn * qs;
         d.f_side = d.cy * qs;
         const double qsl = qs * stage.reference_length_m;

@@ -77,7 +77,8 @@ struct Derived {
     Vec3 residual_moment;        // left after balancing
     double pitch_gimbal = 0, yaw_gimbal = 0, zero_moment_gimbal = 0;  // DELPC, DELYC, GIMAN
     double alpha = 0, beta = 0;
-    double ca = 0, cn = 0, cy = 0;   // total coefficients at α, β
+    double ca = 0, cn = 0, cy = 0;   // total coefficients at α, β (body axes)
+    double cd = 0, cl = 0;           // wind-axis CD, CL at (M, α) (wind-axis aero only)
     double f_axial = 0, f_normal = 0, f_side = 0;  // FAA, FAN, FAS (N)
     Vec3 force_body;             // aero + thrust, body axes
     Vec3 thrust_body;
@@ -118,6 +119,7 @@ private:
     double launch_alt_ = 0.0;
     // Interpolation cursors: per flight (Dynamics lives in one flight), mutable caches.
     mutable Cursor atmo_cursor_, wind_cursor_, aero_cursor_, base_cursor_, srm_cursor_, cg_cursor_;
+    mutable Cursor wind_axis_mach_cursor_, wind_axis_alpha_cursor_;
 };
 
 }  // namespace ragmop::detail

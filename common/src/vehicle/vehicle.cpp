@@ -58,6 +58,10 @@ StageModel make_stage(const StageSettings& st) {
         }
         m.aero = SplineTable(std::move(mach), std::move(cols));
         m.has_aero = true;
+        if (a.wind_axis) {
+            m.wind_axis_aero = MachAlphaTable(a.mach, a.wind_axis->alpha_rad, {a.wind_axis->cd, a.wind_axis->cl});
+            m.has_wind_axis_aero = true;
+        }
     }
     if (!st.base_force_altitude_m.empty())
         m.base_force = LinearTable(st.base_force_altitude_m, st.base_force_N);
@@ -74,6 +78,10 @@ Vehicle::Vehicle(CaseSettings settings)
     : s_(std::move(settings)), earth_(s_.earth), atmosphere_(make_atmosphere(s_.atmosphere)) {
     stages_.reserve(s_.stages.size());
     for (const auto& st : s_.stages) stages_.push_back(make_stage(st));
+    // FACT = 1 flies α = −CN0/CNα of the first stage (the case validator says so too).
+    if (s_.control.alpha_mode == AlphaMode::ZeroNormalForce && !s_.stages.empty() && s_.stages[0].aero.wind_axis)
+        throw std::invalid_argument("alpha mode zero normal force needs body-axis CN0/CN_alpha in stage 1, "
+                                    "which has wind-axis CD/CL tables");
     if (s_.srm) {
         SrmModel m;
         m.settings = &*s_.srm;

@@ -30,13 +30,25 @@ struct LaunchSettings {
     double time_s = 0.0;                  // TZERO
 };
 
+// Wind-axis drag and lift coefficients (issue 13 item 4) against Mach (the stage's
+// AeroTable::mach) and angle of attack: spline in Mach x linear in α
+// (math/mach_alpha_table.hpp); forces as models/aerodynamics.hpp resolves them.
+struct WindAxisAeroTable {
+    std::vector<double> alpha_rad;           // strictly increasing, at least one entry
+    std::vector<std::vector<double>> cd;     // [mach][alpha]
+    std::vector<std::vector<double>> cl;     // [mach][alpha] (zeros when the case gives none)
+};
+
 // Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B).
 // Slopes are per radian here (the JSON carries the manual's per-degree values).
+// With wind_axis set, the axial and normal forces come from its CD/CL (ca*/cn* are
+// zero); the side-force slope, the moment coefficients and TALFP stay as they are.
 struct AeroTable {
     std::vector<double> mach;
     std::vector<double> ca0, ca_alpha_per_rad, cn0, cn_alpha_per_rad, cy_beta_per_rad;
     std::vector<double> cm0, cm_alpha_per_rad, cl_beta_per_rad, cn_beta_per_rad;
     std::vector<double> alpha_schedule_rad;  // TALFP (FACT = 3); empty if unused
+    std::optional<WindAxisAeroTable> wind_axis;
     bool empty() const { return mach.empty(); }
 };
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ragmop/math/interpolation.hpp"
+#include "ragmop/math/mach_alpha_table.hpp"
 #include "ragmop/models/atmosphere.hpp"
 #include "ragmop/models/earth.hpp"
 #include "ragmop/vehicle/case_settings.hpp"
@@ -33,6 +34,8 @@ enum AeroColumn : std::size_t {
     kCA0, kCAalpha, kCN0, kCNalpha, kCYbeta, kCM0, kCMalpha, kCLbeta, kCNbeta, kAlphaSchedule,
     kAeroColumns
 };
+// Quantities of StageModel::wind_axis_aero.
+enum WindAxisQuantity : std::size_t { kWindCD, kWindCL, kWindAxisQuantities };
 
 // Geometry below is in the engine body axes x'y'z' of §3.2.2.4 (x' = input z, down;
 // y' = input x, forward; z' = input y, right wing).
@@ -40,6 +43,8 @@ struct StageModel {
     const StageSettings* settings = nullptr;
     bool has_aero = false;
     SplineTable aero;              // columns AeroColumn vs Mach
+    bool has_wind_axis_aero = false;
+    MachAlphaTable wind_axis_aero; // quantities kWindCD, kWindCL vs (Mach, α)
     bool has_alpha_schedule = false;
     LinearTable base_force;        // N vs altitude (empty = none)
     LinearTable cg_x, cg_z;        // input-axis c.g. vs mass expended in the stage
