@@ -30,8 +30,9 @@ RunReport optimise_default(const nlohmann::json& doc) {
 
 // Tolerance of the payoff comparison: the wind-axis tables are exact at their 1° α
 // nodes and linear between them, so they differ from the body-axis model by at most
-// h²/8 |d²C/dα²| ≈ 1e-5 in CD (h = 1°); with each run's END slack (kept inside the
-// targets) the two answers may differ by a few kg. 5 kg is 0.1 % of the payload.
+// h²/8 |d²C/dα²| ≈ 2e-4 in CD (h = 1°, |d²CD/dα²| ≈ 2 CNα ≈ 4.6 per rad²), and each run
+// keeps its own END slack inside the targets. Measured: 5594.56 kg against 5594.68 kg
+// (54 trajectories each); 1 kg accepted (0.02 % of the payload).
 TEST(WindAxisCase, DemoWithWindAxisTablesConvergesWithTheDefaultMethod) {
     const nlohmann::json doc = read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/two-stage-demo-wind-axis.json");
     ASSERT_FALSE(doc.contains("method") || doc["optimization"].contains("method"));  // the default method
@@ -48,5 +49,5 @@ TEST(WindAxisCase, DemoWithWindAxisTablesConvergesWithTheDefaultMethod) {
     body["stages"][0]["aero"] = demo["stages"][0]["aero"];
     const RunReport b = optimise_default(body);
     ASSERT_EQ(b.summary["status"], "converged") << b.summary["message"];
-    EXPECT_NEAR(w.summary["payoff"]["value"].get<double>(), b.summary["payoff"]["value"].get<double>(), 5.0);
+    EXPECT_NEAR(w.summary["payoff"]["value"].get<double>(), b.summary["payoff"]["value"].get<double>(), 1.0);
 }
