@@ -23,8 +23,11 @@
 #include "ragmop/models/aerodynamics.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
+#include "validation_issues.hpp"
 
 using namespace ragmop;
+using ragmop::test::dump;
+using ragmop::test::has_issue;
 using nlohmann::json;
 using units::deg;
 
@@ -37,18 +40,6 @@ const std::filesystem::path kSource = RAGMOP_SOURCE_DIR;
 void angles_of(const Vec3& v, double& alpha, double& beta) {
     alpha = std::atan2(v.x(), v.y());
     beta = std::asin(v.z() / v.norm());
-}
-
-bool has_issue(const std::vector<ValidationIssue>& issues, const std::string& pointer, const std::string& text) {
-    for (const auto& i : issues)
-        if (i.pointer == pointer && i.message.find(text) != std::string::npos) return true;
-    return false;
-}
-
-std::string dump(const std::vector<ValidationIssue>& issues) {
-    std::string out;
-    for (const auto& i : issues) out += format_issue(i) + "\n";
-    return out;
 }
 
 }  // namespace
