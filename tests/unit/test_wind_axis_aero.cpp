@@ -166,6 +166,52 @@ TEST(WindAxisAero, MachAlphaTableIsSplineInMachTimesLinearInAlpha) {
     EXPECT_THROW(MachAlphaTable(mach, {0.1, 0.0}, {cd}), std::invalid_argument);
 }
 
+// FACT = 1 with wind-axis tables: the α of zero normal force is the root of
+// CN = CD sin α + CL cos α on the interpolated tables. Tables converted from body-axis
+// CA = 0.3, CN = 0.02 + 0.04/deg · α: at a node (α* = −0.5° on a 0.5° grid) the root is
+// −CN0/CNα to rounding; off the nodes (1° grid) CN of the interpolant vanishes at the
+// returned α to 1e-15 and α* is within the interpolation error of −0.5° (bound
+// h²/8 |CN''|/|CN'|: 1.3e-4 rad ≈ 0.01°). Several roots: the one nearest 0; one α
+// entry: atan(−CL/CD).
+TEST(WindAxisAero, ZeroNormalForceAlphaIsTheRootOfTheInterpolatedCN) {
+    auto table = [](double step_deg) {
+        std::vector<double> alpha;
+        for (double x = -10.0; x <= 10.0 + 1e-9; x += step_deg) alpha.push_back(x * deg);
+        std::vector<std::vector<double>> cd(2), cl(2);
+        for (int i = 0; i < 2; ++i)
+            for (double a : alpha) {
+                const double ca = 0.3, cn = 0.02 + 0.04 * a / deg;
+                cd[i].push_back(ca * std::cos(a) + cn * std::sin(a));
+                cl[i].push_back(cn * std::cos(a) - ca * std::sin(a));
+            }
+        return MachAlphaTable({0.5, 2.0}, alpha, {cd, cl});
+    };
+    Cursor c;
+    EXPECT_NEAR(wind_axis_zero_normal_force_alpha(table(0.5), 0, 1, 1.1, c), -0.5 * deg, 1e-14);
+    const MachAlphaTable coarse = table(1.0);
+    const double a = wind_axis_zero_normal_force_alpha(coarse, 0, 1, 1.1, c);
+    Cursor m, al;
+    double v[2];
+    coarse.evaluate(1.1, a, m, al, v);
+    EXPECT_NEAR(v[0] * std::sin(a) + v[1] * std::cos(a), 0.0, 1e-15);
+    EXPECT_NEAR(a, -0.5 * deg, 1.3e-4);
+    // Several roots: CD = 0 and CL = sin 3(α − 30°)/cos α give CN = sin 3(α − 30°), zero
+    // at −30° and +30° within the table: the one nearest α = 0, the first on a tie.
+    std::vector<double> alpha;
+    std::vector<std::vector<double>> zero(1), lift(1);
+    for (double x = -80.0; x <= 80.0; x += 2.0) {
+        alpha.push_back(x * deg);
+        zero[0].push_back(0.0);
+        lift[0].push_back(std::sin(3 * (x - 30.0) * deg) / std::cos(x * deg));
+    }
+    const MachAlphaTable two({1.0}, alpha, {zero, lift});
+    const double r = wind_axis_zero_normal_force_alpha(two, 0, 1, 1.0, c);
+    EXPECT_NEAR(r, -30.0 * deg, 1e-12);
+    // One α entry: atan(−CL/CD).
+    const MachAlphaTable one({1.0}, {0.0}, {{{0.4}}, {{-0.1}}});
+    EXPECT_NEAR(wind_axis_zero_normal_force_alpha(one, 0, 1, 1.0, c), std::atan(0.25), 1e-15);
+}
+
 namespace {
 
 // The two-stage demo flown in one plane: equatorial launch due east, no wind, and no
@@ -302,6 +348,36 @@ TEST(WindAxisAero, BodyAndWindAxisTablesFlyTheSameTrajectory) {
     }
 }
 
+// FACT = 1 (zero normal force after TTILT = 100 s) flown with body-axis tables and with the same
+// forces as wind-axis tables: after the end of the tilt, in stage 1, both fly with no
+// normal force (FAN to rounding of q S CN: 1e-9 N per N of q S) and the same α (the
+// wind-axis root is within the interpolation error of −CN0/CNα: 1e-6 rad at h = 0.02°).
+TEST(WindAxisAero, ZeroNormalForceAlphaModeFliesWithNoNormalForce) {
+    json body = planar_demo();
+    body["control"]["alpha_mode"] = "zero_normal_force";
+    body["control"]["tilt_end_s"] = 100.0;
+    body["thrust_events"][0]["print_interval_s"] = 2.0;  // 14 prints between TTILT and staging
+    const Flown b = fly_case(body);
+    ASSERT_TRUE(b.result.ok()) << b.result.message;
+    const Flown w = fly_case(as_wind_axis(body, std::ceil(units::to_deg(b.max_abs_alpha_rad)) + 1.0, 0.02));
+    ASSERT_TRUE(w.result.ok()) << w.result.message;
+    ASSERT_EQ(b.result.points.size(), w.result.points.size());
+    const double area = body["thrust_events"][0]["reference_area_m2"].get<double>();
+    int checked = 0;
+    for (std::size_t i = 0; i < b.result.points.size(); ++i) {
+        const TrajectoryPoint& p = b.result.points[i];
+        const TrajectoryPoint& q = w.result.points[i];
+        if (p.thrust_event != 1 || p.time_s <= 100.0 + 1e-9 || p.event == EventKind::ThrustEvent) continue;
+        const double qs = p.dynamic_pressure_Pa * area;
+        EXPECT_NEAR(p.normal_force_N, 0.0, 1e-9 * qs + 1e-9) << p.time_s;
+        EXPECT_NEAR(q.normal_force_N, 0.0, 1e-9 * qs + 1e-9) << q.time_s;
+        EXPECT_NEAR(p.alpha_rad, q.alpha_rad, 1e-6) << p.time_s;
+        EXPECT_GT(std::abs(p.alpha_rad), 0.05 * deg) << p.time_s;  // CN0 = 0.01: α* is not 0
+        ++checked;
+    }
+    EXPECT_GE(checked, 12);
+}
+
 // Drag only (CD(M) with CL = 0, a single α entry) flown as a whole trajectory: at every
 // print time the printed body-axis force (FAN, FAA, FAS) is antiparallel to the relative
 // velocity the printed α and β describe, while α sweeps the values of the flight.
@@ -329,22 +405,19 @@ TEST(WindAxisAero, DragOnlyTrajectoryForceIsAntiparallelToTheRelativeVelocity) {
 }
 
 // Validation names the field: CA/CN beside wind_axis, alpha_deg not increasing, rows
-// not one per Mach number, a row not one entry per α, FACT = 1 with wind-axis tables.
+// not one per Mach number, a row not one entry per α, unknown and missing keys.
 TEST(WindAxisAero, ValidationNamesTheField) {
     json d = read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
     json& a = d["stages"][0]["aero"];
     a["wind_axis"] = {{"alpha_deg", {0.0, 5.0, 5.0}},
                       {"cd", {{0.3, 0.3, 0.3}, {0.3, 0.3}}},
                       {"cl", {{0.0, 0.1, 0.2}}}};
-    d["control"]["alpha_mode"] = "zero_normal_force";
-    d["control"]["tilt_end_s"] = 60.0;
     const auto issues = validate_case(d);
     EXPECT_TRUE(has_issue(issues, "/stages/0/aero/ca0", "alternatives")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, "/stages/0/aero/cn_alpha_per_deg", "alternatives")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, "/stages/0/aero/wind_axis/alpha_deg/2", "strictly increasing")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, "/stages/0/aero/wind_axis/cd", "one row per Mach number")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, "/stages/0/aero/wind_axis/cl", "aero.mach has 6")) << dump(issues);
-    EXPECT_TRUE(has_issue(issues, "/control/alpha_mode", "zero_normal_force")) << dump(issues);
 
     json e = read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
     json& b = e["stages"][0]["aero"];

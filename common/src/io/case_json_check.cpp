@@ -344,12 +344,6 @@ private:
         if (alpha_control && (!tilt_node || tilt_node->is_null()))
             add("/control/tilt_end_s", "missing: alpha_mode \"" + *mode +
                                            "\" is flown after the programmed tilt-over, so its end (TTILT) is required");
-        const json* stages = member(&doc_, "stages");
-        const json* first = stages && stages->is_array() && !stages->empty() ? &(*stages)[0] : nullptr;
-        if (mode == "zero_normal_force" && member(member(first, "aero"), "wind_axis"))
-            add("/control/alpha_mode", "\"zero_normal_force\" (FACT = 1) flies alpha = -CN0/CN_alpha of stage 1's "
-                                       "body-axis tables, but /stages/0/aero gives wind_axis CD/CL; use \"zero_alpha\", "
-                                       "\"mach_schedule\" or \"optimized\", or body-axis ca0/cn0 tables");
     }
 
     void check_jump_start() {

@@ -69,4 +69,8 @@ void MachAlphaTable::evaluate(double mach, double alpha_rad, Cursor& mach_cursor
     }
 }
 
+double MachAlphaTable::node_value(double mach, std::size_t quantity, std::size_t alpha_index, Cursor& mach_cursor) const {
+    return by_mach_.evaluate(mach, quantity * alpha_.size() + alpha_index, mach_cursor).value;
+}
+
 }  // namespace ragmop

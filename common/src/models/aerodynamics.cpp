@@ -1,6 +1,8 @@
 #include "ragmop/models/aerodynamics.hpp"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace ragmop {
 
@@ -13,6 +15,45 @@ WindAxesBody wind_axes_body(double alpha_rad, double beta_rad) {
 Vec3 wind_axis_force_coefficients_body(double cd, double cl, double cy, double alpha_rad, double beta_rad) {
     const WindAxesBody w = wind_axes_body(alpha_rad, beta_rad);
     return -cd * w.velocity + cl * w.lift + cy * w.side;
+}
+
+double wind_axis_zero_normal_force_alpha(const MachAlphaTable& table, std::size_t cd, std::size_t cl, double mach,
+                                         Cursor& mach_cursor) {
+    const std::vector<double>& a = table.alpha_rad();
+    const std::size_t p = a.size();
+    std::vector<double> d(p), l(p), g(p);
+    for (std::size_t j = 0; j < p; ++j) {
+        d[j] = table.node_value(mach, cd, j, mach_cursor);
+        l[j] = table.node_value(mach, cl, j, mach_cursor);
+        g[j] = d[j] * std::sin(a[j]) + l[j] * std::cos(a[j]);
+    }
+    if (p == 1) return d[0] != 0.0 ? std::atan(-l[0] / d[0]) : 0.0;
+    // Root in interval j (w = 0..1 inside, beyond when extrapolating).
+    auto root_in = [&](std::size_t j) {
+        const double h = a[j + 1] - a[j], dd = d[j + 1] - d[j], dl = l[j + 1] - l[j];
+        double w = g[j] != g[j + 1] ? g[j] / (g[j] - g[j + 1]) : 0.0;
+        for (int it = 0; it < 8; ++it) {
+            const double x = a[j] + w * h, c = d[j] + w * dd, li = l[j] + w * dl;
+            const double s = std::sin(x), co = std::cos(x);
+            const double f = c * s + li * co;
+            const double df = dd * s + c * h * co + dl * co - li * h * s;
+            if (df == 0.0) break;
+            w -= f / df;
+        }
+        return a[j] + w * h;
+    };
+    double best = 0.0, best_abs = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j + 1 < p; ++j) {
+        if (g[j] == 0.0 && std::abs(a[j]) < best_abs) { best = a[j]; best_abs = std::abs(a[j]); }
+        if (g[j] * g[j + 1] < 0.0) {
+            const double r = root_in(j);
+            if (std::abs(r) < best_abs) { best = r; best_abs = std::abs(r); }
+        }
+    }
+    if (g[p - 1] == 0.0 && std::abs(a[p - 1]) < best_abs) { best = a[p - 1]; best_abs = std::abs(a[p - 1]); }
+    if (best_abs < std::numeric_limits<double>::infinity()) return best;
+    if (g[0] == 0.0 && g[p - 1] == 0.0) return 0.0;
+    return std::abs(g[0]) < std::abs(g[p - 1]) ? root_in(0) : root_in(p - 2);
 }
 
 }  // namespace ragmop

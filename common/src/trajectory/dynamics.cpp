@@ -115,7 +115,11 @@ void Dynamics::attitude(double t, const Segment& seg, const StageModel& stage, c
     if (seg.alpha_control) {
         switch (cs.control.alpha_mode) {
             case AlphaMode::ZeroNormalForce:
-                alpha_target = stage.has_aero && coef[kCNalpha] != 0.0 ? -coef[kCN0] / coef[kCNalpha] : 0.0;
+                if (stage.has_wind_axis_aero)
+                    alpha_target = wind_axis_zero_normal_force_alpha(stage.wind_axis_aero, kWindCD, kWindCL, d.mach,
+                                                                     wind_axis_mach_cursor_);
+                else
+                    alpha_target = stage.has_aero && coef[kCNalpha] != 0.0 ? -coef[kCN0] / coef[kCNalpha] : 0.0;
                 break;
             case AlphaMode::ZeroAlpha: alpha_target = 0.0; break;
             case AlphaMode::MachSchedule: alpha_target = stage.has_aero ? coef[kAlphaSchedule] : 0.0; break;

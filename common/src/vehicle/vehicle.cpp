@@ -78,10 +78,6 @@ Vehicle::Vehicle(CaseSettings settings)
     : s_(std::move(settings)), earth_(s_.earth), atmosphere_(make_atmosphere(s_.atmosphere)) {
     stages_.reserve(s_.stages.size());
     for (const auto& st : s_.stages) stages_.push_back(make_stage(st));
-    // FACT = 1 flies α = −CN0/CNα of the first stage (the case validator says so too).
-    if (s_.control.alpha_mode == AlphaMode::ZeroNormalForce && !s_.stages.empty() && s_.stages[0].aero.wind_axis)
-        throw std::invalid_argument("alpha mode zero normal force needs body-axis CN0/CN_alpha in stage 1, "
-                                    "which has wind-axis CD/CL tables");
     if (s_.srm) {
         SrmModel m;
         m.settings = &*s_.srm;

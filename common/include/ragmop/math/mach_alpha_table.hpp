@@ -37,6 +37,8 @@ public:
     // Writes every quantity at (mach, alpha_rad) to values[0 .. quantities()-1].
     void evaluate(double mach, double alpha_rad, Cursor& mach_cursor, Cursor& alpha_cursor,
                   double* values) const;
+    // Quantity q at (mach, alpha_rad()[j]): the column's Mach spline.
+    double node_value(double mach, std::size_t quantity, std::size_t alpha_index, Cursor& mach_cursor) const;
 
 private:
     std::vector<double> alpha_;

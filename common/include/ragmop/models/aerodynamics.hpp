@@ -17,6 +17,9 @@
 // CN = CD sin α + CL cos α (inversely CD = CA cos α + CN sin α, CL = CN cos α − CA sin α).
 #pragma once
 
+#include <cstddef>
+
+#include "ragmop/math/mach_alpha_table.hpp"
 #include "ragmop/models/earth.hpp"  // Vec3
 
 namespace ragmop {
@@ -33,5 +36,16 @@ WindAxesBody wind_axes_body(double alpha_rad, double beta_rad);
 // −CD v̂ + CL l̂ + CY ĉ. Multiplied by q S it is the aerodynamic force in body axes; the
 // body-axis CN, CA, CY are its −x', −y' and +z' components.
 Vec3 wind_axis_force_coefficients_body(double cd, double cl, double cy, double alpha_rad, double beta_rad);
+
+// Angle of attack with no normal force (control.alpha_mode "zero_normal_force", FACT = 1,
+// the wind-axis counterpart of −CN0/CNα): the root of CN(α) = CD(M, α) sin α +
+// CL(M, α) cos α of the table's interpolant at this Mach number (quantities cd and cl of
+// `table`). In each α interval CD and CL are linear, so CN is smooth there; the root is
+// found by Newton's method from the chord's root, a fixed 8 steps (the attitude stays a
+// smooth function of Mach). Several roots: the one nearest α = 0. No sign change in the
+// table: the root of the extrapolated end interval nearer to one. One α entry (CD, CL
+// constant in α): atan(−CL/CD). 0 when CD = CL = 0.
+double wind_axis_zero_normal_force_alpha(const MachAlphaTable& table, std::size_t cd, std::size_t cl, double mach,
+                                         Cursor& mach_cursor);
 
 }  // namespace ragmop
