@@ -199,5 +199,28 @@ TEST(Dispersions, ApplyingDeltas) {
     EXPECT_DOUBLE_EQ(moved["launch"]["liftoff_mass_kg"].get<double>(), 9900.0);
 }
 
+// Wind-axis aerodynamics (issue 13): aero_axial scales every CD entry, aero_normal every
+// CL entry and the side-force slope, as they scale CA and CN of body-axis tables.
+TEST(Dispersions, AeroGroupsScaleWindAxisTables) {
+    const json inputs = json::array({
+        {{"name", "ca"}, {"group", "aero_axial"}, {"distribution", {{"type", "normal"}, {"sigma", 0.0}}}},
+        {{"name", "cn"}, {"group", "aero_normal"}, {"distribution", {{"type", "normal"}, {"sigma", 0.0}}}},
+    });
+    json file = file_with(inputs);
+    file["base"]["stages"][0]["aero"] = {
+        {"mach", {0.0, 2.0}},
+        {"cy_beta_per_deg", {-0.04, -0.05}},
+        {"wind_axis", {{"alpha_deg", {-5.0, 5.0}}, {"cd", {{0.3, 0.3}, {0.5, 0.5}}}, {"cl", {{-0.2, 0.2}, {-0.3, 0.3}}}}}};
+    const Dispersions d = dispersions_from_json(file, ".");
+    EXPECT_EQ(sample_case(d, sample_deltas(d, 3)), d.base);
+    const json moved = sample_case(d, {0.5, -0.25});
+    const json& w = moved["stages"][0]["aero"]["wind_axis"];
+    EXPECT_DOUBLE_EQ(w["cd"][1][0].get<double>(), 0.75);
+    EXPECT_DOUBLE_EQ(w["cd"][0][1].get<double>(), 0.45);
+    EXPECT_DOUBLE_EQ(w["cl"][1][1].get<double>(), 0.225);
+    EXPECT_DOUBLE_EQ(moved["stages"][0]["aero"]["cy_beta_per_deg"][0].get<double>(), -0.03);
+    EXPECT_EQ(w["alpha_deg"], file["base"]["stages"][0]["aero"]["wind_axis"]["alpha_deg"]);
+}
+
 }  // namespace
 }  // namespace ragmop::dispersions

@@ -157,8 +157,16 @@ std::vector<Target> group_targets(const json& base, const std::string& group, in
                                                   ? std::vector<std::string>{"ca0", "ca_alpha_per_deg"}
                                                   : std::vector<std::string>{"cn0", "cn_alpha_per_deg", "cy_beta_per_deg"};
         const json stages = base.value("stages", json::array());
-        for (std::size_t s = 0; s < stages.size(); ++s)
-            for (const auto& k : keys) add_targets(base, "/stages/" + std::to_string(s) + "/aero/" + k, apply, out);
+        for (std::size_t s = 0; s < stages.size(); ++s) {
+            const std::string aero = "/stages/" + std::to_string(s) + "/aero";
+            for (const auto& k : keys) add_targets(base, aero + "/" + k, apply, out);
+            // Wind-axis tables (issue 13): the axial group scales CD, the normal group CL,
+            // every entry of every row.
+            const json::json_pointer table(aero + "/wind_axis/" + (group == "aero_axial" ? "cd" : "cl"));
+            if (base.contains(table) && base.at(table).is_array())
+                for (std::size_t i = 0; i < base.at(table).size(); ++i)
+                    add_targets(base, table.to_string() + "/" + std::to_string(i), apply, out);
+        }
     } else if (group == "atmosphere_density") {
         add_targets(base, "/atmosphere/table/density_kg_m3", apply, out);
     } else if (group == "wind_speed") {
