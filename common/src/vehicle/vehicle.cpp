@@ -58,6 +58,10 @@ StageModel make_stage(const StageSettings& st) {
         }
         m.aero = SplineTable(std::move(mach), std::move(cols));
         m.has_aero = true;
+        if (a.wind_axis) {
+            m.wind_axis_aero = MachAlphaTable(a.mach, a.wind_axis->alpha_rad, {a.wind_axis->cd, a.wind_axis->cl});
+            m.has_wind_axis_aero = true;
+        }
     }
     if (!st.base_force_altitude_m.empty())
         m.base_force = LinearTable(st.base_force_altitude_m, st.base_force_N);
