@@ -118,6 +118,42 @@ TEST(CaseJson, MinimalCaseLoadsWithEveryManualPreset) {
     EXPECT_EQ(c.integrator.max_steps, 200000);
 }
 
+// Issue 13 item 5: every table says linear or spline; the presets are the schema's
+// (aero and atmosphere table spline, base force, c.g., wind and SRM linear); a value
+// outside the enum is an issue at the key's pointer.
+TEST(CaseJson, TablesSayHowTheyInterpolate) {
+    json doc = minimal_case();
+    doc["stages"][0]["aero"] = {{"mach", {0.0, 1.0}}, {"ca0", {0.3, 0.4}}};
+    doc["stages"][0]["cg"] = {{"delta_mass_kg", {0.0, 100.0}}, {"x_m", {0.0, 1.0}}, {"z_m", {0.0, 0.0}}};
+    const ragmop::CaseSettings presets = ragmop::case_from_json(doc);
+    EXPECT_EQ(presets.stages[0].aero.interpolation, ragmop::Interpolation::Spline);
+    EXPECT_EQ(presets.stages[0].cg_interpolation, ragmop::Interpolation::Linear);
+    EXPECT_EQ(presets.stages[0].base_force_interpolation, ragmop::Interpolation::Linear);
+    EXPECT_EQ(presets.wind.interpolation, ragmop::Interpolation::Linear);
+    EXPECT_EQ(presets.atmosphere.table.interpolation, ragmop::Interpolation::Spline);
+
+    doc["stages"][0]["aero"]["interpolation"] = "linear";
+    doc["stages"][0]["cg"]["interpolation"] = "spline";
+    doc["wind"] = {{"interpolation", "spline"}, {"altitude_m", {0.0, 1000.0}}, {"speed_m_s", {1.0, 2.0}},
+                   {"azimuth_deg", {0.0, 0.0}}};
+    const ragmop::CaseSettings set = ragmop::case_from_json(doc);
+    EXPECT_EQ(set.stages[0].aero.interpolation, ragmop::Interpolation::Linear);
+    EXPECT_EQ(set.stages[0].cg_interpolation, ragmop::Interpolation::Spline);
+    EXPECT_EQ(set.wind.interpolation, ragmop::Interpolation::Spline);
+
+    // The sample keeps the manual's SPLIN2 through its whole SRM table; the demo's
+    // SRM-free case has none.
+    const ragmop::CaseSettings sample =
+        ragmop::load_case_file((kSource / "configs/cases/shuttle-1972-sample.json").string());
+    ASSERT_TRUE(sample.srm.has_value());
+    EXPECT_EQ(sample.srm->interpolation, ragmop::Interpolation::Spline);
+    EXPECT_TRUE(sample.srm->spline_across_events);
+
+    doc["stages"][0]["aero"]["interpolation"] = "cubic";
+    const auto issues = ragmop::validate_case(doc);
+    EXPECT_TRUE(has_issue(issues, "/stages/0/aero/interpolation", "")) << dump(issues);
+}
+
 TEST(CaseJson, StepPresetIsEightSecondsAfterTheFirstEvent) {
     json doc = minimal_case();
     doc["thrust_events"][0]["end_on"] = "time";

@@ -322,5 +322,58 @@ TEST(Cursor, RecordsTheIntervalAndToleratesAStaleIndex) {
     EXPECT_EQ(stale.index, 0u);
 }
 
+
+// Issue 13 item 5: a break splits the spline. Data that is straight on either side of a
+// slope break (slope 100 up to x = 60, then 150) is reproduced exactly by the split
+// spline (Appendix B's cubic with the end rule is exact on a straight line: every chord
+// and reflected chord equals the line's slope), identical to linear interpolation;
+// one spline through the break misses the line next to it: on [40, 60] its end slopes
+// are 100 and 125 (the chords' average), so at x = 50 it is 10 (0.5 (25 / 2 - 25) + 100)
+// = 937.5 above 4000, 62.5 below the line.
+TEST(SplineTable, BreakSplitsTheSplineAtASlopeBreak) {
+    const std::vector<double> x = {0, 20, 40, 60, 80, 100, 120};
+    const std::vector<double> y = {0, 2000, 4000, 6000, 9000, 12000, 15000};
+    auto line = [](double t) { return t <= 60 ? 100 * t : 6000 + 150 * (t - 60); };
+    const SplineTable split(x, {y}, Interpolation::Spline, {3});
+    const SplineTable linear(x, {y}, Interpolation::Linear);
+    const SplineTable joined(x, {y});
+    Cursor a, b, c;
+    for (double t = 0; t <= 120; t += 2.5) {
+        const ValueSlope s = split.evaluate(t, 0, a);
+        const ValueSlope l = linear.evaluate(t, 0, b);
+        EXPECT_EQ(s.value, l.value) << t;
+        EXPECT_NEAR(s.value, line(t), 1e-9) << t;
+        if (t != 60) EXPECT_NEAR(s.slope, t < 60 ? 100.0 : 150.0, 1e-12) << t;
+    }
+    EXPECT_NEAR(joined.evaluate(50, 0, c).value - line(50), -62.5, 1e-9);
+    EXPECT_THROW(SplineTable(x, {y}, Interpolation::Spline, {0}), std::invalid_argument);
+    EXPECT_THROW(SplineTable(x, {y}, Interpolation::Spline, {6}), std::invalid_argument);
+}
+
+// Linear SplineTable columns are AMULG: the chord, extended outside the table.
+TEST(SplineTable, LinearModeIsTheChordAndExtrapolatesIt) {
+    const SplineTable t({0.0, 1.0, 3.0}, {{1.0, 3.0, 4.0}}, Interpolation::Linear);
+    const LinearTable ref({0.0, 1.0, 3.0}, {1.0, 3.0, 4.0});
+    Cursor a, b;
+    for (double x : {-1.0, 0.0, 0.25, 1.0, 2.0, 3.0, 4.0}) {
+        EXPECT_NEAR(t.evaluate(x, 0, a).value, ref(x, b), 1e-15) << x;
+        EXPECT_DOUBLE_EQ(t.evaluate(x, 0, a).slope, ref.evaluate(x, b).slope) << x;
+    }
+}
+
+// Table1D: a spline when asked and possible, AMULG otherwise.
+TEST(Table1D, FollowsItsInterpolation) {
+    Cursor c;
+    const Table1D lin({0.0, 1.0, 2.0}, {0.0, 1.0, 4.0}, Interpolation::Linear);
+    const Table1D spl({0.0, 1.0, 2.0}, {0.0, 1.0, 4.0}, Interpolation::Spline);
+    const Table1D one({5.0}, {7.0}, Interpolation::Spline);
+    EXPECT_DOUBLE_EQ(lin(0.5, c), 0.5);
+    const SplineTable ref({0.0, 1.0, 2.0}, {{0.0, 1.0, 4.0}});
+    Cursor r;
+    EXPECT_EQ(spl(0.5, c), ref.evaluate(0.5, 0, r).value);
+    EXPECT_DOUBLE_EQ(one(100.0, c), 7.0);
+    EXPECT_TRUE(Table1D().empty());
+}
+
 }  // namespace
 }  // namespace ragmop

@@ -66,6 +66,13 @@ AttitudeTable attitude_table(const json& stage, const char* key) {
     return t;
 }
 
+// A table's "interpolation" key (issue 13 item 5); absent = the schema's default for it.
+Interpolation interpolation_of(const json& table, Interpolation preset) {
+    if (!table.contains("interpolation")) return preset;
+    const std::string mode = table["interpolation"].get<std::string>();
+    return mode == "spline" || mode == "splin2" ? Interpolation::Spline : Interpolation::Linear;
+}
+
 StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_mode) {
     StageSettings st;
     st.name = s.contains("name") ? s["name"].get<std::string>() : "stage " + std::to_string(index + 1);
@@ -73,6 +80,7 @@ StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_m
         const json& a = s["aero"];
         AeroTable& t = st.aero;
         t.mach = doubles(a.at("mach"));
+        t.interpolation = interpolation_of(a, Interpolation::Spline);
         const std::size_t n = t.mach.size();
         const double per_rad = 1.0 / kRadPerDeg;
         t.ca0 = column(a, "ca0", n);
@@ -92,11 +100,13 @@ StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_m
     if (s.contains("base_force")) {
         st.base_force_altitude_m = doubles(s["base_force"].at("altitude_m"));
         st.base_force_N = doubles(s["base_force"].at("force_N"));
+        st.base_force_interpolation = interpolation_of(s["base_force"], Interpolation::Linear);
     }
     if (s.contains("cg")) {
         st.cg_delta_mass_kg = doubles(s["cg"].at("delta_mass_kg"));
         st.cg_x_m = doubles(s["cg"].at("x_m"));
         st.cg_z_m = doubles(s["cg"].at("z_m"));
+        st.cg_interpolation = interpolation_of(s["cg"], Interpolation::Linear);
     }
     for (const auto& e : s.at("engines")) st.engine_positions.push_back(point3(e));
     st.pitch = attitude_table(s, "pitch");
@@ -266,6 +276,7 @@ CaseSettings settings_from_json(json d) {
         c.atmosphere.table.pressure_Pa = doubles(t.at("pressure_Pa"));
         c.atmosphere.table.density_kg_m3 = doubles(t.at("density_kg_m3"));
         c.atmosphere.table.speed_of_sound_m_s = doubles(t.at("speed_of_sound_m_s"));
+        c.atmosphere.table.interpolation = interpolation_of(t, Interpolation::Spline);
     }
 
     if (d.contains("wind")) {
@@ -273,6 +284,7 @@ CaseSettings settings_from_json(json d) {
         c.wind.altitude_m = doubles(w.at("altitude_m"));
         c.wind.speed_m_s = doubles(w.at("speed_m_s"));
         c.wind.azimuth_rad = doubles(w.at("azimuth_deg"), kRadPerDeg);
+        c.wind.interpolation = interpolation_of(w, Interpolation::Linear);
     }
 
     const json& control = d.at("control");
@@ -298,6 +310,8 @@ CaseSettings settings_from_json(json d) {
         srm.mass_overboard_kg = doubles(s.at("mass_overboard_kg"));
         for (const auto& g : s.at("gimbal_points")) srm.gimbal_positions.push_back(point3(g));
         srm.aim_point = point_xz(s.at("aim_point_m"));
+        srm.interpolation = interpolation_of(s, Interpolation::Linear);
+        srm.spline_across_events = s.contains("interpolation") && s["interpolation"].get<std::string>() == "splin2";
         c.srm = std::move(srm);
     }
 

@@ -744,6 +744,9 @@ ojson Builder::build() {
             note("/srm/aim_point_m/z", az, 1);
         }
         prov_["/srm/aim_point_m"] = {"SRXCGF/SRZCGF", ax.first};
+        // A deck is the manual's input: its SRM tables are interpolated as SPLIN2 did
+        // (one spline through the table, §6.3.26), not as the schema's linear preset.
+        srm["interpolation"] = "splin2";
         doc["srm"] = srm;
     }
     prov_["/srm"] = {"JTHR", jthr.first};

@@ -88,11 +88,17 @@ ValueSlope LinearTable::evaluate(double x, Cursor& cursor) const {
 
 double LinearTable::operator()(double x, Cursor& cursor) const { return evaluate(x, cursor).value; }
 
-SplineTable::SplineTable(std::vector<double> x, std::vector<std::vector<double>> columns)
+SplineTable::SplineTable(std::vector<double> x, std::vector<std::vector<double>> columns, Interpolation mode,
+                         const std::vector<std::size_t>& breaks)
     : x_(std::move(x)), cols_(std::move(columns)) {
     check_abscissae(x_, 2, "spline table");
     if (cols_.empty()) fail("spline table", "has no dependent columns");
     const std::size_t n = x_.size();
+    std::vector<bool> is_break(n, false);
+    for (std::size_t b : breaks) {
+        if (b == 0 || b + 1 >= n) fail("spline table", "break index " + std::to_string(b) + " is not an interior point");
+        is_break[b] = true;
+    }
     coeff_.resize(cols_.size());
     std::vector<double> chord(n - 1);
     for (std::size_t k = 0; k < cols_.size(); ++k) {
@@ -102,8 +108,13 @@ SplineTable::SplineTable(std::vector<double> x, std::vector<std::vector<double>>
         coeff_[k].resize(n - 1);
         for (std::size_t m = 0; m + 1 < n; ++m) {
             const double s = chord[m];
-            const bool first = m == 0;
-            const bool last = m + 2 == n;
+            if (mode == Interpolation::Linear) {
+                coeff_[k][m] = {0.0, 0.0, s};
+                continue;
+            }
+            // First / last interval of its piece (the table's ends or a break).
+            const bool first = m == 0 || is_break[m];
+            const bool last = m + 2 == n || is_break[m + 1];
             double s_m = s;
             double s_p = s;
             if (!first) s_m = chord[m - 1];
@@ -146,6 +157,18 @@ ValueSlope SplineTable::evaluate(double x, std::size_t column, Cursor& cursor) c
     const double slope = (3.0 * c.a * r + 2.0 * c.b) * r + c.c;
     if (x == x_[m + 1]) return {cols_[column][m + 1], slope};
     return {cols_[column][m] + ((c.a * r + c.b) * r + c.c) * dx, slope};
+}
+
+Table1D::Table1D(std::vector<double> x, std::vector<double> y, Interpolation mode) {
+    if (mode == Interpolation::Spline && x.size() >= 2) {
+        spline_ = SplineTable(std::move(x), {std::move(y)}, Interpolation::Spline);
+    } else {
+        linear_ = LinearTable(std::move(x), std::move(y));
+    }
+}
+
+ValueSlope Table1D::evaluate(double x, Cursor& cursor) const {
+    return spline_.empty() ? linear_.evaluate(x, cursor) : spline_.evaluate(x, 0, cursor);
 }
 
 }  // namespace ragmop

@@ -42,7 +42,8 @@ SplineTable build(const AtmosphereTable& t) {
             "scale height used above the table");
     }
     try {
-        return SplineTable(t.altitude_m, {logs(t.pressure_Pa), logs(t.density_kg_m3), t.speed_of_sound_m_s});
+        return SplineTable(t.altitude_m, {logs(t.pressure_Pa), logs(t.density_kg_m3), t.speed_of_sound_m_s},
+                           t.interpolation);
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("atmosphere ") + e.what());
     }

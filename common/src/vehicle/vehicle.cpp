@@ -56,19 +56,39 @@ StageModel make_stage(const StageSettings& st) {
             mach.push_back(mach[0] + 1.0);
             for (auto& c : cols) c.push_back(c[0]);
         }
-        m.aero = SplineTable(std::move(mach), std::move(cols));
+        m.aero = SplineTable(std::move(mach), std::move(cols), a.interpolation);
         m.has_aero = true;
     }
     if (!st.base_force_altitude_m.empty())
-        m.base_force = LinearTable(st.base_force_altitude_m, st.base_force_N);
+        m.base_force = Table1D(st.base_force_altitude_m, st.base_force_N, st.base_force_interpolation);
     if (!st.cg_delta_mass_kg.empty()) {
-        m.cg_x = LinearTable(st.cg_delta_mass_kg, st.cg_x_m);
-        m.cg_z = LinearTable(st.cg_delta_mass_kg, st.cg_z_m);
+        m.cg_x = Table1D(st.cg_delta_mass_kg, st.cg_x_m, st.cg_interpolation);
+        m.cg_z = Table1D(st.cg_delta_mass_kg, st.cg_z_m, st.cg_interpolation);
     }
     return m;
 }
 
+// A table time within this of an event boundary is the boundary (the case's times are
+// given to a microsecond at best).
+constexpr double kBoundaryMatch_s = 1e-6;
+
 }  // namespace
+
+std::vector<double> nominal_event_boundaries_s(const CaseSettings& s) {
+    std::vector<double> out;
+    std::size_t k = 0;
+    double t = s.launch.time_s;
+    if (s.jump_start) {
+        k = static_cast<std::size_t>(std::max(0, s.jump_start->thrust_event - 1));
+        t = s.jump_start->time_s;
+    }
+    out.push_back(t);
+    for (; k < s.events.size() && s.events[k].end_on == EventEnd::Time; ++k) {
+        t += s.events[k].duration_s;
+        out.push_back(t);
+    }
+    return out;
+}
 
 Vehicle::Vehicle(CaseSettings settings)
     : s_(std::move(settings)), earth_(s_.earth), atmosphere_(make_atmosphere(s_.atmosphere)) {
@@ -84,7 +104,18 @@ Vehicle::Vehicle(CaseSettings settings)
             for (auto& c : cols) c.push_back(c[0]);
         }
         m.end_time_s = s_.srm->time_s.back();
-        m.thrust_and_overboard = SplineTable(std::move(t), std::move(cols));
+        std::vector<std::size_t> breaks;
+        if (s_.srm->interpolation == Interpolation::Spline && !s_.srm->spline_across_events) {
+            for (double tb : nominal_event_boundaries_s(s_)) {
+                for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+                    if (std::abs(t[i] - tb) <= kBoundaryMatch_s && (breaks.empty() || breaks.back() != i)) {
+                        breaks.push_back(i);
+                        m.break_times_s.push_back(t[i]);
+                    }
+                }
+            }
+        }
+        m.thrust_and_overboard = SplineTable(std::move(t), std::move(cols), s_.srm->interpolation, breaks);
         for (const auto& g : s_.srm->gimbal_positions) m.gimbal_body.push_back(to_body(g));
         m.aim_point_body = to_body(s_.srm->aim_point);
         srm_ = std::move(m);
@@ -114,8 +145,8 @@ Vehicle::Vehicle(CaseSettings settings)
         }
     }
     if (!s_.wind.altitude_m.empty()) {
-        wind_speed_ = LinearTable(s_.wind.altitude_m, s_.wind.speed_m_s);
-        wind_azimuth_ = LinearTable(s_.wind.altitude_m, s_.wind.azimuth_rad);
+        wind_speed_ = Table1D(s_.wind.altitude_m, s_.wind.speed_m_s, s_.wind.interpolation);
+        wind_azimuth_ = Table1D(s_.wind.altitude_m, s_.wind.azimuth_rad, s_.wind.interpolation);
     }
 }
 

@@ -11,6 +11,14 @@
 // "m = n-1" rules). Outside the table the end cubic is extended (extrapolation), as
 // the manual's routine does. With two points it reduces to linear interpolation.
 //
+// Each table of a case says which it is (issue 13 item 5: "interpolation": "linear" or
+// "spline", the schema's default per table). SplineTable also does linear interpolation
+// over several columns (Interpolation::Linear: each interval its chord), and it can be
+// split at break points: the pieces either side of a break are fitted separately, each
+// with the end rule above, so no cubic reaches across a break (a slope break in the data,
+// at a thrust-event boundary, stays a slope break; manual §9.4.2 SRMTTB: "a thrust event
+// should be created whenever the slope of the thrust-time curve is discontinuous").
+//
 // Both are immutable after construction and thread-safe: the manual's "last interval"
 // cache is the caller's Cursor, so concurrent trajectories never share state.
 #pragma once
@@ -19,6 +27,8 @@
 #include <vector>
 
 namespace ragmop {
+
+enum class Interpolation { Linear, Spline };
 
 // Remembers the last interval used, so lookups along a trajectory are O(1) amortised.
 struct Cursor {
@@ -51,7 +61,9 @@ class SplineTable {
 public:
     SplineTable() = default;
     // x strictly increasing; every column has x.size() entries; at least 2 points.
-    SplineTable(std::vector<double> x, std::vector<std::vector<double>> columns);
+    // breaks: indices i (0 < i < n - 1) of interior points where the spline is split.
+    SplineTable(std::vector<double> x, std::vector<std::vector<double>> columns,
+                Interpolation mode = Interpolation::Spline, const std::vector<std::size_t>& breaks = {});
     std::size_t columns() const { return cols_.size(); }
     // Writes value (and slope, if slopes != nullptr) of every column at x.
     void evaluate(double x, Cursor& cursor, double* values, double* slopes = nullptr) const;
@@ -67,6 +79,21 @@ private:
     // y = y_m + ((a R + b) R + c) dx  (precomputed, Appendix B stores them too).
     struct Coeff { double a, b, c; };
     std::vector<std::vector<Coeff>> coeff_;  // [column][interval]
+};
+
+// One dependent variable interpolated as its table says: LinearTable (AMULG, one point =
+// a constant) or a one-column SplineTable (at least two points).
+class Table1D {
+public:
+    Table1D() = default;
+    Table1D(std::vector<double> x, std::vector<double> y, Interpolation mode);
+    ValueSlope evaluate(double x, Cursor& cursor) const;
+    double operator()(double x, Cursor& cursor) const { return evaluate(x, cursor).value; }
+    bool empty() const { return linear_.empty() && spline_.empty(); }
+
+private:
+    LinearTable linear_;
+    SplineTable spline_;
 };
 
 }  // namespace ragmop

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "ragmop/math/interpolation.hpp"  // Interpolation
+
 namespace ragmop {
 
 struct EarthSettings {
@@ -27,6 +29,7 @@ struct AtmosphereTable {
     std::vector<double> pressure_Pa;
     std::vector<double> density_kg_m3;
     std::vector<double> speed_of_sound_m_s;
+    Interpolation interpolation = Interpolation::Spline;  // "interpolation" (PRA63: SPLINE)
 };
 
 struct AtmosphereSettings {
@@ -35,10 +38,11 @@ struct AtmosphereSettings {
     double sea_level_pressure_Pa = 101325.0;  // P_SL in the SRM thrust law (§3.2.3.2)
 };
 
-struct WindSettings {  // NWIND, ALTTBL, WTBL, AZWTBL; linear interpolation (AMULG)
+struct WindSettings {  // NWIND, ALTTBL, WTBL, AZWTBL; linear (AMULG) unless the case says spline
     std::vector<double> altitude_m;
     std::vector<double> speed_m_s;
     std::vector<double> azimuth_rad;  // direction toward which the wind blows, + CW from north
+    Interpolation interpolation = Interpolation::Linear;  // "interpolation" (AMULG)
 };
 
 }  // namespace ragmop

@@ -30,13 +30,15 @@ struct LaunchSettings {
     double time_s = 0.0;                  // TZERO
 };
 
-// Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B).
+// Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B) unless
+// the case says linear.
 // Slopes are per radian here (the JSON carries the manual's per-degree values).
 struct AeroTable {
     std::vector<double> mach;
     std::vector<double> ca0, ca_alpha_per_rad, cn0, cn_alpha_per_rad, cy_beta_per_rad;
     std::vector<double> cm0, cm_alpha_per_rad, cl_beta_per_rad, cn_beta_per_rad;
     std::vector<double> alpha_schedule_rad;  // TALFP (FACT = 3); empty if unused
+    Interpolation interpolation = Interpolation::Spline;
     bool empty() const { return mach.empty(); }
 };
 
@@ -56,9 +58,11 @@ struct StageSettings {
     double reference_length_m = 0.0;          // XLEN
     Point3 aero_reference_point;              // XREF, ZREF (y = 0)
     std::vector<double> base_force_altitude_m;  // ALTBAS
-    std::vector<double> base_force_N;           // BAXIAL (linear, AMULG)
+    std::vector<double> base_force_N;           // BAXIAL (linear, AMULG, by default)
+    Interpolation base_force_interpolation = Interpolation::Linear;
     std::vector<double> cg_delta_mass_kg;       // TBDWT: mass expended since stage start
-    std::vector<double> cg_x_m, cg_z_m;         // TXCG, TZCG (linear, AMULG)
+    std::vector<double> cg_x_m, cg_z_m;         // TXCG, TZCG (linear, AMULG, by default)
+    Interpolation cg_interpolation = Interpolation::Linear;
     std::vector<Point3> engine_positions;       // XGP/YGP/ZGP, liquid engines
     AttitudeTable pitch;                        // χp
     AttitudeTable yaw;                          // χy
@@ -72,6 +76,13 @@ struct SrmSettings {  // present when any thrust event has JTHR = 1
     std::vector<double> mass_overboard_kg;     // SRDWTB, all motors together
     std::vector<Point3> gimbal_positions;      // SRXGP/SRYGP/SRZGP
     Point3 aim_point;                          // SRXCGF, SRZCGF (MOMBAL = 1)
+    // The schema's documented default is linear; "spline" is the manual's SPLIN2, split
+    // at every table time that is a thrust-event boundary (vehicle.hpp SrmModel).
+    Interpolation interpolation = Interpolation::Linear;
+    // "splin2": the manual's SPLIN2 exactly, one spline through the whole table across
+    // thrust events (§6.3.26); only for reproducing the manual's printouts (the §9.5
+    // sample's tables were reconstructed with it).
+    bool spline_across_events = false;
 };
 
 enum class EventEnd { Time, Fuel };                 // |MSWCH| 0-3 time, 4-7 fuel

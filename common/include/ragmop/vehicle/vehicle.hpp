@@ -41,8 +41,8 @@ struct StageModel {
     bool has_aero = false;
     SplineTable aero;              // columns AeroColumn vs Mach
     bool has_alpha_schedule = false;
-    LinearTable base_force;        // N vs altitude (empty = none)
-    LinearTable cg_x, cg_z;        // input-axis c.g. vs mass expended in the stage
+    Table1D base_force;            // N vs altitude (empty = none)
+    Table1D cg_x, cg_z;            // input-axis c.g. vs mass expended in the stage
     Vec3 aero_reference_body = Vec3::Zero();  // (ZREF, XREF, 0)
     double reference_length_m = 0.0;
     // Two-engine equivalent of the liquid engines (§3.2.6.2): (X̄, Ȳ, Z̄) with the pair
@@ -56,7 +56,13 @@ struct StageModel {
 
 struct SrmModel {
     const SrmSettings* settings = nullptr;
-    SplineTable thrust_and_overboard;  // columns: thrust_sl_N per motor, mass overboard (SPLIN2)
+    // Columns: thrust_sl_N per motor, mass overboard; linear or SPLIN2 as the case says.
+    // A spline is split at every table time that is a thrust-event boundary of the case
+    // (the nominal event times: TZERO plus the durations of the time-ended events that
+    // open the flight), so no cubic reaches across an event: the manual puts a thrust
+    // event wherever the thrust-time slope is discontinuous (SRMTTB, §9.4.2).
+    SplineTable thrust_and_overboard;
+    std::vector<double> break_times_s;  // the table times it is split at (spline only)
     double end_time_s = 0.0;           // last table time; thrust zero after it
     std::vector<Vec3> gimbal_body;     // per motor
     Vec3 aim_point_body = Vec3::Zero();  // (SRZCGF, SRXCGF, 0), MOMBAL = 1
@@ -72,8 +78,8 @@ public:
     const std::vector<StageModel>& stages() const { return stages_; }
     const std::optional<SrmModel>& srm() const { return srm_; }
     bool has_wind() const { return !wind_speed_.empty(); }
-    const LinearTable& wind_speed() const { return wind_speed_; }
-    const LinearTable& wind_azimuth() const { return wind_azimuth_; }
+    const Table1D& wind_speed() const { return wind_speed_; }
+    const Table1D& wind_azimuth() const { return wind_azimuth_; }
 
     // The case's own parameter values (the nominal guess).
     FlightParameters nominal_parameters() const;
@@ -88,7 +94,7 @@ private:
     Atmosphere atmosphere_;
     std::vector<StageModel> stages_;
     std::optional<SrmModel> srm_;
-    LinearTable wind_speed_, wind_azimuth_;
+    Table1D wind_speed_, wind_azimuth_;
     std::vector<std::string> warnings_;
 };
 
@@ -97,5 +103,10 @@ private:
 std::vector<double> fit_polynomial(const std::vector<double>& t, const std::vector<double>& y,
                                    int order);
 double eval_polynomial(const std::vector<double>& coeff, double t);
+
+// The thrust-event boundary times the case fixes before it is flown: the start time
+// (TZERO or the jump start), then the end of each event while the events end on time
+// (after the first fuel-ended event the times depend on the flight).
+std::vector<double> nominal_event_boundaries_s(const CaseSettings& settings);
 
 }  // namespace ragmop
