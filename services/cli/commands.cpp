@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include <chrono>
+#include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +10,9 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/core/units.hpp"
+#include "ragmop/evaluation/functions.hpp"
+#include "ragmop/evaluation/orbit_summary.hpp"
+#include "ragmop/evaluation/payload.hpp"
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/progress_display.hpp"
 #include "ragmop/problem/case_problem.hpp"
@@ -101,6 +105,30 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
 
     if (!quiet) write_trajectory_blocks(std::cout, result, cs->name);
 
+    // The nominal's payoff and weight block, as RAGMOP prints them with NMAX = 0.
+    std::optional<SummaryPayoff> payoff;
+    std::optional<PayloadResult> weights;
+    if (result.ok()) {
+        try {
+            const int code = cs->optimization ? cs->optimization->payoff_code : 1;
+            SummaryPayoff p;
+            p.code = code;
+            p.value = evaluate_function(code, make_function_inputs(*cs, result)) / function_display_scale(code);
+            p.unit = function_display_unit(code);
+            p.maximize = cs->optimization ? cs->optimization->maximize : true;
+            payoff = p;
+            weights = compute_payload(cs->payload, payload_flight_data(*cs, result), cs->earth.g0_m_s2);
+        } catch (const std::invalid_argument& e) {
+            std::cerr << "warning: the nominal's payoff cannot be evaluated: " << e.what() << "\n";
+        }
+    }
+    if (!quiet && weights) {
+        write_weight_summary(std::cout, *weights, payoff && payoff->code == 1 && payoff->maximize);
+        write_propellant_summary(std::cout, result);
+        if (payoff)
+            std::cout << fmt::format("PAYOFF {} {:.8E} {}\n", function_name(payoff->code), payoff->value, payoff->unit);
+    }
+
     if (!out_dir.empty()) {
         SummaryContext ctx;
         ctx.case_name = cs->name;
@@ -108,6 +136,8 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
         ctx.parameters = parameter_list(*cs, params);
         ctx.mu_m3_s2 = cs->earth.mu_m3_s2;
         ctx.equatorial_radius_m = cs->earth.equatorial_radius_m;
+        ctx.payoff = payoff;
+        ctx.weights = weights;
         try {
             write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
             write_text_file(std::filesystem::path(out_dir) / "summary.json", simulation_summary(result, ctx).dump(2) + "\n");

@@ -210,13 +210,13 @@ TEST(OptimizeCases, VacuumTwoStageReachesItsOrbit) {
     EXPECT_GT(r.summary["payoff"]["value"].get<double>(), with_air.summary["payoff"]["value"].get<double>());
 }
 
-// Issue 11 on one representative case of configs/studies/demo-grid.json (121 t at 95°,
-// the slowest and least accurate grid case on main: 1 091 trajectories, 1 218 END after
-// the constraints were met, a 0.0018 % restart gain): a restart from its result gains
-// less than 0.01 %. The other five grid cases are measured in the issue-11 note.
+// Issue 11 on one representative case of configs/studies/demo-grid.json (the heavy
+// corner at 95°; it was 121 t, the slowest and least accurate grid case of issue 11, and
+// is 120 t since issue 13 gave the demo its 25 t stage-2 load, with which 121 t runs dry
+// short of the orbit): a restart from its result gains less than 0.01 %.
 TEST(OptimizeCases, DemoGridCaseConvergesWhereARestartGainsNothing) {
     nlohmann::json doc = case_doc("two-stage-demo.json");
-    doc["launch"]["liftoff_mass_kg"] = 121000.0;
+    doc["launch"]["liftoff_mass_kg"] = 120000.0;
     doc["launch"]["azimuth_deg"] = 95.0;
     const RunReport r = optimise(doc, 2);
     ASSERT_EQ(r.summary["status"], "converged") << r.summary["message"];

@@ -285,6 +285,120 @@ TEST(Engine, CvodeErrorsAreTypedIntegratorFailures) {
     EXPECT_EQ(again.counters.rhs_evaluations, ref.counters.rhs_evaluations);
 }
 
+// Issue 13 item 5: an SRM table with a slope break at a thrust event. Mass overboard
+// rises 1000 kg/s to 60 s and 1500 kg/s after, thrust per motor falls linearly after 60 s;
+// events end at 60 s and 120 s. The propellant expended (DWSRM) at every print is the
+// table's straight lines (linear, the preset), and the spline (SPLIN2) split at the event
+// gives the same bits; one spline through the break (the event moved to 50 s, so 60 s is
+// no boundary) is 625 kg below the line at 50 s (ten times SplineTable.BreakSplitsTheSplineAtASlopeBreak).
+TEST(Engine, SrmTableWithASlopeBreakAtAnEventInterpolatesAsLinear) {
+    auto srm_case = [](Interpolation mode, double first_event_s) {
+        CaseSettings cs = single_stage(0.0, 0.0, 4.0e5, first_event_s);
+        cs.events[0].liquid_engines = 0;
+        cs.events[0].use_srm = true;
+        cs.events[0].srm_engines = 2;
+        ThrustEventSettings second = cs.events[0];
+        second.duration_s = 120.0 - first_event_s;
+        cs.events.push_back(second);
+        SrmSettings srm;
+        srm.time_s = {0, 20, 40, 60, 80, 100, 120};
+        srm.thrust_sl_N = {3.0e6, 3.0e6, 3.0e6, 3.0e6, 2.8e6, 2.6e6, 2.4e6};
+        srm.mass_overboard_kg = {0, 20000, 40000, 60000, 90000, 120000, 150000};
+        srm.propellant_mass_kg = 150000;
+        srm.interpolation = mode;
+        cs.srm = srm;
+        return cs;
+    };
+    auto table = [](double t) { return t <= 60 ? 1000.0 * t : 60000.0 + 1500.0 * (t - 60); };
+    const Vehicle linear(srm_case(Interpolation::Linear, 60.0));
+    const Vehicle split(srm_case(Interpolation::Spline, 60.0));
+    const Vehicle joined(srm_case(Interpolation::Spline, 50.0));
+    ASSERT_EQ(split.srm()->break_times_s, std::vector<double>{60.0});
+    EXPECT_TRUE(joined.srm()->break_times_s.empty());
+    const FlightResult a = fly(linear, linear.nominal_parameters());
+    const FlightResult b = fly(split, split.nominal_parameters());
+    const FlightResult c = fly(joined, joined.nominal_parameters());
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << a.message << b.message << c.message;
+    ASSERT_EQ(a.points.size(), b.points.size());
+    int checked = 0;
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+        EXPECT_EQ(a.points[i].srm_mass_expended_kg, b.points[i].srm_mass_expended_kg) << a.points[i].time_s;
+        EXPECT_EQ(a.points[i].mass_kg, b.points[i].mass_kg) << a.points[i].time_s;
+        EXPECT_NEAR(a.points[i].srm_mass_expended_kg, table(a.points[i].time_s), 1e-6) << a.points[i].time_s;
+        ++checked;
+    }
+    EXPECT_GE(checked, 12);
+    EXPECT_NEAR(a.final_point.mass_kg, 4.0e5 - 150000.0, 1e-6);
+    bool off = false;
+    for (const TrajectoryPoint& p : c.points)
+        if (std::abs(p.time_s - 50.0) < 1e-9 && p.event == EventKind::None)
+            off = std::abs(p.srm_mass_expended_kg - table(50.0) + 625.0) < 1e-6;
+    EXPECT_TRUE(off) << "the unsplit spline should be 625 kg below the table's line at 50 s";
+}
+
+// Issue 13 item 6: propellant is conserved. A time-ended event whose burn has a load
+// ends when the load is burned (at load / flow after ignition, the rocket equation's
+// burn-out), and a later event of the same burn does not burn any more: the liquid
+// mass expended at injection is exactly the load, and the record says depleted.
+TEST(Engine, TimeEndedBurnEndsOnDepletion) {
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+    cs.events[0].fuel_kg = 900.0 * 100.0;  // lasts 100 s of the 150 s asked for
+    ThrustEventSettings more = cs.events[0];  // same stage and burn, engines still lit
+    more.fuel_kg = 0.0;
+    more.duration_s = 20.0;
+    cs.events.push_back(more);
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.event_end_points.size(), 2u);
+    EXPECT_NEAR(r.event_end_points[0].time_s, 100.0, 1e-6);
+    EXPECT_NEAR(r.final_point.time_s, 120.0, 1e-6);
+    EXPECT_NEAR(r.final_point.liquid_mass_expended_kg, 90000.0, 1e-6);
+    EXPECT_EQ(r.final_point.liquid_mass_flow_kg_s, 0.0);
+    EXPECT_NEAR(r.final_point.mass_kg, 2.0e5 - 90000.0, 1e-6);
+    ASSERT_EQ(r.propellant.size(), 1u);
+    EXPECT_TRUE(r.propellant[0].depleted);
+    EXPECT_LE(r.propellant[0].burned_kg, 90000.0 + 1e-6);
+    EXPECT_NEAR(r.unburned_propellant_on_board_kg(), 0.0, 1e-6);
+}
+
+// Issue 13 item 6: a time-ended stage's unburned propellant leaves with it at separation
+// (mass drop = jettison mass + unburned rest, exactly), and the last stage's unburned
+// rest at injection is reported as on board. Stage 1 burns 900 kg/s for 100 s of a
+// 100 t load; stage 2 burns 100 kg/s for 50 s of a 10 t load.
+TEST(Engine, UnburnedPropellantIsJettisonedOrReported) {
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 100.0);
+    cs.events[0].fuel_kg = 100000.0;
+    cs.events[0].jettison_mass_kg = 5000.0;
+    cs.stages.push_back(cs.stages[0]);
+    ThrustEventSettings upper = cs.events[0];
+    upper.stage = 2;
+    upper.fuel_kg = 10000.0;
+    upper.thrust_vac_per_engine_N = 3.0e5;
+    upper.mass_flow_per_engine_kg_s = 100.0;
+    upper.duration_s = 50.0;
+    upper.jettison_mass_kg = 0.0;
+    cs.events.push_back(upper);
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.event_start_points.size(), 2u);
+    const double drop = r.event_end_points[0].mass_kg - r.event_start_points[1].mass_kg;
+    ASSERT_EQ(r.propellant.size(), 2u);
+    EXPECT_NEAR(r.propellant[0].burned_kg, 90000.0, 1e-6);
+    EXPECT_EQ(r.propellant[0].fate, PropellantFate::Jettisoned);
+    EXPECT_NEAR(drop, 5000.0 + 10000.0, 1e-6);
+    EXPECT_NEAR(r.propellant[1].burned_kg, 5000.0, 1e-6);
+    EXPECT_EQ(r.propellant[1].fate, PropellantFate::OnBoard);
+    EXPECT_FALSE(r.propellant[1].depleted);
+    EXPECT_NEAR(r.unburned_propellant_on_board_kg(), 5000.0, 1e-6);
+    EXPECT_NEAR(r.final_point.mass_kg, 2.0e5 - 90000.0 - 15000.0 - 5000.0, 1e-6);
+    // One point per time at injection.
+    ASSERT_GE(r.points.size(), 2u);
+    EXPECT_EQ(r.points.back().event, EventKind::Injection);
+    EXPECT_LT(r.points[r.points.size() - 2].time_s, r.points.back().time_s);
+}
+
 // Build once, fly many: concurrent flights of one vehicle on several threads give
 // bit-identical results to a flight on this thread.
 TEST(Engine, ConcurrentFlightsAreBitIdentical) {

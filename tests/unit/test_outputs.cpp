@@ -373,7 +373,8 @@ TEST(SummaryJson, HasExactlyTheInterfaceKeys) {
     for (const auto& item : summary.items()) keys.insert(item.key());
     const std::set<std::string> expected = {
         "status",  "message", "payoff",   "constraints", "parameters", "events",  "liftoff",
-        "injection", "weights", "extremes", "losses_m_s", "counters"};
+        "injection", "weights", "extremes", "losses_m_s", "counters",
+        "propellant"};  // issue 13 item 6: the propellant of each burn with a load
     EXPECT_EQ(keys, expected);
 
     EXPECT_EQ(summary["status"], "simulated");
@@ -420,7 +421,7 @@ TEST(SummaryJson, FailedFlightSaysWhyAndKeepsTheKeys) {
     EXPECT_NE(message.find("altitude fell below the ground"), std::string::npos) << message;
     EXPECT_TRUE(summary["injection"].is_null());
     EXPECT_EQ(summary["events"].size(), 1u);
-    EXPECT_EQ(summary.size(), 12u);
+    EXPECT_EQ(summary.size(), 13u);  // the interface keys and "propellant" (issue 13)
 }
 
 TEST(SummaryJson, CircularOrbitHasZeroEccentricityAndEqualApsides) {

@@ -1,6 +1,7 @@
 #include "ragmop/io/printout.hpp"
 
 #include <array>
+#include <cmath>
 #include <iterator>
 #include <ostream>
 #include <span>
@@ -127,8 +128,12 @@ void write_block_lines(std::ostream& out, const TrajectoryPoint& point) {
         for (const Field& f : line) {
             if (!first) buf.push_back(' ');
             first = false;
-            // Negative values fill the 15 columns; positive ones keep a leading blank.
-            fmt::format_to(std::back_inserter(buf), "{:<5} {:15.8E}", f.label, f.value(point));
+            // Negative values fill the 15 columns; positive ones keep a leading blank. A
+            // quantity that does not exist at the point (the impact point of an orbit)
+            // prints NONE, never NAN (issue 13 item 6).
+            const double v = f.value(point);
+            if (std::isfinite(v)) fmt::format_to(std::back_inserter(buf), "{:<5} {:15.8E}", f.label, v);
+            else fmt::format_to(std::back_inserter(buf), "{:<5} {:>15}", f.label, "NONE");
         }
         buf.push_back('\n');
     }
@@ -170,6 +175,22 @@ void write_status_line(std::ostream& out, const FlightResult& result) {
                "TRAJECTORY FAILED ({}) AT TIME {:.8E} s, ALT {:.8E} m, VSUBI {:.8E} m/s{}{}\n",
                flight_status_name(result.status), last.time_s, last.altitude_m,
                last.inertial_velocity_m_s, result.message.empty() ? "" : ": ", result.message);
+}
+
+void write_propellant_summary(std::ostream& out, const FlightResult& result) {
+    if (result.propellant.empty()) return;
+    fmt::print(out, "\nPROPELLANT SUMMARY\n");
+    fmt::print(out, "{:<6} {:<6} {:>15} {:>15} {:>15}  {}\n", "STAGE", "EVENT", "LOAD kg", "BURNED kg",
+               "UNBURNED kg", "UNBURNED PROPELLANT");
+    for (const PropellantRecord& r : result.propellant)
+        fmt::print(out, "{:<6} {:<6} {:15.8E} {:15.8E} {:15.8E}  {}{}\n", r.stage, r.first_thrust_event, r.load_kg,
+                   r.burned_kg, r.unburned_kg(),
+                   r.fate == PropellantFate::Jettisoned ? "jettisoned with the stage" : "on board",
+                   r.depleted ? " (burn ended on depletion)" : "");
+    const double on_board = result.unburned_propellant_on_board_kg();
+    if (on_board > 0.0)
+        fmt::print(out, "UNBURNED PROPELLANT ON BOARD AT THE END {:.8E} kg (included in the final mass and payload)\n",
+                   on_board);
 }
 
 void write_trajectory_blocks(std::ostream& out, const FlightResult& result,

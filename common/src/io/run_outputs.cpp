@@ -13,6 +13,7 @@
 #include "ragmop/evaluation/orbit_summary.hpp"
 #include "ragmop/evaluation/payload.hpp"
 #include "ragmop/io/optimality_json.hpp"
+#include "ragmop/io/printout.hpp"
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
@@ -109,13 +110,7 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
                                                         : optimizer::ConvergenceTest::FirstOrder,
         o.convergence_test == ConvergenceTestKind::Pcon ? o.pcon_tolerance : o.optimality_tolerance);
     const PayloadResult w = weights_of(cp, flight);
-    j["weights"] = {{"orbiter_propellant_burned_kg", w.propellant_burned_kg},
-                    {"flight_performance_reserve_kg", w.flight_performance_reserve_kg},
-                    {"tank_kg", w.tank_used_kg},
-                    {"oms_propellant_kg", w.oms_propellant_kg},
-                    {"payload_kg", w.payload_kg},
-                    {"characteristic_velocity_m_s", w.characteristic_velocity_m_s},
-                    {"orbiter_cutoff_mass_kg", w.cutoff_mass_kg}};
+    j["weights"] = weights_json(w, flight);
     j["counters"] = {{"iterations", result.counters.iterations},
                      {"trajectories", result.counters.trajectories},
                      {"evaluations", result.counters.evaluations},
@@ -155,6 +150,7 @@ void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimiz
                            !optimizer::is_inequality(c) ? "" : active ? "ACTIVE" : "inactive");
     }
     write_weight_summary(out, weights_of(cp, flight), cs.optimization->payoff_code == 1 && problem.maximize);
+    write_propellant_summary(out, flight);
     write_orbit_summary(out, orbit_summary(flight, cs.earth, cp.flight_parameters(result.parameters).azimuth_rad));
     // Parameter summary (Figure 9-14).
     out << "\nPARAMETERS\n";

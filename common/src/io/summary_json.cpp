@@ -8,6 +8,7 @@
 
 #include "ragmop/core/units.hpp"
 #include "ragmop/io/json_number.hpp"
+#include "ragmop/evaluation/functions.hpp"
 #include "ragmop/trajectory/orbit.hpp"
 
 namespace ragmop {
@@ -84,6 +85,30 @@ std::string summary_message(const FlightResult& result, const SummaryContext& co
 
 }  // namespace
 
+json weights_json(const PayloadResult& w, const FlightResult& flight) {
+    return {{"orbiter_propellant_burned_kg", finite_or_null(w.propellant_burned_kg)},
+            {"flight_performance_reserve_kg", finite_or_null(w.flight_performance_reserve_kg)},
+            {"tank_kg", finite_or_null(w.tank_used_kg)},
+            {"oms_propellant_kg", finite_or_null(w.oms_propellant_kg)},
+            {"payload_kg", finite_or_null(w.payload_kg)},
+            {"characteristic_velocity_m_s", finite_or_null(w.characteristic_velocity_m_s)},
+            {"orbiter_cutoff_mass_kg", finite_or_null(w.cutoff_mass_kg)},
+            {"unburned_propellant_kg", finite_or_null(flight.unburned_propellant_on_board_kg())}};
+}
+
+json propellant_json(const FlightResult& flight) {
+    json list = json::array();
+    for (const PropellantRecord& r : flight.propellant)
+        list.push_back({{"stage", r.stage},
+                        {"thrust_event", r.first_thrust_event},
+                        {"load_kg", finite_or_null(r.load_kg)},
+                        {"burned_kg", finite_or_null(r.burned_kg)},
+                        {"unburned_kg", finite_or_null(r.unburned_kg())},
+                        {"depleted", r.depleted},
+                        {"unburned_fate", r.fate == PropellantFate::Jettisoned ? "jettisoned" : "on_board"}});
+    return list;
+}
+
 json simulation_summary(const FlightResult& result, const SummaryContext& context) {
     const TrajectoryPoint& last = result.final_point;
 
@@ -98,13 +123,20 @@ json simulation_summary(const FlightResult& result, const SummaryContext& contex
     summary["status"] = result.ok() ? "simulated" : "trajectory_failed";
     summary["message"] = summary_message(result, context);
     summary["payoff"] = nullptr;
+    if (context.payoff)
+        summary["payoff"] = {{"code", context.payoff->code},
+                             {"name", function_name(context.payoff->code)},
+                             {"value", finite_or_null(context.payoff->value)},
+                             {"unit", context.payoff->unit},
+                             {"maximize", context.payoff->maximize}};
     summary["constraints"] = nullptr;
     summary["parameters"] = std::move(parameters);
     summary["events"] = events_list(result);
     summary["liftoff"] =
         result.points.empty() ? json(nullptr) : liftoff_block(result.points.front());
     summary["injection"] = result.ok() ? injection_block(last, context) : json(nullptr);
-    summary["weights"] = nullptr;
+    summary["weights"] = context.weights ? weights_json(*context.weights, result) : json(nullptr);
+    summary["propellant"] = propellant_json(result);
     summary["extremes"] = {
         {"max_dynamic_pressure_Pa", finite_or_null(result.max_dynamic_pressure_Pa)},
         {"max_q_alpha_Pa_deg", finite_or_null(deg(result.max_q_alpha_Pa_rad))},

@@ -1,5 +1,6 @@
 #include "ragmop/io/trajectory_csv.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <ostream>
@@ -121,7 +122,13 @@ void write_trajectory_csv(std::ostream& out, const std::vector<TrajectoryPoint>&
     for (const TrajectoryPoint& p : points) {
         // Event names contain no comma or quote, so no quoting is needed.
         fmt::format_to(it, "{:.17g},{},{}", p.time_s, event_json_name(p.event), p.thrust_event);
-        for (const Column& col : numeric_columns) fmt::format_to(it, ",{:.17g}", col.value(p));
+        // A quantity that does not exist at a point (the impact point of an orbit that
+        // does not come down) is an empty field, never "nan" (issue 13 item 6).
+        for (const Column& col : numeric_columns) {
+            const double v = col.value(p);
+            if (std::isfinite(v)) fmt::format_to(it, ",{:.17g}", v);
+            else buf.push_back(',');
+        }
         buf.push_back('\n');
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));

@@ -293,7 +293,7 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     // the thrust acceleration at the limit by throttling the liquid engines only, to
     // zero at most (§3.2.3.2, ADER).
     d.liquid_thrust = d.liquid_thrust_vac = d.liquid_flow = d.liquid_isp = 0.0;
-    if (ev.liquid_engines > 0 && ev.thrust_vac_per_engine_N > 0) {
+    if (ev.liquid_engines > 0 && ev.thrust_vac_per_engine_N > 0 && !seg.burn_depleted) {
         const double n = ev.liquid_engines;
         const double back = ev.exit_area_per_engine_m2 * d.pressure_Pa * n;
         const double full_vac = ev.thrust_vac_per_engine_N * n;

@@ -43,6 +43,8 @@ struct Segment {
     bool has_fuel_budget = false;
     double fuel_budget_kg = 0.0;   // propellant of the current liquid burn
     double fuel_used_at_burn_start_kg = 0.0;
+    bool burn_depleted = false;    // the burn's load is gone: its liquid engines are out
+    int burn_record = -1;          // index into FlightResult::propellant (-1 = none)
     double jettisoned_kg = 0.0;    // Σ WTJET so far
     bool srm_released = false;     // SRM cases jettisoned: SRM propellant all gone
     std::vector<double> pitch_poly, yaw_poly;  // ascending powers of (t - t_ref)

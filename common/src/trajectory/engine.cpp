@@ -166,6 +166,31 @@ struct Flight {
         seg.yaw_poly = attitude_polynomial(st.yaw, params.yaw_rad[s_idx], true, yaw_now);
     }
 
+    // Opens the propellant record of a burn with a load (issue 13 item 6).
+    void open_burn(int k, double load_kg, double used_kg) {
+        seg.has_fuel_budget = true;
+        seg.fuel_budget_kg = load_kg;
+        seg.fuel_used_at_burn_start_kg = used_kg;
+        seg.burn_depleted = false;
+        PropellantRecord r;
+        r.stage = event(k).stage;
+        r.first_thrust_event = k + 1;
+        r.load_kg = load_kg;
+        seg.burn_record = static_cast<int>(result.propellant.size());
+        result.propellant.push_back(r);
+    }
+    // Closes the current burn's record at y: what it burned, and where the rest went.
+    // Returns the unburned propellant.
+    double close_burn(const State& y, PropellantFate fate) {
+        if (seg.burn_record < 0) return 0.0;
+        PropellantRecord& r = result.propellant[static_cast<std::size_t>(seg.burn_record)];
+        r.burned_kg = y[kLiquidUsed] - seg.fuel_used_at_burn_start_kg;
+        r.depleted = seg.burn_depleted;
+        r.fate = fate;
+        seg.burn_record = -1;
+        return r.unburned_kg();
+    }
+
     // Configures seg for thrust event k starting at t (ATHREV).
     void enter_event(int k, double t, const State& y) {
         const ThrustEventSettings& ev = event(k);
@@ -174,11 +199,12 @@ struct Flight {
         seg.throttling = false;
         const bool new_burn = ev.fuel_kg > 0.0 && (!cs().parallel_burn || k == 0);
         if (new_burn) {
-            seg.has_fuel_budget = true;
-            seg.fuel_budget_kg = ev.fuel_kg;
-            seg.fuel_used_at_burn_start_kg = y[kLiquidUsed];
+            close_burn(y, PropellantFate::OnBoard);  // a new load in the same stage: the rest stays
+            open_burn(k, ev.fuel_kg, y[kLiquidUsed]);
         }
-        seg.root_active[kRootFuel] = ev.end_on == EventEnd::Fuel && seg.has_fuel_budget;
+        // A burn with a load ends when the load is burned, whether its events end on
+        // fuel or on time (issue 13 item 6): propellant is conserved.
+        seg.root_active[kRootFuel] = seg.has_fuel_budget && !seg.burn_depleted;
         seg.root_active[kRootGLimit] = ev.g_limit_g.has_value();
         // VRCUT ends the last first-stage event (§2.3, Table 9-3 VSUBR trigger).
         seg.root_active[kRootRelativeVelocity] =
@@ -559,10 +585,9 @@ private:
             }
             f_.enter_event(first_event, t_, y_);
             if (cs_.jump_start && cs_.jump_start->liquid_fuel_kg > 0) {
-                seg_.has_fuel_budget = true;
-                seg_.fuel_budget_kg = cs_.jump_start->liquid_fuel_kg;
-                seg_.fuel_used_at_burn_start_kg = 0.0;
-                seg_.root_active[kRootFuel] = f_.event(first_event).end_on == EventEnd::Fuel;
+                f_.result.propellant.clear();
+                f_.open_burn(first_event, cs_.jump_start->liquid_fuel_kg, 0.0);
+                seg_.root_active[kRootFuel] = true;
             }
         }
 
@@ -706,7 +731,14 @@ private:
         one_shot(kRootAlt14, EventKind::Altitude14km);
         one_shot(kRootMach1, EventKind::MachOne);
         one_shot(kRootMaxQ, EventKind::MaxQ);
-        if (r[kRootFuel] && seg_.root_active[kRootFuel]) return {EventAction::EndThrustEvent};
+        if (r[kRootFuel] && seg_.root_active[kRootFuel]) {
+            // The load is burned: this event ends, and the burn's engines stay out in any
+            // later event of the burn (from the end of this event: its end is printed
+            // still burning, as the manual prints a cutoff).
+            depletion_pending_ = true;
+            seg_.root_active[kRootFuel] = false;
+            return {EventAction::EndThrustEvent};
+        }
         if (r[kRootRelativeVelocity] && seg_.root_active[kRootRelativeVelocity]) return {EventAction::EndThrustEvent};
         if (r[kRootGLimit] && seg_.root_active[kRootGLimit]) {
             seg_.root_active[kRootGLimit] = false;
@@ -763,12 +795,17 @@ private:
         const int k = seg_.event;
         const ThrustEventSettings& ev = f_.event(k);
         if (next_print_ <= t_ + 1e-9 && std::abs(next_print_ - t_) < 1e-9) next_print_ = next_print_after(t_);
-        f_.record(t_, y_, EventKind::None);
+        const bool last_event = k + 1 >= n_events_;
+        // The state before the jettison; at injection the INJECTION point is that state
+        // (one row per time, issue 13 item 6).
+        if (!last_event) f_.record(t_, y_, EventKind::None);
         f_.boundary(t_, y_, res_.event_end_points);
         Derived before;
         const bool have_before = f_.eval(t_, y_, before);
-        if (k + 1 >= n_events_) {
+        if (last_event) {
             f_.record(t_, y_, EventKind::Injection);
+            if (depletion_pending_) seg_.burn_depleted = true;
+            f_.close_burn(y_, PropellantFate::OnBoard);
             if (have_before) {
                 State rate;
                 f_.dyn.derivatives(before, rate);
@@ -778,6 +815,8 @@ private:
             }
             return EventEndResult::Injection;
         }
+        if (depletion_pending_) seg_.burn_depleted = true;
+        depletion_pending_ = false;
         seg_.jettisoned_kg += ev.jettison_mass_kg;
         const ThrustEventSettings& next = f_.event(k + 1);
         if (ev.use_srm && !next.use_srm) seg_.srm_released = true;
@@ -790,6 +829,10 @@ private:
                                                    st.altitude_m, &res_.flyback_range_m);
             seg_.jettisoned_kg += res_.flyback_fuel_kg;
         }
+        if (staging && !cs_.parallel_burn) {
+            // The stage's unburned propellant is in its tanks: it leaves with the stage.
+            seg_.jettisoned_kg += f_.close_burn(y_, PropellantFate::Jettisoned);
+        }
         if (staging) {
             Derived now;
             f_.eval(t_, y_, now);
@@ -800,7 +843,10 @@ private:
                 fail(FlightStatus::InvalidState, e.what());
                 return EventEndResult::Failed;
             }
-            if (!cs_.parallel_burn) seg_.has_fuel_budget = false;
+            if (!cs_.parallel_burn) {
+                seg_.has_fuel_budget = false;
+                seg_.burn_depleted = false;
+            }
             seg_.alpha_control = false;
         }
         f_.enter_event(k + 1, t_, y_);
@@ -834,6 +880,7 @@ private:
     double next_print_ = kInf;
     long steps_taken_ = 0;
     bool tilt_done_ = false;
+    bool depletion_pending_ = false;  // the fuel root ended the event: engines out after it
 };
 
 }  // namespace

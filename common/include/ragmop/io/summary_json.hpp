@@ -3,11 +3,13 @@
 // for a simulation they are present and null, so that scripts see the same keys.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "ragmop/evaluation/payload.hpp"
 #include "ragmop/trajectory/record.hpp"
 
 namespace ragmop {
@@ -19,6 +21,14 @@ struct SummaryParameter {
     bool optimized = false;
 };
 
+// The payoff entry of summary.json (Table 9-1 code, value in its display unit).
+struct SummaryPayoff {
+    int code = 1;
+    double value = 0.0;
+    std::string unit = "kg";
+    bool maximize = true;
+};
+
 // What the flight record does not carry.
 struct SummaryContext {
     std::string case_name;   // goes into "message" (the key set has no case key)
@@ -28,8 +38,21 @@ struct SummaryContext {
     // CMUE and RE defaults (§3.2.5.2, Table 9-9); pass the case's EarthSettings.
     double mu_m3_s2 = 3.986032e14;
     double equatorial_radius_m = 6378165.0;
+    // `ragmop simulate` (issue 13 item 6): the nominal's payoff and weight block, as
+    // RAGMOP prints them with NMAX = 0. Absent: "payoff" and "weights" are null.
+    std::optional<SummaryPayoff> payoff;
+    std::optional<PayloadResult> weights;
 };
 
+// The "weights" block of summary.json (Figure 9-4) with the flight's unburned
+// propellant on board (unburned_propellant_kg, included in payload_kg).
+nlohmann::json weights_json(const PayloadResult& weights, const FlightResult& flight);
+
+// The "propellant" list: one entry per liquid burn with a load (stage, load, burned,
+// unburned and where the unburned rest went: "on_board" or "jettisoned").
+nlohmann::json propellant_json(const FlightResult& flight);
+
+// "payoff" and "weights" come from the context when it has them.
 // status "simulated" when the flight completed, else "trajectory_failed" with the
 // reason in "message". "liftoff" is null without points; "injection" is null unless
 // the flight completed (there was no injection). Non-finite numbers become null.

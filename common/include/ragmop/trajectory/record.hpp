@@ -119,6 +119,25 @@ enum class FlightStatus {
 
 const char* flight_status_name(FlightStatus status);  // "completed", "no_liftoff", ...
 
+// Where a burn's unburned propellant ended up (issue 13 item 6).
+enum class PropellantFate {
+    OnBoard,     // still in the tanks: at injection, or when a new load replaced it
+    Jettisoned,  // left with its stage at separation (added to the jettisoned mass)
+};
+
+// One liquid burn with a load (fuel_kg of its first event, or a jump start's
+// liquid_fuel_kg). Its burned propellant never exceeds the load: a burn ends on
+// depletion whether its events end on fuel or on time.
+struct PropellantRecord {
+    int stage = 0;                // 1-based
+    int first_thrust_event = 0;   // 1-based
+    double load_kg = 0.0;
+    double burned_kg = 0.0;
+    bool depleted = false;        // the load ran out (the burn ended on depletion)
+    PropellantFate fate = PropellantFate::OnBoard;
+    double unburned_kg() const { return load_kg > burned_kg ? load_kg - burned_kg : 0.0; }
+};
+
 struct FlightCounters {
     long rhs_evaluations = 0;
     long steps = 0;
@@ -146,6 +165,16 @@ struct FlightResult {
     // booster for it.
     double flyback_range_m = 0.0;
     double flyback_fuel_kg = 0.0;
+    // Every liquid burn with a load, in flight order (empty when no event has fuel_kg).
+    std::vector<PropellantRecord> propellant;
+    // Unburned propellant still on board at the end of the flight (counted in the final
+    // mass, so in a payload computed from it).
+    double unburned_propellant_on_board_kg() const {
+        double sum = 0.0;
+        for (const auto& r : propellant)
+            if (r.fate == PropellantFate::OnBoard) sum += r.unburned_kg();
+        return sum;
+    }
     FlightCounters counters;
     double max_dynamic_pressure_Pa = 0;
     double max_q_alpha_Pa_rad = 0;

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# `ragmop simulate` outputs (issue 13 item 6): summary.json has the nominal's payoff and
+# weight block (as RAGMOP prints them with NMAX = 0) and the propellant of each burn;
+# no NaN in the printout or in trajectory.csv (LTIMP/LNGMP of an orbit that does not
+# come down are NONE / empty); one trajectory.csv row per time at injection; the
+# two-stage demo's burns stay within their loads (82 t, 25 t) and stage 1's unburned
+# rest leaves with it.
+# Usage: bash simulate_outputs.sh PATH_TO_ragmop SOURCE_DIR
+set -u
+ragmop=${1:?usage: simulate_outputs.sh PATH_TO_ragmop SOURCE_DIR}
+source_dir=${2:?usage: simulate_outputs.sh PATH_TO_ragmop SOURCE_DIR}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+
+for name in two-stage-demo shuttle-1972-sample; do
+    out="$work/$name"
+    timeout 120 "$ragmop" simulate "$source_dir/configs/cases/$name.json" --out "$out" >"$work/$name.stdout" 2>"$work/$name.err"
+    rc=$?
+    [ "$rc" -eq 0 ] || { fail "$name: simulate exit $rc: $(cat "$work/$name.err")"; continue; }
+    grep -qi 'nan' "$work/$name.stdout" && fail "$name: NaN in the printout: $(grep -i -m3 nan "$work/$name.stdout")"
+    grep -qi 'nan' "$out/trajectory.csv" && fail "$name: nan in trajectory.csv"
+    grep -q '^PAYOFF payload ' "$work/$name.stdout" || fail "$name: no PAYOFF line in the printout"
+    # One row per time at injection: the last two rows have different times.
+    last2=$(tail -n 2 "$out/trajectory.csv" | cut -d, -f1 | sort -u | wc -l)
+    [ "$last2" -eq 2 ] || fail "$name: the last two trajectory.csv rows share their time"
+    tail -n 1 "$out/trajectory.csv" | cut -d, -f2 | grep -qx injection || fail "$name: last row is not the injection"
+    python3 - "$out/summary.json" "$name" <<'PY' || fail "$name: summary.json checks"
+import json, sys
+s = json.load(open(sys.argv[1])); name = sys.argv[2]
+ok = True
+def check(cond, what):
+    global ok
+    if not cond:
+        print("summary.json:", what, file=sys.stderr); ok = False
+check(s["payoff"] is not None and s["payoff"]["name"] == "payload" and s["payoff"]["value"] > 0, "payoff")
+w = s["weights"]
+check(w is not None and abs(w["payload_kg"] - s["payoff"]["value"]) < 1e-6, "weights.payload_kg is the payoff")
+check(w is not None and abs(w["orbiter_cutoff_mass_kg"] - s["injection"]["mass_kg"]) < 1e-6, "cutoff mass is the injection mass")
+check("unburned_propellant_kg" in w, "weights.unburned_propellant_kg")
+if name == "two-stage-demo":
+    p = s["propellant"]
+    check(len(p) == 2, "two burns")
+    check(all(r["burned_kg"] <= r["load_kg"] + 1e-6 for r in p), "burned within the load")
+    check(p[0]["unburned_fate"] == "jettisoned" and abs(p[0]["unburned_kg"] - (82000 - 4 * 157.8915 * 129)) < 1e-3,
+          "stage 1 leaves with its 527.99 kg")
+    check(p[1]["unburned_fate"] == "on_board" and abs(w["unburned_propellant_kg"] - p[1]["unburned_kg"]) < 1e-9,
+          "stage 2's rest is on board")
+else:
+    check(s["propellant"] == [] and w["unburned_propellant_kg"] == 0, "the sample has no loads")
+sys.exit(0 if ok else 1)
+PY
+done
+
+if [ "$failures" -ne 0 ]; then
+    echo "$failures failure(s)" >&2
+    exit 1
+fi
+echo "simulate_outputs: all checks passed"
