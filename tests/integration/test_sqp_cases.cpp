@@ -108,7 +108,13 @@ TEST(SqpCases, PoorNominalReachesTheSamplePayload) {
     EXPECT_NEAR(converged_payoff(poor), converged_payoff(good), 2e-4 * std::abs(good.payoff));
 }
 
-TEST(SqpCases, TwoStageDemoReachesTheGradientProjectionPayload) { expect_same_payload("two-stage-demo.json"); }
+// On the two-stage demo since issue 13 gave it its 25 t stage-2 load, gradient
+// projection no longer converges (NMAX 300, ~50 END): its first restoration step asks for
+// TAUT(2) beyond the 338.33 s the load lasts, where the burn ends on depletion and
+// TAUT(2) has no effect (with an upper bound of 338.3 s it crawls along the bound
+// instead). SQP converges there (OptimizeCases, ragmop run: 5 594.6 kg); the comparison
+// is made on the max-q demo, the same vehicle with the tank as a bound on TAUT(2).
+TEST(SqpCases, TwoStageDemoReachesTheGradientProjectionPayload) { expect_same_payload("two-stage-demo-max-q.json"); }
 
 TEST(SqpCases, BitIdenticalForAnyNumberOfSlots) {
     const OptimizationResult one = optimise("shuttle-1972-sample.json", Method::Sqp, 1);
