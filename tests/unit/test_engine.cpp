@@ -360,6 +360,28 @@ TEST(Engine, TimeEndedBurnEndsOnDepletion) {
     EXPECT_TRUE(r.propellant[0].depleted);
     EXPECT_LE(r.propellant[0].burned_kg, 90000.0 + 1e-6);
     EXPECT_NEAR(r.unburned_propellant_on_board_kg(), 0.0, 1e-6);
+
+    // A last event that runs dry before its duration does not depend on the duration:
+    // the rate CaseProblem uses for d(function)/d(last burn time) is zero.
+    CaseSettings dry_cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+    dry_cs.events[0].fuel_kg = 900.0 * 100.0;
+    Vehicle dry(dry_cs);
+    const FlightResult d = fly(dry, dry.nominal_parameters());
+    ASSERT_TRUE(d.ok()) << d.message;
+    EXPECT_NEAR(d.final_point.time_s, 100.0, 1e-6);
+    for (double rate : d.final_state_rate) EXPECT_EQ(rate, 0.0);
+    EXPECT_NE(r.final_state_rate[4], 0.0);  // the two-event flight: its last event did not run dry (gravity)
+
+    // A flight that ends early (here at the time limit, 50 s into the burn) still
+    // reports what its open burn had burned.
+    CaseSettings short_cs = cs;
+    short_cs.integrator.max_flight_time_s = 50.0;
+    Vehicle short_v(short_cs);
+    const FlightResult cut = fly(short_v, short_v.nominal_parameters());
+    ASSERT_EQ(cut.status, FlightStatus::TimeLimit);
+    ASSERT_EQ(cut.propellant.size(), 1u);
+    EXPECT_NEAR(cut.propellant[0].burned_kg, 900.0 * 50.0, 1e-6);
+    EXPECT_FALSE(cut.propellant[0].depleted);
 }
 
 // Issue 13 item 6: a time-ended stage's unburned propellant leaves with it at separation

@@ -484,6 +484,13 @@ public:
           n_events_(static_cast<int>(cs_.events.size())), tlift_(cs_.control.vertical_rise_end_s) {}
 
     void run() {
+        fly_events();
+        // A flight that ended early still says what its open burn had burned.
+        if (seg_.burn_record >= 0) f_.close_burn(y_, PropellantFate::OnBoard);
+    }
+
+private:
+    void fly_events() {
         if (!initial_state()) return;
         t_limit_ = cs_.launch.time_s + cs_.integrator.max_flight_time_s;
         next_print_ = next_print_after(t_);
@@ -523,7 +530,6 @@ public:
         }
     }
 
-private:
     void fail(FlightStatus st, const std::string& why) {
         res_.status = st;
         res_.message = why;
@@ -806,7 +812,9 @@ private:
             f_.record(t_, y_, EventKind::Injection);
             if (depletion_pending_) seg_.burn_depleted = true;
             f_.close_burn(y_, PropellantFate::OnBoard);
-            if (have_before) {
+            // A last event that ran dry before its duration does not depend on it: the
+            // rate with respect to its end time is zero (not the burning rate).
+            if (have_before && !(depletion_pending_ && ev.end_on == EventEnd::Time)) {
                 State rate;
                 f_.dyn.derivatives(before, rate);
                 for (int i = 0; i < 6; ++i) res_.final_state_rate[i] = rate[static_cast<std::size_t>(i)];
