@@ -201,8 +201,12 @@ private:
         if (current_optimality_ && current_optimality_->first == beta_)
             result_.optimality = current_optimality_->second;
         const bool current_is_best = best_ && best_->beta == beta_;
-        if (best_ && !current_is_best &&
-            (!within_end(errors_) || sigma_ * best_->result.payoff < sigma_ * base_.payoff)) {
+        const bool better_seen = best_ && !current_is_best &&
+                                 (!within_end(errors_) || sigma_ * best_->result.payoff < sigma_ * base_.payoff);
+        if (better_seen && status == OptimizationStatus::Converged && result_.optimality)
+            result_.converged_iterate = make_converged_iterate(counters_.iterations, beta_, base_.payoff, errors_,
+                                                               *result_.optimality, best_->result.payoff, best_->errors);
+        if (better_seen) {
             result_.parameters = best_->beta;
             result_.payoff = best_->result.payoff;
             result_.constraints = best_->result.constraints;
@@ -210,6 +214,7 @@ private:
             result_.optimality = best_->optimality;
             result_.message += "; the result is the best point that met every constraint (iteration " +
                                std::to_string(best_->iteration) + ")";
+            if (result_.converged_iterate) result_.message += describe(*result_.converged_iterate);
         }
         counters_.evaluations = runner_.evaluations();
         result_.counters = counters_;
@@ -365,7 +370,7 @@ private:
             report.kind = StepKind::Optimization;  // the converged point: no step taken
             report.betcon = true;
             result_.updates.push_back(report);
-            return final_evaluation("converged: first-order optimality " + number(opt.measure) + " <= " +
+            return final_evaluation("first-order optimality " + number(opt.measure) + " <= " +
                                     number(o_.optimality_tolerance) + " with every constraint within END");
         }
         if (feasible) return optimization(eq, influence, ws, report, opt);
@@ -499,7 +504,7 @@ private:
         report.betcon = converged;
         result_.updates.push_back(report);
         if (emit(report.kind, max_abs(eq.pcon), 0.0, e2)) return true;
-        if (converged) return final_evaluation("converged on the restoration step after a QY search (BETCON)");
+        if (converged) return final_evaluation("on the restoration step after a QY search (BETCON)");
 
         // Infeasibility: the worst END-normalised error must keep falling.
         if (!stall_reference_) stall_reference_ = worst_before;
@@ -557,7 +562,7 @@ private:
             report.iteration = counters_.iterations;
             report.betcon = !first_order() && pcon_small(eq);
             result_.updates.push_back(report);
-            if (report.betcon) return final_evaluation("converged: " + s.report.outcome + " with all Pcon small");
+            if (report.betcon) return final_evaluation(s.report.outcome + " with all Pcon small");
             if (!h_fresh_) {
                 // A DFP-built H may have lost the descent property in practice; retry
                 // once from the same point with a normalised H and the same partials.
@@ -582,7 +587,7 @@ private:
         report.betcon = converged;
         result_.updates.push_back(report);
         if (emit(StepKind::Optimization, max_abs(eq.pcon), s.qy, 0.0)) return true;
-        if (converged) return final_evaluation("converged at the end of a QY search");
+        if (converged) return final_evaluation("at the end of a QY search");
         return false;
     }
 
