@@ -68,7 +68,7 @@ std::string no_coordinator_message(const std::string& command, double timeout_s,
                                    const std::string& dds_config) {
     std::ostringstream m;
     m << "ragmop " << command << ": no coordinator answered within " << timeout_s << " s (DDS domain "
-      << domain.domain_id() << ", configuration " << tp::describe_config({dds_config})
+      << domain.domain_id() << ", configuration " << tp::describe_config({dds_config, {}, tp::Role::Client})
       << "); start ragmop-coordinator or pass the right --dds-config";
     return m.str();
 }
@@ -203,7 +203,7 @@ std::optional<CaseFilter> case_filter(const ServiceCommandArgs& args) {
 }
 
 int run_cancel(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain({args.dds_config, args.secure_dir, tp::Role::Client});
     const auto reply = control_request(domain, "cancel", "cancel", args.case_id, args.control_timeout_s, args.dds_config);
     if (!reply) return 1;
     if (!reply->ok) {

@@ -34,6 +34,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The DDS configuration of every client command: --dds-config and --secure (client role).
+tp::DomainOptions dds_options(const ServiceCommandArgs& args) {
+    return {args.dds_config, args.secure_dir, tp::Role::Client};
+}
+
 std::string client_id() {
     char host[256] = {};
     gethostname(host, sizeof host - 1);
@@ -268,7 +273,7 @@ bool inline_study_base(nlohmann::json& doc, const std::string& study_path) {
 template <class M>
 std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::*key, bool drop_ended,
                                  std::string* no_writer = nullptr, const std::string& command = "") {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     tp::Reader<M> reader(domain);
     bool matched = false;
     std::map<std::string, M> seen;
@@ -317,6 +322,11 @@ ServiceCommands::ServiceCommands(CLI::App& app) {
     for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_, cancel_})
         sub->add_option("--dds-config", args_.dds_config, "Cyclone DDS XML configuration (default: loopback only)")
             ->check(CLI::ExistingFile);
+    for (auto* sub : {submit_, watch_, workers_, cases_, studies_, fetch_, cancel_})
+        sub->add_option("--secure", args_.secure_dir,
+                        "secure profile (DDS Security): the PKI folder of docker/make-test-pki.sh, or its client/ "
+                        "folder (README \"Security\")")
+            ->check(CLI::ExistingDirectory);
 }
 
 void ServiceCommands::add_management(CLI::App& app) {
@@ -332,6 +342,15 @@ void ServiceCommands::add_management(CLI::App& app) {
 }
 
 int ServiceCommands::run_selected() const {
+    const bool selected = *submit_ || *watch_ || *workers_ || *cases_ || *studies_ || *fetch_ || *cancel_;
+    if (selected && !args_.secure_dir.empty()) {
+        try {
+            tp::secure_identity_dir(dds_options(args_));  // a missing identity file is a usage error
+        } catch (const tp::TransportError& e) {
+            std::cerr << "ragmop: " << e.what() << "\n";
+            return 2;
+        }
+    }
     try {
         if (*submit_) return run_submit(args_);
         if (*watch_) return run_watch(args_);
@@ -341,7 +360,7 @@ int ServiceCommands::run_selected() const {
         if (*fetch_) return run_fetch(args_);
         if (*cancel_) return run_cancel(args_);
     } catch (const tp::TransportError& e) {
-        std::cerr << "ragmop: DDS: " << e.what() << "; check --dds-config / CYCLONEDDS_URI\n";
+        std::cerr << "ragmop: DDS: " << e.what() << "; check --dds-config / CYCLONEDDS_URI / --secure\n";
         return 1;
     }
     return -1;
@@ -366,7 +385,7 @@ int run_submit(const ServiceCommandArgs& args) {
         }
     }
 
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     tp::Reader<tp::CaseReply> replies(domain);
     tp::Writer<tp::CaseRequest> requests(domain);
     const tp::CaseRequest rq{client_id(), "1", payload};
@@ -374,7 +393,7 @@ int run_submit(const ServiceCommandArgs& args) {
     while (requests.matched_readers() == 0) {
         if (Clock::now() > deadline) {
             std::cerr << "ragmop: no coordinator answered within " << args.timeout_s << " s (DDS domain "
-                      << domain.domain_id() << ", configuration " << tp::describe_config({args.dds_config})
+                      << domain.domain_id() << ", configuration " << tp::describe_config(dds_options(args))
                       << "); start ragmop-coordinator or pass the right --dds-config\n";
             return 1;
         }
@@ -420,7 +439,7 @@ int run_submit(const ServiceCommandArgs& args) {
 }
 
 int run_watch(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     if (const int rc = check_watch_target(domain, args); rc != 0) return rc;
     const auto result = follow(domain, args.case_id, std::cout);
     if (!result) return 0;
@@ -430,7 +449,7 @@ int run_watch(const ServiceCommandArgs& args) {
 }
 
 int run_fetch(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config});
+    tp::Domain domain(dds_options(args));
     tp::Reader<tp::CaseResult> results(domain);
     tp::Reader<tp::StudyResult> study_results(domain);
     const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
@@ -445,12 +464,12 @@ int run_fetch(const ServiceCommandArgs& args) {
         std::this_thread::sleep_for(50ms);
         for (const auto& s : results.take())
             if (s.valid && s.data.case_id == args.case_id) {
-                found = Outcome{s.data, std::nullopt};
+                found = Outcome{s.data, std::nullopt, s.origin};
                 origins.insert(s.origin);
             }
         for (const auto& s : study_results.take())
             if (s.valid && s.data.study_id == args.case_id) {
-                found = Outcome{std::nullopt, s.data};
+                found = Outcome{std::nullopt, s.data, s.origin};
                 origins.insert(s.origin);
             }
         if (found && !grace_end) grace_end = Clock::now() + 500ms;

@@ -1,4 +1,4 @@
-// ragmop-worker [--slots N] [--dds-config FILE]: flies trajectories for a coordinator
+// ragmop-worker [--slots N] [--dds-config FILE] [--secure DIR]: flies trajectories for a coordinator
 // (architecture.md §5). Exits cleanly on SIGINT/SIGTERM.
 #include <CLI/CLI.hpp>
 
@@ -21,6 +21,11 @@ int main(int argc, char** argv) {
     int test_delay_ms = -1, test_slow_ms = 0;
     app.add_option("--slots", slots, "concurrent trajectories (default: two per core)")->check(CLI::NonNegativeNumber);
     app.add_option("--dds-config", config, "Cyclone DDS XML configuration (default: loopback only)")->check(CLI::ExistingFile);
+    std::string secure;
+    app.add_option("--secure", secure,
+                   "secure profile (DDS Security): the PKI folder of docker/make-test-pki.sh, or its worker/ folder "
+                   "(README \"Security\")")
+        ->check(CLI::ExistingDirectory);
     app.add_option("--id", id, "worker id (default: HOST-PID-RANDOM)");
     app.add_option("--test-evaluator-delay-ms", test_delay_ms,
                    "testing only: answer jobs with an analytic function after this delay instead of flying");
@@ -35,8 +40,17 @@ int main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
     if (slots <= 0) slots = ragmop::optimizer::ThreadPoolEvaluator::default_slots();
+    const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Worker};
+    if (!secure.empty()) {
+        try {
+            ragmop::transport::secure_identity_dir(dds);  // a missing identity file is a usage error
+        } catch (const std::exception& e) {
+            std::cerr << "ragmop-worker: " << e.what() << std::endl;
+            return 2;
+        }
+    }
     try {
-        ragmop::transport::Domain domain({config});
+        ragmop::transport::Domain domain(dds);
         auto evaluator = test_delay_ms >= 0 ? ragmop::worker::make_test_evaluator(test_delay_ms)
                                             : ragmop::worker::make_case_evaluator(slots);
         if (test_forge_add != 0.0) {
@@ -51,7 +65,7 @@ int main(int argc, char** argv) {
             if (auto* w = running.load()) w->stop();
         });
         std::cerr << "ragmop-worker " << worker.id() << ": " << worker.slots() << " slots, DDS domain "
-                  << domain.domain_id() << ", configuration " << ragmop::transport::describe_config({config})
+                  << domain.domain_id() << ", configuration " << ragmop::transport::describe_config(dds)
                   << std::endl;
         worker.run();
         running = nullptr;

@@ -9,13 +9,7 @@
 set -u
 ragmop=${1:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
 src=${2:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 commands=$(sed -n '/^## Commands/,/^Exit codes/p' "$src/README.md")
 for want in '`ragmop report DIR`' '`ragmop plot DIR' '--quiet' 'out/STUDY-NAME' '--force' '`ragmop cancel ID`' \
@@ -26,8 +20,10 @@ for want in 'printout.txt' 'report.html' '/api/workers' '/cases/CASE-ID/report.h
     sed -n '/^## Distributed runs/,/^## Trade studies/p' "$src/README.md" | grep -qF -- "$want" ||
         fail "the README's Distributed runs section does not document $want"
 done
-grep -q "payload of about 36 229 kg" "$src/README.md" || fail "the README does not state the main job's expected payload"
-grep -q "manual" <<<"$(grep -A8 'payload of about 36 229 kg' "$src/README.md")" ||
+# The stated payload (36 2xx kg on the reconstructed sample: within 0.1 % of any
+# converged answer of the first-order test) and the manual beside it.
+grep -qE "payload of about 36 2[0-9]{2} kg" "$src/README.md" || fail "the README does not state the main job's expected payload"
+grep -q "manual" <<<"$(grep -E -A8 'payload of about 36 2[0-9]{2} kg' "$src/README.md")" ||
     fail "the README does not compare the main job with the manual's sample"
 
 # User-facing text: no developer documents, build folders or commits.

@@ -8,14 +8,7 @@ set -u
 ragmop=${1:?usage: validate.sh PATH_TO_ragmop SOURCE_DIR}
 source_dir=${2:?usage: validate.sh PATH_TO_ragmop SOURCE_DIR}
 cases="$source_dir/tests/data/cases"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib/test_lib.sh"
 
 # run FILE: sets rc, out, err
 run() {
@@ -81,6 +74,13 @@ issue_lines | grep -q '^/launch/liftoff_mass_kg: number overflows a double' ||
 run "$work/no-such-case.json"
 [ "$rc" -eq 2 ] || fail "missing file: exit $rc, expected 2"
 issue_lines | grep -q "^/: cannot read .*no-such-case.json" || fail "missing file: unclear message: $err"
+
+# --- a file that never ends (/dev/zero) is refused at the size limit, not read whole ---
+start=$(date +%s)
+run /dev/zero
+[ "$rc" -eq 2 ] || fail "/dev/zero: exit $rc, expected 2"
+issue_lines | grep -q "^/: /dev/zero: more than 16777216 bytes" || fail "/dev/zero: no size-limit message: $err"
+[ $(( $(date +%s) - start )) -lt 20 ] || fail "/dev/zero: took more than 20 s"
 
 if [ "$failures" -gt 0 ]; then
     echo "$failures check(s) failed" >&2
