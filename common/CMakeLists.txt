@@ -58,6 +58,7 @@ set(RAGMOP_IO_SOURCES
   src/io/namelist.cpp
   src/io/namelist_import.cpp
   src/io/optimality_json.cpp
+  src/io/pointer_parameters.cpp
   src/io/printout.cpp
   src/io/run_outputs.cpp
   src/io/summary_json.cpp

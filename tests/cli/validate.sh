@@ -82,6 +82,25 @@ run /dev/zero
 issue_lines | grep -q "^/: /dev/zero: more than 16777216 bytes" || fail "/dev/zero: no size-limit message: $err"
 [ $(( $(date +%s) - start )) -lt 20 ] || fail "/dev/zero: took more than 20 s"
 
+# --- a design variable by JSON pointer (issue 13 item 3) that names no number: exit 2 ---
+with_parameters() {  # with_parameters OUT ENTRY...: the demo with ENTRY... added to its parameters
+    python3 - "$source_dir/configs/cases/two-stage-demo.json" "$@" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["optimization"]["parameters"] += sys.argv[3:]
+json.dump(doc, open(sys.argv[2], "w"))
+PY
+}
+with_parameters "$work/pointer.json" /thrust_events/9/fuel_kg /name
+run "$work/pointer.json"
+[ "$rc" -eq 2 ] || fail "unknown pointer: exit $rc, expected 2"
+issue_lines | grep -qF "/optimization/parameters/5: '/thrust_events/9/fuel_kg' names no value of the case" ||
+    fail "unknown pointer: not named: $err"
+issue_lines | grep -qF "/optimization/parameters/6: '/name' is not numeric" || fail "non-numeric pointer: not named: $err"
+with_parameters "$work/pointer-ok.json" /thrust_events/1/thrust_vac_per_engine_N
+run "$work/pointer-ok.json"
+[ "$rc" -eq 0 ] || fail "numeric pointer: exit $rc, expected 0: $err"
+
 if [ "$failures" -gt 0 ]; then
     echo "$failures check(s) failed" >&2
     exit 1

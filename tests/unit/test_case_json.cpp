@@ -121,6 +121,44 @@ TEST(CaseJson, MinimalCaseLoadsWithEveryManualPreset) {
 // Issue 13 item 5: every table says linear or spline; the presets are the schema's
 // (aero and atmosphere table spline, base force, c.g., wind and SRM linear); a value
 // outside the enum is an issue at the key's pointer.
+// Issue 13 item 1: up to 8 stages in flight order (the manual's arrays hold 2), each
+// with its events; stages 3 and later take the orbiter's attitude rules (pitch order
+// <= 2); a ninth stage is refused by the schema.
+TEST(CaseJson, UpToEightStagesLoadInFlightOrder) {
+    auto n_stages = [](std::size_t n) {
+        json d = minimal_case();
+        d["stages"] = json::array();
+        d["thrust_events"] = json::array();
+        for (std::size_t k = 0; k < n; ++k) {
+            d["stages"].push_back({{"name", "stage " + std::to_string(k + 1)},
+                                   {"pitch", {{"order", 1}, {"time_s", {0.0, 50.0}}, {"angle_deg", {10.0, 40.0}}}}});
+            d["thrust_events"].push_back({{"stage", k + 1}, {"liquid_engines", 1}, {"thrust_vac_per_engine_N", 20000.0},
+                                          {"mass_flow_per_engine_kg_s", 5.0}, {"fuel_kg", 100.0}, {"end_on", "time"},
+                                          {"duration_s", 10.0}, {"jettison_mass_kg", k + 1 < n ? 10.0 : 0.0}});
+        }
+        return d;
+    };
+    for (std::size_t n : {3u, 6u, 8u}) {
+        const json d = n_stages(n);
+        ASSERT_TRUE(ragmop::validate_case(d).empty()) << n << ":\n" << dump(ragmop::validate_case(d));
+        const ragmop::CaseSettings cs = ragmop::case_from_json(d);
+        ASSERT_EQ(cs.stages.size(), n);
+        EXPECT_EQ(cs.events.back().stage, static_cast<int>(n));
+        EXPECT_EQ(cs.stages.back().name, "stage " + std::to_string(n));
+    }
+    json nine = n_stages(9);
+    EXPECT_TRUE(has_issue(ragmop::validate_case(nine), "/stages", "must have at most 8 entries"))
+        << dump(ragmop::validate_case(nine));
+    json cubic = n_stages(3);
+    cubic["stages"][2]["pitch"] = {{"order", 3}, {"time_s", {0, 1, 2, 3}}, {"angle_deg", {0, 1, 2, 3}}};
+    EXPECT_TRUE(has_issue(ragmop::validate_case(cubic), "/stages/2/pitch/order", "for stage 3 (as stage 2)"))
+        << dump(ragmop::validate_case(cubic));
+    // A point of stage 3's program is a design variable by its pointer (item 3).
+    json opt = n_stages(3);
+    opt["optimization"] = {{"parameters", {"/stages/2/pitch/angle_deg/1"}}, {"payoff", {{"name", "payload"}}}};
+    EXPECT_TRUE(ragmop::validate_case(opt).empty()) << dump(ragmop::validate_case(opt));
+}
+
 TEST(CaseJson, TablesSayHowTheyInterpolate) {
     json doc = minimal_case();
     doc["stages"][0]["aero"] = {{"mach", {0.0, 1.0}}, {"ca0", {0.3, 0.4}}};

@@ -11,6 +11,7 @@
 
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/problem/case_problem.hpp"
 
 namespace {
 
@@ -213,6 +214,138 @@ TEST(CaseOptimization, ParametersMustExistInTheCase) {
 
     json unknown = param("CPTBL(1)");
     EXPECT_ISSUE(unknown, "/optimization/parameters/0", "must be one of");
+    EXPECT_ISSUE(unknown, "/optimization/parameters/0", "or a JSON pointer into the case starting with '/'");
+}
+
+// Issue 13 item 3: any numeric input as a design variable, named by a JSON pointer, in
+// the unit the case gives it (the key's suffix), its perturbation preset 1e-4 of |value|
+// or given, its scale and bound keyed by the pointer; after the Table 9-2 names in the
+// parameter vector, in the order listed.
+TEST(CaseOptimization, PointerDesignVariablesLoadWithUnitsPerturbationsAndScales) {
+    json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    d["optimization"]["parameters"] = {"/thrust_events/1/thrust_vac_per_engine_N", "TAUT(2)",
+                                       json{{"pointer", "/launch/azimuth_deg"}, {"perturbation", 0.1}, {"scale", 0.2}},
+                                       "/thrust_events/1/mass_flow_per_engine_kg_s"};
+    d["optimization"]["bounds"] = {{"/thrust_events/1/thrust_vac_per_engine_N", {{"lower", 2.0e5}, {"upper", 3.0e5}}}};
+    d["optimization"]["weights"] = {{"/launch/azimuth_deg", 2.0}};
+    ASSERT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+    const ragmop::CaseSettings cs = ragmop::case_from_json(d);
+    const auto& o = *cs.optimization;
+    ASSERT_EQ(o.parameters, (std::vector<int>{2}));
+    ASSERT_EQ(o.pointer_parameters.size(), 3u);
+    EXPECT_EQ(o.pointer_parameters[0].pointer, "/thrust_events/1/thrust_vac_per_engine_N");
+    EXPECT_EQ(o.pointer_parameters[0].unit, "N");
+    EXPECT_EQ(o.pointer_parameters[0].initial, 250000.0);
+    EXPECT_DOUBLE_EQ(o.pointer_parameters[0].perturbation, 25.0);
+    EXPECT_EQ(o.pointer_parameters[1].unit, "deg");
+    EXPECT_EQ(o.pointer_parameters[1].perturbation, 0.1);
+    EXPECT_EQ(o.pointer_parameters[2].unit, "kg/s");
+    EXPECT_TRUE(o.case_builder);
+    const ragmop::CaseProblem cp(cs);
+    const auto& ps = cp.problem().parameters;
+    ASSERT_EQ(ps.size(), 4u);
+    EXPECT_EQ(ps[0].name, "TAUT(2)");
+    EXPECT_EQ(ps[1].name, "/thrust_events/1/thrust_vac_per_engine_N");
+    EXPECT_EQ(ps[1].lower, 2.0e5);
+    EXPECT_EQ(ps[1].upper, 3.0e5);
+    EXPECT_EQ(ps[2].scale, 0.2);
+    EXPECT_EQ(ps[2].weight, 2.0);
+    EXPECT_EQ(ps[3].initial, 73.8925);
+    // With a pointer into the thrust events the depletion bound of TAUT(2) is not set (the
+    // pointer can change what it is computed from); without one it is.
+    EXPECT_FALSE(ps[0].upper.has_value());
+    json plain = d;
+    plain["optimization"]["parameters"] = {"TAUT(2)", "CPTBL(2)", "CPOTBL(2)", "/launch/azimuth_deg"};
+    plain["optimization"].erase("bounds");
+    plain["optimization"].erase("weights");
+    const ragmop::CaseProblem plain_cp(ragmop::case_from_json(plain));
+    ASSERT_TRUE(plain_cp.problem().parameters[0].upper.has_value());
+    EXPECT_NEAR(*plain_cp.problem().parameters[0].upper, 25000.0 / 73.8925, 1e-4);
+}
+
+// An unknown or non-numeric pointer, one into the optimization block, an input listed by
+// its Table 9-2 name and its pointer, a zero value without a perturbation and a malformed
+// entry are validation errors naming the entry (the CLI exits 2 on them: tests/cli/validate.sh).
+TEST(CaseOptimization, PointerDesignVariableErrorsNameThePointer) {
+    json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    auto with = [&](const json& entry) {
+        json doc = d;
+        doc["optimization"]["parameters"].push_back(entry);
+        return doc;
+    };
+    const std::string at = "/optimization/parameters/5";
+    EXPECT_ISSUE(with("/thrust_events/7/fuel_kg"), at, "'/thrust_events/7/fuel_kg' names no value of the case");
+    EXPECT_ISSUE(with("/stages/1/engines/0/thrust_vac_N"), at, "'/stages/1/engines/0/thrust_vac_N' names no value");
+    EXPECT_ISSUE(with("/name"), at, "'/name' is not numeric");
+    EXPECT_ISSUE(with("/stages/0/pitch"), at, "'/stages/0/pitch' is not numeric");
+    EXPECT_ISSUE(with("/optimization/max_iterations"), at, "points into /optimization");
+    EXPECT_ISSUE(with("/thrust_events/1/duration_s"), at, "is the value of TAUT(2), listed too");
+    EXPECT_ISSUE(with("/launch/altitude_m"), at, "is 0, so the preset perturbation");
+    EXPECT_TRUE(ragmop::validate_case(with(json{{"pointer", "/launch/altitude_m"}, {"perturbation", 1.0}})).empty());
+    json repeated = with("/launch/azimuth_deg");
+    repeated["optimization"]["parameters"].push_back(json{{"pointer", "/launch/azimuth_deg"}});
+    EXPECT_ISSUE(repeated, "/optimization/parameters/6", "'/launch/azimuth_deg' is listed twice");
+    EXPECT_ISSUE(with(json{{"pointr", "/launch/azimuth_deg"}}), at + "/pointr", "unknown key 'pointr'");
+    EXPECT_ISSUE(with(json{{"pointr", "/launch/azimuth_deg"}}), at + "/pointer", "missing required key 'pointer'");
+    EXPECT_ISSUE(with(json{{"pointer", "launch/azimuth_deg"}}), at + "/pointer", "must be a JSON pointer");
+    EXPECT_ISSUE(with(json{{"pointer", "/launch/azimuth_deg"}, {"perturbation", 0}}), at + "/perturbation",
+                 "must be a number > 0");
+    json twice = with(json{{"pointer", "/launch/azimuth_deg"}, {"scale", 1.0}});
+    twice["optimization"]["scales"] = {{"/launch/azimuth_deg", 2.0}};
+    EXPECT_ISSUE(twice, at + "/scale", "also given in /optimization/scales");
+    json bound = with("/launch/azimuth_deg");
+    bound["optimization"]["bounds"] = {{"/launch/azimuth_deg", {{"upper", 80.0}}}};
+    EXPECT_ISSUE(bound, "/optimization/bounds/~1launch~1azimuth_deg", "is above its bound upper");
+    json stray = d;
+    stray["optimization"]["bounds"] = {{"/launch/azimuth_deg", {{"upper", 100.0}}}};
+    EXPECT_ISSUE(stray, "/optimization/bounds/~1launch~1azimuth_deg", "is not an optimised parameter");
+}
+
+// A design variable by pointer flies exactly as editing the file: the payoff and every
+// constraint of the case evaluated with its pointer parameters moved are bit-identical to
+// those of the edited case at its nominal (and differ from the unedited case's, so the
+// test would see a pointer that changed nothing).
+TEST(CaseOptimization, PointerDesignVariableFliesExactlyAsEditingTheFile) {
+    json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    const std::vector<std::string> pointers = {"/thrust_events/1/thrust_vac_per_engine_N", "/launch/azimuth_deg",
+                                               "/stages/0/aero/ca0/2", "/thrust_events/0/fuel_kg"};
+    // 81 400 kg: stage 1 (631.566 kg/s) runs dry 0.11 s before its 129 s.
+    const std::vector<double> moved = {251234.5, 91.25, 0.57, 81400.0};
+    for (const auto& p : pointers) d["optimization"]["parameters"].push_back(p);
+    const ragmop::CaseProblem cp(ragmop::case_from_json(d));
+    std::vector<double> x;
+    for (const auto& p : cp.problem().parameters) x.push_back(p.initial);
+    ragmop::TrajectoryEngine engine;
+    const auto nominal = cp.evaluate(x, engine);
+    ASSERT_TRUE(nominal.ok) << nominal.failure;
+    for (std::size_t i = 0; i < moved.size(); ++i) x[x.size() - moved.size() + i] = moved[i];
+    const auto flown = cp.evaluate(x, engine);
+    ASSERT_TRUE(flown.ok) << flown.failure;
+
+    json edited = d;
+    for (std::size_t i = 0; i < pointers.size(); ++i) edited[json::json_pointer(pointers[i])] = moved[i];
+    const ragmop::CaseProblem edited_cp(ragmop::case_from_json(edited));
+    std::vector<double> x_edited;
+    for (const auto& p : edited_cp.problem().parameters) x_edited.push_back(p.initial);
+    ASSERT_EQ(x_edited, x);
+    const auto reference = edited_cp.evaluate(x_edited, engine);
+    ASSERT_TRUE(reference.ok) << reference.failure;
+    EXPECT_EQ(flown.payoff, reference.payoff);
+    EXPECT_EQ(flown.constraints, reference.constraints);
+    EXPECT_NE(flown.payoff, nominal.payoff);
+    EXPECT_NE(flown.constraints, nominal.constraints);
+    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp.fly_full(x_edited);
+    EXPECT_EQ(a.final_point.mass_kg, b.final_point.mass_kg);
+    EXPECT_EQ(a.final_point.time_s, b.final_point.time_s);
+    EXPECT_EQ(a.points.size(), b.points.size());
+    ASSERT_EQ(a.propellant.size(), 2u);
+    EXPECT_TRUE(a.propellant[0].depleted);  // the moved load is flown: stage 1 ran dry
+
+    // A value the case may not hold fails that trajectory with the validation message.
+    x[x.size() - 1] = -5.0;
+    const auto bad = cp.evaluate(x, engine);
+    EXPECT_FALSE(bad.ok);
+    EXPECT_NE(bad.failure.find("/thrust_events/0/fuel_kg"), std::string::npos) << bad.failure;
 }
 
 TEST(CaseOptimization, TankLimitsAndWeights) {

@@ -6,7 +6,9 @@
 #include <thread>
 
 #include "ragmop/core/units.hpp"
+#include "ragmop/evaluation/functions.hpp"
 #include "ragmop/models/earth.hpp"
+#include "ragmop/problem/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/trajectory/orbit.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
@@ -382,6 +384,196 @@ TEST(Engine, TimeEndedBurnEndsOnDepletion) {
     ASSERT_EQ(cut.propellant.size(), 1u);
     EXPECT_NEAR(cut.propellant[0].burned_kg, 900.0 * 50.0, 1e-6);
     EXPECT_FALSE(cut.propellant[0].depleted);
+}
+
+// Issue 13 item 1: N stages flown in order, each with its own engines, jettison and
+// attitude program. Stage k burns q_k kg/s at T_k N vacuum thrust for d_k s, then drops
+// its dry mass J_k. In vacuum with constant thrust, the ideal velocity each stage adds
+// is its rocket equation, ΔV_k = (T_k / q_k) ln(m_start,k / m_end,k) (Tsiolkovsky), with
+// m_start,k = m0 − Σ_{i<k} (q_i d_i + J_i + R_i); held to 1e-9 of the ideal velocity
+// accumulated so far (the integrator's error, as IdealVelocityIsTheRocketEquation). Each load is
+// 0.1 % more than its stage burns, so each staging drops J_k plus that rest R_k (the
+// stage's unburned propellant leaves with it, item 6), to 1e-6 kg.
+static CaseSettings n_stage_vacuum(int n) {
+    CaseSettings cs = single_stage(1.0, 1.0, 0.0, 1.0);
+    cs.earth.mu_m3_s2 = 0.0;
+    cs.earth.oblate = false;
+    cs.earth.rotation_rate_rad_s = 0.0;
+    cs.stages.clear();
+    cs.events.clear();
+    double mass = 0.0;
+    for (int k = n - 1; k >= 0; --k) {  // sized from the top: each stage 2.8x the mass above it
+        const double above = mass > 0 ? mass : 2000.0;
+        const double burned = 1.5 * above, dry = 0.3 * above;
+        mass = above + burned + dry;
+        ThrustEventSettings ev;
+        ev.stage = k + 1;
+        ev.liquid_engines = 1 + k % 3;
+        ev.mass_flow_per_engine_kg_s = burned / (40.0 + 5.0 * k) / ev.liquid_engines;
+        ev.thrust_vac_per_engine_N = ev.mass_flow_per_engine_kg_s * 9.80665 * (280.0 + 15.0 * k);
+        ev.duration_s = 40.0 + 5.0 * k;
+        ev.fuel_kg = 1.001 * burned;  // a load: the stage must end on time, not dry
+        ev.end_on = EventEnd::Time;
+        ev.jettison_mass_kg = k + 1 < n ? dry : 0.0;
+        cs.events.insert(cs.events.begin(), ev);
+        StageSettings st;
+        st.name = "stage " + std::to_string(k + 1);
+        st.pitch.order = 1;
+        st.pitch.time_s = {0.0, ev.duration_s};
+        st.pitch.angle_rad = {(10.0 + 5.0 * k) * deg, (30.0 + 5.0 * k) * deg};
+        cs.stages.insert(cs.stages.begin(), st);
+    }
+    cs.launch.liftoff_mass_kg = mass;
+    return cs;
+}
+
+TEST(Engine, ThreeAndSixStageVacuumVehiclesFollowTheRocketEquationStageByStage) {
+    for (int n : {3, 6}) {
+        const CaseSettings cs = n_stage_vacuum(n);
+        Vehicle v(cs);
+        const FlightResult r = fly(v, v.nominal_parameters());
+        ASSERT_TRUE(r.ok()) << n << " stages: " << r.message;
+        ASSERT_EQ(r.event_end_points.size(), static_cast<std::size_t>(n));
+        ASSERT_EQ(r.propellant.size(), static_cast<std::size_t>(n));
+        double m_start = cs.launch.liftoff_mass_kg, ideal_before = 0.0;
+        for (int k = 0; k < n; ++k) {
+            const ThrustEventSettings& ev = cs.events[static_cast<std::size_t>(k)];
+            const double flow = ev.liquid_engines * ev.mass_flow_per_engine_kg_s;
+            const double m_end = m_start - flow * ev.duration_s;
+            const double isp_g0 = ev.thrust_vac_per_engine_N / ev.mass_flow_per_engine_kg_s;
+            const TrajectoryPoint& end = r.event_end_points[static_cast<std::size_t>(k)];
+            EXPECT_NEAR(end.mass_kg, m_end, 1e-6) << n << " stages, stage " << k + 1;
+            EXPECT_NEAR(end.ideal_velocity_m_s - ideal_before, isp_g0 * std::log(m_start / m_end),
+                        1e-9 * end.ideal_velocity_m_s)
+                << n << " stages, stage " << k + 1;
+            EXPECT_FALSE(r.propellant[static_cast<std::size_t>(k)].depleted);
+            if (k + 1 < n) {
+                const TrajectoryPoint& next = r.event_start_points.at(static_cast<std::size_t>(k + 1));
+                // The stage leaves with its dry mass and the 0.1 % of its load it did not burn.
+                const double rest = ev.fuel_kg - flow * ev.duration_s;
+                EXPECT_NEAR(r.propellant[static_cast<std::size_t>(k)].unburned_kg(), rest, 1e-6);
+                EXPECT_NEAR(end.mass_kg - next.mass_kg, ev.jettison_mass_kg + rest, 1e-6)
+                    << n << " stages, staging " << k + 1;
+                EXPECT_EQ(r.propellant[static_cast<std::size_t>(k)].fate, PropellantFate::Jettisoned);
+            }
+            ideal_before = end.ideal_velocity_m_s;
+            m_start = m_end - ev.jettison_mass_kg - (k + 1 < n ? ev.fuel_kg - flow * ev.duration_s : 0.0);
+        }
+    }
+}
+
+// Strap-on groups burning beside the core and dropped at thrust events (issue 13 item
+// 1, within one stage, so no staging): the first stage lifts off on 1 core + 6 strap-on
+// engines, drops 2 spent strap-ons (2 x 1 500 kg) at the end of event 1, then 4 more
+// (4 x 1 500 kg) at the end of event 2, and the core burns on alone. Each drop changes
+// the mass by exactly its jettison mass (1e-9 kg), the burn's propellant record runs on
+// through the drops, and the ideal velocity is the rocket equation of the whole burn
+// (one exhaust speed), 1e-9 relative.
+TEST(Engine, StrapOnGroupsDroppedAtThrustEventsChangeMassByTheirJettisonMass) {
+    CaseSettings cs = n_stage_vacuum(2);
+    ThrustEventSettings core = cs.events[0];
+    const double q = 50.0, c = 3000.0;
+    core.mass_flow_per_engine_kg_s = q;
+    core.thrust_vac_per_engine_N = q * c;
+    core.fuel_kg = 0.0;
+    ThrustEventSettings all = core, four = core, alone = core;
+    all.liquid_engines = 7;
+    all.duration_s = 40.0;
+    all.fuel_kg = 7 * q * 40.0 + 5 * q * 30.0 + q * 50.0 + 1.0;
+    all.jettison_mass_kg = 2 * 1500.0;
+    four.liquid_engines = 5;
+    four.duration_s = 30.0;
+    four.jettison_mass_kg = 4 * 1500.0;
+    alone.liquid_engines = 1;
+    alone.duration_s = 50.0;
+    alone.jettison_mass_kg = cs.events[0].jettison_mass_kg;
+    // Lift-off: the upper stage, the core's dry mass, 9 t of strap-ons and the 24 t this
+    // burn uses.
+    const ThrustEventSettings& first = cs.events[0];
+    const double upper_kg = cs.launch.liftoff_mass_kg -
+                            first.liquid_engines * first.mass_flow_per_engine_kg_s * first.duration_s -
+                            first.jettison_mass_kg;
+    cs.launch.liftoff_mass_kg = upper_kg + alone.jettison_mass_kg + 9000.0 + 24000.0;
+    cs.events = {all, four, alone, cs.events[1]};
+    cs.stages[0].pitch.time_s = {0.0, 120.0};
+    Vehicle v(cs);
+    const FlightResult r = fly(v, v.nominal_parameters());
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.event_end_points.size(), 4u);
+    for (int k : {0, 1}) {
+        const double drop = r.event_end_points[static_cast<std::size_t>(k)].mass_kg -
+                            r.event_start_points.at(static_cast<std::size_t>(k + 1)).mass_kg;
+        EXPECT_NEAR(drop, cs.events[static_cast<std::size_t>(k)].jettison_mass_kg, 1e-9) << "drop " << k + 1;
+    }
+    ASSERT_EQ(r.propellant.size(), 2u);  // one burn for the three events of stage 1
+    EXPECT_NEAR(r.propellant[0].burned_kg, 7 * q * 40.0 + 5 * q * 30.0 + q * 50.0, 1e-6);
+    EXPECT_FALSE(r.propellant[0].depleted);
+    const double m0 = cs.launch.liftoff_mass_kg;
+    const double m1 = m0 - 7 * q * 40.0, m1j = m1 - all.jettison_mass_kg;
+    const double m2 = m1j - 5 * q * 30.0, m2j = m2 - four.jettison_mass_kg;
+    const double m3 = m2j - q * 50.0;
+    const double expected = c * (std::log(m0 / m1) + std::log(m1j / m2) + std::log(m2j / m3));
+    EXPECT_LT(rel(r.event_end_points[2].ideal_velocity_m_s, expected), 1e-9);
+}
+
+// Issue 13 item 6 under the optimiser: past the duration at which its load is gone a
+// time-ended burn burns nothing, so payoff and constraints are flat in that duration
+// (SQP stepped the demo's TAUT(2) to 338.47 s, past the 338.33 s its 25 t last, and
+// "converged" at 5 500 kg with a zero derivative). The depletion time follows from the
+// rates: 90 t at 900 kg/s lasts 100 s, 80 s of it in the first event, so the second
+// event's load is gone after 20 s. CaseProblem bounds that burn time there (less 1e-7 of
+// it), a flight at the bound still ends on time, not dry, and its Appendix G
+// last-burn partial of the payoff is the burning rate (-900 kg/s), not zero.
+TEST(Engine, OptimisedTimeEndedBurnIsBoundedWhereItsLoadRunsOut) {
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 80.0);
+    cs.events[0].fuel_kg = 900.0 * 100.0;
+    ThrustEventSettings more = cs.events[0];  // same stage and burn
+    more.fuel_kg = 0.0;
+    more.duration_s = 10.0;
+    cs.events.push_back(more);
+    EXPECT_DOUBLE_EQ(depletion_duration_s(cs, 0, {80.0, 10.0}).value(), 100.0);
+    EXPECT_DOUBLE_EQ(depletion_duration_s(cs, 1, {80.0, 10.0}).value(), 20.0);
+    EXPECT_DOUBLE_EQ(depletion_duration_s(cs, 1, {90.0, 10.0}).value(), 10.0);
+    EXPECT_FALSE(depletion_duration_s(cs, 1, {100.0, 10.0}));  // dry before the event
+    CaseSettings throttled = cs;
+    throttled.events[0].g_limit_g = 3.0;  // throttled flow: not known before the flight
+    EXPECT_FALSE(depletion_duration_s(throttled, 1, {80.0, 10.0}));
+    CaseSettings no_load = cs;
+    no_load.events[0].fuel_kg = 0.0;
+    EXPECT_FALSE(depletion_duration_s(no_load, 1, {80.0, 10.0}));
+
+    OptimizationSettings o;
+    o.parameters = {2};  // TAUT(2)
+    o.payoff_code = kFnPayload;
+    o.terminal.push_back({kFnInertialVelocity, 5000.0, 1.0, std::nullopt, std::nullopt});
+    cs.optimization = o;
+    const CaseProblem cp(cs);
+    const auto& p = cp.problem().parameters.at(0);
+    ASSERT_TRUE(p.upper.has_value());
+    EXPECT_DOUBLE_EQ(*p.upper, 20.0 * (1.0 - 1e-7));
+    TrajectoryEngine engine;
+    const optimizer::EvaluationResult at_bound = cp.evaluate({*p.upper}, engine);
+    ASSERT_TRUE(at_bound.ok) << at_bound.failure;
+    const FlightResult flown = cp.fly_full({*p.upper});
+    ASSERT_EQ(flown.propellant.size(), 1u);
+    EXPECT_FALSE(flown.propellant[0].depleted);
+    ASSERT_TRUE(at_bound.last_burn_partials.has_value());
+    EXPECT_NEAR(at_bound.last_burn_partials->at(0), -900.0, 1e-9);
+
+    // A tighter bound of the user's is kept; a nominal already past depletion, or an
+    // earlier event of the same burn that is optimised too (it moves the depletion
+    // time), gets none.
+    cs.optimization->limits = {ParameterLimits{std::nullopt, 15.0, std::nullopt}};
+    EXPECT_EQ(CaseProblem(cs).problem().parameters.at(0).upper, 15.0);
+    cs.optimization->limits.clear();
+    CaseSettings past = cs;
+    past.events[1].duration_s = 25.0;
+    EXPECT_FALSE(CaseProblem(past).problem().parameters.at(0).upper.has_value());
+    CaseSettings both = cs;
+    both.optimization->parameters = {1, 2};
+    const CaseProblem both_cp(both);
+    EXPECT_DOUBLE_EQ(both_cp.problem().parameters.at(0).upper.value(), 100.0 * (1.0 - 1e-7));
+    EXPECT_FALSE(both_cp.problem().parameters.at(1).upper.has_value());
 }
 
 // Issue 13 item 6: a time-ended stage's unburned propellant leaves with it at separation

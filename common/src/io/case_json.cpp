@@ -13,6 +13,7 @@
 #include <sstream>
 #include <utility>
 
+#include "ragmop/io/pointer_parameters.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 
 namespace ragmop {
@@ -169,7 +170,10 @@ std::vector<ValidationIssue> validate_case(const json& doc) {
 CaseSettings case_from_json(const json& doc) {
     auto issues = validate_case(doc);
     if (!issues.empty()) throw CaseError(std::move(issues));
-    return settings_from_json(doc);
+    CaseSettings c = settings_from_json(doc);
+    if (c.optimization && !c.optimization->pointer_parameters.empty())
+        c.optimization->case_builder = make_pointer_case_builder(doc, c.optimization->pointer_parameters);
+    return c;
 }
 
 json parse_json_text(std::string_view text, const std::string& source) {

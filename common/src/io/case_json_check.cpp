@@ -2,6 +2,7 @@
 // their abscissa, counts that agree, and the optimisation problem's references (see
 // ragmop/io/case_json.hpp for the full list). Every problem is added, none stops the walk.
 #include "case_json_detail.hpp"
+#include "ragmop/io/pointer_parameters.hpp"
 
 #include "ragmop/io/case_optimization_limits.hpp"
 
@@ -159,7 +160,7 @@ private:
             same_length(cg, p + "/cg", "delta_mass_kg", {"x_m", "z_m"});
             const std::string n = std::to_string(k + 1);
             attitude(member(st, "pitch"), p + "/pitch", k == 0 ? 4 : 2,
-                     k == 0 ? "stage 1 (CPTBL)" : "stage " + n + " (CPOTBL)");
+                     k == 0 ? "stage 1 (CPTBL)" : k == 1 ? "stage 2 (CPOTBL)" : "stage " + n + " (as stage 2)");
             attitude(member(st, "yaw"), p + "/yaw", 2, "stage " + n);
         }
     }
@@ -577,7 +578,9 @@ private:
             n_params = params->size();
             std::map<std::string, std::size_t> seen;
             for (std::size_t i = 0; i < params->size(); ++i) {
-                const auto name = string(&(*params)[i]);
+                const std::string entry_name = parameter_entry_name((*params)[i]);
+                const std::optional<std::string> name =
+                    entry_name.empty() ? std::nullopt : std::optional<std::string>(entry_name);
                 if (!name) continue;
                 const std::string ptr = child(p + "/parameters", i);
                 if (auto it = seen.find(*name); it != seen.end()) {
@@ -689,6 +692,7 @@ private:
 void consistency_issues(const json& doc, Issues& out) {
     Checker(doc, out).run();
     for (auto& issue : check_optimization_limits(doc)) out.push_back(std::move(issue));  // issue 11 keys
+    for (auto& issue : check_pointer_parameters(doc)) out.push_back(std::move(issue));   // issue 13 item 3
 }
 
 }  // namespace ragmop::case_json_detail

@@ -3,6 +3,7 @@
 #include "case_json_detail.hpp"
 
 #include "ragmop/io/case_optimization_limits.hpp"
+#include "ragmop/io/pointer_parameters.hpp"
 
 #include <cmath>
 #include <utility>
@@ -202,13 +203,18 @@ int function_code_of(const json& spec) {
 // Targets and tolerances arrive in the Table 9-1 units converted to SI, angles in degrees.
 FunctionSpec function_spec(const json& spec) { return constraint_function_spec(spec, function_code_of(spec)); }
 
-OptimizationSettings optimization_settings(const json& o) {
+OptimizationSettings optimization_settings(const json& o, const json& doc) {
     OptimizationSettings s;
     // KDB order (the manual's parameter order, which the weighting matrix of §3.3.5
-    // refers to its first parameter), whatever the order of the list.
+    // refers to its first parameter), whatever the order of the list; the pointer
+    // parameters (issue 13 item 3) follow in the order listed.
     std::vector<std::pair<int, std::string>> params;
-    for (const auto& name : o.at("parameters"))
-        params.emplace_back(kdb_parameter_code(name.get<std::string>()).value_or(0), name.get<std::string>());
+    std::vector<const json*> pointer_entries;
+    for (const auto& entry : o.at("parameters")) {
+        const std::string name = parameter_entry_name(entry);
+        if (is_pointer_parameter(name)) pointer_entries.push_back(&entry);
+        else params.emplace_back(kdb_parameter_code(name).value_or(0), name);
+    }
     std::sort(params.begin(), params.end());
     const json& kdt = o.at("tank_limit_events");
     const json& weights = o.at("weights");
@@ -216,6 +222,17 @@ OptimizationSettings optimization_settings(const json& o) {
         s.parameters.push_back(kdb);
         s.tank_limit_events.push_back(kdt.contains(name) ? kdt[name].get<int>() : 0);
         s.weights.push_back(weights.contains(name) ? weights[name].get<double>() : 1.0);
+    }
+    for (const json* entry : pointer_entries) {
+        PointerParameter pp;
+        pp.pointer = parameter_entry_name(*entry);
+        pp.unit = pointer_unit(pp.pointer);
+        pp.initial = doc.at(json::json_pointer(pp.pointer)).get<double>();
+        pp.perturbation = entry->is_object() && entry->contains("perturbation")
+                              ? entry->at("perturbation").get<double>()
+                              : kPointerPerturbationFraction * std::abs(pp.initial);
+        s.weights.push_back(weights.contains(pp.pointer) ? weights[pp.pointer].get<double>() : 1.0);
+        s.pointer_parameters.push_back(std::move(pp));
     }
     const json& payoff = o.at("payoff");
     s.payoff_code = function_code_of(payoff);
@@ -337,7 +354,7 @@ CaseSettings settings_from_json(json d) {
 
     c.payload = payload_settings(d.at("payload"));
     c.flyback = flyback_settings(d.at("flyback"));
-    if (d.contains("optimization")) c.optimization = optimization_settings(d["optimization"]);
+    if (d.contains("optimization")) c.optimization = optimization_settings(d["optimization"], d);
 
     const json& integ = d.at("integrator");
     c.integrator.kind = integ.at("method").get<std::string>() == "rk4" ? IntegratorKind::RungeKutta4

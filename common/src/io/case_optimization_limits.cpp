@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ragmop/evaluation/functions.hpp"
+#include "ragmop/io/pointer_parameters.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 
 namespace ragmop {
@@ -59,7 +60,7 @@ std::set<std::string> optimised_names(const json* opt) {
     std::set<std::string> names;
     if (const json* params = member(opt, "parameters"); params && params->is_array())
         for (const auto& p : *params)
-            if (p.is_string()) names.insert(p.get<std::string>());
+            if (const std::string name = parameter_entry_name(p); !name.empty()) names.insert(name);
     return names;
 }
 
@@ -93,9 +94,16 @@ std::vector<ValidationIssue> check_optimization_limits(const json& doc) {
                 continue;
             }
             const auto code = kdb_parameter_code(name);
-            if (!code) continue;
-            const KdbParameter k = kdb_parameter(*code);
-            const json::json_pointer where(k.json_pointer);
+            if (!code && !is_pointer_parameter(name)) continue;
+            KdbParameter k;
+            if (code) k = kdb_parameter(*code);
+            else k.json_pointer = name, k.unit = pointer_unit(name);
+            json::json_pointer where;
+            try {
+                where = json::json_pointer(k.json_pointer);
+            } catch (const json::exception&) {
+                continue;  // a malformed pointer is reported with the parameter
+            }
             if (!doc.contains(where) || !doc.at(where).is_number()) continue;
             const double v = doc.at(where).get<double>();
             const bool below = lower && v < lower->get<double>();
@@ -132,9 +140,15 @@ void read_optimization_limits(const json& o, OptimizationSettings& s) {
     const json& bounds = o.contains("bounds") ? o.at("bounds") : empty;
     const json& scales = o.contains("scales") ? o.at("scales") : empty;
     s.limits.clear();
-    for (int code : s.parameters) {
-        const std::string name = kdb_parameter_name(code);
+    std::vector<std::string> names;
+    for (int code : s.parameters) names.push_back(kdb_parameter_name(code));
+    for (const PointerParameter& pp : s.pointer_parameters) names.push_back(pp.pointer);
+    const json& list = o.at("parameters");
+    for (const std::string& name : names) {
         ParameterLimits l;
+        for (const json& entry : list)  // {"pointer": ..., "scale": ...} (issue 13 item 3)
+            if (entry.is_object() && parameter_entry_name(entry) == name && entry.contains("scale"))
+                l.scale = entry.at("scale").get<double>();
         if (bounds.contains(name)) {
             const json& b = bounds.at(name);
             if (b.contains("lower")) l.lower = b.at("lower").get<double>();

@@ -25,8 +25,8 @@ namespace ragmop {
 namespace {
 
 
-PayloadResult weights_of(const CaseProblem& cp, const FlightResult& flight) {
-    const CaseSettings& cs = cp.settings();
+PayloadResult weights_of(const CaseProblem& cp, const std::vector<double>& parameters, const FlightResult& flight) {
+    const CaseSettings cs = cp.settings_at(parameters);
     return compute_payload(cs.payload, payload_flight_data(cs, flight), cs.earth.g0_m_s2);
 }
 
@@ -73,6 +73,14 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
              for (auto& p : out)
                  for (const auto& q : problem.parameters)
                      if (q.name == p.name) p.optimized = true;
+             // Pointer design variables (issue 13 item 3), named by their pointer.
+             const std::size_t n_kdb = cs.optimization->parameters.size();
+             for (std::size_t q = 0; q < cs.optimization->pointer_parameters.size(); ++q) {
+                 const std::size_t j = n_kdb + q;
+                 out.push_back({problem.parameters[j].name,
+                                j < result.parameters.size() ? result.parameters[j] : problem.parameters[j].initial,
+                                problem.parameters[j].unit, true});
+             }
              return out;
          }())
         ctx.parameters.push_back(p);
@@ -109,7 +117,7 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
         o.convergence_test == ConvergenceTestKind::Pcon ? optimizer::ConvergenceTest::Pcon
                                                         : optimizer::ConvergenceTest::FirstOrder,
         o.convergence_test == ConvergenceTestKind::Pcon ? o.pcon_tolerance : o.optimality_tolerance);
-    const PayloadResult w = weights_of(cp, flight);
+    const PayloadResult w = weights_of(cp, result.parameters, flight);
     j["weights"] = weights_json(w, flight);
     j["counters"] = {{"iterations", result.counters.iterations},
                      {"trajectories", result.counters.trajectories},
@@ -149,7 +157,7 @@ void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimiz
                            optimizer::constraint_error(c, v), c.tolerance, c.unit,
                            !optimizer::is_inequality(c) ? "" : active ? "ACTIVE" : "inactive");
     }
-    write_weight_summary(out, weights_of(cp, flight), cs.optimization->payoff_code == 1 && problem.maximize);
+    write_weight_summary(out, weights_of(cp, result.parameters, flight), cs.optimization->payoff_code == 1 && problem.maximize);
     write_propellant_summary(out, flight);
     write_orbit_summary(out, orbit_summary(flight, cs.earth, cp.flight_parameters(result.parameters).azimuth_rad));
     // Parameter summary (Figure 9-14).
@@ -196,6 +204,9 @@ nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CasePr
         const KdbParameter k = kdb_parameter(codes[j]);
         doc[nlohmann::json::json_pointer(k.json_pointer)] = parameters[j];
     }
+    const auto& pointers = cp.settings().optimization->pointer_parameters;
+    for (std::size_t q = 0; q < pointers.size() && codes.size() + q < parameters.size(); ++q)
+        doc[nlohmann::json::json_pointer(pointers[q].pointer)] = parameters[codes.size() + q];
     return doc;
 }
 

@@ -1,6 +1,8 @@
 #include "ragmop/problem/case_problem.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <stdexcept>
 
 #include "ragmop/core/units.hpp"
@@ -29,6 +31,49 @@ optimizer::ConstraintSense sense_of(const FunctionSpec& f) {
     return optimizer::ConstraintSense::Equal;
 }
 
+// Issue 13 item 6: a time-ended burn with a propellant load ends on depletion, so past
+// the duration at which its load is gone the flight no longer depends on that duration:
+// payoff and constraints are flat in it, and a model fitted on one side of the kink
+// (SQP's quadratic model, gradient projection's linearisation) steps into the flat part
+// and stays there with zero derivatives. That duration is the physical end of the burn,
+// so it is an upper bound of the parameter: the optimizer then sees the burn end as an
+// active bound with a multiplier (the payoff's worth of more propellant) when the load is
+// the limit, and never flies a burn time that burns nothing. The bound sits 1e-7 of
+// itself inside the depletion time so a flight at the bound still ends on time, not on
+// the fuel root, and the Appendix G last-burn partial there is the burning one.
+// Set only when the depletion time is known before the flight (depletion_duration_s),
+// the nominal is not already past it, and no earlier event of the same burn is itself
+// optimised (its duration would move the bound); a tighter user bound is kept.
+constexpr double kDepletionBoundMargin = 1e-7;
+
+void bound_burn_times_at_depletion(const CaseSettings& settings, const std::vector<KdbParameter>& kdb,
+                                   std::vector<ParameterSpec>& parameters) {
+    std::vector<double> durations;
+    for (const ThrustEventSettings& ev : settings.events) durations.push_back(ev.duration_s);
+    for (std::size_t j = 0; j < kdb.size(); ++j) {
+        if (kdb[j].kind != ParameterKind::BurnTime) continue;
+        const int k = kdb[j].index;
+        const ThrustEventSettings& ev = settings.events.at(static_cast<std::size_t>(k));
+        if (ev.end_on != EventEnd::Time) continue;
+        bool earlier_in_burn_optimised = false;
+        for (std::size_t i = 0; i < kdb.size(); ++i) {
+            if (kdb[i].kind != ParameterKind::BurnTime || kdb[i].index >= k) continue;
+            bool same_burn = true;  // no new load between event kdb[i].index and k
+            for (int e = kdb[i].index + 1; e <= k; ++e)
+                same_burn = same_burn && settings.events[static_cast<std::size_t>(e)].fuel_kg <= 0.0 &&
+                            settings.events[static_cast<std::size_t>(e)].stage == ev.stage;
+            earlier_in_burn_optimised = earlier_in_burn_optimised || same_burn;
+        }
+        if (earlier_in_burn_optimised) continue;
+        const std::optional<double> dry = depletion_duration_s(settings, k, durations);
+        if (!dry) continue;
+        const double bound = *dry * (1.0 - kDepletionBoundMargin);
+        ParameterSpec& p = parameters[j];
+        if (p.initial > bound || (p.lower && *p.lower >= bound)) continue;
+        if (!p.upper || *p.upper > bound) p.upper = bound;
+    }
+}
+
 }  // namespace
 
 struct CaseProblem::Impl {
@@ -39,7 +84,30 @@ struct CaseProblem::Impl {
     std::vector<FunctionSpec> functions;  // terminal then intermediate, as the constraints
     std::size_t terminal_count = 0;
 
+    std::vector<double> pointer_initial;  // the case's values of the pointer parameters
+
     explicit Impl(const CaseSettings& s) : settings(s), vehicle(s) {}
+
+    // The vehicle flown at a parameter vector: the case's own, or (pointer parameters
+    // away from the case's values) the case rebuilt with them, as editing the file.
+    struct At {
+        std::shared_ptr<const Vehicle> rebuilt;
+        const Vehicle* vehicle = nullptr;
+    };
+    At at(const std::vector<double>& parameters) const {
+        At a;
+        a.vehicle = &vehicle;
+        if (pointer_initial.empty() || parameters.size() != problem.parameters.size()) return a;
+        const std::vector<double> values(parameters.end() - static_cast<std::ptrdiff_t>(pointer_initial.size()),
+                                         parameters.end());
+        bool nominal = true;  // bit-equal values: the case itself (same bits either way)
+        for (std::size_t i = 0; i < values.size(); ++i)
+            nominal = nominal && std::memcmp(&values[i], &pointer_initial[i], sizeof(double)) == 0;
+        if (nominal) return a;
+        a.rebuilt = std::make_shared<const Vehicle>(settings.optimization->case_builder->build(values));
+        a.vehicle = a.rebuilt.get();
+        return a;
+    }
 };
 
 CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<Impl>(settings)) {
@@ -92,6 +160,32 @@ CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<
         m.problem.parameters.push_back(p);
         m.kdb.push_back(k);
     }
+    for (std::size_t q = 0; q < o.pointer_parameters.size(); ++q) {
+        const PointerParameter& pp = o.pointer_parameters[q];
+        const std::size_t j = o.parameters.size() + q;
+        ParameterSpec p;
+        p.name = pp.pointer;
+        p.unit = pp.unit;
+        p.kind = ParameterKind::Generic;
+        p.initial = pp.initial;
+        p.perturbation = pp.perturbation;
+        p.weight = j < o.weights.size() ? o.weights[j] : 1.0;
+        if (j < o.limits.size()) {
+            p.lower = o.limits[j].lower;
+            p.upper = o.limits[j].upper;
+            p.scale = o.limits[j].scale;
+        }
+        m.problem.parameters.push_back(p);
+        m.pointer_initial.push_back(pp.initial);
+    }
+    if (!o.pointer_parameters.empty() && !o.case_builder)
+        throw std::invalid_argument("the case has pointer parameters but no case builder (load it with case_from_json)");
+    // A pointer into the thrust events can change a load, a flow or a duration the
+    // depletion time is computed from: no automatic bound then.
+    bool pointer_into_events = false;
+    for (const PointerParameter& pp : o.pointer_parameters)
+        pointer_into_events = pointer_into_events || pp.pointer.rfind("/thrust_events/", 0) == 0;
+    if (!pointer_into_events) bound_burn_times_at_depletion(settings, m.kdb, m.problem.parameters);
 
     m.functions = o.terminal;
     m.terminal_count = o.terminal.size();
@@ -133,11 +227,19 @@ const Vehicle& CaseProblem::vehicle() const { return impl_->vehicle; }
 const CaseSettings& CaseProblem::settings() const { return impl_->settings; }
 
 FlightParameters CaseProblem::flight_parameters(const std::vector<double>& parameters) const {
+    return flight_parameters(parameters, *impl_->at(parameters).vehicle);
+}
+
+CaseSettings CaseProblem::settings_at(const std::vector<double>& parameters) const {
+    return impl_->at(parameters).vehicle->settings();
+}
+
+FlightParameters CaseProblem::flight_parameters(const std::vector<double>& parameters, const Vehicle& vehicle) const {
     const Impl& m = *impl_;
-    if (parameters.size() != m.kdb.size())
+    if (parameters.size() != m.problem.parameters.size())
         throw std::invalid_argument("parameter vector has " + std::to_string(parameters.size()) + " values, the problem " +
-                                    std::to_string(m.kdb.size()));
-    FlightParameters p = m.vehicle.nominal_parameters();
+                                    std::to_string(m.problem.parameters.size()));
+    FlightParameters p = vehicle.nominal_parameters();
     for (std::size_t j = 0; j < m.kdb.size(); ++j) {
         const KdbParameter& k = m.kdb[j];
         const double v = parameters[j];
@@ -161,17 +263,20 @@ EvaluationResult CaseProblem::evaluate(const std::vector<double>& parameters, Tr
     const Impl& m = *impl_;
     EvaluationResult out;
     try {
-        const FlightResult flight = engine.fly(m.vehicle, flight_parameters(parameters), FlightOptions{false, false});
+        const Impl::At at = m.at(parameters);
+        const CaseSettings& settings = at.vehicle->settings();
+        const FlightResult flight =
+            engine.fly(*at.vehicle, flight_parameters(parameters, *at.vehicle), FlightOptions{false, false});
         if (!flight.ok()) {
             out.failure = std::string(flight_status_name(flight.status)) + ": " + flight.message;
             return out;
         }
-        const FunctionInputs terminal = make_function_inputs(m.settings, flight, FunctionSite::Terminal);
+        const FunctionInputs terminal = make_function_inputs(settings, flight, FunctionSite::Terminal);
         const int payoff_code = m.settings.optimization->payoff_code;
         out.payoff = display(payoff_code, evaluate_function(payoff_code, terminal));
         std::optional<FunctionInputs> intermediate;
         if (m.functions.size() > m.terminal_count)
-            intermediate = make_function_inputs(m.settings, flight, FunctionSite::Intermediate);
+            intermediate = make_function_inputs(settings, flight, FunctionSite::Intermediate);
         for (std::size_t i = 0; i < m.functions.size(); ++i) {
             const int code = m.functions[i].code;
             const FunctionInputs& in = i < m.terminal_count ? terminal : *intermediate;
@@ -209,7 +314,8 @@ EvaluationResult CaseProblem::evaluate(const std::vector<double>& parameters, Tr
 
 FlightResult CaseProblem::fly_full(const std::vector<double>& parameters) const {
     TrajectoryEngine engine;
-    return engine.fly(impl_->vehicle, flight_parameters(parameters));
+    const Impl::At at = impl_->at(parameters);
+    return engine.fly(*at.vehicle, flight_parameters(parameters, *at.vehicle));
 }
 
 }  // namespace ragmop

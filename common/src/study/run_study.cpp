@@ -47,9 +47,11 @@ json warm_document(const Study& study, const StudyCase& c, const json& from_summ
     for (const auto& a : study.variations[c.variation].axes) swept.insert(a.pointer);
     for (const auto& p : from_summary.value("parameters", json::array())) {
         if (!p.value("optimized", false) || !p.contains("value") || !p["value"].is_number()) continue;
-        const auto code = kdb_parameter_code(p.value("name", std::string()));
-        if (!code) continue;
-        const std::string pointer = kdb_parameter(*code).json_pointer;
+        const std::string name = p.value("name", std::string());
+        const auto code = kdb_parameter_code(name);
+        const bool by_pointer = !name.empty() && name.front() == '/';  // issue 13 item 3
+        if (!code && !by_pointer) continue;
+        const std::string pointer = code ? kdb_parameter(*code).json_pointer : name;
         if (swept.count(pointer)) continue;
         doc[json::json_pointer(pointer)] = p["value"];
     }

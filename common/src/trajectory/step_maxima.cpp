@@ -13,6 +13,7 @@ namespace {
 constexpr double kNearFraction = 0.5;
 constexpr double kGolden = 0.6180339887498949;
 constexpr double kRelativeWidth = 1e-6;
+constexpr int kMaxGoldenIterations = 100;
 
 double golden_maximum(double a, double b, int i, const ExtremeSampler& sample, double best) {
     ExtremeValues v{};
@@ -22,7 +23,10 @@ double golden_maximum(double a, double b, int i, const ExtremeSampler& sample, d
     if (!sample(d, v)) return best;
     double fd = v[static_cast<std::size_t>(i)];
     const double width = kRelativeWidth * (b - a);
-    while (b - a > width) {
+    // 29 iterations shrink any interval to kRelativeWidth of itself; the cap ends the
+    // search on a step only a few ulps wide, whose width rounding cannot shrink (a
+    // 6-stage flight hung here on a 6e-14 s step at t = 438 s).
+    for (int iteration = 0; iteration < kMaxGoldenIterations && b - a > width; ++iteration) {
         if (fc >= fd) {
             b = d;
             d = c;

@@ -90,6 +90,33 @@ std::vector<double> nominal_event_boundaries_s(const CaseSettings& s) {
     return out;
 }
 
+std::optional<double> depletion_duration_s(const CaseSettings& s, int k, const std::vector<double>& duration_s) {
+    if (k < 0 || static_cast<std::size_t>(k) >= s.events.size() || duration_s.size() != s.events.size())
+        return std::nullopt;
+    if (s.parallel_burn || s.jump_start) return std::nullopt;
+    const auto flow_of = [](const ThrustEventSettings& ev) {
+        return ev.thrust_vac_per_engine_N > 0.0 ? ev.liquid_engines * ev.mass_flow_per_engine_kg_s : 0.0;
+    };
+    const ThrustEventSettings& last = s.events[static_cast<std::size_t>(k)];
+    if (!(flow_of(last) > 0.0)) return std::nullopt;
+    double burned_before_kg = 0.0;
+    for (int i = k; i >= 0; --i) {
+        const ThrustEventSettings& ev = s.events[static_cast<std::size_t>(i)];
+        if (ev.stage != last.stage) return std::nullopt;  // the stage has no load of its own
+        if (ev.g_limit_g || ev.relative_velocity_cutoff) return std::nullopt;
+        if (i < k) {
+            if (ev.end_on != EventEnd::Time) return std::nullopt;
+            burned_before_kg += flow_of(ev) * duration_s[static_cast<std::size_t>(i)];
+        }
+        if (ev.fuel_kg > 0.0) {
+            const double rest_kg = ev.fuel_kg - burned_before_kg;
+            if (!(rest_kg > 0.0)) return std::nullopt;
+            return rest_kg / flow_of(last);
+        }
+    }
+    return std::nullopt;
+}
+
 Vehicle::Vehicle(CaseSettings settings)
     : s_(std::move(settings)), earth_(s_.earth), atmosphere_(make_atmosphere(s_.atmosphere)) {
     stages_.reserve(s_.stages.size());

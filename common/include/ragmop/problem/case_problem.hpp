@@ -4,7 +4,8 @@
 //
 // Built once from the case settings (the vehicle is built here, once). It maps the
 // optimizer's parameter vector (Table 9-2 KDB parameters, in the manual's units: s, kg,
-// deg) onto FlightParameters, flies the trajectory and evaluates the payoff and the
+// deg, then the pointer parameters of issue 13 in the case's own units) onto
+// FlightParameters (and, for pointer parameters, onto the case rebuilt with them), flies the trajectory and evaluates the payoff and the
 // terminal and intermediate constraints with the ACSTOP function library (Table 9-1),
 // including the Appendix D payload and, when the last burn time is a parameter and the
 // payoff is not the payload, the Appendix G analytic partials for that burn time.
@@ -38,6 +39,10 @@ public:
     // Parameter vector (problem() units) -> flight parameters.
     FlightParameters flight_parameters(const std::vector<double>& parameters) const;
 
+    // The case as flown at a parameter vector: settings() with the pointer parameters
+    // (issue 13 item 3) set to their values, exactly as editing the file would.
+    CaseSettings settings_at(const std::vector<double>& parameters) const;
+
     // One optimizer job: fly and evaluate. Never throws: a failed trajectory is a result
     // with ok = false and the typed reason in `failure`.
     optimizer::EvaluationResult evaluate(const std::vector<double>& parameters, TrajectoryEngine& engine) const;
@@ -46,6 +51,7 @@ public:
     FlightResult fly_full(const std::vector<double>& parameters) const;
 
 private:
+    FlightParameters flight_parameters(const std::vector<double>& parameters, const Vehicle& vehicle) const;
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

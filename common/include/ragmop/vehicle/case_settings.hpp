@@ -12,6 +12,7 @@
 // input x, z' right wing = input y); the conversion happens in the vehicle factory.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -182,10 +183,37 @@ struct ParameterLimits {
     std::optional<double> scale;            // > 0
 };
 
+struct CaseSettings;
+
+// Issue 13 item 3: a design variable named by an RFC 6901 pointer into the case JSON
+// (any numeric input: "/thrust_events/1/fuel_kg", "/launch/azimuth_deg"), in the unit
+// the JSON gives it. The Table 9-2 names stay as aliases with their own presets.
+struct PointerParameter {
+    std::string pointer;
+    std::string unit;           // from the key's unit suffix ("kg", "N", "deg"); "" if none
+    double initial = 0.0;       // the case's value
+    double perturbation = 0.0;  // §3.3.4 step, in `unit`; preset 1e-4 of |initial| (as W01)
+};
+
+// Builds the case with the pointer parameters set to `values` (one per pointer
+// parameter, in their order), exactly as if the case file said so: the io layer writes
+// each value into a copy of the document and converts it again (validation included,
+// so a value the schema rejects fails that evaluation with the validation message).
+class PointerCaseBuilder {
+public:
+    virtual ~PointerCaseBuilder() = default;
+    virtual CaseSettings build(const std::vector<double>& values) const = 0;
+};
+
 // Optimisation problem (manual §3.3, Table 9-2). Parameter KDB codes: 1-10 TAUT(k),
 // 11 W01, 12 AZ, 13-16 CPTBL(2-5), 17-18 CYTBL(2-3), 19-21 CPOTBL(1-3), 22-23 CYOTBL(1-2).
 struct OptimizationSettings {
     std::vector<int> parameters;            // KDB locations with a 1
+    // Pointer parameters (issue 13 item 3), after the KDB ones in the problem's parameter
+    // vector, in the order the case lists them; `weights` and `limits` cover both (KDB
+    // first). case_builder is set whenever pointer_parameters is not empty.
+    std::vector<PointerParameter> pointer_parameters;
+    std::shared_ptr<const PointerCaseBuilder> case_builder;
     std::vector<int> tank_limit_events;     // KDT(i) for burn-time parameters (0 = none)
     int payoff_code = 1;                    // KCDPHI(1)
     bool maximize = true;                   // payload / mass are maximised
@@ -202,8 +230,8 @@ struct OptimizationSettings {
     double perturb_booster_yaw_rad = 0.5 * units::pi / 180.0;     // SYRADB
     double perturb_orbiter_pitch_rad = 0.1 * units::pi / 180.0;   // SPRADO
     double perturb_orbiter_yaw_rad = 0.5 * units::pi / 180.0;     // SYRADO
-    std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1)
-    std::vector<ParameterLimits> limits;    // per parameter, as `parameters` (empty = none)
+    std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1), KDB then pointers
+    std::vector<ParameterLimits> limits;    // per parameter, KDB then pointers (empty = none)
     // The defaults here and in configs/schema/case.schema.json are the one place the
     // default method is chosen.
     OptimizationMethod method = OptimizationMethod::Sqp;

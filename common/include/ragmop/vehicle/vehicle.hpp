@@ -109,4 +109,16 @@ double eval_polynomial(const std::vector<double>& coeff, double t);
 // (after the first fuel-ended event the times depend on the flight).
 std::vector<double> nominal_event_boundaries_s(const CaseSettings& settings);
 
+// The duration of thrust event k (0-based) at which its burn's propellant load is gone
+// (issue 13 item 6), from the case's constant rates: (load − Σ flow_i τ_i over the
+// burn's earlier events) / flow_k, flow = liquid engines × WDOT, τ_i from duration_s
+// (one per event). A burn opens at an event with fuel_kg > 0 and runs through the later
+// events of its stage. nullopt when the time is not known before the flight: no load,
+// no liquid flow in event k, a parallel burn (NPARBN), a jump start, or an event of the
+// burn up to k that throttles or may end early (g limit, VRCUT, end on fuel before k).
+// Past this duration a time-ended event burns nothing, so its duration no longer
+// changes the flight.
+std::optional<double> depletion_duration_s(const CaseSettings& settings, int k,
+                                           const std::vector<double>& duration_s);
+
 }  // namespace ragmop
