@@ -100,7 +100,9 @@ TEST(CaseLimits, InequalitiesBoundsScalesMethodAndConvergenceLoad) {
     EXPECT_EQ(pr.constraints[5].sense, ConstraintSense::AtLeast);
     EXPECT_DOUBLE_EQ(*pr.parameters[1].lower, 10.0);
     EXPECT_DOUBLE_EQ(*pr.parameters[1].upper, 40.0);
-    EXPECT_DOUBLE_EQ(*pr.parameters[0].upper, 1000.0);
+    // TAUT(2)'s 1000 s gives way to the tighter depletion bound (issue 13): the 25 t
+    // stage-2 load lasts 338.33 s at 73.8925 kg/s.
+    EXPECT_DOUBLE_EQ(*pr.parameters[0].upper, 25000.0 / 73.8925 * (1.0 - 1e-7));
     EXPECT_DOUBLE_EQ(*pr.parameters[2].scale, 0.5);
     EXPECT_FALSE(pr.parameters[3].scale);
 }
