@@ -39,8 +39,6 @@ std::string number(double v) {
     return s.str();
 }
 
-struct Finished {};
-
 // One constraint bound as a row in END units: c = sign (value - offset) / END.
 struct Row {
     int constraint = 0;
@@ -105,10 +103,9 @@ public:
     OptimizationResult execute() {
         try {
             nominal();
-            for (;;) iterate();
-        } catch (const Finished&) {
+            while (!done_) iterate();
         } catch (const detail::EvaluatorFailure& e) {
-            finish_without_throw(OptimizationStatus::EvaluationFailed, e.what());
+            finish(OptimizationStatus::EvaluationFailed, e.what());
         }
         return std::move(result_);
     }
@@ -187,6 +184,9 @@ private:
 
     // ---- records -----------------------------------------------------------------------
 
+    // The record of the current iterate. It is published (history, progress callback)
+    // once the iterate's gradient batch gives its first-order optimality measure, or
+    // without it when the run ends first.
     void emit(StepKind kind, double alpha) {
         ProgressRecord r;
         r.iteration = counters_.iterations;
@@ -197,13 +197,26 @@ private:
         r.trajectories = counters_.trajectories;
         r.parameters = current_.beta;
         r.constraint_errors = current_.errors;
+        pending_record_ = std::move(r);
+    }
+
+    void publish(std::optional<double> optimality) {
+        if (!pending_record_) return;
+        ProgressRecord r = std::move(*pending_record_);
+        pending_record_.reset();
+        r.optimality = optimality;
         result_.history.push_back(r);
         if (progress_ && !progress_(r))
             finish(OptimizationStatus::Aborted,
                    "stopped by the progress callback after iteration " + std::to_string(counters_.iterations));
     }
 
-    void finish_without_throw(OptimizationStatus status, std::string message) {
+    // Ends the run (the first call wins; every caller returns right after it, and the
+    // main loop stops on done_).
+    void finish(OptimizationStatus status, std::string message) {
+        if (done_) return;
+        done_ = true;
+        publish(std::nullopt);  // a stop it asks for is moot: the run ends here
         const Point* out = &current_;
         std::optional<Optimality> optimality = current_optimality_;
         const bool better_seen =
@@ -251,11 +264,6 @@ private:
         }
     }
 
-    [[noreturn]] void finish(OptimizationStatus status, std::string message) {
-        finish_without_throw(status, std::move(message));
-        throw Finished{};
-    }
-
     // ---- the flow ----------------------------------------------------------------------
 
     void nominal() {
@@ -264,19 +272,25 @@ private:
         EvaluationResult r = runner_.run_one(beta_of(x));
         ++counters_.trajectories;
         current_ = make_point(x, std::move(r));
-        if (!current_.result.ok)
+        if (!current_.result.ok) {
             finish(OptimizationStatus::EvaluationFailed, "the nominal trajectory failed: " + current_.result.failure);
+            return;
+        }
         note(current_);
         ever_feasible_ = current_.feasible;
         emit(StepKind::Nominal, 0.0);
         if (p_.max_iterations == 0) finish(OptimizationStatus::MaxIterations, "NMAX = 0: the nominal only");
     }
 
-    Derivatives derivatives(const Point& pt) {
+    // Empty when the gradient batch failed (the run is then finished).
+    std::optional<Derivatives> derivatives(const Point& pt) {
         const bool central = pt.worst <= kCentralWithin;
         auto io = detail::bounded_influence_coefficients(p_, pt.beta, pt.result, central, runner_);
         counters_.trajectories += io.consumed;
-        if (!io.ok) finish(OptimizationStatus::Infeasible, io.failure);
+        if (!io.ok) {
+            finish(OptimizationStatus::Infeasible, io.failure);
+            return std::nullopt;
+        }
         Derivatives d;
         d.influence = std::move(io.coefficients);
         const DenseMatrix& pm = d.influence.partials;
@@ -357,6 +371,7 @@ private:
     void iterate() {
         if (!derivatives_) {
             derivatives_ = derivatives(current_);
+            if (!derivatives_) return;
             result_.influence = derivatives_->influence;
             if (pending_secant_) {
                 bfgs_update(pending_secant_->s, lagrangian_gradient(*derivatives_, pending_secant_->multipliers) -
@@ -365,20 +380,27 @@ private:
             }
             current_optimality_ = optimality_at(current_, *derivatives_);
             note(current_, current_optimality_);
+            publish(current_optimality_->measure);
+            if (done_) return;
             // Convergence is only judged on central differences (forward ones, far from
             // the constraints, are not accurate enough for the measure).
             const bool central = derivatives_->influence.kind == DifferenceKind::Central;
             if (central && current_.feasible && current_optimality_->measure <= o_.optimality_tolerance) {
                 emit(StepKind::Final, 0.0);
+                publish(current_optimality_->measure);
+                if (done_) return;
                 finish(OptimizationStatus::Converged,
                        "first-order optimality " + number(current_optimality_->measure) + " <= " +
                            number(o_.optimality_tolerance) + " with every constraint within END");
+                return;
             }
         }
-        if (counters_.iterations >= p_.max_iterations)
+        if (counters_.iterations >= p_.max_iterations) {
             finish(OptimizationStatus::MaxIterations,
                    "no convergence within " + std::to_string(p_.max_iterations) + " SQP iterations; optimality " +
                        number(current_optimality_->measure) + ", worst error " + number(current_.worst) + " END");
+            return;
+        }
 
         const Derivatives& d = *derivatives_;
         const auto rows = static_cast<Eigen::Index>(rows_.size());
@@ -587,8 +609,10 @@ private:
                 finish(OptimizationStatus::Stalled, why + " with first-order optimality " +
                                                         number(current_optimality_->measure) + " above " +
                                                         number(o_.optimality_tolerance));
-            finish(OptimizationStatus::Infeasible, why + " from a point " + number(current_.worst) +
-                                                       " END outside the constraints");
+            else
+                finish(OptimizationStatus::Infeasible, why + " from a point " + number(current_.worst) +
+                                                           " END outside the constraints");
+            return;
         }
 
         // Feasibility correction: an accepted step that left constraints outside END is
@@ -656,6 +680,8 @@ private:
     double trust_ = kInitialTrust;
     double nu_ = 0.0;
     bool ever_feasible_ = false;
+    bool done_ = false;  // finish() was called
+    std::optional<ProgressRecord> pending_record_;  // emitted, not yet published
 
     Point current_;
     EvaluationResult last_trial_result_;  // the first trial of the last ladder batch
