@@ -214,15 +214,16 @@ TEST(OptimizeCases, VacuumTwoStageReachesItsOrbit) {
     EXPECT_GT(r.summary["payoff"]["value"].get<double>(), with_air.summary["payoff"]["value"].get<double>());
 }
 
-// Issue 11 on every case of configs/studies/demo-grid.json (lift-off mass 120 and 121 t
-// × azimuth 85, 90, 95°; on main before issue 11 the 121 t / 95° case took 1 091
+// Issue 11 on every case of configs/studies/demo-grid.json (lift-off mass 119.5 and
+// 120 t since issue 13 gave the demo its 25 t stage-2 load, with which 121 t runs dry
+// about 470 m/s short of the orbit; × azimuth 85, 90, 95°; on main before issue 11 the 121 t / 95° case took 1 091
 // trajectories and a restart still gained 0.0018 %): each converges, a restart from its
 // result gains less than 0.01 % (and never ends below it), and from a poor nominal —
 // every pitch-table point 3° off and the second burn 3 s short — it reaches the same
 // payload within 0.02 %, compared corrected to the targets (φ − Σ tf_i e_i, see
 // SampleProblemConvergesFromAPoorNominal).
 TEST(OptimizeCases, EveryDemoGridCaseConvergesWhereRestartsAndPoorNominalsAgree) {
-    for (double mass : {120000.0, 121000.0}) {
+    for (double mass : {119500.0, 120000.0}) {
         for (double azimuth : {85.0, 90.0, 95.0}) {
             const std::string label = std::to_string(mass) + " kg, " + std::to_string(azimuth) + " deg";
             nlohmann::json doc = case_doc("two-stage-demo.json");
@@ -248,6 +249,35 @@ TEST(OptimizeCases, EveryDemoGridCaseConvergesWhereRestartsAndPoorNominalsAgree)
             EXPECT_NEAR(corrected(from_poor.summary), corrected(r.summary), 2e-4 * p1) << label;
         }
     }
+}
+
+// Issue 13 item 8: the shipped Saturn V-class three-stage example (S-IC, S-II, S-IVB,
+// configs/cases/three-stage-example.json, its data note citing the SA-503 flight manual
+// and the Saturn V News Reference) converges to its 185 km circular parking orbit with
+// the default method, every constraint within END, with the S-IVB's last pitch point
+// optimised by JSON pointer; a restart from converged-case.json (which holds that point
+// at its pointer) gains less than 0.01 %. The cutoff mass lies between the S-IVB stage,
+// instrument unit and spacecraft it carries (58.3 t) and that plus the whole S-IVB load
+// (165.3 t); the flights put about 140 t into their parking orbits.
+TEST(OptimizeCases, ThreeStageExampleConvergesWithTheDefaultMethod) {
+    const nlohmann::json doc = case_doc("three-stage-example.json");
+    const CaseSettings cs = case_from_json(doc);
+    ASSERT_EQ(cs.stages.size(), 3u);
+    ASSERT_EQ(cs.optimization->pointer_parameters.size(), 1u);
+    EXPECT_EQ(cs.optimization->method, OptimizationMethod::Sqp);
+    const RunReport r = optimise(doc, 2);
+    ASSERT_EQ(r.summary["status"], "converged") << r.summary["message"];
+    expect_constraints_met(r.summary);
+    const double payoff = r.summary["payoff"]["value"].get<double>();
+    EXPECT_GT(payoff, 13300.0 + 45000.0);
+    EXPECT_LT(payoff, 13300.0 + 45000.0 + 107000.0);
+    bool pointer_optimised = false;
+    for (const auto& p : r.summary["parameters"])
+        pointer_optimised = pointer_optimised || (p["name"] == "/stages/2/pitch/angle_deg/1" && p["optimized"] == true);
+    EXPECT_TRUE(pointer_optimised);
+    const RunReport again = optimise(restart_doc(doc, r.summary), 2);
+    expect_constraints_met(again.summary);
+    EXPECT_LT(std::abs(again.summary["payoff"]["value"].get<double>() - payoff), 1e-4 * payoff);
 }
 
 // Issue 11's budget: at most 150 trajectories per converged answer with the default

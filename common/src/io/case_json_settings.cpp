@@ -3,6 +3,7 @@
 #include "case_json_detail.hpp"
 
 #include "ragmop/io/case_optimization_limits.hpp"
+#include "ragmop/io/pointer_parameters.hpp"
 
 #include <cmath>
 #include <utility>
@@ -66,6 +67,13 @@ AttitudeTable attitude_table(const json& stage, const char* key) {
     return t;
 }
 
+// A table's "interpolation" key (issue 13 item 5); absent = the schema's default for it.
+Interpolation interpolation_of(const json& table, Interpolation preset) {
+    if (!table.contains("interpolation")) return preset;
+    const std::string mode = table["interpolation"].get<std::string>();
+    return mode == "spline" || mode == "splin2" ? Interpolation::Spline : Interpolation::Linear;
+}
+
 StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_mode) {
     StageSettings st;
     st.name = s.contains("name") ? s["name"].get<std::string>() : "stage " + std::to_string(index + 1);
@@ -73,6 +81,7 @@ StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_m
         const json& a = s["aero"];
         AeroTable& t = st.aero;
         t.mach = doubles(a.at("mach"));
+        t.interpolation = interpolation_of(a, Interpolation::Spline);
         const std::size_t n = t.mach.size();
         const double per_rad = 1.0 / kRadPerDeg;
         t.ca0 = column(a, "ca0", n);
@@ -104,11 +113,13 @@ StageSettings stage_settings(const json& s, std::size_t index, AlphaMode alpha_m
     if (s.contains("base_force")) {
         st.base_force_altitude_m = doubles(s["base_force"].at("altitude_m"));
         st.base_force_N = doubles(s["base_force"].at("force_N"));
+        st.base_force_interpolation = interpolation_of(s["base_force"], Interpolation::Linear);
     }
     if (s.contains("cg")) {
         st.cg_delta_mass_kg = doubles(s["cg"].at("delta_mass_kg"));
         st.cg_x_m = doubles(s["cg"].at("x_m"));
         st.cg_z_m = doubles(s["cg"].at("z_m"));
+        st.cg_interpolation = interpolation_of(s["cg"], Interpolation::Linear);
     }
     for (const auto& e : s.at("engines")) st.engine_positions.push_back(point3(e));
     st.pitch = attitude_table(s, "pitch");
@@ -204,13 +215,18 @@ int function_code_of(const json& spec) {
 // Targets and tolerances arrive in the Table 9-1 units converted to SI, angles in degrees.
 FunctionSpec function_spec(const json& spec) { return constraint_function_spec(spec, function_code_of(spec)); }
 
-OptimizationSettings optimization_settings(const json& o) {
+OptimizationSettings optimization_settings(const json& o, const json& doc) {
     OptimizationSettings s;
     // KDB order (the manual's parameter order, which the weighting matrix of §3.3.5
-    // refers to its first parameter), whatever the order of the list.
+    // refers to its first parameter), whatever the order of the list; the pointer
+    // parameters (issue 13 item 3) follow in the order listed.
     std::vector<std::pair<int, std::string>> params;
-    for (const auto& name : o.at("parameters"))
-        params.emplace_back(kdb_parameter_code(name.get<std::string>()).value_or(0), name.get<std::string>());
+    std::vector<const json*> pointer_entries;
+    for (const auto& entry : o.at("parameters")) {
+        const std::string name = parameter_entry_name(entry);
+        if (is_pointer_parameter(name)) pointer_entries.push_back(&entry);
+        else params.emplace_back(kdb_parameter_code(name).value_or(0), name);
+    }
     std::sort(params.begin(), params.end());
     const json& kdt = o.at("tank_limit_events");
     const json& weights = o.at("weights");
@@ -218,6 +234,17 @@ OptimizationSettings optimization_settings(const json& o) {
         s.parameters.push_back(kdb);
         s.tank_limit_events.push_back(kdt.contains(name) ? kdt[name].get<int>() : 0);
         s.weights.push_back(weights.contains(name) ? weights[name].get<double>() : 1.0);
+    }
+    for (const json* entry : pointer_entries) {
+        PointerParameter pp;
+        pp.pointer = parameter_entry_name(*entry);
+        pp.unit = pointer_unit(pp.pointer);
+        pp.initial = doc.at(json::json_pointer(pp.pointer)).get<double>();
+        pp.perturbation = entry->is_object() && entry->contains("perturbation")
+                              ? entry->at("perturbation").get<double>()
+                              : kPointerPerturbationFraction * std::abs(pp.initial);
+        s.weights.push_back(weights.contains(pp.pointer) ? weights[pp.pointer].get<double>() : 1.0);
+        s.pointer_parameters.push_back(std::move(pp));
     }
     const json& payoff = o.at("payoff");
     s.payoff_code = function_code_of(payoff);
@@ -278,6 +305,7 @@ CaseSettings settings_from_json(json d) {
         c.atmosphere.table.pressure_Pa = doubles(t.at("pressure_Pa"));
         c.atmosphere.table.density_kg_m3 = doubles(t.at("density_kg_m3"));
         c.atmosphere.table.speed_of_sound_m_s = doubles(t.at("speed_of_sound_m_s"));
+        c.atmosphere.table.interpolation = interpolation_of(t, Interpolation::Spline);
     }
 
     if (d.contains("wind")) {
@@ -285,6 +313,7 @@ CaseSettings settings_from_json(json d) {
         c.wind.altitude_m = doubles(w.at("altitude_m"));
         c.wind.speed_m_s = doubles(w.at("speed_m_s"));
         c.wind.azimuth_rad = doubles(w.at("azimuth_deg"), kRadPerDeg);
+        c.wind.interpolation = interpolation_of(w, Interpolation::Linear);
     }
 
     const json& control = d.at("control");
@@ -310,6 +339,8 @@ CaseSettings settings_from_json(json d) {
         srm.mass_overboard_kg = doubles(s.at("mass_overboard_kg"));
         for (const auto& g : s.at("gimbal_points")) srm.gimbal_positions.push_back(point3(g));
         srm.aim_point = point_xz(s.at("aim_point_m"));
+        srm.interpolation = interpolation_of(s, Interpolation::Linear);
+        srm.spline_across_events = s.contains("interpolation") && s["interpolation"].get<std::string>() == "splin2";
         c.srm = std::move(srm);
     }
 
@@ -335,7 +366,7 @@ CaseSettings settings_from_json(json d) {
 
     c.payload = payload_settings(d.at("payload"));
     c.flyback = flyback_settings(d.at("flyback"));
-    if (d.contains("optimization")) c.optimization = optimization_settings(d["optimization"]);
+    if (d.contains("optimization")) c.optimization = optimization_settings(d["optimization"], d);
 
     const json& integ = d.at("integrator");
     c.integrator.kind = integ.at("method").get<std::string>() == "rk4" ? IntegratorKind::RungeKutta4

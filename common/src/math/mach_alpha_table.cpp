@@ -23,7 +23,8 @@ void check_axis(const std::vector<double>& x, const char* name) {
 }  // namespace
 
 MachAlphaTable::MachAlphaTable(std::vector<double> mach, std::vector<double> alpha_rad,
-                               const std::vector<std::vector<std::vector<double>>>& quantities)
+                               const std::vector<std::vector<std::vector<double>>>& quantities,
+                               Interpolation mach_interpolation)
     : alpha_(std::move(alpha_rad)), quantities_(quantities.size()) {
     check_axis(mach, "mach");
     check_axis(alpha_, "alpha");
@@ -45,7 +46,7 @@ MachAlphaTable::MachAlphaTable(std::vector<double> mach, std::vector<double> alp
         mach.push_back(mach[0] + 1.0);
         for (auto& c : cols) c.push_back(c[0]);
     }
-    by_mach_ = SplineTable(std::move(mach), std::move(cols));
+    by_mach_ = SplineTable(std::move(mach), std::move(cols), mach_interpolation);
 }
 
 void MachAlphaTable::evaluate(double mach, double alpha_rad, Cursor& mach_cursor, Cursor& alpha_cursor,

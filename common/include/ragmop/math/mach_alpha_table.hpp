@@ -1,8 +1,9 @@
 // Two-dimensional tables in Mach number and angle of attack (issue 13 item 4: wind-axis
 // CD(M, α), CL(M, α) polars).
 //
-// The interpolation is a tensor product: the Appendix B spline in Mach (SplineTable,
-// the interpolation of every other aerodynamic column) times piecewise-linear in α.
+// The interpolation is a tensor product: in Mach the stage's aero interpolation
+// (SplineTable: the Appendix B spline by default, or linear, as every other aerodynamic
+// column) times piecewise-linear in α.
 // At a query (M, α) the α interval [α_j, α_j+1] holding α is found (the end intervals
 // are extended, so outside the α range the table extrapolates linearly, as AMULG does);
 // the two columns α_j and α_j+1 are spline-interpolated in Mach, and the result is
@@ -25,10 +26,12 @@ class MachAlphaTable {
 public:
     MachAlphaTable() = default;
     // mach strictly increasing (at least one entry); alpha_rad strictly increasing (at
-    // least one); quantities[q][i][j] is quantity q at mach[i], alpha_rad[j]. Throws
+    // least one); quantities[q][i][j] is quantity q at mach[i], alpha_rad[j]; in Mach as
+    // `mach_interpolation` says (the stage's aero.interpolation). Throws
     // std::invalid_argument naming the offending entry otherwise.
     MachAlphaTable(std::vector<double> mach, std::vector<double> alpha_rad,
-                   const std::vector<std::vector<std::vector<double>>>& quantities);
+                   const std::vector<std::vector<std::vector<double>>>& quantities,
+                   Interpolation mach_interpolation = Interpolation::Spline);
 
     std::size_t quantities() const { return quantities_; }
     bool empty() const { return quantities_ == 0; }

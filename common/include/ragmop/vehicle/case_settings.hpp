@@ -12,6 +12,7 @@
 // input x, z' right wing = input y); the conversion happens in the vehicle factory.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,15 +32,16 @@ struct LaunchSettings {
 };
 
 // Wind-axis drag and lift coefficients (issue 13 item 4) against Mach (the stage's
-// AeroTable::mach) and angle of attack: spline in Mach x linear in α
-// (math/mach_alpha_table.hpp); forces as models/aerodynamics.hpp resolves them.
+// AeroTable::mach, interpolated as AeroTable::interpolation says) and angle of attack
+// (linear): math/mach_alpha_table.hpp; forces as models/aerodynamics.hpp resolves them.
 struct WindAxisAeroTable {
     std::vector<double> alpha_rad;           // strictly increasing, at least one entry
     std::vector<std::vector<double>> cd;     // [mach][alpha]
     std::vector<std::vector<double>> cl;     // [mach][alpha] (zeros when the case gives none)
 };
 
-// Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B).
+// Aerodynamic coefficients against Mach (PNM), spline-interpolated (Appendix B) unless
+// the case says linear.
 // Slopes are per radian here (the JSON carries the manual's per-degree values).
 // With wind_axis set, the axial and normal forces come from its CD/CL (ca*/cn* are
 // zero); the side-force slope, the moment coefficients and TALFP stay as they are.
@@ -49,6 +51,7 @@ struct AeroTable {
     std::vector<double> cm0, cm_alpha_per_rad, cl_beta_per_rad, cn_beta_per_rad;
     std::vector<double> alpha_schedule_rad;  // TALFP (FACT = 3); empty if unused
     std::optional<WindAxisAeroTable> wind_axis;
+    Interpolation interpolation = Interpolation::Spline;
     bool empty() const { return mach.empty(); }
 };
 
@@ -68,9 +71,11 @@ struct StageSettings {
     double reference_length_m = 0.0;          // XLEN
     Point3 aero_reference_point;              // XREF, ZREF (y = 0)
     std::vector<double> base_force_altitude_m;  // ALTBAS
-    std::vector<double> base_force_N;           // BAXIAL (linear, AMULG)
+    std::vector<double> base_force_N;           // BAXIAL (linear, AMULG, by default)
+    Interpolation base_force_interpolation = Interpolation::Linear;
     std::vector<double> cg_delta_mass_kg;       // TBDWT: mass expended since stage start
-    std::vector<double> cg_x_m, cg_z_m;         // TXCG, TZCG (linear, AMULG)
+    std::vector<double> cg_x_m, cg_z_m;         // TXCG, TZCG (linear, AMULG, by default)
+    Interpolation cg_interpolation = Interpolation::Linear;
     std::vector<Point3> engine_positions;       // XGP/YGP/ZGP, liquid engines
     AttitudeTable pitch;                        // χp
     AttitudeTable yaw;                          // χy
@@ -84,6 +89,13 @@ struct SrmSettings {  // present when any thrust event has JTHR = 1
     std::vector<double> mass_overboard_kg;     // SRDWTB, all motors together
     std::vector<Point3> gimbal_positions;      // SRXGP/SRYGP/SRZGP
     Point3 aim_point;                          // SRXCGF, SRZCGF (MOMBAL = 1)
+    // The schema's documented default is linear; "spline" is the manual's SPLIN2, split
+    // at every table time that is a thrust-event boundary (vehicle.hpp SrmModel).
+    Interpolation interpolation = Interpolation::Linear;
+    // "splin2": the manual's SPLIN2 exactly, one spline through the whole table across
+    // thrust events (§6.3.26); only for reproducing the manual's printouts (the §9.5
+    // sample's tables were reconstructed with it).
+    bool spline_across_events = false;
 };
 
 enum class EventEnd { Time, Fuel };                 // |MSWCH| 0-3 time, 4-7 fuel
@@ -183,10 +195,37 @@ struct ParameterLimits {
     std::optional<double> scale;            // > 0
 };
 
+struct CaseSettings;
+
+// Issue 13 item 3: a design variable named by an RFC 6901 pointer into the case JSON
+// (any numeric input: "/thrust_events/1/fuel_kg", "/launch/azimuth_deg"), in the unit
+// the JSON gives it. The Table 9-2 names stay as aliases with their own presets.
+struct PointerParameter {
+    std::string pointer;
+    std::string unit;           // from the key's unit suffix ("kg", "N", "deg"); "" if none
+    double initial = 0.0;       // the case's value
+    double perturbation = 0.0;  // §3.3.4 step, in `unit`; preset 1e-4 of |initial| (as W01)
+};
+
+// Builds the case with the pointer parameters set to `values` (one per pointer
+// parameter, in their order), exactly as if the case file said so: the io layer writes
+// each value into a copy of the document and converts it again (validation included,
+// so a value the schema rejects fails that evaluation with the validation message).
+class PointerCaseBuilder {
+public:
+    virtual ~PointerCaseBuilder() = default;
+    virtual CaseSettings build(const std::vector<double>& values) const = 0;
+};
+
 // Optimisation problem (manual §3.3, Table 9-2). Parameter KDB codes: 1-10 TAUT(k),
 // 11 W01, 12 AZ, 13-16 CPTBL(2-5), 17-18 CYTBL(2-3), 19-21 CPOTBL(1-3), 22-23 CYOTBL(1-2).
 struct OptimizationSettings {
     std::vector<int> parameters;            // KDB locations with a 1
+    // Pointer parameters (issue 13 item 3), after the KDB ones in the problem's parameter
+    // vector, in the order the case lists them; `weights` and `limits` cover both (KDB
+    // first). case_builder is set whenever pointer_parameters is not empty.
+    std::vector<PointerParameter> pointer_parameters;
+    std::shared_ptr<const PointerCaseBuilder> case_builder;
     std::vector<int> tank_limit_events;     // KDT(i) for burn-time parameters (0 = none)
     int payoff_code = 1;                    // KCDPHI(1)
     bool maximize = true;                   // payload / mass are maximised
@@ -203,8 +242,8 @@ struct OptimizationSettings {
     double perturb_booster_yaw_rad = 0.5 * units::pi / 180.0;     // SYRADB
     double perturb_orbiter_pitch_rad = 0.1 * units::pi / 180.0;   // SPRADO
     double perturb_orbiter_yaw_rad = 0.5 * units::pi / 180.0;     // SYRADO
-    std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1)
-    std::vector<ParameterLimits> limits;    // per parameter, as `parameters` (empty = none)
+    std::vector<double> weights;            // W_j of §3.3.5 per parameter (empty = 1), KDB then pointers
+    std::vector<ParameterLimits> limits;    // per parameter, KDB then pointers (empty = none)
     // The defaults here and in configs/schema/case.schema.json are the one place the
     // default method is chosen.
     OptimizationMethod method = OptimizationMethod::Sqp;
