@@ -343,7 +343,9 @@ TEST(SplineTable, BreakSplitsTheSplineAtASlopeBreak) {
         const ValueSlope l = linear.evaluate(t, 0, b);
         EXPECT_EQ(s.value, l.value) << t;
         EXPECT_NEAR(s.value, line(t), 1e-9) << t;
-        if (t != 60) EXPECT_NEAR(s.slope, t < 60 ? 100.0 : 150.0, 1e-12) << t;
+        if (t != 60) {
+            EXPECT_NEAR(s.slope, t < 60 ? 100.0 : 150.0, 1e-12) << t;
+        }
     }
     EXPECT_NEAR(joined.evaluate(50, 0, c).value - line(50), -62.5, 1e-9);
     EXPECT_THROW(SplineTable(x, {y}, Interpolation::Spline, {0}), std::invalid_argument);

@@ -40,8 +40,8 @@ struct SummaryContext {
     double equatorial_radius_m = 6378165.0;
     // `ragmop simulate` (issue 13 item 6): the nominal's payoff and weight block, as
     // RAGMOP prints them with NMAX = 0. Absent: "payoff" and "weights" are null.
-    std::optional<SummaryPayoff> payoff;
-    std::optional<PayloadResult> weights;
+    std::optional<SummaryPayoff> payoff = std::nullopt;
+    std::optional<PayloadResult> weights = std::nullopt;
 };
 
 // The "weights" block of summary.json (Figure 9-4) with the flight's unburned
