@@ -30,45 +30,8 @@ const CompiledSchema& compiled_schema() {
     return instance;
 }
 
-std::string short_value(const json& v) {
-    std::string s = v.dump();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
 
-void schema_issues(const json& doc, Issues& out) {
-    valijson::Validator validator(valijson::Validator::kStrongTypes);
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter adapter(doc);
-    if (validator.validate(compiled_schema().schema, adapter, &results)) return;
-    valijson::ValidationResults::Error e;
-    while (results.popError(e)) {
-        const std::string& d = e.description;
-        if (d.rfind("Failed to validate", 0) == 0 || d.rfind("Cannot validate", 0) == 0) continue;
-        std::string pointer;
-        for (std::size_t i = 1; i < e.context.size(); ++i) {
-            const std::string& c = e.context[i];
-            pointer += "/" + escape_pointer_token(c.size() >= 2 ? c.substr(1, c.size() - 2) : c);
-        }
-        std::string message = d;
-        if (d.rfind("Missing required property '", 0) == 0) {
-            const std::string key = d.substr(27, d.rfind('\'') - 27);
-            pointer += "/" + escape_pointer_token(key);
-            message = "missing required key '" + key + "'";
-        } else if (d.rfind("Object contains a property that could not be validated", 0) == 0) {
-            continue;  // all_unknown_keys names each unknown key
-        } else if (d.rfind("Failed to match regex", 0) == 0 || d.rfind("String does not match", 0) == 0) {
-            message = "must match the pattern of its kind: a name is letters, digits, '_', '.', '-'; a pointer starts "
-                      "with '/'";
-        }
-        try {
-            const json& v = doc.at(json::json_pointer(pointer));
-            if (!v.is_object() && !v.is_array() && message.find("(got") == std::string::npos)
-                message += " (got " + short_value(v) + ")";
-        } catch (const std::exception&) {
-        }
-        out.push_back({pointer, message});
-    }
-}
+void schema_issues(const json& doc, Issues& out) { detail::schema_issues(compiled_schema(), doc, "", out); }
 
 void unknown_keys(const json& object, const std::set<std::string>& allowed, const std::string& pointer, Issues& out) {
     if (!object.is_object()) return;
