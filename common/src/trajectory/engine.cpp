@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -218,8 +219,17 @@ struct Flight {
 
 namespace {
 
+// CVODE's name of a return flag. CVodeGetReturnFlagName mallocs the string it returns;
+// the caller frees it (LeakSanitizer found the leak).
+std::string flag_name(int flag) {
+    char* name = CVodeGetReturnFlagName(flag);
+    std::string out = name ? name : "unknown CVODE flag " + std::to_string(flag);
+    std::free(name);
+    return out;
+}
+
 void check_flag(int flag, const char* what) {
-    if (flag < 0) throw IntegratorError(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
+    if (flag < 0) throw IntegratorError(std::string("CVODE ") + what + " failed: " + flag_name(flag));
 }
 
 int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -308,7 +318,7 @@ public:
             out.kind = StepKind::StopTime;
         } else if (flag < 0) {
             out.kind = StepKind::Failure;
-            out.error = std::string(CVodeGetReturnFlagName(flag)) + (last_error.empty() ? "" : ": " + last_error);
+            out.error = flag_name(flag) + (last_error.empty() ? "" : ": " + last_error);
         }
         return out;
     }
