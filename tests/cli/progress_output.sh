@@ -4,7 +4,8 @@
 # converged: ..." was printed twice over on stderr, in the printout's STATUS line and in
 # the report header); converged-case.json's description says what it holds (the
 # optimised parameters, or for a run that did not converge that they are not an
-# optimum); `study` prints a line when each case starts and no iteration lines.
+# optimum); `study` prints a line when each case starts and no iteration lines; on a
+# terminal `run`'s iteration lines end with an estimate of the time left.
 # Usage: bash progress_output.sh PATH_TO_ragmop SOURCE_DIR
 set -u
 ragmop=${1:?usage: progress_output.sh PATH_TO_ragmop SOURCE_DIR}
@@ -25,6 +26,22 @@ grep -q "^ragmop run: converged: first-order optimality" "$work/run.err" || fail
 grep -q "^STATUS converged: first-order optimality" "$work/run.out" || fail "printout STATUS: $(grep STATUS "$work/run.out")"
 grep -q '"description": "OPTIMISED parameters: the converged iterate' "$work/run/converged-case.json" ||
     fail "converged-case.json description: $(grep -m1 description "$work/run/converged-case.json")"
+
+# Issue 14: off a terminal the iteration lines carry no time estimate (logs compare equal);
+# on a terminal (a pseudo-terminal from script(1), util-linux) each iteration's line ends
+# with the estimated time left to NMAX, said to be an estimate; the final line has none.
+grep -q "left (est.)" "$work/run.out" && fail "an estimate off a terminal: $(grep -m1 'left (est.)' "$work/run.out")"
+if command -v script >/dev/null; then
+    TERM=xterm timeout 120 script -qec "'$ragmop' run '$demo' --workers 2 --quiet" /dev/null >"$work/tty.out" 2>&1 </dev/null
+    rc=$?
+    [ "$rc" -eq 0 ] || fail "run on a terminal: exit $rc: $(tail -3 "$work/tty.out")"
+    tr '\r' '\n' <"$work/tty.out" | sed 's/\x1b\[[0-9;]*[A-Za-z]//g' >"$work/tty.txt"
+    grep -qE "^iter   1 of $nmax .* ~[0-9.]+ (s|min|h) left \(est\.\)$" "$work/tty.txt" ||
+        fail "no time-left estimate on iteration 1 on a terminal: $(grep -m2 '^iter' "$work/tty.txt")"
+    grep -E "^iter .* final " "$work/tty.txt" | grep -q "left (est.)" && fail "the final line has an estimate"
+else
+    echo "note: script(1) not found; the terminal progress check is skipped"
+fi
 
 # --- a run stopped at its iteration limit -------------------------------------------------
 sed 's/"max_iterations": *[0-9]*/"max_iterations": 1/' "$demo" >"$work/short.json"

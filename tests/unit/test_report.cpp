@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -643,6 +645,58 @@ TEST(ProgressLine, SaysOfNmaxWhenTheLimitIsKnown) {
     d.update(line);
     EXPECT_NE(d.status_line().find("iter   6 of 30"), std::string::npos) << d.status_line();
     d.finish();
+}
+
+// Issue 14: the time left to NMAX, from trajectories per iteration so far and the
+// measured time per trajectory: after K = 4 iterations of NMAX 10 with 40 trajectories
+// in 20 s (10 per iteration, 0.5 s each), 6 iterations × 10 × 0.5 s = 30 s are left.
+TEST(ProgressLine, EstimatesTheTimeLeftToNmax) {
+    ASSERT_TRUE(estimate_seconds_left(4, 10, 40, 20.0).has_value());
+    EXPECT_DOUBLE_EQ(*estimate_seconds_left(4, 10, 40, 20.0), 30.0);
+    // Uneven iterations: 3 iterations, 45 trajectories (15 per iteration), 9 s (0.2 s each),
+    // 27 left: 27 × 15 × 0.2 = 81 s.
+    EXPECT_DOUBLE_EQ(*estimate_seconds_left(3, 30, 45, 9.0), 81.0);
+    EXPECT_FALSE(estimate_seconds_left(0, 10, 1, 1.0));   // nominal only: no iteration timed
+    EXPECT_FALSE(estimate_seconds_left(10, 10, 99, 5.0));  // at the limit
+    EXPECT_FALSE(estimate_seconds_left(4, 0, 40, 5.0));   // NMAX not known
+    EXPECT_FALSE(estimate_seconds_left(4, 10, 0, 5.0));   // nothing flown
+    EXPECT_FALSE(estimate_seconds_left(4, 10, 40, 0.0));  // not timed
+    EXPECT_EQ(format_time_left(12.4), "~12 s left (est.)");
+    EXPECT_EQ(format_time_left(0.2), "~0 s left (est.)");
+    EXPECT_EQ(format_time_left(30.0 * 60.0 + 20.0), "~30 min left (est.)");
+    EXPECT_EQ(format_time_left(5400.0), "~90 min left (est.)");
+    EXPECT_EQ(format_time_left(9000.0), "~2.5 h left (est.)");
+}
+
+// On a terminal each iteration's line ends with the estimate (not the final line's);
+// off a terminal the lines stay the plain format_progress_line.
+TEST(ProgressDisplay, IterationLinesSayTheTimeLeftOnATerminal) {
+    ProgressLine line;
+    line.iteration = 2;
+    line.max_iterations = 30;
+    line.trajectories = 21;
+    line.step_kind = "optimization";
+    std::ostringstream out;
+    {
+        ProgressDisplay d(out, "kg", true);
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));  // a measurable time per trajectory
+        d.update(line);
+        line.step_kind = "final";
+        line.iteration = 3;
+        d.update(line);
+    }
+    const std::string text = out.str();
+    const auto first_end = text.find('\n');
+    ASSERT_NE(first_end, std::string::npos);
+    EXPECT_NE(text.substr(0, first_end).find(" s left (est.)"), std::string::npos) << text;
+    EXPECT_EQ(text.find("left (est.)", first_end), std::string::npos) << text;  // not on the final line
+    std::ostringstream plain;
+    {
+        ProgressDisplay d(plain, "kg", false);
+        line.step_kind = "optimization";
+        d.update(line);
+    }
+    EXPECT_EQ(plain.str(), format_progress_line(line, "kg") + "\n");
 }
 
 // Issue 14: `ragmop study` printed nothing until a case ended. Off a terminal one line

@@ -56,7 +56,13 @@ void ProgressDisplay::update(const ProgressLine& line) {
     if (status_shown_) out_ << clear_line;
     const bool restoration = line.step_kind.rfind("restoration", 0) == 0;
     out_ << (restoration ? "\x1b[36m" : line.step_kind == "final" ? "\x1b[32m" : "\x1b[33m")
-         << format_progress_line(line, unit_) << "\x1b[0m\n";
+         << format_progress_line(line, unit_);
+    if (line.step_kind != "final") {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        if (const auto left = estimate_seconds_left(line.iteration, line.max_iterations, line.trajectories, elapsed))
+            out_ << "  " << format_time_left(*left);
+    }
+    out_ << "\x1b[0m\n";
     last_ = line;
     done_ = total_ = 0;
     status_shown_ = false;

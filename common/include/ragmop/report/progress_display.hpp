@@ -1,6 +1,9 @@
 // The live progress of `ragmop run` (issue 7). On a terminal: a line per finished
 // iteration plus a status line redrawn in place — iteration, step kind, a bar for the
-// batch of trajectories in flight, payoff, worst constraint error. Off a terminal
+// batch of trajectories in flight, payoff, worst constraint error — and each iteration's
+// line ends with the time left to NMAX (estimate_seconds_left: trajectories per
+// iteration so far × measured time per trajectory since the display was made, e.g.
+// "~12 s left (est.)"; not on the final line). Off a terminal
 // (pipe, file, CI log): exactly the plain format_progress_line per iteration, so logs
 // and scripts see what they always saw.
 //
@@ -50,6 +53,7 @@ private:
     int done_ = 0, total_ = 0;
     bool status_shown_ = false;
     std::chrono::steady_clock::time_point last_draw_{};
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace ragmop::report

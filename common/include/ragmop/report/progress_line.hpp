@@ -31,4 +31,16 @@ std::string format_progress_line(const ProgressLine& line, const std::string& pa
 // the compact lines of `ragmop watch`.
 std::string format_method_columns(const ProgressLine& line);
 
+// The time left to the iteration limit NMAX, estimated from the run so far: (NMAX − K)
+// iterations left × the trajectories flown per iteration so far × the measured wall
+// time per trajectory (seconds_elapsed / trajectories). An upper bound when the run
+// converges before NMAX. nullopt when it cannot be estimated (NMAX unknown, K not
+// positive or at the limit, nothing flown or timed yet).
+std::optional<double> estimate_seconds_left(int iterations_done, int max_iterations, long trajectories,
+                                            double seconds_elapsed);
+
+// "~12 s left (est.)", "~4 min left (est.)", "~1.5 h left (est.)": said to be an
+// estimate, rounded to what an estimate is worth.
+std::string format_time_left(double seconds);
+
 }  // namespace ragmop
