@@ -162,29 +162,29 @@ int fetch_files(tp::Domain& domain, const std::string& command, const std::strin
     return written;
 }
 
-bool CaseFilter::matches(const tp::CaseStatus& c) const {
+bool ListFilter::matches(const std::string& state, const std::string& study_id, std::int64_t submitted_unix_s) const {
     if (!states.empty()) {
         bool any = false;
         std::stringstream list(states);
         std::string s;
         while (std::getline(list, s, ','))
-            if (s == c.state) any = true;
+            if (s == state) any = true;
         if (!any) return false;
     }
-    if (!study.empty() && c.study_id != study) return false;
-    if (since_unix_s && c.submitted_unix_s < *since_unix_s) return false;
+    if (!study.empty() && study_id != study) return false;
+    if (since_unix_s && submitted_unix_s < *since_unix_s) return false;
     return true;
 }
 
-std::optional<CaseFilter> case_filter(const ServiceCommandArgs& args) {
-    CaseFilter f;
+std::optional<ListFilter> list_filter(const ServiceCommandArgs& args, const std::string& command) {
+    ListFilter f;
     f.states = args.state_filter;
     {
         std::stringstream list(f.states);
         std::string s;
         while (!f.states.empty() && std::getline(list, s, ','))
             if (s != "queued" && s != "running" && s != "finished" && s != "failed" && s != "cancelled") {
-                std::cerr << "ragmop cases: --state '" << s
+                std::cerr << "ragmop " << command << ": --state '" << s
                           << "' is not a state; use queued, running, finished, failed or cancelled (comma-separated)\n";
                 return std::nullopt;
             }
@@ -193,7 +193,7 @@ std::optional<CaseFilter> case_filter(const ServiceCommandArgs& args) {
     if (!args.since.empty()) {
         const auto d = duration_s(args.since);
         if (!d) {
-            std::cerr << "ragmop cases: --since '" << args.since
+            std::cerr << "ragmop " << command << ": --since '" << args.since
                       << "' is not a duration; use a number with s, m, h or d (e.g. 90s, 30m, 2h, 7d)\n";
             return std::nullopt;
         }

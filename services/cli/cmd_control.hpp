@@ -1,5 +1,5 @@
 // The management side of the service commands (issue 14): whether a coordinator
-// answers at all, `ragmop cancel`, the filters of `ragmop cases`, and the case's (or
+// answers at all, `ragmop cancel`, the filters of `ragmop cases` and `ragmop studies`, and the case's (or
 // study's) output files for `fetch` and `submit --out`, asked from the coordinator
 // over the ControlRequest / ControlReply topics.
 #pragma once
@@ -39,15 +39,19 @@ int fetch_files(transport::Domain& domain, const std::string& command, const std
                 const std::string& out_dir, double timeout_s, const std::string& dds_config,
                 const std::string& coordinator = "");
 
-// `ragmop cases` filters: --state (comma-separated), --study, --since DURATION.
-struct CaseFilter {
+// The filters of `ragmop cases` and `ragmop studies`: --state (comma-separated),
+// --study (cases only), --since DURATION. One filter for both listings.
+struct ListFilter {
     std::string states;  // "" any
     std::string study;   // "" any
     std::optional<std::int64_t> since_unix_s;
-    bool matches(const transport::CaseStatus& c) const;
+    bool matches(const std::string& state, const std::string& study_id, std::int64_t submitted_unix_s) const;
+    bool matches(const transport::CaseStatus& c) const { return matches(c.state, c.study_id, c.submitted_unix_s); }
+    bool matches(const transport::StudyStatus& s) const { return matches(s.state, "", s.submitted_unix_s); }
 };
-// The filter of the arguments; nullopt after printing the problem (exit 2).
-std::optional<CaseFilter> case_filter(const ServiceCommandArgs& args);
+// The filter of the arguments of `ragmop COMMAND` (cases or studies); nullopt after
+// printing the problem (exit 2).
+std::optional<ListFilter> list_filter(const ServiceCommandArgs& args, const std::string& command);
 
 int run_cancel(const ServiceCommandArgs& args);
 

@@ -345,6 +345,9 @@ void ServiceCommands::add_management(CLI::App& app) {
                        "only cases in these states (comma-separated: queued, running, finished, failed, cancelled)");
     cases_->add_option("--study", args_.study_filter, "only the member cases of this study id");
     cases_->add_option("--since", args_.since, "only cases submitted within this long (e.g. 90s, 30m, 2h, 7d)");
+    studies_->add_option("--state", args_.state_filter,
+                         "only studies in these states (comma-separated: queued, running, finished, failed, cancelled)");
+    studies_->add_option("--since", args_.since, "only studies submitted within this long (e.g. 90s, 30m, 2h, 7d)");
 }
 
 int ServiceCommands::run_selected() const {
@@ -517,17 +520,31 @@ int no_coordinator(const std::string& message) {
     std::cerr << message << "\n";
     return 1;
 }
+
+// "N cases" or, when the filter left some out, "N of M cases".
+void print_count(std::size_t shown, std::size_t all, const char* one, const char* many) {
+    if (shown == all)
+        std::printf("%zu %s\n", shown, shown == 1 ? one : many);
+    else
+        std::printf("%zu of %zu %s\n", shown, all, all == 1 ? one : many);
+}
 }  // namespace
 
 int run_studies(const ServiceCommandArgs& args) {
+    const auto filter = list_filter(args, "studies");
+    if (!filter) return 2;
     std::string nobody;
     const auto seen = collect<tp::StudyStatus>(args, &tp::StudyStatus::study_id, false, &nobody, "studies");
     if (!nobody.empty()) return no_coordinator(nobody);
     std::printf("%-32s %-24s %-9s %6s %6s %9s  %s\n", "STUDY", "NAME", "STATE", "CASES", "ENDED", "CONVERGED", "NOTE");
-    for (const auto& [id, st] : seen)
+    std::size_t shown = 0;
+    for (const auto& [id, st] : seen) {
+        if (!filter->matches(st)) continue;
+        ++shown;
         std::printf("%-32s %-24s %-9s %6d %6d %9d  %s\n", id.c_str(), st.name.c_str(), st.state.c_str(), st.cases,
                     st.finished, st.converged, st.message.c_str());
-    std::printf("%zu stud%s\n", seen.size(), seen.size() == 1 ? "y" : "ies");
+    }
+    print_count(shown, seen.size(), "study", "studies");
     return 0;
 }
 
@@ -542,7 +559,7 @@ int run_workers(const ServiceCommandArgs& args) {
 }
 
 int run_cases(const ServiceCommandArgs& args) {
-    const auto filter = case_filter(args);
+    const auto filter = list_filter(args, "cases");
     if (!filter) return 2;
     std::string nobody;
     const auto seen = collect<tp::CaseStatus>(args, &tp::CaseStatus::case_id, false, &nobody, "cases");
@@ -555,10 +572,7 @@ int run_cases(const ServiceCommandArgs& args) {
         std::printf("%-32s %-24s %-9s %5d %14.6g  %s\n", id.c_str(), c.name.c_str(), c.state.c_str(), c.iteration,
                     c.payoff, c.message.c_str());
     }
-    if (shown == seen.size())
-        std::printf("%zu case%s\n", shown, shown == 1 ? "" : "s");
-    else
-        std::printf("%zu of %zu case%s\n", shown, seen.size(), seen.size() == 1 ? "" : "s");
+    print_count(shown, seen.size(), "case", "cases");
     return 0;
 }
 

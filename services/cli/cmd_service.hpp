@@ -19,7 +19,7 @@ struct ServiceCommandArgs {
     double timeout_s = 30.0;  // submit: to find the coordinator and get its reply
     double listen_s = 2.0;    // workers/cases: how long to collect announcements
     double control_timeout_s = 10.0;  // watch, cancel: to find the coordinator (and its answer)
-    std::string state_filter, study_filter, since;  // cases: --state, --study, --since
+    std::string state_filter, study_filter, since;  // cases: --state, --study, --since; studies: --state, --since
 };
 
 // Registers the subcommands on app; returns an exit code if one of them was

@@ -55,6 +55,19 @@ grep -q "queued, running, finished, failed or cancelled" "$work/state.err" ||
 timeout 10 "$ragmop" cases --since yesterday --listen 1 >/dev/null 2>"$work/since.err"
 rc=$?
 [ "$rc" -eq 2 ] || fail "cases --since yesterday: exit $rc, expected 2"
+# `studies` takes the same filters (--state, --since), checked the same way.
+timeout 10 "$ragmop" studies --state done --listen 1 >/dev/null 2>"$work/sstate.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "studies --state done: exit $rc, expected 2"
+grep -q "ragmop studies: --state 'done' is not a state; use queued, running, finished, failed or cancelled" \
+    "$work/sstate.err" || fail "studies --state done does not list the states: $(cat "$work/sstate.err")"
+timeout 10 "$ragmop" studies --since yesterday --listen 1 >/dev/null 2>"$work/ssince.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "studies --since yesterday: exit $rc, expected 2"
+grep -q "ragmop studies: --since 'yesterday' is not a duration" "$work/ssince.err" ||
+    fail "studies --since yesterday: $(cat "$work/ssince.err")"
+timeout 10 "$ragmop" studies --state finished --since 2h --listen 1 >/dev/null 2>"$work/sok.err"
+[ $? -eq 1 ] || fail "studies with valid filters and no coordinator: not exit 1: $(cat "$work/sok.err")"
 
 [ "$failures" -eq 0 ] && echo "service_client.sh: all checks passed"
 exit $((failures > 0))

@@ -4,7 +4,8 @@
 # id exits 1 saying so; `submit --wait --out` and `fetch` return every file the
 # coordinator wrote for the case; `ragmop cancel` stops a running case (no more of its
 # jobs dispatched, "cancelled" in the store: a restarted coordinator does not resume
-# it) and a study; `cases --state/--study/--since` filter the listing; `watch` lines say
+# it) and a study; `cases --state/--study/--since` and `studies --state/--since` filter
+# the listings; `watch` lines say
 # "it K of NMAX".
 # Usage: bash manage.sh BIN_DIR SOURCE_DIR
 set -u
@@ -125,6 +126,12 @@ timeout 30 "$bin/ragmop" cancel "$study" >"$work/cancel3.out" 2>"$work/cancel3.e
 grep -q "study $study cancelled" "$work/cancel3.out" || fail "cancel study printed: $(cat "$work/cancel3.out")"
 timeout 30 "$bin/ragmop" studies --listen 3 >"$work/studies.out" 2>&1
 grep -q "^$study .* cancelled" "$work/studies.out" || fail "studies: $(cat "$work/studies.out")"
+# `studies` filters as `cases` does: state, age.
+timeout 30 "$bin/ragmop" studies --listen 3 --state cancelled --since 1h >"$work/studies-f.out" 2>&1
+grep -q "^$study .* cancelled" "$work/studies-f.out" || fail "studies --state cancelled --since 1h: $(cat "$work/studies-f.out")"
+grep -q "^1 study" "$work/studies-f.out" || fail "studies --state cancelled count: $(cat "$work/studies-f.out")"
+timeout 30 "$bin/ragmop" studies --listen 3 --state finished,running >"$work/studies-g.out" 2>&1
+grep -q "^0 of 1 study" "$work/studies-g.out" || fail "studies --state finished,running: $(cat "$work/studies-g.out")"
 timeout 30 "$bin/ragmop" cases --listen 3 --study "$study" --state running,queued >"$work/members.out" 2>&1
 grep -q "^0 of " "$work/members.out" || fail "members still running after the study was cancelled: $(cat "$work/members.out")"
 
@@ -135,6 +142,9 @@ sleep 3
 grep -q "resuming" "$work/coordinator-2.log" && fail "a cancelled case or study was resumed: $(grep resuming "$work/coordinator-2.log")"
 timeout 30 "$bin/ragmop" cases --listen 3 --state cancelled >"$work/after.out" 2>&1
 grep -q "^$second .* cancelled" "$work/after.out" || fail "after a restart: $(cat "$work/after.out")"
+# The study's submission time is read back from the store: --since still lists it.
+timeout 30 "$bin/ragmop" studies --listen 3 --since 1h >"$work/studies-after.out" 2>&1
+grep -q "^$study .* cancelled" "$work/studies-after.out" || fail "studies --since 1h after a restart: $(cat "$work/studies-after.out")"
 
 [ "$failures" -eq 0 ] && echo "manage.sh: all checks passed"
 exit $((failures > 0))

@@ -280,7 +280,8 @@ std::string Store::add_study(const std::string& name, const std::string& hash, c
 
 namespace {
 constexpr const char* kStudyColumns =
-    "SELECT study_id, name, content_hash, study_json, state, message, exit_code, table_json, table_csv FROM studies";
+    "SELECT study_id, name, content_hash, study_json, state, message, exit_code, table_json, table_csv,"
+    " CAST(strftime('%s', created) AS INTEGER) FROM studies";
 StudyRecord study_row(const Statement& st) {
     StudyRecord r;
     r.study_id = st.col_text(0);
@@ -292,6 +293,7 @@ StudyRecord study_row(const Statement& st) {
     r.exit_code = static_cast<int>(st.col_int(6));
     r.table_json = st.col_text(7);
     r.table_csv = st.col_text(8);
+    if (!st.col_null(9)) r.submitted_unix_s = st.col_int(9);
     return r;
 }
 }  // namespace

@@ -189,9 +189,11 @@ void Codec<StudyStatus>::to_c(const StudyStatus& m, C& c, Scratch&) {
     c.finished = m.finished;
     c.converged = m.converged;
     c.message = borrow(m.message);
+    c.submitted_unix_s = m.submitted_unix_s;
 }
 StudyStatus Codec<StudyStatus>::from_c(const C& c) {
-    return {copy(c.study_id), copy(c.name), copy(c.state), c.cases, c.finished, c.converged, copy(c.message)};
+    return {copy(c.study_id), copy(c.name),    copy(c.state),  c.cases,
+            c.finished,       c.converged,     copy(c.message), c.submitted_unix_s};
 }
 
 void Codec<StudyResult>::to_c(const StudyResult& m, C& c, Scratch&) {

@@ -40,6 +40,7 @@ struct StudyRecord {
     std::string message;
     int exit_code = 0;
     std::string table_json, table_csv;  // study.json and study.csv once finished
+    std::int64_t submitted_unix_s = 0;  // when the row was created (UTC seconds since 1970)
 };
 
 struct IterationRecord {

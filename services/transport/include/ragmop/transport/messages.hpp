@@ -103,6 +103,7 @@ struct StudyStatus {
     std::string state;  // queued | running | finished | failed | cancelled
     std::int32_t cases = 0, finished = 0, converged = 0;
     std::string message;
+    std::int64_t submitted_unix_s = 0;  // when the coordinator accepted it; 0 unknown
 };
 
 struct StudyResult {
