@@ -4,7 +4,8 @@
 # rerun rule; the coordinator's per-case printout.txt and report.html are documented;
 # user-facing files (README, docs/, configs/) cite no developer documents or build
 # folders; the `//` comments of configs/schema/case-format.md are accepted by the
-# parser, and a malformed comment is a parse error that says so.
+# parser, and a malformed comment is a parse error that says so; the RK4 print-interval
+# effect is documented in the schema and the case format.
 # Usage: bash docs.sh PATH_TO_ragmop SOURCE_DIR
 set -u
 ragmop=${1:?usage: docs.sh PATH_TO_ragmop SOURCE_DIR}
@@ -25,6 +26,13 @@ done
 grep -qE "payload of about 36 2[0-9]{2} kg" "$src/README.md" || fail "the README does not state the main job's expected payload"
 grep -q "manual" <<<"$(grep -E -A8 'payload of about 36 2[0-9]{2} kg' "$src/README.md")" ||
     fail "the README does not compare the main job with the manual's sample"
+
+# Issue 14: RK4's print_interval_s is a step boundary, so it changes an RK4 answer: said
+# in the schema's description and in the case format.
+grep -q 'With \\"rk4\\" each print time is a step boundary' "$src/configs/schema/case.schema.json" ||
+    fail "the schema's print_interval_s does not say that RK4 steps end at print times"
+grep -q 'With `integrator.method` `"rk4"` each print time of `print_interval_s` is a step boundary' \
+    "$src/configs/schema/case-format.md" || fail "case-format.md does not say that RK4 steps end at print times"
 
 # User-facing text: no developer documents, build folders or commits.
 hits=$(grep -rnE 'interfaces\.md|build-fit|CMake break|working tree|commit [0-9a-f]{7}' "$src/README.md" "$src/docs" \
