@@ -144,6 +144,22 @@ TEST(LiveView, IterationsAppearWhileTheCaseRunsAndSurviveARestart) {
         EXPECT_GT(history[k]["trajectories"].get<long>(), history[k - 1]["trajectories"].get<long>()) << k;
     EXPECT_EQ(history.back()["step_kind"], "final");
     EXPECT_EQ(done["message"], "converged");
+    // Issue 14: the payoff's unit, and the SQP demo's optimality measure per record (the
+    // method's convergence test), on the API and in the page's table.
+    EXPECT_EQ(done["payoff_unit"], "kg");
+    EXPECT_EQ(done["sqp"], true);
+    ASSERT_TRUE(done["optimality"].is_number()) << done.dump(1).substr(0, 2000);
+    EXPECT_LT(done["optimality"].get<double>(), 1e-3);
+    for (const auto& r : history) {
+        if (r["step_kind"] != "nominal") {
+            EXPECT_TRUE(r["optimality"].is_number()) << r;
+        }
+    }
+    {
+        const std::string page = http->Get("/")->body;
+        EXPECT_NE(page.find("<th>optimality (SQP)</th>"), std::string::npos);
+        EXPECT_NE(page.find(" kg</td>"), std::string::npos) << "payoff cell without its unit";
+    }
     {
         std::ifstream csv(dir / "results" / id / "iterations.csv");
         std::string line;
@@ -208,7 +224,8 @@ TEST(LiveView, IterationsAppearWhileTheCaseRunsAndSurviveARestart) {
     auto http2 = client(again.port);
     const json restored = get_json(*http2, "/api/cases/" + id);
     EXPECT_EQ(restored["state"], "finished");
-    EXPECT_EQ(restored["history"], history);
+    EXPECT_EQ(restored["history"], history);  // the optimality measures too, from the store
+    EXPECT_EQ(restored["payoff_unit"], "kg");    // from the ended case's summary
     EXPECT_NE(http2->Get("/")->body.find(id), std::string::npos);
     http2.reset();
     for (auto& w : workers) stop(*w);

@@ -75,6 +75,7 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         optimizer::optimize(problem, evaluator, optimizer_settings, [&](const optimizer::ProgressRecord& r) {
             ProgressLine line = progress_line(r, optimizer_settings.method);
             line.max_iterations = settings.optimization->max_iterations;
+            line.payoff_unit = problem.payoff_unit;
             if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
             return options.on_progress ? options.on_progress(line) : true;
         });

@@ -1,5 +1,5 @@
 
-const columns = ["id", "name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind", "trajectories", "message", "report"];
+const columns = ["id", "name", "study", "state", "iteration", "payoff", "worst_error_in_end", "optimality", "step_kind", "trajectories", "message", "report"];
 const workerColumns = ["id", "host", "pid", "slots", "free_slots", "jobs_done"];
 async function refreshWorkers() {
   try {
@@ -55,6 +55,8 @@ async function refresh() {
         } else {
           td.textContent = text(null);
         }
+      } else if (k === "payoff" && c.payoff !== null && c.payoff !== undefined && c.payoff_unit) {
+        td.textContent = text(c[k]) + " " + c.payoff_unit;
       } else {
         td.textContent = text(c[k]);
       }

@@ -452,9 +452,9 @@ struct Coordinator::Impl {
                 flown_last[mid] = trajectories;
             }
             store.put_iteration(mid, {seq, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy,
-                                      p.e2, trajectories});
+                                      p.e2, trajectories, p.sqp, p.optimality.value_or(-1.0)});
             progress.write({mid, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
-                            trajectories, p.max_iterations, p.sqp, p.optimality.value_or(-1.0)});
+                            trajectories, p.max_iterations, p.sqp, p.optimality.value_or(-1.0), p.payoff_unit});
             write_status({mid, c.id, "running", p.iteration, p.payoff, step_note(p.step_kind), id});
             return true;
         };
@@ -558,9 +558,9 @@ struct Coordinator::Impl {
         int sequence = 0;
         ro.on_progress = [&](const ProgressLine& p) {
             store.put_iteration(id, {sequence++, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon,
-                                     p.qy, p.e2, p.trajectories});
+                                     p.qy, p.e2, p.trajectories, p.sqp, p.optimality.value_or(-1.0)});
             progress.write({id, p.iteration, p.step_kind, p.payoff, p.worst_error_in_end, p.max_pcon, p.qy, p.e2,
-                            p.trajectories, p.max_iterations, p.sqp, p.optimality.value_or(-1.0)});
+                            p.trajectories, p.max_iterations, p.sqp, p.optimality.value_or(-1.0), p.payoff_unit});
             write_status({id, name, "running", p.iteration, p.payoff, step_note(p.step_kind), ""});
             return !stopping.load() && !broker.cancelled(id);
         };

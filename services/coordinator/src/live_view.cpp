@@ -55,6 +55,7 @@ struct CaseView {
     long order = 0;  // listing order: the store's, then first seen
     int status_iteration = 0;
     double status_payoff = NAN;
+    std::string payoff_unit;  // from the progress topic (or an ended case's summary.json)
     std::vector<IterationRecord> history;
 };
 
@@ -84,7 +85,7 @@ json study_json(const StudyView& s) {
 
 json case_json(const CaseView& c) {
     json j = {{"id", c.id},           {"name", c.name},          {"study", c.study}, {"state", c.state},
-              {"message", c.message}, {"records", c.history.size()}};
+              {"message", c.message}, {"records", c.history.size()}, {"payoff_unit", c.payoff_unit}};
     // The case's report.html from the results folder (issue 14), once it has ended.
     j["report"] = c.state == "finished" || c.state == "failed"
                       ? json("/cases/" + httplib::detail::encode_query_param(c.id) + "/report.html")
@@ -95,6 +96,8 @@ json case_json(const CaseView& c) {
         j["worst_error_in_end"] = nullptr;
         j["step_kind"] = nullptr;
         j["trajectories"] = 0;
+        j["sqp"] = false;
+        j["optimality"] = nullptr;
     } else {
         const IterationRecord& last = c.history.back();
         j["iteration"] = last.iteration;
@@ -102,6 +105,9 @@ json case_json(const CaseView& c) {
         j["worst_error_in_end"] = finite_or_null(last.worst_error_in_end);
         j["step_kind"] = last.step_kind;
         j["trajectories"] = last.trajectories;
+        // SQP's convergence measure (issue 14): the first-order optimality at the iterate.
+        j["sqp"] = last.sqp;
+        j["optimality"] = last.sqp && last.optimality >= 0.0 ? finite_or_null(last.optimality) : json(nullptr);
     }
     return j;
 }
@@ -118,7 +124,9 @@ json history_json(const CaseView& c) {
                      {"max_pcon", finite_or_null(r.max_pcon)},
                      {"qy", finite_or_null(r.qy)},
                      {"e2", finite_or_null(r.e2)},
-                     {"trajectories", r.trajectories}});
+                     {"trajectories", r.trajectories},
+                     {"sqp", r.sqp},
+                     {"optimality", r.sqp && r.optimality >= 0.0 ? finite_or_null(r.optimality) : json(nullptr)}});
     j["history"] = std::move(h);
     return j;
 }
@@ -244,6 +252,10 @@ struct LiveView::Impl {
             v.status_iteration = c.iteration;
             v.status_payoff = c.payoff;
             v.history = std::move(history);
+            // The unit of an ended case from its summary (a running one's comes with its progress).
+            const json summary = json::parse(c.summary_json, nullptr, false);
+            if (summary.is_object() && summary.contains("payoff") && summary["payoff"].is_object())
+                v.payoff_unit = summary["payoff"].value("unit", std::string());
         }
     }
 
@@ -252,7 +264,9 @@ struct LiveView::Impl {
         CaseView& c = entry(p.case_id);
         if (!c.history.empty() && p.trajectories <= c.history.back().trajectories) return;
         c.history.push_back({static_cast<int>(c.history.size()), p.iteration, p.step_kind, p.payoff,
-                             p.worst_error_in_end, p.max_pcon, p.qy, p.e2, static_cast<long>(p.trajectories)});
+                             p.worst_error_in_end, p.max_pcon, p.qy, p.e2, static_cast<long>(p.trajectories), p.sqp,
+                             p.optimality});
+        if (!p.payoff_unit.empty()) c.payoff_unit = p.payoff_unit;
     }
 
     void on_status(const tp::CaseStatus& s) {
@@ -334,7 +348,7 @@ struct LiveView::Impl {
                        "<title>RAGMOP coordinator: live view</title>\n<style>{}{}</style></head>\n<body>\n"
                        "<h1>RAGMOP coordinator: live view</h1>\n<h2>Cases</h2>\n"
                        "<table id=\"cases\" class=\"num\"><thead><tr><th>case</th><th>name</th><th>study</th><th>state</th>"
-                       "<th>iteration</th><th>payoff</th><th>worst error / END</th><th>step</th>"
+                       "<th>iteration</th><th>payoff</th><th>worst error / END</th><th>optimality (SQP)</th><th>step</th>"
                        "<th>trajectories</th><th>message</th><th>report</th></tr></thead><tbody>\n",
                        report::report_css(), generated::live_view_css);
         for (const auto& c : list) {
@@ -342,9 +356,14 @@ struct LiveView::Impl {
             if (id == selected) records = c["records"].get<std::size_t>();
             fmt::format_to(it, "<tr{}><td><a href=\"/?case={}\">{}</a></td>", id == selected ? " class=\"sel\"" : "",
                            report::html_escape(httplib::detail::encode_query_param(id)), report::html_escape(id));
-            for (const char* k : {"name", "study", "state", "iteration", "payoff", "worst_error_in_end", "step_kind",
-                                  "trajectories", "message"})
-                fmt::format_to(it, "<td>{}</td>", format_cell(c[k]));
+            for (const char* k : {"name", "study", "state", "iteration", "payoff", "worst_error_in_end", "optimality",
+                                  "step_kind", "trajectories", "message"}) {
+                std::string cell = format_cell(c[k]);
+                // The payoff with its unit (issue 14), e.g. "5594.678 kg".
+                if (std::string_view(k) == "payoff" && !c[k].is_null() && !c["payoff_unit"].get<std::string>().empty())
+                    cell += " " + report::html_escape(c["payoff_unit"].get<std::string>());
+                fmt::format_to(it, "<td>{}</td>", cell);
+            }
             if (c["report"].is_string())
                 fmt::format_to(it, "<td><a href=\"{}\">report.html</a></td>", report::html_escape(c["report"].get<std::string>()));
             else

@@ -182,6 +182,16 @@ Store::Store(const std::string& path) : impl_(std::make_unique<Impl>()) {
             if (st.col_text(1) == "study_id") has_study_column = true;
     }
     if (!has_study_column) impl_->exec("ALTER TABLE cases ADD COLUMN study_id TEXT NOT NULL DEFAULT ''");
+    // Stores written before the live view showed SQP's optimality measure lack these.
+    bool has_optimality = false;
+    {
+        Statement st(impl_->db, "PRAGMA table_info(iterations)");
+        while (st.step())
+            if (st.col_text(1) == "optimality") has_optimality = true;
+    }
+    if (!has_optimality)
+        impl_->exec("ALTER TABLE iterations ADD COLUMN sqp INTEGER NOT NULL DEFAULT 0;"
+                    "ALTER TABLE iterations ADD COLUMN optimality INTEGER;");
 }
 
 Store::~Store() = default;
@@ -217,16 +227,21 @@ void Store::finish(const std::string& case_id, const std::string& state, int exi
 
 void Store::put_iteration(const std::string& case_id, const IterationRecord& r) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
-    Statement st(impl_->db, "INSERT OR REPLACE INTO iterations VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+    Statement st(impl_->db,
+                 "INSERT OR REPLACE INTO iterations(case_id, seq, iteration, step_kind, payoff, worst_error_in_end,"
+                 " max_pcon, qy, e2, trajectories, sqp, optimality) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10,"
+                 " ?11, ?12)");
     st.text(1, case_id).integer(2, r.sequence).integer(3, r.iteration).text(4, r.step_kind);
     st.integer(5, double_to_bits(r.payoff)).integer(6, double_to_bits(r.worst_error_in_end));
     st.integer(7, double_to_bits(r.max_pcon)).integer(8, double_to_bits(r.qy)).integer(9, double_to_bits(r.e2));
-    st.integer(10, r.trajectories).step();
+    st.integer(10, r.trajectories).integer(11, r.sqp ? 1 : 0).integer(12, double_to_bits(r.optimality)).step();
 }
 
 std::vector<IterationRecord> Store::iterations(const std::string& case_id) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
-    Statement st(impl_->db, "SELECT * FROM iterations WHERE case_id=?1 ORDER BY seq");
+    Statement st(impl_->db,
+                 "SELECT case_id, seq, iteration, step_kind, payoff, worst_error_in_end, max_pcon, qy, e2, trajectories,"
+                 " sqp, optimality FROM iterations WHERE case_id=?1 ORDER BY seq");
     st.text(1, case_id);
     std::vector<IterationRecord> out;
     while (st.step()) {
@@ -240,6 +255,8 @@ std::vector<IterationRecord> Store::iterations(const std::string& case_id) {
         r.qy = bits_to_double(st.col_int(7));
         r.e2 = bits_to_double(st.col_int(8));
         r.trajectories = static_cast<long>(st.col_int(9));
+        r.sqp = st.col_int(10) != 0;
+        if (!st.col_null(11)) r.optimality = bits_to_double(st.col_int(11));
         out.push_back(r);
     }
     return out;

@@ -20,6 +20,7 @@ struct ProgressLine {
     int max_iterations = 0;         // NMAX, the iteration limit (0: not known)
     bool sqp = false;               // the SQP method (its columns are optimality and α)
     std::optional<double> optimality;  // SQP: first-order optimality measure at the iterate
+    std::string payoff_unit;        // the payoff's unit ("kg", ...), for the live view
 };
 
 // The progress line printed per iteration (and shown by `ragmop watch`): "iter K of

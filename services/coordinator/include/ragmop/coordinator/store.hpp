@@ -49,6 +49,8 @@ struct IterationRecord {
     std::string step_kind;
     double payoff = 0.0, worst_error_in_end = 0.0, max_pcon = 0.0, qy = 0.0, e2 = 0.0;
     long trajectories = 0;
+    bool sqp = false;         // the SQP method (its measure is optimality)
+    double optimality = -1.0;  // SQP: first-order optimality at the iterate; < 0: none
 };
 
 // Every failure of the store (open, prepare, bind, step, exec): the message names the

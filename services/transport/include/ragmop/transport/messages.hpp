@@ -77,6 +77,7 @@ struct Progress {
     std::int32_t max_iterations = 0;  // NMAX (0: not known)
     bool sqp = false;                 // SQP: qy is the step length α
     double optimality = -1.0;         // SQP: first-order optimality at the iterate; < 0: none
+    std::string payoff_unit{};        // the payoff's unit ("kg", ...; "" not known)
 };
 
 struct CaseStatus {
