@@ -18,6 +18,7 @@
 #include "ragmop/problem/case_problem.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/printout.hpp"
+#include "ragmop/io/run_outputs.hpp"
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
@@ -100,7 +101,11 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
     }
     for (const auto& w : vehicle->warnings()) std::cerr << "warning: " << w << "\n";
     const FlightParameters params = vehicle->nominal_parameters();
-    const FlightResult result = fly(*vehicle, params);
+    // With --out, every integrator step too, for trajectory-dense.csv (the plots' curves;
+    // the printed points and the answer are unchanged by it).
+    FlightOptions flight_options;
+    flight_options.record_steps = !out_dir.empty();
+    const FlightResult result = fly(*vehicle, params, flight_options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     if (!quiet) write_trajectory_blocks(std::cout, result, cs->name);
@@ -141,6 +146,7 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
         try {
             write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
             write_text_file(std::filesystem::path(out_dir) / "summary.json", simulation_summary(result, ctx).dump(2) + "\n");
+            write_plot_trajectories(out_dir, result, nullptr);
         } catch (const OutputError& e) {
             std::cerr << "ragmop simulate: " << e.what() << "; free space or choose another --out\n";
             return 1;

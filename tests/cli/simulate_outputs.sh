@@ -4,7 +4,8 @@
 # no NaN in the printout or in trajectory.csv (LTIMP/LNGMP of an orbit that does not
 # come down are NONE / empty); one trajectory.csv row per time at injection; the
 # two-stage demo's burns stay within their loads (82 t, 25 t) and stage 1's unburned
-# rest leaves with it.
+# rest leaves with it. Issue 14: simulate --out writes the plot-only trajectory-dense.csv
+# (capped at 5000 rows, every event row kept) as `run` does.
 # Usage: bash simulate_outputs.sh PATH_TO_ragmop SOURCE_DIR
 set -u
 ragmop=${1:?usage: simulate_outputs.sh PATH_TO_ragmop SOURCE_DIR}
@@ -29,6 +30,21 @@ for name in two-stage-demo shuttle-1972-sample; do
     last2=$(tail -n 2 "$out/trajectory.csv" | cut -d, -f1 | sort -u | wc -l)
     [ "$last2" -eq 2 ] || fail "$name: the last two trajectory.csv rows share their time"
     tail -n 1 "$out/trajectory.csv" | cut -d, -f2 | grep -qx injection || fail "$name: last row is not the injection"
+    # Issue 14: the plot-only dense file too (every integrator step among the printed rows,
+    # the same columns), and `ragmop plot` of the folder draws its curves from it.
+    [ -s "$out/trajectory-dense.csv" ] || fail "$name: simulate wrote no trajectory-dense.csv"
+    [ "$(head -1 "$out/trajectory-dense.csv")" = "$(head -1 "$out/trajectory.csv")" ] ||
+        fail "$name: trajectory-dense.csv has other columns than trajectory.csv"
+    dense_rows=$(($(wc -l <"$out/trajectory-dense.csv") - 1))
+    printed_rows=$(($(wc -l <"$out/trajectory.csv") - 1))
+    [ "$dense_rows" -gt $((2 * printed_rows)) ] ||
+        fail "$name: trajectory-dense.csv has $dense_rows rows, not many more than the $printed_rows printed"
+    [ "$dense_rows" -le 5000 ] || fail "$name: trajectory-dense.csv has $dense_rows rows, above the 5000-row cap"
+    for ev in $(cut -d, -f2 "$out/trajectory.csv" | sed 1d | grep -v '^$' | sort -u); do
+        grep -q ",$ev," "$out/trajectory-dense.csv" || fail "$name: event row '$ev' missing from trajectory-dense.csv"
+    done
+    timeout 60 "$ragmop" plot "$out" --x time_s --y altitude_m --format svg --out "$out/alt.svg" >/dev/null 2>"$work/plot.err" ||
+        fail "$name: plot of the simulate folder: $(cat "$work/plot.err")"
     python3 - "$out/summary.json" "$name" <<'PY' || fail "$name: summary.json checks"
 import json, sys
 s = json.load(open(sys.argv[1])); name = sys.argv[2]

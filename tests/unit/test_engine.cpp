@@ -2,6 +2,7 @@
 // printed. Each test says where its reference and its tolerance come from.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -679,6 +680,60 @@ TEST(Engine, RecordStepsAddsEveryStepAndChangesNothingElse) {
         }
         EXPECT_EQ(printed, with.points.size());
     }
+}
+
+// Issue 14: trajectory-dense.csv is capped (kDenseRowCap rows): a flight with more steps
+// keeps every event row and every k-th of the other rows, in time order; one within the
+// cap keeps everything. A real flight with a 0.01 s RK4 step (15 000 steps) is thinned
+// to the cap with its event rows.
+TEST(Engine, DenseRowsAreCappedKeepingEveryEventRow) {
+    FlightResult f;
+    auto point = [](double t, EventKind e) {
+        TrajectoryPoint p;
+        p.time_s = t;
+        p.event = e;
+        return p;
+    };
+    f.points.push_back(point(0.0, EventKind::Liftoff));
+    for (int k = 1; k < 100; ++k) f.points.push_back(point(10.0 * k, EventKind::None));
+    f.points.push_back(point(505.0, EventKind::MaxQ));
+    f.points.push_back(point(1000.0, EventKind::Injection));
+    std::stable_sort(f.points.begin(), f.points.end(),
+                     [](const TrajectoryPoint& a, const TrajectoryPoint& b) { return a.time_s < b.time_s; });
+    for (int k = 1; k < 20000; ++k) f.step_points.push_back(point(0.05 * k + 0.001, EventKind::None));
+    const std::size_t all = dense_points(f, 1000000).size();
+    EXPECT_EQ(all, f.points.size() + f.step_points.size());
+    const std::vector<TrajectoryPoint> rows = dense_points(f, 1000);
+    EXPECT_LE(rows.size(), 1000u);
+    EXPECT_GE(rows.size(), 900u);  // the smallest k that fits: close to the cap
+    std::size_t events = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        if (i > 0) {
+            EXPECT_LE(rows[i - 1].time_s, rows[i].time_s) << i;
+        }
+        if (rows[i].event != EventKind::None) ++events;
+    }
+    EXPECT_EQ(events, 3u);
+    EXPECT_EQ(rows.front().event, EventKind::Liftoff);
+    EXPECT_EQ(rows.back().event, EventKind::Injection);
+    EXPECT_LE(dense_points(f).size(), kDenseRowCap);  // the default cap, 5 000 rows
+    EXPECT_GT(dense_points(f).size(), kDenseRowCap / 2);
+
+    CaseSettings cs = single_stage(3.0e6, 900.0, 2.0e5, 150.0);
+    cs.integrator.kind = IntegratorKind::RungeKutta4;
+    cs.events[0].step_s = 0.01;
+    Vehicle v(cs);
+    FlightOptions dense;
+    dense.record_steps = true;
+    const FlightResult flight = fly(v, v.nominal_parameters(), dense);
+    ASSERT_TRUE(flight.ok());
+    ASSERT_GT(flight.step_points.size(), kDenseRowCap);
+    const std::vector<TrajectoryPoint> capped = dense_points(flight);
+    EXPECT_LE(capped.size(), kDenseRowCap);
+    std::size_t flight_events = 0, kept_events = 0;
+    for (const auto& p : flight.points) flight_events += p.event != EventKind::None;
+    for (const auto& p : capped) kept_events += p.event != EventKind::None;
+    EXPECT_EQ(kept_events, flight_events);
 }
 
 // RK4 (KIND = 2) and Adams agree on the same trajectory to the accuracy of a 0.25 s RK4.

@@ -1,6 +1,7 @@
 #include "ragmop/io/run_outputs.hpp"
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -260,7 +261,7 @@ std::string converged_case_description(const nlohmann::json& summary, const nloh
     return text;
 }
 
-std::vector<TrajectoryPoint> dense_points(const FlightResult& flight) {
+std::vector<TrajectoryPoint> dense_points(const FlightResult& flight, std::size_t max_rows) {
     std::vector<TrajectoryPoint> out;
     out.reserve(flight.points.size() + flight.step_points.size());
     std::size_t i = 0, k = 0;
@@ -278,7 +279,21 @@ std::vector<TrajectoryPoint> dense_points(const FlightResult& flight) {
             ++k;
         }
     }
-    return out;
+    if (out.size() <= max_rows) return out;
+    // Thinned to the cap: every event row, every k-th of the others.
+    const auto events = static_cast<std::size_t>(
+        std::count_if(out.begin(), out.end(), [](const TrajectoryPoint& p) { return p.event != EventKind::None; }));
+    const std::size_t others = out.size() - events;
+    const std::size_t budget = max_rows > events ? max_rows - events : 0;
+    const std::size_t every = budget == 0 ? 1 : (others + budget - 1) / budget;
+    std::vector<TrajectoryPoint> kept;
+    kept.reserve(std::min(out.size(), max_rows));
+    std::size_t j = 0;
+    for (const TrajectoryPoint& p : out) {
+        if (p.event != EventKind::None) kept.push_back(p);
+        else if (budget > 0 && j++ % every == 0) kept.push_back(p);
+    }
+    return kept;
 }
 
 void write_plot_trajectories(const std::filesystem::path& dir, const FlightResult& flight,

@@ -4,6 +4,7 @@
 // orbital element summary (Figure 9-13) and the parameter summary (Figure 9-14).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <iosfwd>
 #include <nlohmann/json_fwd.hpp>
@@ -36,8 +37,11 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
 // The rows of a plot-only trajectory (issue 14: curves from a dense output, not from the
 // 10-20 s print interval): the flight's print and event points merged in time order with
 // its integrator steps (FlightOptions::record_steps); a step at a print or event time is
-// left out (the printed row stands).
-std::vector<TrajectoryPoint> dense_points(const FlightResult& flight);
+// left out (the printed row stands). At most max_rows rows (trajectory-dense.csv's cap,
+// kDenseRowCap): when the merge has more, every event row is kept and of the other rows
+// (prints and steps, in time order) every k-th, the smallest k that fits the cap.
+inline constexpr std::size_t kDenseRowCap = 5000;
+std::vector<TrajectoryPoint> dense_points(const FlightResult& flight, std::size_t max_rows = kDenseRowCap);
 
 // The plot-only files of a run (trajectory.csv and printout.txt are unchanged by them):
 // trajectory-dense.csv (dense_points of the final flight) and, when a nominal flight is
