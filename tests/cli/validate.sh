@@ -100,6 +100,20 @@ issue_lines | grep -qF "/optimization/parameters/6: '/name' is not numeric" || f
 with_parameters "$work/pointer-ok.json" /thrust_events/1/thrust_vac_per_engine_N
 run "$work/pointer-ok.json"
 [ "$rc" -eq 0 ] || fail "numeric pointer: exit $rc, expected 0: $err"
+# An integer input (an engine count) as a design variable: refused at validation (its
+# perturbed values would not be integers and every trajectory after the nominal would
+# fail), exit 2 naming it; `run` flies nothing.
+with_parameters "$work/pointer-int.json" /thrust_events/0/liquid_engines
+run "$work/pointer-int.json"
+[ "$rc" -eq 2 ] || fail "integer pointer: exit $rc, expected 2"
+issue_lines | grep -qF "/optimization/parameters/5: '/thrust_events/0/liquid_engines' is an integer input (it holds 4)" ||
+    fail "integer pointer: not named: $err"
+timeout 60 "$ragmop" run "$work/pointer-int.json" --out "$work/pointer-int" >"$work/pointer-int.out" 2>"$work/pointer-int.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "run with an integer pointer: exit $rc, expected 2: $(tail -2 "$work/pointer-int.err")"
+grep -qF "'/thrust_events/0/liquid_engines' is an integer input" "$work/pointer-int.err" ||
+    fail "run with an integer pointer does not name it: $(cat "$work/pointer-int.err")"
+[ ! -e "$work/pointer-int/summary.json" ] || fail "run with an integer pointer wrote a summary (it flew)"
 
 if [ "$failures" -gt 0 ]; then
     echo "$failures check(s) failed" >&2

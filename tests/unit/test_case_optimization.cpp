@@ -293,6 +293,26 @@ TEST(CaseOptimization, PointerDesignVariableErrorsNameThePointer) {
     EXPECT_ISSUE(stray, "/optimization/bounds/~1launch~1azimuth_deg", "is not an optimised parameter");
 }
 
+// Issue 14: an integer input (an engine count) as a design variable is a validation
+// error naming it: its perturbed values (4.0004 engines) are not integers, and every
+// trajectory after the nominal failed. A real-valued input of the same event is fine.
+TEST(CaseOptimization, PointerDesignVariableAtAnIntegerInputIsRefused) {
+    json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    auto with = [&](const json& entry) {
+        json doc = d;
+        doc["optimization"]["parameters"].push_back(entry);
+        return doc;
+    };
+    const std::string at = "/optimization/parameters/5";
+    EXPECT_ISSUE(with("/thrust_events/0/liquid_engines"), at,
+                 "'/thrust_events/0/liquid_engines' is an integer input (it holds 4): a design variable is varied "
+                 "continuously");
+    EXPECT_ISSUE(with(json{{"pointer", "/thrust_events/1/srm_engines"}, {"perturbation", 1.0}}), at + "/pointer",
+                 "'/thrust_events/1/srm_engines' is an integer input (it holds 0)");
+    EXPECT_TRUE(ragmop::validate_case(with("/thrust_events/0/mass_flow_per_engine_kg_s")).empty());
+    EXPECT_THROW(ragmop::case_from_json(with("/thrust_events/0/liquid_engines")), ragmop::CaseError);
+}
+
 // A design variable by pointer flies exactly as editing the file: the payoff and every
 // constraint of the case evaluated with its pointer parameters moved are bit-identical to
 // those of the edited case at its nominal (and differ from the unedited case's, so the

@@ -37,6 +37,11 @@ std::string entries(std::size_t n);
 const json& schema_doc();
 // Follows a local "$ref": "#/definitions/NAME" (the only kind the case schema uses).
 const json& resolve(const json& root, const json& node);
+// The schema node that governs the instance value at `segments`; nullptr for keys the
+// schema does not know.
+const json* schema_at(const json& root, const std::vector<std::string>& segments);
+// The node's "type" (a string or a list), as a list.
+std::vector<std::string> schema_types(const json& node);
 // Schema violations, each re-worded from the schema node at its pointer, and the
 // numbers that are not finite (NaN, or overflowed to infinity by parse_json_text).
 void schema_issues(const json& doc, Issues& out);

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -114,6 +115,22 @@ std::vector<ValidationIssue> check_pointer_parameters(const json& doc) {
             out.push_back({ptr, "'" + name + "' is not numeric (it holds " + value_text(*value) +
                                     "): a design variable must point at a number"});
             continue;
+        }
+        // An integer input (engine counts, modes, table orders): the optimizer moves its
+        // design variables continuously (perturbed by 1e-4 of |value| for the influence
+        // coefficients), so every trajectory after the nominal would carry a
+        // non-integer count and fail validation. Refused here, before anything flies.
+        if (const json* node = schema_at(schema_doc(), segments)) {
+            const std::vector<std::string> types = schema_types(*node);
+            if (!types.empty() && std::all_of(types.begin(), types.end(), [](const std::string& t) {
+                    return t == "integer";
+                })) {
+                out.push_back({ptr, "'" + name + "' is an integer input (it holds " + value_text(*value) +
+                                        "): a design variable is varied continuously, so its trajectories would "
+                                        "carry non-integer values; a design variable must point at a real-valued "
+                                        "input (e.g. /thrust_events/0/fuel_kg, /launch/azimuth_deg)"});
+                continue;
+            }
         }
         for (const auto& [where, alias] : alias_at)
             if (where == name)
