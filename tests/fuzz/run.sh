@@ -15,9 +15,9 @@ src=$(cd "$(dirname "$0")/../.." && pwd)
 artifacts="$build/fuzz-artifacts"
 mkdir -p "$artifacts"
 # Inputs per target in ci mode: about 20-40 s each on a 2-core CI machine.
-declare -A ci_runs=([case_json]=40000 [study_json]=15000 [deck]=8000 [dds_messages]=2000000)
+declare -A ci_runs=([case_json]=40000 [study_json]=15000 [dispersions_json]=10000 [deck]=8000 [dds_messages]=2000000)
 status=0
-for t in case_json study_json deck dds_messages; do
+for t in case_json study_json dispersions_json deck dds_messages; do
   bin="$build/bin/fuzz_$t"
   [ -x "$bin" ] || { echo "fuzz: $bin missing (build target ragmop_fuzz)" >&2; exit 2; }
   if [ "$mode" = ci ]; then

@@ -19,3 +19,9 @@ foreach(script ${RAGMOP_SERVICE_SCRIPTS})
   add_test(NAME service.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(service.${name} PROPERTIES TIMEOUT 150 SKIP_RETURN_CODE 77 LABELS service)
 endforeach()
+# participants starts 200 client processes at once: beside it, the timing of every other
+# service test is the machine's load, not the code's (under -DRAGMOP_SANITIZE=address
+# service.manage's second coordinator took over 30 s to start). It runs alone.
+if(TEST service.participants)
+  set_tests_properties(service.participants PROPERTIES RUN_SERIAL TRUE)
+endif()
