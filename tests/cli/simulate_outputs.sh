@@ -45,6 +45,16 @@ for name in two-stage-demo shuttle-1972-sample; do
     done
     timeout 60 "$ragmop" plot "$out" --x time_s --y altitude_m --format svg --out "$out/alt.svg" >/dev/null 2>"$work/plot.err" ||
         fail "$name: plot of the simulate folder: $(cat "$work/plot.err")"
+    # The same plot from the printed rows alone (a copy of the folder without the dense
+    # file) has fewer points: the simulate folder's plot is drawn from the dense file.
+    mkdir -p "$work/$name-printed"
+    cp "$out/trajectory.csv" "$out/summary.json" "$work/$name-printed/"
+    timeout 60 "$ragmop" plot "$work/$name-printed" --x time_s --y altitude_m --format svg \
+        --out "$work/$name-printed/alt.svg" >/dev/null 2>"$work/plot2.err" || fail "$name: plot of the printed rows"
+    dense_pts=$(grep -oE '[0-9.]+,[0-9.]+' "$out/alt.svg" | wc -l)
+    printed_pts=$(grep -oE '[0-9.]+,[0-9.]+' "$work/$name-printed/alt.svg" | wc -l)
+    [ "$dense_pts" -gt "$printed_pts" ] ||
+        fail "$name: the plot of the simulate folder has $dense_pts points, not more than the $printed_pts of the printed rows"
     python3 - "$out/summary.json" "$name" <<'PY' || fail "$name: summary.json checks"
 import json, sys
 s = json.load(open(sys.argv[1])); name = sys.argv[2]
