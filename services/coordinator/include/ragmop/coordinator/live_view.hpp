@@ -14,7 +14,9 @@
 //                                     (?case=ID; default the latest case); a few lines
 //                                     of script re-fetch /api/cases every 1.5 s and
 //                                     reload the plot when the case has new iterations
-//   GET /api/cases                    JSON list, one object per case
+//   GET /api/cases                    JSON list, one object per case (payoff with
+//                                     payoff_unit; sqp and optimality: SQP's first-order
+//                                     optimality measure at the last record, else null)
 //   GET /api/cases/ID                 the same object plus "history" (every progress record)
 //   GET /cases/ID/convergence.svg     payoff and worst |ψ−target|/END (log) per iteration,
 //                                     drawn by gnuplot (report/convergence_plot.hpp),
