@@ -12,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -668,28 +669,38 @@ TEST(ProgressLine, EstimatesTheTimeLeftToNmax) {
     EXPECT_EQ(format_time_left(9000.0), "~2.5 h left (est.)");
 }
 
-// On a terminal each iteration's line ends with the estimate (not the final line's);
-// off a terminal the lines stay the plain format_progress_line.
+// On a terminal each iteration's line ends with the estimate, counted from the first line
+// the display saw (the nominal for `run`; wherever `watch` joined): not on that first
+// line nor on the final one; off a terminal the lines stay the plain format_progress_line.
 TEST(ProgressDisplay, IterationLinesSayTheTimeLeftOnATerminal) {
     ProgressLine line;
-    line.iteration = 2;
+    line.iteration = 10;  // joined half-way, as `ragmop watch` may: 500 trajectories flown
     line.max_iterations = 30;
-    line.trajectories = 21;
+    line.trajectories = 500;
     line.step_kind = "optimization";
     std::ostringstream out;
     {
         ProgressDisplay d(out, "kg", true);
+        d.update(line);
         std::this_thread::sleep_for(std::chrono::milliseconds(2));  // a measurable time per trajectory
+        line.iteration = 12;
+        line.trajectories = 540;
         d.update(line);
         line.step_kind = "final";
-        line.iteration = 3;
         d.update(line);
     }
-    const std::string text = out.str();
-    const auto first_end = text.find('\n');
-    ASSERT_NE(first_end, std::string::npos);
-    EXPECT_NE(text.substr(0, first_end).find(" s left (est.)"), std::string::npos) << text;
-    EXPECT_EQ(text.find("left (est.)", first_end), std::string::npos) << text;  // not on the final line
+    std::vector<std::string> lines;  // the iteration lines (the status line between them is cleared)
+    {
+        std::istringstream in(out.str());
+        for (std::string l; std::getline(in, l);) {
+            const auto at = l.rfind("iter  1");
+            if (at != std::string::npos) lines.push_back(l.substr(at));
+        }
+    }
+    ASSERT_EQ(lines.size(), 3u) << out.str();
+    EXPECT_EQ(lines[0].find("left (est.)"), std::string::npos) << lines[0];  // nothing timed yet
+    EXPECT_NE(lines[1].find(" s left (est.)"), std::string::npos) << lines[1];
+    EXPECT_EQ(lines[2].find("left (est.)"), std::string::npos) << lines[2];  // the final line
     std::ostringstream plain;
     {
         ProgressDisplay d(plain, "kg", false);

@@ -57,9 +57,17 @@ void ProgressDisplay::update(const ProgressLine& line) {
     const bool restoration = line.step_kind.rfind("restoration", 0) == 0;
     out_ << (restoration ? "\x1b[36m" : line.step_kind == "final" ? "\x1b[32m" : "\x1b[33m")
          << format_progress_line(line, unit_);
-    if (line.step_kind != "final") {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-        if (const auto left = estimate_seconds_left(line.iteration, line.max_iterations, line.trajectories, elapsed))
+    const auto now = std::chrono::steady_clock::now();
+    if (!base_) {
+        base_ = line;
+        base_time_ = now;
+    } else if (line.step_kind != "final" && line.max_iterations > 0) {
+        // Counted from the first line seen: iterations and trajectories since, and the
+        // iterations left to NMAX (max_iterations - base iteration - done since).
+        const double elapsed = std::chrono::duration<double>(now - base_time_).count();
+        if (const auto left = estimate_seconds_left(line.iteration - base_->iteration,
+                                                    line.max_iterations - base_->iteration,
+                                                    line.trajectories - base_->trajectories, elapsed))
             out_ << "  " << format_time_left(*left);
     }
     out_ << "\x1b[0m\n";

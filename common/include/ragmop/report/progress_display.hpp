@@ -1,9 +1,10 @@
 // The live progress of `ragmop run` (issue 7). On a terminal: a line per finished
 // iteration plus a status line redrawn in place — iteration, step kind, a bar for the
 // batch of trajectories in flight, payoff, worst constraint error — and each iteration's
-// line ends with the time left to NMAX (estimate_seconds_left: trajectories per
-// iteration so far × measured time per trajectory since the display was made, e.g.
-// "~12 s left (est.)"; not on the final line). Off a terminal
+// line ends with the time left to NMAX (estimate_seconds_left over what this display has
+// seen: the trajectories per iteration and the wall time per trajectory since its first
+// line, so `ragmop watch` joining a run half-way estimates from what it watched; e.g.
+// "~12 s left (est.)"; not on the first or the final line). Off a terminal
 // (pipe, file, CI log): exactly the plain format_progress_line per iteration, so logs
 // and scripts see what they always saw.
 //
@@ -53,7 +54,9 @@ private:
     int done_ = 0, total_ = 0;
     bool status_shown_ = false;
     std::chrono::steady_clock::time_point last_draw_{};
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    // The first line seen: the base of the estimate.
+    std::optional<ProgressLine> base_;
+    std::chrono::steady_clock::time_point base_time_{};
 };
 
 }  // namespace ragmop::report
