@@ -66,10 +66,11 @@ ProgressLine progress_line(const tp::Progress& p) {
 }
 
 std::string format_progress(const tp::Progress& p) {
-    char line[160];
+    char line[256];
     const std::string of = p.max_iterations > 0 ? " of " + std::to_string(p.max_iterations) : std::string();
-    std::snprintf(line, sizeof line, "%s  it %3d%s  %-18s  payoff %.6g  err/END %.3g  ", p.case_id.c_str(), p.iteration,
-                  of.c_str(), p.step_kind.c_str(), p.payoff, p.worst_error_in_end);
+    const std::string unit = p.payoff_unit.empty() ? std::string() : " " + p.payoff_unit;
+    std::snprintf(line, sizeof line, "%s  it %3d%s  %-18s  payoff %.6g%s  err/END %.3g  ", p.case_id.c_str(),
+                  p.iteration, of.c_str(), p.step_kind.c_str(), p.payoff, unit.c_str(), p.worst_error_in_end);
     return line + format_method_columns(progress_line(p)) + "  traj " + std::to_string(p.trajectories);
 }
 
@@ -154,7 +155,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
         for (const auto& s : progress.take()) {
             if (!s.valid || !wanted(s.data.case_id) || !trusted(s.origin)) continue;
             if (is_member_of(s.data.case_id, id)) is_study = true;
-            if (tty && !is_study && !display) display.emplace(std::cout, "", true);
+            if (tty && !is_study && !display) display.emplace(std::cout, s.data.payoff_unit, true);
             if (display) {
                 display->update(progress_line(s.data));
             } else if (is_study) {

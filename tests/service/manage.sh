@@ -92,6 +92,8 @@ watcher=$!
 wait_for "$work/watch2.out" " it   1 " 60 || fail "case $second did not start: $(cat "$work/watch2.out")"
 nmax=$(sed -n 's/.*"max_iterations": *\([0-9]*\).*/\1/p' "$demo" | head -1)
 grep -q " it   1 of $nmax " "$work/watch2.out" || fail "watch lines do not say 'of NMAX': $(head -2 "$work/watch2.out")"
+grep -qE " it   1 of $nmax .* payoff [0-9.e+]+ kg " "$work/watch2.out" ||
+    fail "watch lines do not give the payoff's unit: $(head -2 "$work/watch2.out")"
 timeout 30 "$bin/ragmop" cancel "$second" >"$work/cancel.out" 2>"$work/cancel.err"
 rc=$?
 [ "$rc" -eq 0 ] || fail "cancel: exit $rc: $(cat "$work/cancel.err")"
