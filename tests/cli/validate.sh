@@ -101,6 +101,30 @@ with_parameters "$work/pointer-ok.json" /thrust_events/1/thrust_vac_per_engine_N
 run "$work/pointer-ok.json"
 [ "$rc" -eq 0 ] || fail "numeric pointer: exit $rc, expected 0: $err"
 
+# --- attitude segments (issue 13 item 2): invalid ones exit 2 naming the field --------
+# The three-stage example: events 1-2 stage 1 (S-IC), 3 stage 2, 4 stage 3.
+with_segments() {  # with_segments OUT JSON-OF-SEGMENTS: the S-IC pitch with those segments
+    python3 - "$source_dir/configs/cases/three-stage-example.json" "$@" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["stages"][0]["pitch"]["segments"] = json.loads(sys.argv[3])
+json.dump(doc, open(sys.argv[2], "w"))
+PY
+}
+with_segments "$work/segments.json" '[{"thrust_event": 3, "time_s": [0], "angle_deg": [70]},
+    {"thrust_event": 2, "order": 2, "time_s": [0, 10], "angle_deg": [60, 62], "continuity": "jump"}]'
+run "$work/segments.json"
+[ "$rc" -eq 2 ] || fail "invalid segments: exit $rc, expected 2"
+for line in '/stages/0/pitch/segments/0/thrust_event: is thrust event 3, an event of stage 2, not of stage 1' \
+    '/stages/0/pitch/segments/1/continuity: must be one of "value", "none"' \
+    '/stages/0/pitch/segments/1/time_s: has 2 entries but a polynomial of order 2 needs at least 3 points' \
+    "/stages/0/pitch/segments/1/thrust_event: is 2, not later than the previous segment's thrust_event 3"; do
+    issue_lines | grep -qF -- "$line" || fail "invalid segments: no line '$line' on stderr: $err"
+done
+with_segments "$work/segments-ok.json" '[{"thrust_event": 2, "order": 1, "time_s": [0, 10], "angle_deg": [60, 62]}]'
+run "$work/segments-ok.json"
+[ "$rc" -eq 0 ] || fail "valid segment: exit $rc, expected 0: $err"
+
 if [ "$failures" -gt 0 ]; then
     echo "$failures check(s) failed" >&2
     exit 1

@@ -163,6 +163,78 @@ private:
             attitude(member(st, "pitch"), p + "/pitch", k == 0 ? 4 : 2,
                      k == 0 ? "stage 1 (CPTBL)" : k == 1 ? "stage 2 (CPOTBL)" : "stage " + n + " (as stage 2)");
             attitude(member(st, "yaw"), p + "/yaw", 2, "stage " + n);
+            segments(member(st, "pitch"), p + "/pitch", k);
+            segments(member(st, "yaw"), p + "/yaw", k);
+        }
+    }
+
+    // The 1-based thrust events that fly stage `stage` (0-based), as text.
+    std::string events_of_stage_text(std::size_t stage) const {
+        std::string out;
+        for (std::size_t i = 0; i < event_count(); ++i)
+            if (stage_of_event(i) == static_cast<long long>(stage) + 1) out += (out.empty() ? "" : ", ") + std::to_string(i + 1);
+        return out.empty() ? "none" : out;
+    }
+
+    // Nominal start time of thrust event i (0-based) when every earlier event ends on time
+    // and there is no jump start; otherwise not known before the flight.
+    std::optional<double> nominal_event_start_s(std::size_t i) const {
+        if (member(&doc_, "jump_start")) return std::nullopt;
+        double t = number(member(member(&doc_, "launch"), "time_s")).value_or(0.0);
+        for (std::size_t e = 0; e < i; ++e) {
+            const auto d = number(member(event_node(e), "duration_s"));
+            if (!ends_on_time(e) || !d) return std::nullopt;
+            t += *d;
+        }
+        return t;
+    }
+
+    // Attitude segments (issue 13 item 2): each a polynomial with enough points, at a
+    // thrust event of its own stage other than the stage's first, in increasing event
+    // order (one per event); a stage-1 segment that begins during the vertical rise (where
+    // its start is known before the flight) is rejected as the flight would reject it.
+    void segments(const json* table, const std::string& ptr, std::size_t stage) {
+        const json* list = member(table, "segments");
+        if (!list || !list->is_array()) return;
+        const std::string n = std::to_string(stage + 1);
+        const std::size_t n_events = event_count();
+        std::optional<std::size_t> first_event;
+        for (std::size_t i = 0; i < n_events && !first_event; ++i)
+            if (stage_of_event(i) == static_cast<long long>(stage) + 1) first_event = i + 1;
+        long long previous = 0;
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            const json* g = &(*list)[i];
+            const std::string gp = child(child(ptr, "segments"), i);
+            attitude(g, gp, 4, "a segment");
+            const auto ev = integer(member(g, "thrust_event"));
+            if (!ev || *ev < 1) continue;  // the schema reports it
+            const std::string at = child(gp, "thrust_event");
+            const std::string accepted = " (stage " + n + " flies thrust events " + events_of_stage_text(stage) +
+                                         "; a segment begins at one of them after the first)";
+            if (static_cast<std::size_t>(*ev) > n_events) {
+                add(at, "is " + std::to_string(*ev) + " but only " + std::to_string(n_events) +
+                            (n_events == 1 ? " thrust event is" : " thrust events are") + " defined" + accepted);
+            } else if (const long long owner = stage_of_event(static_cast<std::size_t>(*ev) - 1);
+                       owner != static_cast<long long>(stage) + 1) {
+                add(at, "is thrust event " + std::to_string(*ev) + ", an event of stage " + std::to_string(owner) +
+                            ", not of stage " + n + ": a segment splits its own stage's program" + accepted);
+            } else if (first_event && static_cast<std::size_t>(*ev) == *first_event) {
+                add(at, "is thrust event " + std::to_string(*ev) + ", the first of stage " + n +
+                            ", where the stage's program itself starts: give those points in the table" + accepted);
+            } else if (previous > 0 && *ev <= previous) {
+                add(at, "is " + std::to_string(*ev) + ", not later than the previous segment's thrust_event " +
+                            std::to_string(previous) +
+                            ": segments may not overlap; give them in increasing thrust_event, one per event");
+            } else if (stage == 0) {
+                const auto start = nominal_event_start_s(static_cast<std::size_t>(*ev) - 1);
+                const json* rise_node = member(member(&doc_, "control"), "vertical_rise_end_s");
+                const double rise = number(rise_node).value_or(8.0);
+                if (start && *start < rise)
+                    add(at, "thrust event " + std::to_string(*ev) + " begins at " + number_text(*start) +
+                                " s, during the vertical rise (control.vertical_rise_end_s = " + number_text(rise) +
+                                " s): a segment must begin after it");
+            }
+            previous = std::max(previous, *ev);
         }
     }
 
@@ -569,6 +641,52 @@ private:
         }
     }
 
+    // A pointer design variable at the first point of an attitude table or segment that
+    // the flight replaces by the angle already flown (issue 13 item 2): it has no effect.
+    // With a jump start the first points may be flown as given, so nothing is said then.
+    void attitude_pointer(const std::string& name, const std::string& ptr) {
+        if (member(&doc_, "jump_start")) return;
+        const std::vector<std::string> g = split_pointer(name);
+        const bool base = g.size() == 5 && g[3] == "angle_deg";
+        const bool segment = g.size() == 7 && g[3] == "segments" && all_digits(g[4]) && g[5] == "angle_deg";
+        if (g.size() < 5 || g[0] != "stages" || !all_digits(g[1]) || (g[2] != "pitch" && g[2] != "yaw") ||
+            (!base && !segment) || g.back() != "0")
+            return;
+        const std::size_t stage = std::stoul(g[1]);
+        const json* table = member(stage_node(stage), g[2].c_str());
+        if (!table) return;  // pointer_parameters reports a value that is not there
+        const bool pitch = g[2] == "pitch";
+        const std::string chi = pitch ? "chi_p" : "chi_y";
+        if (segment) {
+            const json* list = member(table, "segments");
+            const std::size_t k = std::stoul(g[4]);
+            if (!list || !list->is_array() || k >= list->size()) return;
+            if (string(member(&(*list)[k], "continuity")).value_or("value") == "value")
+                add(ptr, "'" + name + "' has no effect: the segment's continuity is \"value\", so it starts at the " +
+                             chi + " flown when its thrust event begins (its first point is replaced by that angle); "
+                             "set its continuity to \"none\" to optimise the angle at the split");
+            return;
+        }
+        if (stage == 0) {
+            const json* control = member(&doc_, "control");
+            const double rise = number(member(control, "vertical_rise_end_s")).value_or(8.0);
+            const double t0 = number(member(member(&doc_, "launch"), "time_s")).value_or(0.0);
+            if (rise > t0)
+                add(ptr, "'" + name + "' has no effect: the stage 1 " + chi + " program starts at the end of the "
+                             "vertical rise (control.vertical_rise_end_s = " + number_text(rise) +
+                             " s) from the angle held there, which replaces its first point (manual 3.2.7); with "
+                             "vertical_rise_end_s equal to launch.time_s (no vertical rise) this point is the "
+                             "lift-off attitude and can be optimised");
+            return;
+        }
+        if (!pitch)
+            add(ptr, "'" + name + "' has no effect: the chi_y program of stage " + std::to_string(stage + 1) +
+                         " starts from the chi_y flown at staging (continuous, manual 2.2)");
+        else if (!boolean(member(member(&doc_, "control"), "discontinuous_pitch_at_staging")).value_or(false))
+            add(ptr, "'" + name + "' has no effect unless control.discontinuous_pitch_at_staging is true: a continuous "
+                         "chi_p of stage " + std::to_string(stage + 1) + " starts from the chi_p flown at staging");
+    }
+
     // {"name" | "code"} of a payoff or constraint; the code, or nullopt if unusable.
     std::optional<int> function_ref(const json* spec, const std::string& ptr) {
         if (!spec || !spec->is_object()) return std::nullopt;
@@ -625,6 +743,8 @@ private:
                 seen[*name] = i;
                 optimised.insert(*name);
                 if (const auto prm = parse_parameter(*name)) check_parameter(*prm, *name, ptr);
+                else if (is_pointer_parameter(*name))
+                    attitude_pointer(*name, (*params)[i].is_object() ? ptr + "/pointer" : ptr);
             }
         }
 

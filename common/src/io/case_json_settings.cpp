@@ -64,6 +64,17 @@ AttitudeTable attitude_table(const json& stage, const char* key) {
     t.order = a.at("order").get<int>();
     t.time_s = doubles(a.at("time_s"));
     t.angle_rad = doubles(a.at("angle_deg"), kRadPerDeg);
+    if (a.contains("segments")) {
+        for (const json& g : a["segments"]) {
+            AttitudeSegment s;
+            s.thrust_event = g.at("thrust_event").get<int>() - 1;
+            s.continuous = !g.contains("continuity") || g["continuity"].get<std::string>() == "value";
+            s.order = g.contains("order") ? g["order"].get<int>() : 0;
+            s.time_s = doubles(g.at("time_s"));
+            s.angle_rad = doubles(g.at("angle_deg"), kRadPerDeg);
+            t.segments.push_back(std::move(s));
+        }
+    }
     return t;
 }
 

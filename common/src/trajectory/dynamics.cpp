@@ -58,9 +58,8 @@ void Dynamics::attitude(double t, const Segment& seg, const StageModel& stage, c
         d.chi_p = std::atan2(n.x(), n.y()) + seg.vertical_pitch_offset_rad;
         d.chi_y = std::asin(std::clamp(n.z(), -1.0, 1.0));
     } else {
-        const double tau = t - seg.poly_ref_s;
-        d.chi_p = eval_polynomial(seg.pitch_poly, tau);
-        d.chi_y = eval_polynomial(seg.yaw_poly, tau);
+        d.chi_p = eval_polynomial(seg.pitch_poly, t - seg.pitch_ref_s);
+        d.chi_y = eval_polynomial(seg.yaw_poly, t - seg.yaw_ref_s);
     }
     d.chi_r = 0.0;
     d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);

@@ -150,7 +150,7 @@ struct Flight {
         seg.stage_start_mass_kg = mass;
         const StageSettings& st = cs().stages[static_cast<std::size_t>(stage)];
         const bool first_stage = stage == 0;
-        seg.poly_ref_s = first_stage ? cs().control.vertical_rise_end_s : t;
+        seg.pitch_ref_s = seg.yaw_ref_s = first_stage ? cs().control.vertical_rise_end_s : t;
         const bool pitch_continuous = !first_stage && !cs().control.discontinuous_pitch_at_staging;
         const auto s_idx = static_cast<std::size_t>(stage);
         seg.pitch_poly = attitude_polynomial(st.pitch, params.pitch_rad[s_idx], pitch_continuous, pitch_now);
@@ -165,6 +165,71 @@ struct Flight {
         seg.phase = AttitudePhase::Programmed;
         seg.pitch_poly = attitude_polynomial(st.pitch, params.pitch_rad[s_idx], true, pitch_now);
         seg.yaw_poly = attitude_polynomial(st.yaw, params.yaw_rad[s_idx], true, yaw_now);
+    }
+
+    // Attitude segments (issue 13 item 2): the segment of `table` that begins at thrust
+    // event k, or null.
+    static const AttitudeSegment* segment_starting_at(const AttitudeTable& table, int k) {
+        for (const AttitudeSegment& s : table.segments)
+            if (s.thrust_event == k) return &s;
+        return nullptr;
+    }
+    // Its polynomial, continuous as attitude_polynomial is: the first fitting point
+    // replaced by (0, angle flown).
+    static std::vector<double> segment_polynomial(const AttitudeSegment& s, bool continuous, double angle_now) {
+        std::vector<double> t = s.time_s;
+        std::vector<double> a = s.angle_rad;
+        if (continuous) {
+            t[0] = 0.0;
+            a[0] = angle_now;
+        }
+        return fit_polynomial(t, a, s.order);
+    }
+    void segment_during_vertical_rise(int k, double t) const {
+        if (seg.phase == AttitudePhase::VerticalRise)
+            throw std::invalid_argument(
+                "the attitude segment of stage " + std::to_string(seg.stage + 1) + " at thrust event " +
+                std::to_string(k + 1) + " begins at t = " + std::to_string(t) +
+                " s, during the vertical rise (control.vertical_rise_end_s): a segment must begin after it");
+    }
+
+    // Thrust event k, not the first of the current stage, begins at t: a χ program with a
+    // segment starting there switches to it. pitch_now/yaw_now: the attitude flown at the
+    // end of the previous event (what a continuous segment starts from).
+    void begin_segments(int k, double t, double pitch_now, double yaw_now) {
+        const StageSettings& st = cs().stages[static_cast<std::size_t>(seg.stage)];
+        const AttitudeSegment* pitch = segment_starting_at(st.pitch, k);
+        const AttitudeSegment* yaw = segment_starting_at(st.yaw, k);
+        if (!pitch && !yaw) return;
+        segment_during_vertical_rise(k, t);
+        if (pitch) {
+            seg.pitch_poly = segment_polynomial(*pitch, pitch->continuous, pitch_now);
+            seg.pitch_ref_s = t;
+        }
+        if (yaw) {
+            seg.yaw_poly = segment_polynomial(*yaw, yaw->continuous, yaw_now);
+            seg.yaw_ref_s = t;
+        }
+    }
+
+    // A jump start into thrust event k of the current stage: each χ program flies the
+    // last segment begun at or before k, from that event's start, its table as given
+    // (there is no earlier attitude of this flight to be continuous with).
+    void resume_segments(int k, double t) {
+        const StageSettings& st = cs().stages[static_cast<std::size_t>(seg.stage)];
+        auto resume = [&](const AttitudeTable& table, std::vector<double>& poly, double& ref) {
+            const AttitudeSegment* active = nullptr;
+            for (const AttitudeSegment& s : table.segments)
+                if (s.thrust_event <= k) active = &s;
+            if (!active) return;
+            double start = t;
+            for (int e = active->thrust_event; e < k; ++e) start -= params.duration_s[static_cast<std::size_t>(e)];
+            segment_during_vertical_rise(active->thrust_event, start);
+            poly = segment_polynomial(*active, false, 0.0);
+            ref = start;
+        };
+        resume(st.pitch, seg.pitch_poly, seg.pitch_ref_s);
+        resume(st.yaw, seg.yaw_poly, seg.yaw_ref_s);
     }
 
     // Opens the propellant record of a burn with a load (issue 13 item 6).
@@ -595,6 +660,7 @@ private:
                 stage_time -= f_.params.duration_s[static_cast<std::size_t>(k)];
             try {
                 f_.enter_stage(stage, stage_time, mass0, 0.0, 0.0);
+                f_.resume_segments(first_event, t_);
             } catch (const std::invalid_argument& e) {
                 fail(FlightStatus::InvalidState, e.what());
                 return false;
@@ -869,6 +935,14 @@ private:
             seg_.alpha_control = false;
         }
         f_.enter_event(k + 1, t_, y_);
+        if (!staging) {
+            try {
+                f_.begin_segments(k + 1, t_, have_before ? before.chi_p : 0.0, have_before ? before.chi_y : 0.0);
+            } catch (const std::invalid_argument& e) {
+                fail(FlightStatus::InvalidState, e.what());
+                return EventEndResult::Failed;
+            }
+        }
         // A new event can turn q over: mark max q at the boundary (ATHREV).
         if (seg_.root_active[kRootMaxQ] && have_before) {
             Derived after;

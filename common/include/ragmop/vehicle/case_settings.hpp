@@ -59,10 +59,25 @@ struct Point3 {  // input body axes (Figure 9-2), metres
     double x_m = 0.0, y_m = 0.0, z_m = 0.0;
 };
 
+// A later piece of a stage's χ program (issue 13 item 2, beyond the manual): from the
+// start of thrust event `thrust_event` (an event of the stage other than its first) to
+// the next segment's event or the end of the stage, its own polynomial in the time since
+// that event began. `continuous` ("value"): the first fitting point is replaced by
+// (0 s, angle flown at the split), as a continuous χ at staging; otherwise the table is
+// fitted as given and the angle jumps at the split to the polynomial's value at 0 s.
+struct AttitudeSegment {
+    int thrust_event = 0;            // 0-based, absolute (the file's 1-based thrust_event - 1)
+    bool continuous = true;
+    int order = 0;
+    std::vector<double> time_s;      // from the start of thrust_event
+    std::vector<double> angle_rad;
+};
+
 struct AttitudeTable {  // one χ polynomial: order and its fitting points
     int order = 0;                   // KP / KY (0 = constant)
     std::vector<double> time_s;      // TTBL (from TLIFT) or TOBL (from staging)
     std::vector<double> angle_rad;   // CPTBL / CYTBL / CPOTBL / CYOTBL
+    std::vector<AttitudeSegment> segments;  // later pieces, in increasing thrust_event
 };
 
 struct StageSettings {
