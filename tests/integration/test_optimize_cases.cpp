@@ -255,15 +255,19 @@ TEST(OptimizeCases, EveryDemoGridCaseConvergesWhereRestartsAndPoorNominalsAgree)
 // configs/cases/three-stage-example.json, its data note citing the SA-503 flight manual
 // and the Saturn V News Reference) converges to its 185 km circular parking orbit with
 // the default method, every constraint within END, with the S-IVB's last pitch point
-// optimised by JSON pointer; a restart from converged-case.json (which holds that point
-// at its pointer) gains less than 0.01 %. The cutoff mass lies between the S-IVB stage,
+// and the end point of the S-IC's second pitch segment (issue 13 item 2: the program is
+// split at the centre-engine cutoff) optimised by JSON pointer; a restart from
+// converged-case.json (which holds those points at their pointers) gains less than
+// 0.01 %. The cutoff mass lies between the S-IVB stage,
 // instrument unit and spacecraft it carries (58.3 t) and that plus the whole S-IVB load
 // (165.3 t); the flights put about 140 t into their parking orbits.
 TEST(OptimizeCases, ThreeStageExampleConvergesWithTheDefaultMethod) {
     const nlohmann::json doc = case_doc("three-stage-example.json");
     const CaseSettings cs = case_from_json(doc);
     ASSERT_EQ(cs.stages.size(), 3u);
-    ASSERT_EQ(cs.optimization->pointer_parameters.size(), 1u);
+    ASSERT_EQ(cs.optimization->pointer_parameters.size(), 2u);
+    ASSERT_EQ(cs.stages[0].pitch.segments.size(), 1u);
+    EXPECT_EQ(cs.stages[0].pitch.segments[0].thrust_event, 1);  // 0-based: event 2, centre-engine cutoff
     EXPECT_EQ(cs.optimization->method, OptimizationMethod::Sqp);
     const RunReport r = optimise(doc, 2);
     ASSERT_EQ(r.summary["status"], "converged") << r.summary["message"];
@@ -271,10 +275,12 @@ TEST(OptimizeCases, ThreeStageExampleConvergesWithTheDefaultMethod) {
     const double payoff = r.summary["payoff"]["value"].get<double>();
     EXPECT_GT(payoff, 13300.0 + 45000.0);
     EXPECT_LT(payoff, 13300.0 + 45000.0 + 107000.0);
-    bool pointer_optimised = false;
-    for (const auto& p : r.summary["parameters"])
-        pointer_optimised = pointer_optimised || (p["name"] == "/stages/2/pitch/angle_deg/1" && p["optimized"] == true);
-    EXPECT_TRUE(pointer_optimised);
+    for (const char* pointer : {"/stages/2/pitch/angle_deg/1", "/stages/0/pitch/segments/0/angle_deg/1"}) {
+        bool pointer_optimised = false;
+        for (const auto& p : r.summary["parameters"])
+            pointer_optimised = pointer_optimised || (p["name"] == pointer && p["optimized"] == true);
+        EXPECT_TRUE(pointer_optimised) << pointer;
+    }
     const RunReport again = optimise(restart_doc(doc, r.summary), 2);
     expect_constraints_met(again.summary);
     EXPECT_LT(std::abs(again.summary["payoff"]["value"].get<double>() - payoff), 1e-4 * payoff);
