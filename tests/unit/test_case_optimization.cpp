@@ -60,8 +60,10 @@ TEST(CaseOptimization, KdbNamesAndCodes) {
     EXPECT_EQ(ragmop::kdb_parameter_name(18), "CYTBL(3)");
     EXPECT_EQ(ragmop::kdb_parameter_name(19), "CPOTBL(1)");
     EXPECT_EQ(ragmop::kdb_parameter_name(23), "CYOTBL(2)");
-    EXPECT_EQ(ragmop::kdb_parameter_name(24), "");
-    for (int k = 1; k <= 23; ++k) EXPECT_EQ(ragmop::kdb_parameter_code(ragmop::kdb_parameter_name(k)), k);
+    EXPECT_EQ(ragmop::kdb_parameter_name(24), "TAUT(11)");  // beyond Table 9-2 (issue 13): TAUT(11..15)
+    EXPECT_EQ(ragmop::kdb_parameter_name(28), "TAUT(15)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(29), "");
+    for (int k = 1; k <= 28; ++k) EXPECT_EQ(ragmop::kdb_parameter_code(ragmop::kdb_parameter_name(k)), k);
     EXPECT_FALSE(ragmop::kdb_parameter_code("CPTBL(1)").has_value());
 }
 

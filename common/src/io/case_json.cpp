@@ -150,14 +150,14 @@ json parse_once(const std::string& text, const std::string& source, DuplicateKey
 }  // namespace
 
 std::optional<int> kdb_parameter_code(std::string_view name) {
-    for (int kdb = 1; kdb <= 23; ++kdb)
+    for (int kdb = 1; kdb <= kLastKdbCode; ++kdb)
         if (kdb_parameter_name(kdb) == name) return kdb;
     return std::nullopt;
 }
 
 std::string kdb_parameter_name(int kdb) {
     // One table of Table 9-2 names: optimizer/kdb.
-    return kdb >= 1 && kdb <= 23 ? kdb_parameter(kdb).name : std::string();
+    return kdb >= 1 && kdb <= kLastKdbCode ? kdb_parameter(kdb).name : std::string();
 }
 std::vector<ValidationIssue> validate_case(const json& doc) {
     Issues issues;

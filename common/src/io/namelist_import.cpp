@@ -15,6 +15,7 @@
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/namelist.hpp"
+#include "ragmop/optimizer/kdb.hpp"
 
 namespace ragmop::namelist {
 
@@ -424,7 +425,8 @@ void Builder::build_optimization(ojson& doc, int n_events) {
             error(kdb.pos(k), elem_label(kdb, k) + " must be 0 or 1 (got " + std::to_string(*f) + ")");
             continue;
         }
-        const std::string name = kdb_parameter_name(k);
+        // A deck's KDB is Table 9-2's: locations 24-30 are unused there (not TAUT(11..15)).
+        const std::string name = k <= kLastTable92Code ? kdb_parameter_name(k) : std::string();
         if (name.empty()) {
             warn(kdb.pos(k), elem_label(kdb, k) + " = 1 ignored: Table 9-2 defines KDB locations 1-23 only");
             continue;

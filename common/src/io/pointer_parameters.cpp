@@ -60,7 +60,7 @@ std::vector<ValidationIssue> check_pointer_parameters(const json& doc) {
     }
     const auto scales = opt->find("scales");
     std::string names;
-    for (int code = 1; code <= 23; ++code) names += (code > 1 ? ", \"" : "\"") + kdb_parameter_name(code) + "\"";
+    for (int code = 1; code <= kLastKdbCode; ++code) names += (code > 1 ? ", \"" : "\"") + kdb_parameter_name(code) + "\"";
     for (std::size_t i = 0; i < params->size(); ++i) {
         const json& entry = (*params)[i];
         const std::string at = child("/optimization/parameters", i);

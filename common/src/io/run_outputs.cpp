@@ -48,7 +48,8 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
     const FlightParameters fp = cp.flight_parameters(result.parameters);
     // Every parameter of Table 9-2 the case has, optimised or fixed (Figure 9-14).
     std::vector<int> all_codes;
-    for (int k = 1; k <= static_cast<int>(cs.events.size()) && k <= 10; ++k) all_codes.push_back(k);
+    for (int k = 1; k <= static_cast<int>(cs.events.size()) && k <= 15; ++k)
+        all_codes.push_back(k <= 10 ? k : k - 10 + kLastTable92Code);  // TAUT(11..15): 24..28
     all_codes.push_back(11);
     all_codes.push_back(12);
     for (const SummaryParameter& p : [&] {

@@ -43,8 +43,15 @@ KdbParameter kdb_parameter(int code) {
         point("CPOTBL", 1, 19, 1, ParameterKind::OrbiterPitch, "pitch");
     } else if (code >= 22 && code <= 23) {
         point("CYOTBL", 1, 22, 1, ParameterKind::OrbiterYaw, "yaw");
+    } else if (code > kLastTable92Code && code <= kLastKdbCode) {
+        const int event = code - kLastTable92Code + 10;  // TAUT(11..15)
+        p.name = "TAUT(" + std::to_string(event) + ")";
+        p.kind = ParameterKind::BurnTime;
+        p.unit = "s";
+        p.index = event - 1;
+        p.json_pointer = "/thrust_events/" + std::to_string(event - 1) + "/duration_s";
     } else {
-        throw std::invalid_argument("KDB location " + std::to_string(code) + " is not in Table 9-2 (1..23)");
+        throw std::invalid_argument("KDB location " + std::to_string(code) + " is not in Table 9-2 (1..23) or TAUT(11..15) (24..28)");
     }
     return p;
 }
