@@ -6,6 +6,7 @@
 #include <fstream>
 #include <list>
 #include <map>
+#include <set>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -102,6 +103,8 @@ struct Coordinator::Impl {
     std::deque<std::pair<std::string, std::string>> kept_replies;  // keys of the replies still held
     std::mutex submitted_mutex;
     std::map<std::string, std::int64_t> submitted;  // case id -> accepted at (UTC s), for `cases --since`
+    std::set<std::string> cancelled_cases;           // their "cancelled" status is their last
+    std::set<std::string> cancelled_studies;         // likewise
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
     // At most kMaxRunningTasks cases and studies run at once; the rest wait "queued".
@@ -127,13 +130,32 @@ struct Coordinator::Impl {
 
     // Every CaseStatus goes out with the time its case was accepted (the first status
     // of a case, or the store's row for one read back at start).
+    //
+    // A cancelled case's "cancelled" is the last status it publishes: its thread may be
+    // inside an on_progress callback when `ragmop cancel` arrives, and the "running" it
+    // writes after the cancel would otherwise replace "cancelled" as the case's latest
+    // sample (seen under the sanitizers: `cases --state cancelled` listed nothing). The
+    // check and the write are one step under the lock, so no write slips in between.
     void write_status(tp::CaseStatus s) {
-        {
-            std::lock_guard<std::mutex> lock(submitted_mutex);
-            auto [it, added] = submitted.try_emplace(s.case_id, static_cast<std::int64_t>(std::time(nullptr)));
-            s.submitted_unix_s = it->second;
-        }
+        std::lock_guard<std::mutex> lock(submitted_mutex);
+        if (s.state == "cancelled")
+            cancelled_cases.insert(s.case_id);
+        else if (cancelled_cases.count(s.case_id) > 0)
+            return;
+        auto [it, added] = submitted.try_emplace(s.case_id, static_cast<std::int64_t>(std::time(nullptr)));
+        s.submitted_unix_s = it->second;
         statuses.write(s);
+    }
+
+    // The same for a study's status: its thread's last "running" count may come after
+    // the cancel.
+    void write_study_status(const tp::StudyStatus& s) {
+        std::lock_guard<std::mutex> lock(submitted_mutex);
+        if (s.state == "cancelled")
+            cancelled_studies.insert(s.study_id);
+        else if (cancelled_studies.count(s.study_id) > 0)
+            return;
+        study_statuses.write(s);
     }
 
     // The note of a running case's status: its step, and after the optimizer's last
@@ -206,7 +228,7 @@ struct Coordinator::Impl {
                     study::study_from_json(parse_json_text(st->study_json, "study " + id), ".").cases.size());
             } catch (const std::exception&) {
             }
-            study_statuses.write({id, st->name, "cancelled", total, members - stopped, 0, message});
+            write_study_status({id, st->name, "cancelled", total, members - stopped, 0, message});
             study_results.write({id, 1, cancelled_summary(message), ""});
             log("study " + id + " cancelled (" + std::to_string(stopped) + " member cases stopped)");
             reply.ok = true;
@@ -364,7 +386,7 @@ struct Coordinator::Impl {
         log("accepted study " + id + " (" + std::to_string(s.cases.size()) + " cases, hash " + hash + ") from " +
             rq.client_id);
         replies.write({rq.client_id, rq.request_id, true, id, {}, "study", member_ids(id, s)});
-        study_statuses.write({id, s.name, "queued", static_cast<std::int32_t>(s.cases.size()), 0, 0, ""});
+        write_study_status({id, s.name, "queued", static_cast<std::int32_t>(s.cases.size()), 0, 0, ""});
         start_study(id, rq.case_json);
     }
 
@@ -385,7 +407,7 @@ struct Coordinator::Impl {
                 log("study " + id + ": " + e.what());
                 if (!stopping) {
                     try {
-                        study_statuses.write({id, "", "failed", 0, 0, 0, e.what()});
+                        write_study_status({id, "", "failed", 0, 0, 0, e.what()});
                         study_results.write(
                             {id, 2, nlohmann::json{{"status", "failed"}, {"message", e.what()}}.dump(2), ""});
                         store.finish_study(id, "failed", 2, "", "", e.what());
@@ -406,7 +428,7 @@ struct Coordinator::Impl {
         const study::Study s = study::study_from_json(parse_json_text(text, "study " + id), ".");
         const std::int32_t total = static_cast<std::int32_t>(s.cases.size());
         store.set_study_state(id, "running");
-        study_statuses.write({id, s.name, "running", total, 0, 0, ""});
+        write_study_status({id, s.name, "running", total, 0, 0, ""});
         std::mutex member_mutex;
         std::map<std::string, int> sequences;  // progress records per member, across its attempts
         std::int32_t finished = 0, converged = 0;
@@ -464,7 +486,7 @@ struct Coordinator::Impl {
             std::lock_guard<std::mutex> lock(member_mutex);
             ++finished;
             if (row.exit_code == 0) ++converged;
-            study_statuses.write({id, s.name, "running", total, finished, converged, ""});
+            write_study_status({id, s.name, "running", total, finished, converged, ""});
         };
         const study::EvaluatorFactory factory = [&](const study::StudyCase& c, const nlohmann::json& doc,
                                                     const CaseSettings&) -> std::unique_ptr<optimizer::Evaluator> {
@@ -490,7 +512,7 @@ struct Coordinator::Impl {
         const std::string csv = study::study_csv(s, report);
         const std::string message = std::to_string(converged) + " of " + std::to_string(total) + " converged";
         store.finish_study(id, "finished", report.exit_code, table, csv, message);
-        study_statuses.write({id, s.name, "finished", total, finished, converged, message});
+        write_study_status({id, s.name, "finished", total, finished, converged, message});
         study_results.write({id, report.exit_code, table, csv});
         log("study " + id + " finished: " + message + " (" + std::to_string(counts.flown.load()) + " jobs flown, " +
             std::to_string(counts.replayed.load()) + " replayed from the store)");
@@ -625,7 +647,7 @@ struct Coordinator::Impl {
                         converged = table["counters"].value("converged", 0);
                     }
                 }
-                study_statuses.write({st.study_id, st.name, st.state, total, total, converged, st.message});
+                write_study_status({st.study_id, st.name, st.state, total, total, converged, st.message});
                 study_results.write({st.study_id, st.exit_code,
                                      st.table_json.empty() ? nlohmann::json{{"status", st.state}, {"message", st.message}}.dump(2)
                                                            : st.table_json,
