@@ -148,6 +148,48 @@ TEST(AttitudeSegments, DiscontinuousSplitJumpsByTheGivenAmountExactlyAtTheEventT
     EXPECT_EQ(w.after->chi_pitch_rad, split_rows(whole).before->chi_pitch_rad);
 }
 
+// A jump start into a segmented program (at event 2, where the segment "none" through
+// (0, 70) and (20, 75) deg begins) flies that segment from its event's start, its table as
+// given: 70 deg at the jump, and at 150 s (a print time of both flights) 73.75 deg, the χp
+// the whole flight flies there (the same polynomial at the same time, to 1e-12 rad).
+TEST(AttitudeSegments, JumpStartIntoASegmentFliesThatSegment) {
+    json d = fixture();
+    d["stages"][0]["pitch"]["segments"] = json::array(
+        {{{"thrust_event", 2}, {"continuity", "none"}, {"order", 1}, {"time_s", {0.0, 20.0}}, {"angle_deg", {70.0, 75.0}}}});
+    const ragmop::FlightResult whole = fly_doc(d);
+    ASSERT_TRUE(whole.ok()) << whole.message;
+    ASSERT_GE(whole.event_start_points.size(), 2u);
+    const ragmop::TrajectoryPoint& start = whole.event_start_points[1];
+    ASSERT_EQ(start.time_s, kSplit);
+    json jump = d;
+    const double load = d["thrust_events"][0]["fuel_kg"].get<double>();
+    const double flow = d["thrust_events"][0]["liquid_engines"].get<double>() *
+                        d["thrust_events"][0]["mass_flow_per_engine_kg_s"].get<double>();
+    jump["jump_start"] = {{"thrust_event", 2},
+                          {"time_s", kSplit},
+                          {"position_m", {start.position_m[0], start.position_m[1], start.position_m[2]}},
+                          {"velocity_m_s", {start.velocity_m_s[0], start.velocity_m_s[1], start.velocity_m_s[2]}},
+                          {"mass_kg", start.mass_kg},
+                          {"liquid_fuel_kg", load - flow * kSplit}};
+    ASSERT_TRUE(ragmop::validate_case(jump).empty()) << dump(ragmop::validate_case(jump));
+    const ragmop::FlightResult r = fly_doc(jump);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_FALSE(r.points.empty());
+    EXPECT_EQ(r.points.front().time_s, kSplit);
+    EXPECT_NEAR(r.points.front().chi_pitch_rad, 70.0 * kDeg, 1e-12);
+    auto at = [](const ragmop::FlightResult& f, double t) -> const ragmop::TrajectoryPoint* {
+        for (const auto& p : f.points)
+            if (p.time_s == t) return &p;
+        return nullptr;
+    };
+    const ragmop::TrajectoryPoint* a = at(r, 150.0);
+    const ragmop::TrajectoryPoint* b = at(whole, 150.0);
+    ASSERT_NE(a, nullptr);
+    ASSERT_NE(b, nullptr);
+    EXPECT_NEAR(a->chi_pitch_rad, 73.75 * kDeg, 1e-12);
+    EXPECT_NEAR(a->chi_pitch_rad, b->chi_pitch_rad, 1e-12);
+}
+
 // Without a vertical rise (TLIFT = launch time) the first point of the stage 1 table is
 // the lift-off attitude; as a pointer design variable it flies exactly as editing the
 // file does (payoff, constraints and final state, same bits), and it changes the flight
