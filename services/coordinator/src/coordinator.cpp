@@ -6,6 +6,7 @@
 #include <fstream>
 #include <list>
 #include <map>
+#include <set>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -103,6 +104,8 @@ struct Coordinator::Impl {
     std::mutex submitted_mutex;
     std::map<std::string, std::int64_t> submitted;  // case id -> accepted at (UTC s), for `cases --since`
     std::map<std::string, std::int64_t> study_submitted;  // study id -> accepted at, for `studies --since`
+    std::set<std::string> cancelled_cases;           // their "cancelled" status is their last
+    std::set<std::string> cancelled_studies;         // likewise
     tp::Waiter waiter;
     std::atomic<bool> stopping{false};
     // At most kMaxRunningTasks cases and studies run at once; the rest wait "queued".
@@ -128,21 +131,32 @@ struct Coordinator::Impl {
 
     // Every CaseStatus goes out with the time its case was accepted (the first status
     // of a case, or the store's row for one read back at start).
+    //
+    // A cancelled case's "cancelled" is the last status it publishes: its thread may be
+    // inside an on_progress callback when `ragmop cancel` arrives, and the "running" it
+    // writes after the cancel would otherwise replace "cancelled" as the case's latest
+    // sample (seen under the sanitizers: `cases --state cancelled` listed nothing). The
+    // check and the write are one step under the lock, so no write slips in between.
     void write_status(tp::CaseStatus s) {
-        {
-            std::lock_guard<std::mutex> lock(submitted_mutex);
-            auto [it, added] = submitted.try_emplace(s.case_id, static_cast<std::int64_t>(std::time(nullptr)));
-            s.submitted_unix_s = it->second;
-        }
+        std::lock_guard<std::mutex> lock(submitted_mutex);
+        if (s.state == "cancelled")
+            cancelled_cases.insert(s.case_id);
+        else if (cancelled_cases.count(s.case_id) > 0)
+            return;
+        auto [it, added] = submitted.try_emplace(s.case_id, static_cast<std::int64_t>(std::time(nullptr)));
+        s.submitted_unix_s = it->second;
         statuses.write(s);
     }
-    // Every StudyStatus likewise (for `studies --since`).
+    // The same for a study's status (with the time it was accepted, for `studies
+    // --since`): its thread's last "running" count may come after the cancel.
     void write_study_status(tp::StudyStatus s) {
-        {
-            std::lock_guard<std::mutex> lock(submitted_mutex);
-            auto [it, added] = study_submitted.try_emplace(s.study_id, static_cast<std::int64_t>(std::time(nullptr)));
-            s.submitted_unix_s = it->second;
-        }
+        std::lock_guard<std::mutex> lock(submitted_mutex);
+        if (s.state == "cancelled")
+            cancelled_studies.insert(s.study_id);
+        else if (cancelled_studies.count(s.study_id) > 0)
+            return;
+        auto [it, added] = study_submitted.try_emplace(s.study_id, static_cast<std::int64_t>(std::time(nullptr)));
+        s.submitted_unix_s = it->second;
         study_statuses.write(s);
     }
 
