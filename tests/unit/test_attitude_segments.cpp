@@ -17,6 +17,7 @@
 #include "ragmop/problem/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
+#include "flies_as_edited.hpp"
 #include "validation_issues.hpp"
 
 namespace {
@@ -217,16 +218,10 @@ TEST(AttitudeSegments, LiftoffPitchAsDesignVariableFliesExactlyAsEditingTheFile)
 
     json edited = d;
     edited[json::json_pointer(pointer)] = moved;
-    const ragmop::CaseProblem edited_cp(ragmop::case_from_json(edited));
-    std::vector<double> x_edited;
-    for (const auto& p : edited_cp.problem().parameters) x_edited.push_back(p.initial);
-    ASSERT_EQ(x_edited, x);
-    const auto reference = edited_cp.evaluate(x_edited, engine);
-    ASSERT_TRUE(reference.ok) << reference.failure;
-    EXPECT_EQ(flown.payoff, reference.payoff);
-    EXPECT_EQ(flown.constraints, reference.constraints);
+    const auto edited_cp = ragmop::test::expect_flies_as_edited(edited, x, flown, engine);
+    ASSERT_TRUE(edited_cp);
     EXPECT_NE(flown.constraints, nominal.constraints);
-    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp.fly_full(x_edited);
+    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp->fly_full(x);
     ASSERT_FALSE(a.points.empty());
     EXPECT_EQ(a.final_point.mass_kg, b.final_point.mass_kg);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(a.final_point.position_m[k], b.final_point.position_m[k]);

@@ -13,6 +13,7 @@
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 #include "ragmop/problem/case_problem.hpp"
+#include "flies_as_edited.hpp"
 #include "validation_issues.hpp"
 
 namespace {
@@ -81,14 +82,8 @@ TEST(BurnTimeNames, Taut11FliesAsEditingTheEventDuration) {
 
     json edited = d;
     edited["thrust_events"][10]["duration_s"] = 35.833;
-    const ragmop::CaseProblem edited_cp(ragmop::case_from_json(edited));
-    std::vector<double> x_edited;
-    for (const auto& p : edited_cp.problem().parameters) x_edited.push_back(p.initial);
-    ASSERT_EQ(x_edited, x);
-    const auto reference = edited_cp.evaluate(x_edited, engine);
-    ASSERT_TRUE(reference.ok) << reference.failure;
-    EXPECT_EQ(flown.payoff, reference.payoff);
-    EXPECT_EQ(flown.constraints, reference.constraints);
+    const auto edited_cp = ragmop::test::expect_flies_as_edited(edited, x, flown, engine);
+    ASSERT_TRUE(edited_cp);
 
     json twelve = d;
     twelve["optimization"]["parameters"].push_back("TAUT(12)");

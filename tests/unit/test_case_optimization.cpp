@@ -12,6 +12,7 @@
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/problem/case_problem.hpp"
+#include "flies_as_edited.hpp"
 #include "validation_issues.hpp"
 
 namespace {
@@ -318,17 +319,11 @@ TEST(CaseOptimization, PointerDesignVariableFliesExactlyAsEditingTheFile) {
 
     json edited = d;
     for (std::size_t i = 0; i < pointers.size(); ++i) edited[json::json_pointer(pointers[i])] = moved[i];
-    const ragmop::CaseProblem edited_cp(ragmop::case_from_json(edited));
-    std::vector<double> x_edited;
-    for (const auto& p : edited_cp.problem().parameters) x_edited.push_back(p.initial);
-    ASSERT_EQ(x_edited, x);
-    const auto reference = edited_cp.evaluate(x_edited, engine);
-    ASSERT_TRUE(reference.ok) << reference.failure;
-    EXPECT_EQ(flown.payoff, reference.payoff);
-    EXPECT_EQ(flown.constraints, reference.constraints);
+    const auto edited_cp = ragmop::test::expect_flies_as_edited(edited, x, flown, engine);
+    ASSERT_TRUE(edited_cp);
     EXPECT_NE(flown.payoff, nominal.payoff);
     EXPECT_NE(flown.constraints, nominal.constraints);
-    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp.fly_full(x_edited);
+    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp->fly_full(x);
     EXPECT_EQ(a.final_point.mass_kg, b.final_point.mass_kg);
     EXPECT_EQ(a.final_point.time_s, b.final_point.time_s);
     EXPECT_EQ(a.points.size(), b.points.size());
