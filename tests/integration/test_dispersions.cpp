@@ -15,6 +15,7 @@
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
+#include "../unit/vacuum_stage_case.hpp"
 
 namespace ragmop::dispersions {
 namespace {
@@ -110,23 +111,7 @@ TEST(DispersionsIntegration, ZeroSigmaReoptimizedSamplesAreTheBaseRun) {
 // sampled mean must be within 3 sigma/sqrt(N) (3 sampling standard errors) of it and the
 // sampled sigma within 3 sigma/sqrt(2N), plus 1e-6 relative for the integrator.
 TEST(DispersionsIntegration, VacuumStageBurnoutVelocityFollowsTheRocketEquation) {
-    json base = json::parse(R"({
-      "schema_version": 1, "name": "vacuum-stage",
-      "earth": {"model": "spherical", "mu_m3_s2": 1.0},
-      "launch": {"geodetic_latitude_deg": 0.0, "longitude_deg": 0.0, "altitude_m": 0.0, "azimuth_deg": 90.0,
-                 "liftoff_mass_kg": 10000.0},
-      "jump_start": {"thrust_event": 1, "time_s": 0.0, "position_m": [0.0, 7000000.0, 0.0],
-                     "velocity_m_s": [0.0, 0.0, 0.0], "mass_kg": 10000.0},
-      "control": {"vertical_rise_end_s": 0.0},
-      "stages": [{"name": "vacuum stage", "reference_length_m": 1.0, "aero_reference_point_m": {"x": 0.0, "z": 0.0},
-                  "engines": [{"x_m": -5.0, "y_m": 0.0, "z_m": 0.0}],
-                  "pitch": {"order": 0, "time_s": [0.0], "angle_deg": [60.0]},
-                  "yaw": {"order": 0, "time_s": [0.0], "angle_deg": [0.0]}}],
-      "thrust_events": [{"stage": 1, "duration_s": 100.0, "liquid_engines": 1, "srm_engines": 0, "use_srm": false,
-                         "thrust_vac_per_engine_N": 1000000.0, "exit_area_per_engine_m2": 0.0,
-                         "mass_flow_per_engine_kg_s": 300.0, "fuel_kg": 6000.0, "end_on": "fuel",
-                         "jettison_mass_kg": 0.0, "print_interval_s": 5.0, "step_s": 1.0, "reference_area_m2": 0.0}]
-    })");
+    const json base = ragmop::test::vacuum_stage_case();
     const json file = {{"schema_version", 1},
                        {"name", "vacuum"},
                        {"base", base},
