@@ -16,6 +16,7 @@
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
 #include "../unit/vacuum_stage_case.hpp"
+#include "run_quietly.hpp"
 
 namespace ragmop::dispersions {
 namespace {
@@ -89,13 +90,7 @@ TEST(DispersionsIntegration, ZeroSigmaReoptimizedSamplesAreTheBaseRun) {
     const DispersionReport r = run_dispersions(d, pool, {});
 
     const json doc = read_json_file(kSource + "/configs/cases/two-stage-demo.json");
-    auto evaluator = make_local_evaluator(case_from_json(doc), 2);
-    RunOptions options;
-    options.print_text = false;
-    options.print_progress = false;
-    std::ostringstream sink;
-    options.text = &sink;
-    const RunReport base = run_case(doc, *evaluator, options);
+    const RunReport base = ragmop::test::run_quietly(doc, 2);
     ASSERT_EQ(base.exit_code, 0);
     for (const SampleOutcome& o : r.outcomes) {
         ASSERT_TRUE(o.reached_orbit) << o.status << ": " << o.reason;

@@ -19,6 +19,7 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "run_quietly.hpp"
 
 using namespace ragmop;
 
@@ -34,15 +35,7 @@ nlohmann::json max_q_case(const std::string& method) {
     return doc;
 }
 
-RunReport optimise(const nlohmann::json& doc) {
-    auto evaluator = make_local_evaluator(case_from_json(doc), 2);
-    std::ostringstream sink;
-    RunOptions options;
-    options.print_text = false;
-    options.print_progress = false;
-    options.text = &sink;
-    return run_case(doc, *evaluator, options);
-}
+RunReport optimise(const nlohmann::json& doc) { return ragmop::test::run_quietly(doc, 2); }
 
 const nlohmann::json& entry(const nlohmann::json& list, const std::string& name) {
     for (const auto& e : list)

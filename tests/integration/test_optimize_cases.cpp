@@ -15,6 +15,7 @@
 #include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 #include "ragmop/trajectory/engine.hpp"
+#include "run_quietly.hpp"
 
 using namespace ragmop;
 
@@ -26,18 +27,11 @@ nlohmann::json case_doc(const std::string& file) {
 
 // `worst`, when given, collects every iteration's worst END-normalised error.
 RunReport optimise(const nlohmann::json& doc, int slots, std::vector<double>* worst = nullptr) {
-    auto evaluator = make_local_evaluator(case_from_json(doc), slots);
-    std::ostringstream sink;
-    RunOptions options;
-    options.print_text = false;
-    options.print_progress = false;
-    options.text = &sink;
-    if (worst)
-        options.on_progress = [worst](const ProgressLine& line) {
-            worst->push_back(line.worst_error_in_end);
-            return true;
-        };
-    return run_case(doc, *evaluator, options);
+    if (!worst) return ragmop::test::run_quietly(doc, slots);
+    return ragmop::test::run_quietly(doc, slots, [worst](const ProgressLine& line) {
+        worst->push_back(line.worst_error_in_end);
+        return true;
+    });
 }
 
 

@@ -14,6 +14,7 @@
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/study/run_study.hpp"
+#include "run_quietly.hpp"
 
 using namespace ragmop;
 using nlohmann::json;
@@ -129,13 +130,7 @@ TEST(Study, CaseResultIsBitIdenticalAloneAndInsideAStudy) {
     ASSERT_EQ(r.rows.size(), 6u);
     for (std::size_t k : {std::size_t{0}, std::size_t{4}}) {
         const json& doc = s.cases[k].doc;
-        auto evaluator = make_local_evaluator(case_from_json(doc), 1);
-        std::ostringstream sink;
-        RunOptions options;
-        options.print_text = false;
-        options.print_progress = false;
-        options.text = &sink;
-        const RunReport alone = run_case(doc, *evaluator, options);
+        const RunReport alone = ragmop::test::run_quietly(doc, 1);
         const json& in_study = r.rows[k].summary;
         EXPECT_EQ(alone.summary["payoff"], in_study["payoff"]) << s.cases[k].id;
         EXPECT_EQ(alone.summary["parameters"], in_study["parameters"]) << s.cases[k].id;

@@ -11,20 +11,13 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "run_quietly.hpp"
 
 using namespace ragmop;
 
 namespace {
 
-RunReport optimise_default(const nlohmann::json& doc) {
-    auto evaluator = make_local_evaluator(case_from_json(doc), 2);
-    std::ostringstream sink;
-    RunOptions options;
-    options.print_text = false;
-    options.print_progress = false;
-    options.text = &sink;
-    return run_case(doc, *evaluator, options);
-}
+RunReport optimise_default(const nlohmann::json& doc) { return ragmop::test::run_quietly(doc, 2); }
 
 }  // namespace
 
