@@ -1,5 +1,6 @@
 add_subdirectory(version)
 add_subdirectory(transport)
+add_subdirectory(dispersion_wire)
 add_subdirectory(worker)
 add_subdirectory(coordinator)
 add_subdirectory(cli)

@@ -78,6 +78,11 @@ bool is_member_of(const std::string& case_id, const std::string& study_id) {
            case_id[study_id.size()] == '.';
 }
 
+// A dispersion run's statistics.json (what a StudyResult of one carries), not a study table.
+bool is_dispersion_statistics(const nlohmann::json& table) {
+    return table.is_object() && table.contains("samples_reached_orbit") && table.contains("propellant_reserve");
+}
+
 struct Outcome {
     std::optional<tp::CaseResult> case_result;    // the followed id was a case
     std::optional<tp::StudyResult> study_result;  // the followed id was a study
@@ -86,6 +91,9 @@ struct Outcome {
     std::string status() const {
         if (case_result) return case_result->status;
         const auto table = nlohmann::json::parse(study_result->study_json, nullptr, false);
+        if (is_dispersion_statistics(table))
+            return std::to_string(table.value("samples_reached_orbit", 0)) + " of " +
+                   std::to_string(table.value("samples", 0)) + " samples reached orbit";
         if (table.is_object() && table.contains("counters"))
             return std::to_string(table["counters"].value("converged", 0)) + " of " +
                    std::to_string(table["counters"].value("cases", 0)) + " cases converged";
@@ -148,8 +156,11 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
             if (!s.valid || s.data.study_id != id || !trusted(s.origin)) continue;
             is_study = true;
             if (display) display->finish(), display.reset();
-            out << id << "  study " << s.data.state << ": " << s.data.finished << " of " << s.data.cases
-                << " cases ended, " << s.data.converged << " converged" << std::endl;
+            if (s.data.message.rfind("dispersions", 0) == 0)
+                out << id << "  " << s.data.state << ": " << s.data.message << std::endl;
+            else
+                out << id << "  study " << s.data.state << ": " << s.data.finished << " of " << s.data.cases
+                    << " cases ended, " << s.data.converged << " converged" << std::endl;
         }
         for (const auto& s : progress.take()) {
             if (!s.valid || !wanted(s.data.case_id) || !trusted(s.origin)) continue;
@@ -219,6 +230,11 @@ int write_outcome(tp::Domain& domain, const Outcome& o, const std::string& out_d
     };
     if (o.case_result) return write(fs::path(out_dir) / "summary.json", o.case_result->summary_json) ? 0 : 2;
     const tp::StudyResult& r = *o.study_result;
+    if (is_dispersion_statistics(nlohmann::json::parse(r.study_json, nullptr, false))) {
+        // A dispersion run: statistics.json and samples.csv (report.html comes with the files).
+        if (!write(fs::path(out_dir) / "statistics.json", r.study_json)) return 2;
+        return r.study_csv.empty() || write(fs::path(out_dir) / "samples.csv", r.study_csv) ? 0 : 2;
+    }
     if (!write(fs::path(out_dir) / "study.json", r.study_json)) return 2;
     if (!r.study_csv.empty() && !write(fs::path(out_dir) / "study.csv", r.study_csv)) return 2;
     // The members' summaries (transient-local CaseResult instances of the coordinator).
@@ -303,8 +319,11 @@ std::map<std::string, M> collect(const ServiceCommandArgs& args, std::string M::
 
 ServiceCommands::ServiceCommands(CLI::App& app) {
     submit_ = app.add_subcommand("submit",
-                                 "send a case or a trade study to a running ragmop-coordinator; prints its id");
-    submit_->add_option("CASE", args_.case_path, "case JSON file, or a study JSON file (one with \"variations\")")
+                                 "send a case, a trade study or a dispersion analysis to a running ragmop-coordinator; "
+                                 "prints its id");
+    submit_->add_option("CASE", args_.case_path,
+                        "case JSON file, a study JSON file (one with \"variations\") or a dispersion file (one with "
+                        "\"inputs\" and \"samples\")")
         ->required();
     auto* wait = submit_->add_flag("--wait", args_.wait, "follow it to its end (exit code as `run` / `study`)");
     submit_->add_option("--out", args_.out_dir,
@@ -386,11 +405,15 @@ int run_submit(const ServiceCommandArgs& args) {
     {
         auto doc = nlohmann::json::parse(payload, nullptr, false, true);  // comments allowed, as for a case
         if (doc.is_object() && doc.contains("inputs") && doc.contains("samples") && !doc.contains("stages")) {
-            // Issue 15 item 6 is not built yet: say so instead of a page of case errors.
-            std::cerr << "ragmop submit: " << args.case_path << " is a dispersion analysis; the coordinator does not "
-                      << "run those yet: run it on the embedded default with `ragmop dispersions " << args.case_path
-                      << " [--workers N]`; nothing was sent\n";
-            return 2;
+            // A dispersion analysis (issue 15): its base travels inline, named as
+            // `ragmop dispersions` names it (statistics.json "base").
+            if (doc.contains("base") && doc["base"].is_string()) {
+                const std::string source =
+                    (std::filesystem::path(args.case_path).parent_path() / doc["base"].get<std::string>()).string();
+                if (!inline_study_base(doc, args.case_path)) return 2;
+                if (!doc.contains("base_source")) doc["base_source"] = source;
+            }
+            payload = doc.dump(2);
         }
         if (doc.is_object() && doc.contains("variations")) {
             if (!inline_study_base(doc, args.case_path)) return 2;

@@ -16,7 +16,7 @@ add_library(ragmop_coordinator_lib STATIC
   src/task_runner.cpp
   ${RAGMOP_LIVE_VIEW_CSS_CPP} ${RAGMOP_LIVE_VIEW_JS_CPP})
 target_include_directories(ragmop_coordinator_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ragmop_coordinator_lib PUBLIC ragmop_core ragmop_transport PRIVATE SQLite::SQLite3 PkgConfig::CPPHTTPLIB)  # live_view.cpp
+target_link_libraries(ragmop_coordinator_lib PUBLIC ragmop_core ragmop_transport ragmop_dispersion_wire PRIVATE SQLite::SQLite3 PkgConfig::CPPHTTPLIB)  # live_view.cpp
 
 add_executable(ragmop-coordinator main.cpp)
 target_link_libraries(ragmop-coordinator PRIVATE ragmop_coordinator_lib ragmop_version CLI11::CLI11)

@@ -6,6 +6,7 @@
 // is the CDR body. Checked property: a decoded message re-encodes (to_c, dds_stream_write)
 // to bytes that decode and re-encode to the same bytes (codec.cpp loses nothing).
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -96,6 +97,22 @@ void write_seeds(const std::string& dir) {
     seed(dir, 9, StudyStatus{"grid-1", "grid", "running", 6, 2, 2, ""});
     seed(dir, 10, StudyResult{"grid-1", 0, "{\"cases\": []}", "case,status\na,converged\n"});
     seed(dir, 11, AddressedJob{"w1", job});
+    SampleResult sample;
+    sample.session = 7;
+    sample.job_id = 43;
+    sample.worker_id = "w1";
+    sample.ok = sample.flown = sample.reached_orbit = true;
+    sample.status = "completed";
+    sample.time_s = 480.25;
+    sample.inertial_velocity_m_s = 7842.5;
+    sample.perigee_altitude_m = 92600.0;
+    sample.terminal_errors = {0.5, -1e-3};
+    sample.propellant_margin_kg = std::nan("");
+    sample.trajectories = 1;
+    sample.history_time_s = {0.0, 10.0, 20.0};
+    sample.history_altitude_m = {0.0, 1500.0, 6000.0};
+    sample.history_q_Pa = {0.0, 9000.0, 30000.0};
+    seed(dir, 12, sample);
 }
 
 }  // namespace
@@ -130,6 +147,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 9: run<StudyStatus>(data, size, bswap, xcdr); break;
         case 10: run<StudyResult>(data, size, bswap, xcdr); break;
         case 11: run<AddressedJob>(data, size, bswap, xcdr); break;
+        case 12: run<SampleResult>(data, size, bswap, xcdr); break;
         default: break;
     }
     return 0;

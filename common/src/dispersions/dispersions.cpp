@@ -42,7 +42,7 @@ void schema_issues(const json& doc, Issues& out) {
 json load_base(const json& doc, const std::filesystem::path& base_dir, std::string& source, Issues& out) {
     const json& b = doc["base"];
     if (b.is_object()) {
-        source = "inline";
+        source = doc.contains("base_source") ? doc["base_source"].get<std::string>() : std::string("inline");
         for (const auto& issue : validate_case(b)) out.push_back({"/base" + issue.pointer, issue.message});
         return b;
     }

@@ -33,7 +33,9 @@ constexpr double kCoverage = 0.99865;  // the 3-sigma one-sided fraction
 const double kPercentiles[] = {0.00135, 0.02275, 0.5, 0.97725, 0.99865};
 const char* const kPercentileNames[] = {"p0.135", "p2.275", "p50", "p97.725", "p99.865"};
 
-std::vector<TerminalError> terminal_errors_of(const CaseSettings& settings) {
+}  // namespace
+
+std::vector<TerminalError> terminal_errors(const CaseSettings& settings) {
     std::vector<TerminalError> out;
     if (!settings.optimization) return out;
     for (const FunctionSpec& f : settings.optimization->terminal) {
@@ -42,6 +44,8 @@ std::vector<TerminalError> terminal_errors_of(const CaseSettings& settings) {
     }
     return out;
 }
+
+namespace {
 
 double orbiter_isp_s(const CaseSettings& settings, const FlightResult& flight) {
     if (settings.payload.orbiter_isp_s > 0.0) return settings.payload.orbiter_isp_s;
@@ -268,6 +272,11 @@ SampleOutcome fly_open_loop(const json& case_doc, const std::vector<TerminalErro
     return fly_doc(case_doc, engine, terminal, min_perigee_altitude_m);
 }
 
+SampleOutcome fly_open_loop_sample(const Dispersions& d, const std::vector<TerminalError>& terminal,
+                                   const std::vector<double>& deltas, TrajectoryEngine& engine) {
+    return fly_doc(sample_case(d, deltas), engine, terminal, d.min_perigee_altitude_m);
+}
+
 std::string samples_csv(const Dispersions& d, const DispersionReport& report) {
     std::string csv = "sample";
     for (const auto& in : d.inputs) csv += ",d_" + in.name;
@@ -392,7 +401,7 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
     const auto start = std::chrono::steady_clock::now();
     DispersionReport report;
     const CaseSettings base_settings = case_from_json(d.base);  // validated with the file
-    report.terminal = terminal_errors_of(base_settings);
+    report.terminal = terminal_errors(base_settings);
     {
         TrajectoryEngine engine;
         report.base = fly_doc(d.base, engine, report.terminal, d.min_perigee_altitude_m);
@@ -413,32 +422,55 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
 
     std::mutex progress_mutex;
     int done = 0;
-    auto sample_done = [&] {
+    auto interrupted = [&] { return options.interrupted && options.interrupted(); };
+    // Sample k settled: kept at its index, handed to on_outcome, counted.
+    auto settle = [&](std::size_t k, SampleOutcome o) {
         std::lock_guard<std::mutex> lock(progress_mutex);
+        report.outcomes[k] = std::move(o);
+        if (interrupted()) return;
+        if (options.on_outcome) options.on_outcome(k, report.outcomes[k]);
         ++done;
         if (options.on_sample_done) options.on_sample_done(done, static_cast<int>(n));
     };
+    std::vector<std::size_t> to_fly;
+    for (std::size_t k = 0; k < n; ++k) {
+        std::optional<SampleOutcome> stored = options.stored_outcome ? options.stored_outcome(k) : std::nullopt;
+        if (stored) {
+            report.outcomes[k] = std::move(*stored);
+            ++done;
+        } else {
+            to_fly.push_back(k);
+        }
+    }
+    if (done > 0 && options.on_sample_done) options.on_sample_done(done, static_cast<int>(n));
 
-    if (d.mode == Mode::OpenLoop) {
+    if (to_fly.empty()) {
+        // Every sample came from the store.
+    } else if (d.mode == Mode::OpenLoop && options.open_loop_flyer) {
+        options.open_loop_flyer(to_fly, settle);
+    } else if (d.mode == Mode::OpenLoop) {
         std::vector<std::unique_ptr<TrajectoryEngine>> engines;
         for (int s = 0; s < pool.slots(); ++s) engines.push_back(std::make_unique<TrajectoryEngine>());
         auto evaluator = pool.make_evaluator([&](const std::vector<double>& job, int slot) {
             const std::size_t k = static_cast<std::size_t>(job.at(0));
-            report.outcomes[k] = fly_doc(sample_case(d, report.deltas[k]), *engines[static_cast<std::size_t>(slot)],
-                                         report.terminal, d.min_perigee_altitude_m);
-            sample_done();
             optimizer::EvaluationResult r;
+            if (interrupted()) {
+                r.failure = "interrupted";
+                return r;
+            }
+            settle(k, fly_open_loop_sample(d, report.terminal, report.deltas[k], *engines[static_cast<std::size_t>(slot)]));
             r.ok = true;
             return r;
         });
-        std::vector<std::vector<double>> batch(n);
-        for (std::size_t k = 0; k < n; ++k) batch[k] = {static_cast<double>(k)};
+        std::vector<std::vector<double>> batch;
+        for (std::size_t k : to_fly) batch.push_back({static_cast<double>(k)});
         const auto results = evaluator->evaluate(batch);
-        for (std::size_t k = 0; k < n; ++k)
-            if (!results[k].ok) {
-                report.outcomes[k] = SampleOutcome{};
-                report.outcomes[k].status = "error";
-                report.outcomes[k].reason = results[k].failure;
+        for (std::size_t i = 0; i < to_fly.size(); ++i)
+            if (!results[i].ok && !interrupted()) {
+                SampleOutcome o;
+                o.status = "error";
+                o.reason = results[i].failure;
+                settle(to_fly[i], std::move(o));
             }
     } else {
         const double base_payload = report.base.payload_kg;
@@ -484,20 +516,21 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
                 o.status = "error";
                 o.reason = e.what();
             }
-            report.outcomes[k] = std::move(o);
-            sample_done();
+            settle(k, std::move(o));
         };
         const int concurrent = options.max_concurrent_cases > 0 ? options.max_concurrent_cases
                                                                  : std::max(2, 2 * pool.slots());
-        const std::size_t threads = std::min<std::size_t>(n, static_cast<std::size_t>(concurrent));
+        const std::size_t m = to_fly.size();
+        const std::size_t threads = std::min<std::size_t>(m, static_cast<std::size_t>(concurrent));
         std::vector<std::thread> runners;
         for (std::size_t t = 0; t < threads; ++t)
             runners.emplace_back([&] {
-                for (std::size_t k = next.fetch_add(1); k < n; k = next.fetch_add(1)) run_one(k);
+                for (std::size_t i = next.fetch_add(1); i < m && !interrupted(); i = next.fetch_add(1)) run_one(to_fly[i]);
             });
         for (auto& t : runners) t.join();
     }
     report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (interrupted()) return report;
 
     report.statistics = dispersion_statistics(d, report);
 

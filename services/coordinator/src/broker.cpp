@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "ragmop/dispersion_wire/sample_wire.hpp"
 #include "ragmop/transport/topics.hpp"
 
 namespace ragmop::coordinator {
@@ -21,11 +22,33 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using transport::Job;
 using transport::JobResult;
+using transport::SampleResult;
 using transport::WorkerStatus;
 
 namespace {
 
 struct CaseQueue;
+
+// A worker's answer to a job: a trajectory's JobResult, or an open-loop dispersion
+// sample's SampleResult (issue 15) with the header fields (session, job, attempt,
+// worker, ok, failure) copied into `job`, so one path accepts both.
+struct Reply {
+    JobResult job;
+    std::optional<SampleResult> sample;
+};
+
+Reply reply_of(const SampleResult& s) {
+    Reply r;
+    r.job.session = s.session;
+    r.job.job_id = s.job_id;
+    r.job.attempt = s.attempt;
+    r.job.worker_id = s.worker_id;
+    r.job.ok = s.ok;
+    r.job.failure = s.failure;
+    r.job.wall_time_s = s.wall_time_s;
+    r.sample = s;
+    return r;
+}
 
 struct JobRecord {
     Job job;
@@ -34,7 +57,7 @@ struct JobRecord {
     std::string worker;  // empty while queued
     Clock::time_point deadline{};
     bool verify = false;              // flown twice (verify_fraction)
-    std::optional<JobResult> first;   // the first flight's accepted result
+    std::optional<Reply> first;       // the first flight's accepted result
     std::string first_worker;         // ... and who flew it (the second flight goes elsewhere)
 };
 
@@ -42,9 +65,9 @@ struct JobRecord {
 // (the two flights differ, or there was no second worker to fly it).
 struct Arrival {
     std::size_t index = 0;
-    JobResult result;
+    Reply result;
     std::string worker;
-    std::optional<JobResult> second;
+    std::optional<Reply> second;
     std::string second_worker;
     bool check = false;
     Job job;
@@ -94,6 +117,11 @@ bool same_bits(const JobResult& a, const JobResult& b) {
            a.last_burn_partials.has_value() == b.last_burn_partials.has_value() &&
            (!a.last_burn_partials || same_bits(*a.last_burn_partials, *b.last_burn_partials));
 }
+bool same_bits(const Reply& a, const Reply& b) {
+    if (a.sample.has_value() != b.sample.has_value()) return false;
+    if (a.sample) return dispersion_wire::same_outcome(*a.sample, *b.sample);
+    return same_bits(a.job, b.job);
+}
 
 }  // namespace
 
@@ -102,6 +130,7 @@ struct JobBroker::Impl {
     BrokerOptions options;
     transport::Reader<WorkerStatus> status_reader;
     transport::Reader<JobResult> result_reader;
+    transport::Reader<SampleResult> sample_reader;
     transport::Waiter waiter;
 
     mutable std::mutex mutex;
@@ -119,9 +148,11 @@ struct JobBroker::Impl {
     BrokerCounters counters;
     std::thread thread;
 
-    Impl(transport::Domain& d, BrokerOptions o) : domain(d), options(o), status_reader(d), result_reader(d), waiter(d) {
+    Impl(transport::Domain& d, BrokerOptions o)
+        : domain(d), options(o), status_reader(d), result_reader(d), sample_reader(d), waiter(d) {
         waiter.attach(status_reader.condition());
         waiter.attach(result_reader.condition());
+        waiter.attach(sample_reader.condition());
         std::random_device rd;
         session = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
     }
@@ -250,9 +281,15 @@ struct JobBroker::Impl {
     }
 
     void on_results() {
-        for (auto& s : result_reader.take()) {
-            if (!s.valid) continue;
-            const JobResult& r = s.data;
+        for (auto& s : result_reader.take())
+            if (s.valid) on_reply(Reply{s.data, std::nullopt}, s.origin);
+        for (auto& s : sample_reader.take())
+            if (s.valid) on_reply(reply_of(s.data), s.origin);
+    }
+
+    void on_reply(const Reply& reply, const std::string& origin) {
+        {
+            const JobResult& r = reply.job;
             auto it = jobs.find(r.job_id);
             if (r.session != session || it == jobs.end() || it->second.job.attempt != r.attempt ||
                 it->second.worker.empty()) {
@@ -266,58 +303,58 @@ struct JobBroker::Impl {
                     log("stale result ignored: job " + std::to_string(r.job_id) + " attempt " +
                         std::to_string(r.attempt) + " from worker " + r.worker_id + " (" + why + ")");
                 }
-                continue;
+                return;
             }
             JobRecord& rec = it->second;
             auto w = workers.find(rec.worker);
             // Only the participant the job was sent to may answer it, under its own id.
             const std::string expected = w != workers.end() ? w->second.origin : std::string();
-            const bool from_worker = r.worker_id == rec.worker && (expected.empty() || s.origin == expected);
+            const bool from_worker = r.worker_id == rec.worker && (expected.empty() || origin == expected);
             if (!from_worker) {
                 ++counters.ignored;
                 ++counters.impostor_results;
                 log("result for job " + std::to_string(r.job_id) + " claiming worker " + r.worker_id +
-                    " from participant " + (s.origin.empty() ? std::string("?") : s.origin) +
+                    " from participant " + (origin.empty() ? std::string("?") : origin) +
                     " refused: the job was sent to worker " + rec.worker + " (participant " +
                     (expected.empty() ? std::string("?") : expected) + ")");
-                continue;
+                return;
             }
             if (w != workers.end()) {
                 w->second.in_flight.erase(r.job_id);
                 w->second.timeouts = 0;
             }
             if (rec.verify && !rec.first) {
-                rec.first = r;
+                rec.first = reply;
                 rec.first_worker = rec.worker;
                 if (other_worker_for(rec.first_worker)) {
                     // The second flight, on another worker (dispatch skips first_worker).
                     rec.worker.clear();
                     ++rec.job.attempt;
                     rec.queue->pending.push_front(r.job_id);
-                    continue;
+                    return;
                 }
                 Arrival a;
-                a.result = r;
+                a.result = reply;
                 a.worker = rec.first_worker;
                 a.check = true;
                 deliver(it, std::move(a));
-                continue;
+                return;
             }
             Arrival a;
             if (rec.first) {
                 ++counters.verified;
                 a.result = *rec.first;
                 a.worker = rec.first_worker;
-                a.second = r;
+                a.second = reply;
                 a.second_worker = rec.worker;
-                a.check = !same_bits(*rec.first, r);
+                a.check = !same_bits(*rec.first, reply);
                 if (a.check) {
                     ++counters.mismatches;
                     log("job " + std::to_string(r.job_id) + " of case " + rec.queue->case_id + ": worker " +
                         rec.first_worker + " and worker " + rec.worker + " disagree; the coordinator referees");
                 }
             } else {
-                a.result = r;
+                a.result = reply;
                 a.worker = rec.worker;
             }
             deliver(it, std::move(a));
@@ -398,32 +435,52 @@ struct JobBroker::Impl {
 
     // On a case's thread, without the lock: the referee's flight decides a disputed or
     // unchecked job; every worker whose bits differ from it is quarantined.
-    JobResult settle(Arrival& a) {
-        std::optional<JobResult> ref = options.referee ? options.referee(a.job) : std::nullopt;
+    Reply settle(Arrival& a) {
+        std::optional<Reply> ref;
+        if (a.result.sample) {
+            if (options.sample_referee)
+                if (auto s = options.sample_referee(a.job)) ref = reply_of(*s);
+        } else if (options.referee) {
+            if (auto r = options.referee(a.job)) ref = Reply{*r, std::nullopt};
+        }
         if (!ref) {
             std::lock_guard<std::mutex> lock(mutex);
             log("job " + std::to_string(a.job.job_id) + " of case " + a.job.case_id +
                 " cannot be verified (no referee for the case); the first worker's result is used");
             return a.result;
         }
-        ref->session = a.result.session;
-        ref->job_id = a.result.job_id;
-        ref->attempt = a.result.attempt;
-        ref->worker_id = "coordinator";
+        for (JobResult* h : {&ref->job}) {
+            h->session = a.result.job.session;
+            h->job_id = a.result.job.job_id;
+            h->attempt = a.result.job.attempt;
+            h->worker_id = "coordinator";
+        }
+        if (ref->sample) {
+            ref->sample->session = a.result.job.session;
+            ref->sample->job_id = a.result.job.job_id;
+            ref->sample->attempt = a.result.job.attempt;
+            ref->sample->worker_id = "coordinator";
+        }
         std::lock_guard<std::mutex> lock(mutex);
         if (!a.second) ++counters.verified;
-        auto judge = [&](const std::string& worker, const JobResult& r) {
+        auto judge = [&](const std::string& worker, const Reply& r) {
             if (same_bits(r, *ref)) return;
             if (!a.second) ++counters.mismatches;
+            const std::string what = r.sample ? fmt::format("payload {:.17g} kg vs {:.17g} kg", r.sample->payload_kg,
+                                                            ref->sample ? ref->sample->payload_kg : 0.0)
+                                              : fmt::format("payoff {:.17g} vs {:.17g}", r.job.payoff, ref->job.payoff);
             quarantine(worker, "its result for job " + std::to_string(a.job.job_id) + " of case " + a.job.case_id +
-                                   " differs from the coordinator's own flight (payoff " +
-                                   fmt::format("{:.17g}", r.payoff) + " vs " + fmt::format("{:.17g}", ref->payoff) +
-                                   ")");
+                                   " differs from the coordinator's own flight (" + what + ")");
         };
         judge(a.worker, a.result);
         if (a.second) judge(a.second_worker, *a.second);
         return *ref;
     }
+
+    // Flies a batch and hands each accepted answer to take(k, reply) on the calling
+    // thread (run_batch, run_sample_batch).
+    void run(const std::string& case_id, const std::string& hash, const std::vector<std::vector<double>>& batch,
+             const std::string& group, const std::function<void(std::size_t, Reply)>& take);
 
     void loop() {
         for (;;) {
@@ -474,15 +531,60 @@ bool JobBroker::cancelled(const std::string& case_id) const {
     return impl_->is_cancelled(case_id);
 }
 
+namespace {
+// The answer a trajectory batch gets for a job: its JobResult; a sample's answer to a
+// trajectory job (a worker that took the definition for a dispersion run) is a failure.
+JobResult job_result_of(Reply r) {
+    if (r.sample) r.job.failure = r.job.ok ? "a sample's outcome came back for a trajectory job" : r.job.failure;
+    if (r.sample) r.job.ok = false;
+    return std::move(r.job);
+}
+// ... and a sample batch's: its SampleResult; a JobResult (a worker without the run's
+// definition, or one that failed to build it) is a failed sample with its reason.
+SampleResult sample_result_of(Reply r) {
+    if (r.sample) return std::move(*r.sample);
+    SampleResult s;
+    s.session = r.job.session;
+    s.job_id = r.job.job_id;
+    s.attempt = r.job.attempt;
+    s.worker_id = r.job.worker_id;
+    s.ok = false;
+    s.failure = r.job.ok ? "a trajectory's result came back for a sample job" : r.job.failure;
+    return s;
+}
+}  // namespace
+
 std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const std::string& hash,
                                             const std::vector<std::vector<double>>& batch,
                                             const std::function<void(std::size_t, const JobResult&)>& on_result,
                                             const std::string& group) {
     std::vector<JobResult> results(batch.size());
-    if (batch.empty()) return results;
+    impl_->run(case_id, hash, batch, group, [&](std::size_t k, Reply r) {
+        results[k] = job_result_of(std::move(r));
+        if (on_result) on_result(k, results[k]);
+    });
+    return results;
+}
+
+std::vector<SampleResult> JobBroker::run_sample_batch(
+    const std::string& case_id, const std::string& hash, const std::vector<std::vector<double>>& batch,
+    const std::function<void(std::size_t, const SampleResult&)>& on_result, const std::string& group) {
+    std::vector<SampleResult> results(batch.size());
+    impl_->run(case_id, hash, batch, group, [&](std::size_t k, Reply r) {
+        results[k] = sample_result_of(std::move(r));
+        if (on_result) on_result(k, results[k]);
+    });
+    return results;
+}
+
+void JobBroker::Impl::run(const std::string& case_id, const std::string& hash,
+                          const std::vector<std::vector<double>>& batch, const std::string& group,
+                          const std::function<void(std::size_t, Reply)>& take) {
+    Impl* impl_ = this;
     CaseQueue queue;
     queue.case_id = case_id;
     queue.group = group.empty() ? case_id : group;
+    if (batch.empty()) return;
     std::vector<std::uint64_t> ids;
     std::unique_lock<std::mutex> lock(impl_->mutex);
     if (impl_->stopping) throw BrokerStopped();
@@ -536,15 +638,10 @@ std::vector<JobResult> JobBroker::run_batch(const std::string& case_id, const st
         auto arrived = std::move(queue.arrived);
         queue.arrived.clear();
         lock.unlock();
-        for (auto& a : arrived) {
-            JobResult r = a.check ? impl_->settle(a) : std::move(a.result);
-            if (on_result) on_result(a.index, r);
-            results[a.index] = std::move(r);
-        }
+        for (auto& a : arrived) take(a.index, a.check ? impl_->settle(a) : std::move(a.result));
         remaining -= arrived.size();
         lock.lock();
     }
-    return results;
 }
 
 int JobBroker::total_slots() const {

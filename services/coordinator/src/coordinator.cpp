@@ -1,6 +1,7 @@
 #include "ragmop/coordinator/coordinator.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <ctime>
 #include <deque>
 #include <fstream>
@@ -17,11 +18,15 @@
 #include "ragmop/coordinator/store.hpp"
 #include "ragmop/coordinator/store_check.hpp"
 #include "ragmop/coordinator/task_runner.hpp"
+#include "ragmop/dispersion_wire/sample_wire.hpp"
+#include "ragmop/dispersions/dispersions.hpp"
+#include "ragmop/dispersions/run_dispersions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/json_limits.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/study/run_study.hpp"
 #include "ragmop/study/study.hpp"
+#include "ragmop/trajectory/engine.hpp"
 #include "ragmop/transport/topics.hpp"
 
 namespace ragmop::coordinator {
@@ -73,6 +78,53 @@ private:
     DdsEvaluator evaluator_;
 };
 
+// The coordinator's own flight of an open-loop sample of a dispersion run, for
+// --verify-fraction (the referee of broker.hpp for SampleResult): the function the
+// embedded path and the workers fly, on the calling thread.
+class LocalSampleReferee {
+public:
+    void define(const std::string& id, const std::string& hash, const dispersions::Dispersions& d) {
+        auto e = std::make_shared<Entry>();
+        e->d = d;
+        e->terminal = dispersions::terminal_errors(case_from_json(d.base));
+        std::lock_guard<std::mutex> lock(mutex_);
+        entries_[{id, hash}] = std::move(e);
+    }
+    void forget(const std::string& id, const std::string& hash) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        entries_.erase({id, hash});
+    }
+    std::optional<tp::SampleResult> fly(const tp::Job& job) {
+        std::shared_ptr<Entry> e;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            auto it = entries_.find({job.case_id, job.content_hash});
+            if (it == entries_.end()) return std::nullopt;
+            e = it->second;
+        }
+        if (job.parameters.size() != e->d.inputs.size() + 1) return std::nullopt;
+        TrajectoryEngine engine;
+        const std::vector<double> deltas(job.parameters.begin() + 1, job.parameters.end());
+        tp::SampleResult r = dispersion_wire::to_message(dispersions::fly_open_loop_sample(e->d, e->terminal, deltas, engine));
+        return r;
+    }
+
+private:
+    struct Entry {
+        dispersions::Dispersions d;
+        std::vector<dispersions::TerminalError> terminal;
+    };
+    std::mutex mutex_;
+    std::map<std::pair<std::string, std::string>, std::shared_ptr<Entry>> entries_;
+};
+
+// A dispersion run's statistics.json (StudyRecord::table_json): its sample counts.
+std::pair<std::int32_t, std::int32_t> dispersion_counts(const std::string& table_json) {
+    const auto t = nlohmann::json::parse(table_json, nullptr, false);
+    if (!t.is_object()) return {0, 0};
+    return {t.value("samples", 0), t.value("samples_reached_orbit", 0)};
+}
+
 double summary_payoff(const nlohmann::json& summary) {
     if (summary.is_object() && summary.contains("payoff") && summary["payoff"].is_object() &&
         summary["payoff"].value("value", nlohmann::json()).is_number())
@@ -88,6 +140,7 @@ struct Coordinator::Impl {
     std::string store_file;
     Store store;
     LocalReferee referee;  // before the broker, which calls it
+    LocalSampleReferee sample_referee;
     JobBroker broker;
     tp::Reader<tp::CaseRequest> requests;
     tp::Writer<tp::CaseReply> replies;
@@ -118,7 +171,7 @@ struct Coordinator::Impl {
     }
 
     Impl(tp::Domain& d, CoordinatorOptions o)
-        : domain(d), options(std::move(o)), store_file(store_path(options)), store(store_file), broker(d, with_referee(options.broker, referee)), requests(d),
+        : domain(d), options(std::move(o)), store_file(store_path(options)), store(store_file), broker(d, with_referee(options.broker, referee, sample_referee)), requests(d),
           replies(d), definitions(d), progress(d), statuses(d), results(d), study_statuses(d), study_results(d),
           controls(d), control_replies(d), waiter(d) {
         waiter.attach(requests.condition());
@@ -295,8 +348,9 @@ struct Coordinator::Impl {
         if (options.log) *options.log << "coordinator: " << line << std::endl;
     }
 
-    static BrokerOptions with_referee(BrokerOptions o, LocalReferee& referee) {
+    static BrokerOptions with_referee(BrokerOptions o, LocalReferee& referee, LocalSampleReferee& samples) {
         if (!o.referee) o.referee = [&referee](const tp::Job& job) { return referee.fly(job); };
+        if (!o.sample_referee) o.sample_referee = [&samples](const tp::Job& job) { return samples.fly(job); };
         return o;
     }
 
@@ -323,6 +377,10 @@ struct Coordinator::Impl {
         }
         if (doc.is_object() && doc.contains("variations")) {
             on_study_request(rq, doc);
+            return;
+        }
+        if (dispersions::is_dispersion_document(doc) && !doc.contains("stages")) {
+            on_dispersion_request(rq, doc);
             return;
         }
         std::vector<std::string> lines;
@@ -368,6 +426,174 @@ struct Coordinator::Impl {
         start_study(id, rq.case_json);
     }
 
+    // A dispersion analysis (issue 15: a document with "inputs" and "samples"): validated
+    // like `ragmop dispersions` does, its base inline (`ragmop submit` inlines a base
+    // given as a path). Kept in the store as a study row; its samples share the worker
+    // pool as one fairness group.
+    void on_dispersion_request(const tp::CaseRequest& rq, const nlohmann::json& doc) {
+        std::vector<std::string> lines;
+        if (doc.contains("base") && doc["base"].is_string()) {
+            lines.push_back(format_issue({"/base", "a dispersion file sent to the coordinator must carry its base "
+                                                   "case inline (an object); `ragmop submit` inlines a base given as "
+                                                   "a path"}));
+        } else {
+            for (const auto& issue : dispersions::validate_dispersions(doc, ".")) lines.push_back(format_issue(issue));
+        }
+        if (!lines.empty()) {
+            reject(rq, std::move(lines));
+            return;
+        }
+        const dispersions::Dispersions d = dispersions::dispersions_from_json(doc, ".");
+        const std::string hash = tp::content_hash(rq.case_json);
+        const std::string id = store.add_study(d.name, hash, rq.case_json, rq.client_id, rq.request_id);
+        log("accepted dispersions " + id + " (" + std::to_string(d.samples) + " " + to_string(d.mode) +
+            " samples, hash " + hash + ") from " + rq.client_id);
+        replies.write({rq.client_id, rq.request_id, true, id, {}, "dispersions", {}});
+        const std::string note = dispersion_note(d, 0, 0);
+        study_statuses.write({id, d.name, "queued", d.samples, 0, 0, note});
+        write_status({id, d.name, "queued", 0, 0.0, note, ""});
+        start_study(id, rq.case_json);
+    }
+
+    static std::string dispersion_note(const dispersions::Dispersions& d, int done, int orbit) {
+        return "dispersions (" + std::string(to_string(d.mode)) + "): " + std::to_string(done) + " of " +
+               std::to_string(d.samples) + " samples, " + std::to_string(orbit) + " reached orbit";
+    }
+
+    // The samples of a dispersion run: open loop as one batch of sample jobs on the
+    // workers (SampleResult), re-optimised as one case per sample ("<id>.s<k>") whose
+    // trajectories go through the broker like a study member's, all in the run's
+    // fairness group. Each settled sample is kept in the store; a restarted coordinator
+    // takes those as they are and flies only the others (run_dispersions's
+    // stored_outcome), so the tables are the embedded ones bit for bit.
+    void run_dispersions_one(const std::string& id, const std::string& text) {
+        const dispersions::Dispersions d =
+            dispersions::dispersions_from_json(parse_json_text(text, "dispersions " + id), ".");
+        const std::string hash = tp::content_hash(text);
+        const bool reopt = d.mode == dispersions::Mode::Reoptimized;
+        std::map<long, std::string> stored = store.samples(id);
+        if (!stored.empty())
+            log("resuming dispersions " + id + ": " + std::to_string(stored.size()) + " of " +
+                std::to_string(d.samples) + " samples from the store, not flown again");
+        store.set_study_state(id, "running");
+        std::mutex progress_mutex;
+        int done = 0, orbit = 0;
+        // Progress at most every 0.5 s while running (a status per sample of a 10^4-sample
+        // run would be 10^4 lines on every follower).
+        auto last_publish = std::chrono::steady_clock::now() - 1s;
+        auto publish = [&](const char* state) {
+            const auto now = std::chrono::steady_clock::now();
+            if (std::string(state) == "running" && done < d.samples && now - last_publish < 500ms) return;
+            last_publish = now;
+            const std::string note = dispersion_note(d, done, orbit);
+            study_statuses.write({id, d.name, state, d.samples, done, orbit, note});
+            write_status({id, d.name, state, done, 0.0, note, ""});
+        };
+        publish("running");
+        MemberEvaluator::Counts counts;
+        long samples_flown = 0;
+
+        dispersions::DispersionOptions o;
+        o.out_dir = options.results_dir / id;
+        o.interrupted = [&] { return stopping.load() || broker.cancelled(id); };
+        o.stored_outcome = [&](std::size_t k) -> std::optional<dispersions::SampleOutcome> {
+            auto it = stored.find(static_cast<long>(k));
+            if (it == stored.end()) return std::nullopt;
+            try {
+                dispersions::SampleOutcome out = dispersion_wire::decode_outcome(it->second);
+                std::lock_guard<std::mutex> lock(progress_mutex);
+                ++done;
+                orbit += out.reached_orbit ? 1 : 0;
+                return out;
+            } catch (const std::exception& e) {
+                log("dispersions " + id + ": stored sample " + std::to_string(k) + " unreadable (" + e.what() +
+                    "); flown again");
+                return std::nullopt;
+            }
+        };
+        o.on_outcome = [&](std::size_t k, const dispersions::SampleOutcome& out) {
+            store.put_sample(id, static_cast<long>(k), dispersion_wire::encode_outcome(out));
+            if (reopt) {
+                const std::string mid = id + ".s" + std::to_string(k);
+                store.finish(mid, "finished", out.status == "converged" ? 0 : 1,
+                             nlohmann::json{{"status", out.status}, {"message", out.reason}}.dump(2), out.status);
+                write_status({mid, "s" + std::to_string(k), "finished", out.iterations,
+                              std::isfinite(out.payload_kg) ? out.payload_kg : 0.0, out.status, id});
+            }
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            ++done;
+            ++samples_flown;
+            orbit += out.reached_orbit ? 1 : 0;
+            publish("running");
+        };
+        if (!reopt) {
+            sample_referee.define(id, hash, d);
+            definitions.write({id, hash, text});
+            o.open_loop_flyer = [&](const std::vector<std::size_t>& ks, const dispersions::DispersionOptions::SampleSink& settle) {
+                std::vector<std::vector<double>> batch;
+                for (std::size_t k : ks) {
+                    std::vector<double> job{static_cast<double>(k)};
+                    const std::vector<double> deltas = dispersions::sample_deltas(d, k);
+                    job.insert(job.end(), deltas.begin(), deltas.end());
+                    batch.push_back(std::move(job));
+                }
+                broker.run_sample_batch(
+                    id, hash, batch,
+                    [&](std::size_t i, const tp::SampleResult& r) { settle(ks[i], dispersion_wire::from_message(r)); },
+                    id);
+            };
+        } else {
+            o.max_concurrent_cases = std::max(4, 2 * broker.total_slots());
+            o.evaluator_factory = [&](std::size_t k, const nlohmann::json& doc,
+                                      const CaseSettings&) -> std::unique_ptr<optimizer::Evaluator> {
+                if (stopping) throw BrokerStopped();
+                const std::string mid = id + ".s" + std::to_string(k);
+                if (broker.cancelled(mid)) throw CaseCancelled(mid);
+                const std::string case_text = doc.dump();
+                const std::string h = tp::content_hash(case_text);
+                store.put_study_case(id, mid, "s" + std::to_string(k), h, case_text);
+                write_status({mid, "s" + std::to_string(k), "running", 0, 0.0, "", id});
+                return std::make_unique<MemberEvaluator>(definitions, tp::CaseDefinition{mid, h, case_text}, broker,
+                                                         store, id, counts, referee);
+            };
+        }
+        study::SharedPool unused_pool(1);  // every sample goes through the broker (the seams above)
+        dispersions::DispersionReport report;
+        try {
+            report = dispersions::run_dispersions(d, unused_pool, o);
+        } catch (const BrokerStopped&) {
+        } catch (const CaseCancelled&) {
+        }
+        if (!reopt) {
+            sample_referee.forget(id, hash);
+            try {
+                definitions.dispose({id, hash, ""});
+            } catch (const std::exception&) {
+            }
+        }
+        if (stopping) {
+            log("dispersions " + id + " interrupted; it resumes when the coordinator restarts");
+            return;
+        }
+        if (broker.cancelled(id)) {
+            log("dispersions " + id + " stopped: cancelled");
+            return;
+        }
+        const std::string table = report.statistics.dump(2);
+        const std::string csv = dispersions::samples_csv(d, report);
+        const std::string message = dispersion_note(d, done, orbit);
+        store.finish_study(id, "finished", 0, table, csv, message);
+        publish("finished");
+        study_results.write({id, 0, table, csv});
+        for (const auto& w : report.warnings) log("dispersions " + id + ": warning: " + w);
+        log("dispersions " + id + " finished: " + message + " (" + std::to_string(samples_flown) + " samples flown, " +
+            std::to_string(stored.size()) + " from the store" +
+            (reopt ? "; " + std::to_string(counts.flown.load()) + " trajectories flown, " +
+                         std::to_string(counts.replayed.load()) + " replayed"
+                   : std::string()) +
+            ")");
+    }
+
     static std::string member_id(const std::string& study_id, const study::StudyCase& c) {
         return study_id + "." + c.id;
     }
@@ -403,6 +629,13 @@ struct Coordinator::Impl {
     // coordinator replays the whole study bit for bit and flies only what is missing.
     void run_study_one(const std::string& id, const std::string& text) {
         if (broker.cancelled(id)) return;  // cancelled while queued: already recorded
+        {
+            const nlohmann::json doc = parse_json_text(text, "study " + id);
+            if (dispersions::is_dispersion_document(doc) && !doc.contains("variations")) {
+                run_dispersions_one(id, text);
+                return;
+            }
+        }
         const study::Study s = study::study_from_json(parse_json_text(text, "study " + id), ".");
         const std::int32_t total = static_cast<std::int32_t>(s.cases.size());
         store.set_study_state(id, "running");
@@ -616,7 +849,17 @@ struct Coordinator::Impl {
             // An unfinished member case resumes with its study.
         }
         for (const auto& st : store.studies()) {
-            if (ended(st.state)) {
+            const bool is_dispersions =
+                dispersions::is_dispersion_document(nlohmann::json::parse(st.study_json, nullptr, false));
+            if (ended(st.state) && is_dispersions) {
+                const auto [samples, orbit] = dispersion_counts(st.table_json);
+                study_statuses.write({st.study_id, st.name, st.state, samples, samples, orbit, st.message});
+                write_status({st.study_id, st.name, st.state, samples, 0.0, st.message, ""});
+                study_results.write({st.study_id, st.exit_code,
+                                     st.table_json.empty() ? nlohmann::json{{"status", st.state}, {"message", st.message}}.dump(2)
+                                                           : st.table_json,
+                                     st.table_csv});
+            } else if (ended(st.state)) {
                 std::int32_t total = 0, converged = 0;
                 if (!st.table_json.empty()) {
                     const auto table = nlohmann::json::parse(st.table_json, nullptr, false);
@@ -631,7 +874,7 @@ struct Coordinator::Impl {
                                                            : st.table_json,
                                      st.table_csv});
             } else {
-                log("resuming study " + st.study_id);
+                log(std::string("resuming ") + (is_dispersions ? "dispersions " : "study ") + st.study_id);
                 start_study(st.study_id, st.study_json);
             }
         }

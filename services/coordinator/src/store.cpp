@@ -46,6 +46,9 @@ public:
                                           SQLITE_TRANSIENT));
     }
     Statement& null(int i) { return bound(i, sqlite3_bind_null(s_.get(), i)); }
+    Statement& bytes(int i, const std::string& v) {
+        return bound(i, sqlite3_bind_blob(s_.get(), i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    }
     // true: a row is ready; false: done.
     bool step() {
         const int rc = sqlite3_step(s_.get());
@@ -67,6 +70,11 @@ public:
         return v;
     }
     bool col_null(int i) const { return sqlite3_column_type(s_.get(), i) == SQLITE_NULL; }
+    std::string col_bytes(int i) const {
+        const auto n = static_cast<std::size_t>(sqlite3_column_bytes(s_.get(), i));
+        const void* p = sqlite3_column_blob(s_.get(), i);
+        return n && p ? std::string(static_cast<const char*>(p), n) : std::string();
+    }
 
 private:
     struct Finalize {
@@ -173,7 +181,8 @@ Store::Store(const std::string& path) : impl_(std::make_unique<Impl>()) {
         " payoff INTEGER, constraints BLOB, last_burn_partials BLOB, PRIMARY KEY(case_id, parameters));"
         "CREATE TABLE IF NOT EXISTS studies(seq INTEGER UNIQUE NOT NULL, study_id TEXT PRIMARY KEY, name TEXT,"
         " content_hash TEXT, study_json TEXT, state TEXT, message TEXT, exit_code INTEGER, table_json TEXT,"
-        " table_csv TEXT, created TEXT DEFAULT CURRENT_TIMESTAMP, finished TEXT);");
+        " table_csv TEXT, created TEXT DEFAULT CURRENT_TIMESTAMP, finished TEXT);"
+        "CREATE TABLE IF NOT EXISTS samples(run_id TEXT, sample INTEGER, outcome BLOB, PRIMARY KEY(run_id, sample));");
     // Stores written before trade studies reached the coordinator lack cases.study_id.
     bool has_study_column = false;
     {
@@ -371,6 +380,21 @@ long Store::result_count(const std::string& case_id) {
     Statement st(impl_->db, "SELECT COUNT(*) FROM results WHERE case_id=?1");
     st.text(1, case_id);
     return st.step() ? static_cast<long>(st.col_int(0)) : 0;
+}
+
+void Store::put_sample(const std::string& run_id, long sample, const std::string& outcome) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "INSERT OR REPLACE INTO samples VALUES(?1, ?2, ?3)");
+    st.text(1, run_id).integer(2, sample).bytes(3, outcome).step();
+}
+
+std::map<long, std::string> Store::samples(const std::string& run_id) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    Statement st(impl_->db, "SELECT sample, outcome FROM samples WHERE run_id=?1 ORDER BY sample");
+    st.text(1, run_id);
+    std::map<long, std::string> out;
+    while (st.step()) out.emplace(static_cast<long>(st.col_int(0)), st.col_bytes(1));
+    return out;
 }
 
 }  // namespace ragmop::coordinator

@@ -28,6 +28,7 @@ TopicQos Codec<CaseReply>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<CaseDefinition>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<Job>::qos() { return {false, 0, 0, false}; }
 TopicQos Codec<JobResult>::qos() { return {false, 0, 0, false}; }
+TopicQos Codec<SampleResult>::qos() { return Codec<JobResult>::qos(); }
 TopicQos Codec<WorkerStatus>::qos() { return {true, 1, 1, true}; }
 TopicQos Codec<Progress>::qos() { return {true, 8, 64, false}; }
 TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
@@ -117,6 +118,79 @@ JobResult Codec<JobResult>::from_c(const C& c) {
     m.payoff = c.payoff;
     m.constraints = copy(c.constraints);
     if (c.has_last_burn_partials) m.last_burn_partials = copy(c.last_burn_partials);
+    m.wall_time_s = c.wall_time_s;
+    return m;
+}
+
+void Codec<SampleResult>::to_c(const SampleResult& m, C& c, Scratch&) {
+    c.session = m.session;
+    c.job_id = m.job_id;
+    c.attempt = m.attempt;
+    c.worker_id = borrow(m.worker_id);
+    c.ok = m.ok;
+    c.failure = borrow(m.failure);
+    c.status = borrow(m.status);
+    c.reason = borrow(m.reason);
+    c.flown = m.flown;
+    c.reached_orbit = m.reached_orbit;
+    c.time_s = m.time_s;
+    c.altitude_m = m.altitude_m;
+    c.inertial_velocity_m_s = m.inertial_velocity_m_s;
+    c.flight_path_deg = m.flight_path_deg;
+    c.radius_m = m.radius_m;
+    c.inclination_deg = m.inclination_deg;
+    c.perigee_altitude_m = m.perigee_altitude_m;
+    c.apogee_altitude_m = m.apogee_altitude_m;
+    c.eccentricity = m.eccentricity;
+    c.final_mass_kg = m.final_mass_kg;
+    c.payload_kg = m.payload_kg;
+    c.max_q_Pa = m.max_q_Pa;
+    c.max_q_alpha_Pa_deg = m.max_q_alpha_Pa_deg;
+    c.max_acceleration_g = m.max_acceleration_g;
+    c.terminal_errors = borrow(m.terminal_errors);
+    c.velocity_shortfall_m_s = m.velocity_shortfall_m_s;
+    c.propellant_margin_kg = m.propellant_margin_kg;
+    c.iterations = m.iterations;
+    c.trajectories = m.trajectories;
+    c.history_time_s = borrow(m.history_time_s);
+    c.history_altitude_m = borrow(m.history_altitude_m);
+    c.history_q_Pa = borrow(m.history_q_Pa);
+    c.wall_time_s = m.wall_time_s;
+}
+SampleResult Codec<SampleResult>::from_c(const C& c) {
+    SampleResult m;
+    m.session = c.session;
+    m.job_id = c.job_id;
+    m.attempt = c.attempt;
+    m.worker_id = copy(c.worker_id);
+    m.ok = c.ok;
+    m.failure = copy(c.failure);
+    m.status = copy(c.status);
+    m.reason = copy(c.reason);
+    m.flown = c.flown;
+    m.reached_orbit = c.reached_orbit;
+    m.time_s = c.time_s;
+    m.altitude_m = c.altitude_m;
+    m.inertial_velocity_m_s = c.inertial_velocity_m_s;
+    m.flight_path_deg = c.flight_path_deg;
+    m.radius_m = c.radius_m;
+    m.inclination_deg = c.inclination_deg;
+    m.perigee_altitude_m = c.perigee_altitude_m;
+    m.apogee_altitude_m = c.apogee_altitude_m;
+    m.eccentricity = c.eccentricity;
+    m.final_mass_kg = c.final_mass_kg;
+    m.payload_kg = c.payload_kg;
+    m.max_q_Pa = c.max_q_Pa;
+    m.max_q_alpha_Pa_deg = c.max_q_alpha_Pa_deg;
+    m.max_acceleration_g = c.max_acceleration_g;
+    m.terminal_errors = copy(c.terminal_errors);
+    m.velocity_shortfall_m_s = c.velocity_shortfall_m_s;
+    m.propellant_margin_kg = c.propellant_margin_kg;
+    m.iterations = c.iterations;
+    m.trajectories = c.trajectories;
+    m.history_time_s = copy(c.history_time_s);
+    m.history_altitude_m = copy(c.history_altitude_m);
+    m.history_q_Pa = copy(c.history_q_Pa);
     m.wall_time_s = c.wall_time_s;
     return m;
 }

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -46,6 +47,7 @@ struct Worker::Impl {
     transport::Reader<CaseDefinition> definitions;
     transport::Reader<Job> jobs;
     transport::Writer<JobResult> results;
+    transport::Writer<transport::SampleResult> sample_results;  // dispersion samples (issue 15)
     transport::Writer<WorkerStatus> status;
     transport::Waiter waiter;
 
@@ -62,7 +64,7 @@ struct Worker::Impl {
 
     Impl(transport::Domain& d, WorkerOptions o, std::unique_ptr<JobEvaluator> e)
         : domain(d), options(std::move(o)), evaluator(std::move(e)), definitions(d),
-          jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d) {
+          jobs(d, transport::worker_partition(options.worker_id)), results(d), sample_results(d), status(d), waiter(d) {
         waiter.attach(definitions.condition());
         waiter.attach(jobs.condition());
         char h[256] = {};
@@ -81,9 +83,12 @@ struct Worker::Impl {
         s.jobs_received = received;
         s.jobs_done = done;
         s.job_writers = jobs.matched_writers();
-        s.result_readers = results.matched_readers();
+        s.result_readers = result_readers();
         return s;
     }
+
+    // Both result topics must be matched before the coordinator may send a job.
+    int result_readers() const { return std::min(results.matched_readers(), sample_results.matched_readers()); }
 
     void announce() {
         WorkerStatus s;
@@ -112,6 +117,21 @@ struct Worker::Impl {
                 std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
             }
             const auto t0 = std::chrono::steady_clock::now();
+            if (auto sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot)) {
+                if (stopping) return;
+                sample->session = job.session;
+                sample->job_id = job.job_id;
+                sample->attempt = job.attempt;
+                sample->worker_id = options.worker_id;
+                sample->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                try {
+                    sample_results.write(*sample);
+                } catch (const std::exception& e) {
+                    if (options.log) *options.log << "worker: " << e.what() << std::endl;
+                }
+                finished_job();
+                continue;
+            }
             const optimizer::EvaluationResult r =
                 evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
             if (stopping) return;  // cancelled mid-flight: the coordinator re-sends the job
@@ -131,18 +151,22 @@ struct Worker::Impl {
             } catch (const std::exception& e) {
                 if (options.log) *options.log << "worker: " << e.what() << std::endl;
             }
-            WorkerStatus s;
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                --busy;
-                ++done;
-                s = snapshot();
-            }
-            try {
-                status.write(s);
-            } catch (const std::exception& e) {
-                if (options.log) *options.log << "worker: " << e.what() << std::endl;
-            }
+            finished_job();
+        }
+    }
+
+    void finished_job() {
+        WorkerStatus s;
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            --busy;
+            ++done;
+            s = snapshot();
+        }
+        try {
+            status.write(s);
+        } catch (const std::exception& e) {
+            if (options.log) *options.log << "worker: " << e.what() << std::endl;
         }
     }
 
@@ -217,7 +241,7 @@ void Worker::run() {
         if (impl_->stopping) break;
         impl_->on_definitions();
         bool changed = impl_->on_jobs();
-        const int jw = impl_->jobs.matched_writers(), rr = impl_->results.matched_readers();
+        const int jw = impl_->jobs.matched_writers(), rr = impl_->result_readers();
         if (jw != job_writers || rr != result_readers) changed = true;
         job_writers = jw;
         result_readers = rr;

@@ -32,6 +32,10 @@
 #include "ragmop/dispersions/dispersions.hpp"
 #include "ragmop/study/shared_pool.hpp"
 
+namespace ragmop {
+class TrajectoryEngine;
+}
+
 namespace ragmop::dispersions {
 
 // One terminal constraint of the base case, as an injection error column.
@@ -85,6 +89,27 @@ struct DispersionOptions {
     std::function<std::unique_ptr<optimizer::Evaluator>(std::size_t sample, const nlohmann::json& doc,
                                                         const CaseSettings& settings)>
         evaluator_factory;
+
+    // The seams a coordinator runs the analysis through (issue 15 item 6: `ragmop
+    // submit` of a dispersion file). None of them can change a result: every outcome is
+    // still stored at its sample's index and the tables are built from them in order.
+    //
+    // Samples already settled (read back from a store after a restart): the outcome is
+    // taken as it is and the sample is not flown again. nullopt: fly it.
+    std::function<std::optional<SampleOutcome>(std::size_t sample)> stored_outcome;
+    // Called (serialised) with every sample's outcome once it is settled (not for stored
+    // ones), e.g. to keep it in a store.
+    std::function<void(std::size_t sample, const SampleOutcome& outcome)> on_outcome;
+    // Open loop: flies the listed samples elsewhere (a coordinator's workers) instead of
+    // on the pool's slots. It must call settle(k, outcome) once for every listed sample
+    // (from the calling thread, in any order), or throw.
+    using SampleSink = std::function<void(std::size_t sample, SampleOutcome outcome)>;
+    std::function<void(const std::vector<std::size_t>& samples, const SampleSink& settle)> open_loop_flyer;
+    // True when the run is being abandoned (a coordinator shutting down): a sample that
+    // ends meanwhile is not passed to on_outcome (it may be an artefact of the
+    // interruption) and no further sample is started; run_dispersions then returns
+    // whatever it has, and the caller must not use that report.
+    std::function<bool()> interrupted;
 };
 
 // Flies every sample on `pool`. Throws CaseError when the base case cannot be flown at all.
@@ -93,6 +118,15 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
 // One open-loop sample from its case document (engine reused by the caller's thread).
 SampleOutcome fly_open_loop(const nlohmann::json& case_doc, const std::vector<TerminalError>& terminal,
                             double min_perigee_altitude_m);
+
+// Open-loop sample with these deltas (sample_deltas(d, k) for sample k) on the caller's
+// engine: what run_dispersions flies for it, bit for bit (a worker process flies the
+// samples of a coordinator's run with it).
+SampleOutcome fly_open_loop_sample(const Dispersions& d, const std::vector<TerminalError>& terminal,
+                                   const std::vector<double>& deltas, TrajectoryEngine& engine);
+
+// The base case's terminal constraints as injection-error columns.
+std::vector<TerminalError> terminal_errors(const CaseSettings& base_settings);
 
 // The samples.csv text.
 std::string samples_csv(const Dispersions& d, const DispersionReport& report);

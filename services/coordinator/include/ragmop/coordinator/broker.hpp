@@ -59,11 +59,15 @@ namespace ragmop::coordinator {
 // broker's lock.
 using Referee = std::function<std::optional<transport::JobResult>(const transport::Job&)>;
 
+// The same for a job of a dispersion run (an open-loop sample, issue 15).
+using SampleReferee = std::function<std::optional<transport::SampleResult>(const transport::Job&)>;
+
 struct BrokerOptions {
     std::chrono::milliseconds job_timeout{120000};
     std::ostream* log = nullptr;  // one line per worker join/loss and re-dispatch
     double verify_fraction = 0.0;  // 0..1: jobs flown twice on different workers
     Referee referee;               // required when verify_fraction > 0
+    SampleReferee sample_referee;  // for sample jobs (unset: a disputed sample keeps the first result)
 };
 
 inline constexpr int kQuarantineTimeouts = 3;
@@ -117,6 +121,14 @@ public:
     std::vector<transport::JobResult> run_batch(
         const std::string& case_id, const std::string& content_hash, const std::vector<std::vector<double>>& batch,
         const std::function<void(std::size_t, const transport::JobResult&)>& on_result = {},
+        const std::string& group = "");
+
+    // The same for a batch of open-loop dispersion samples (issue 15): the workers answer
+    // with SampleResult; a job a worker could not fly is a result with ok = false. The
+    // batch is one case (case_id) of the fairness group `group`, like any other.
+    std::vector<transport::SampleResult> run_sample_batch(
+        const std::string& case_id, const std::string& content_hash, const std::vector<std::vector<double>>& batch,
+        const std::function<void(std::size_t, const transport::SampleResult&)>& on_result = {},
         const std::string& group = "");
 
     void stop();

@@ -1,6 +1,6 @@
 // The coordinator's SQLite store (architecture.md §5 persistence): cases with their
 // status, the requests that created them (for de-duplication), one row per progress
-// record, the final summary, and every accepted job result keyed by
+// record, the final summary, every settled dispersion sample, and every accepted job result keyed by
 // (case id, the exact bytes of the parameter vector).
 //
 // The job results are what makes a restart lossless. The optimizer is deterministic
@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -94,6 +95,14 @@ public:
     // (a warm-started attempt and its retry from the base nominal differ in the nominal).
     void put_study_case(const std::string& study_id, const std::string& case_id, const std::string& name,
                         const std::string& content_hash, const std::string& case_json);
+
+    // Dispersion runs (issue 15) are kept as studies (their document is the dispersion
+    // file; StudyRecord::table_json / table_csv hold statistics.json and samples.csv once
+    // finished), and each settled sample's outcome (an opaque blob, see
+    // services/dispersion_wire) under (run id, sample index), so a restarted coordinator
+    // flies only the samples it does not have.
+    void put_sample(const std::string& run_id, long sample, const std::string& outcome);
+    std::map<long, std::string> samples(const std::string& run_id);
 
     std::optional<optimizer::EvaluationResult> find_result(const std::string& case_id, const std::vector<double>& p);
     void put_result(const std::string& case_id, const std::vector<double>& p, const optimizer::EvaluationResult& r);

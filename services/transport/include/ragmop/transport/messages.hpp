@@ -50,6 +50,28 @@ struct JobResult {
     double wall_time_s = 0.0;
 };
 
+// One open-loop dispersion sample's outcome (idl/ragmop.idl SampleResult; issue 15).
+struct SampleResult {
+    std::uint64_t session = 0;
+    std::uint64_t job_id = 0;
+    std::uint32_t attempt = 0;
+    std::string worker_id;
+    bool ok = false;
+    std::string failure;
+    std::string status, reason;
+    bool flown = false, reached_orbit = false;
+    double time_s = 0.0, altitude_m = 0.0, inertial_velocity_m_s = 0.0, flight_path_deg = 0.0, radius_m = 0.0;
+    double inclination_deg = 0.0, perigee_altitude_m = 0.0, apogee_altitude_m = 0.0, eccentricity = 0.0;
+    double final_mass_kg = 0.0, payload_kg = 0.0;
+    double max_q_Pa = 0.0, max_q_alpha_Pa_deg = 0.0, max_acceleration_g = 0.0;
+    std::vector<double> terminal_errors;
+    double velocity_shortfall_m_s = 0.0, propellant_margin_kg = 0.0;
+    std::int32_t iterations = 0;
+    std::int64_t trajectories = 0;
+    std::vector<double> history_time_s, history_altitude_m, history_q_Pa;
+    double wall_time_s = 0.0;
+};
+
 struct WorkerStatus {
     std::string worker_id;  // key
     std::string host;

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -27,6 +28,13 @@ public:
     // Never throws: failures are results with ok = false.
     virtual optimizer::EvaluationResult evaluate(const std::string& case_id, const std::string& content_hash,
                                                  const std::vector<double>& parameters, int slot) = 0;
+    // A job of a dispersion run's definition (issue 15: its case_json is a dispersion
+    // file, the parameters are the sample index and its deltas): the open-loop sample's
+    // outcome. nullopt when the job is not one (an ordinary case's trajectory, or no
+    // definition here): evaluate() answers it. Never throws.
+    virtual std::optional<transport::SampleResult> evaluate_sample(const std::string& case_id,
+                                                                   const std::string& content_hash,
+                                                                   const std::vector<double>& parameters, int slot);
     // Shutdown (from any thread, e.g. the signal thread): flights in progress end within
     // one integration step; their results are not published (the coordinator re-sends
     // the jobs once this worker's liveliness is lost). Irreversible.

@@ -1,0 +1,171 @@
+// Dispersion analyses through the coordinator (issue 15 item 6): `ragmop submit` of a
+// dispersion file runs its samples on the worker processes (open loop: one SampleResult
+// job per sample; re-optimised: each sample a case whose trajectories go through the
+// broker) and gives the tables `ragmop dispersions` writes embedded, byte for byte
+// (samples.csv holds every row's doubles as %.17g, statistics.json every statistic as
+// nlohmann's round-trip shortest form, so equal text is equal bits). The run is kept in
+// the store: a coordinator SIGKILLed mid-run and restarted resumes it, flies only the
+// samples it had not kept, and gives the same tables.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "services.hpp"
+
+using namespace std::chrono_literals;
+using namespace ragmop::test;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// The two-stage demo with four dispersed inputs (those of bench/bench_dispersions.cpp),
+// its base given as a path as a user writes it (`submit` inlines it).
+fs::path demo_dispersions(const fs::path& dir, const std::string& name, int samples, const std::string& mode) {
+    const nlohmann::json normal = {{"type", "normal"}, {"sigma", 0.01}};
+    nlohmann::json doc = {
+        {"schema_version", 1},
+        {"name", name},
+        {"base", kCase},
+        {"samples", samples},
+        {"seed", 15},
+        {"mode", mode},
+        {"inputs", nlohmann::json::array({
+                       {{"name", "thrust"}, {"group", "liquid_thrust"}, {"distribution", normal}},
+                       {{"name", "ca"}, {"group", "aero_axial"}, {"distribution", {{"type", "uniform"}, {"lower", -0.1}, {"upper", 0.1}}}},
+                       {{"name", "rho"}, {"group", "atmosphere_density"}, {"distribution", {{"type", "normal"}, {"sigma", 0.03}}}},
+                       {{"name", "w01"}, {"group", "liftoff_mass"}, {"distribution", {{"type", "normal"}, {"sigma", 0.001}}}},
+                   })}};
+    const fs::path path = dir / (name + ".json");
+    std::ofstream(path) << doc.dump(2);
+    return path;
+}
+
+// `ragmop dispersions FILE --out DIR --workers 2` (the embedded reference).
+fs::path embedded(const fs::path& file, const fs::path& dir) {
+    Process run({bin("ragmop"), "dispersions", file.string(), "--out", dir.string(), "--workers", "2"},
+                (dir.string() + ".log"));
+    EXPECT_EQ(run.wait(), 0) << run.log();
+    return dir;
+}
+
+void expect_same_tables(const fs::path& got, const fs::path& want, const std::string& what) {
+    for (const char* f : {"samples.csv", "statistics.json"}) {
+        ASSERT_TRUE(fs::exists(got / f)) << what << ": no " << f;
+        EXPECT_EQ(read_text(got / f), read_text(want / f)) << what << ": " << f << " differs";
+    }
+    EXPECT_TRUE(fs::exists(got / "report.html")) << what;
+}
+
+}  // namespace
+
+// 20 open-loop samples with 1 and then 2 worker processes, 3 re-optimised ones with 2:
+// every row and statistic is the embedded one; the run is listed like a study and can be
+// fetched.
+TEST(ServiceDispersions, SubmittedRunsGiveTheEmbeddedTablesWith1And2Workers) {
+    use_domain(153);
+    Services s{scratch("dispersions-submit")};
+    const fs::path open_loop = demo_dispersions(s.dir, "demo-open", 20, "open_loop");
+    const fs::path reopt = demo_dispersions(s.dir, "demo-reopt", 3, "reoptimized");
+    const fs::path want_open = embedded(open_loop, s.dir / "embedded-open");
+    const fs::path want_reopt = embedded(reopt, s.dir / "embedded-reopt");
+    const std::string orbit =
+        std::to_string(read_json(want_open / "statistics.json").at("samples_reached_orbit").get<int>());
+    s.start_coordinator();
+    std::string id;
+    for (int n = 1; n <= 2; ++n) {
+        s.start_worker(2);
+        const fs::path out = s.dir / ("open-" + std::to_string(n));
+        std::string log;
+        ASSERT_EQ(s.ragmop({"submit", open_loop.string(), "--wait", "--out", out.string()}, "submit-open-" + std::to_string(n), &log), 0)
+            << log << s.coordinator->log();
+        id = first_line(log);
+        EXPECT_NE(log.find(": " + orbit + " of 20 samples reached orbit"), std::string::npos) << log;
+        // Progress lines, not one per sample.
+        EXPECT_LT(std::count(log.begin(), log.end(), '\n'), 20) << log;
+        expect_same_tables(out, want_open, "open loop, " + std::to_string(n) + " worker process(es)");
+    }
+    const fs::path out = s.dir / "reopt";
+    std::string log;
+    ASSERT_EQ(s.ragmop({"submit", reopt.string(), "--wait", "--out", out.string()}, "submit-reopt", &log), 0)
+        << log << s.coordinator->log();
+    const std::string reopt_id = first_line(log);
+    expect_same_tables(out, want_reopt, "re-optimised, 2 worker processes");
+    const std::string clog = s.coordinator->log();
+    EXPECT_TRUE(std::regex_search(clog, std::regex("dispersions " + reopt_id +
+                                                   " finished: .*3 samples flown, 0 from the store; [1-9][0-9]* "
+                                                   "trajectories flown")))
+        << clog;
+
+    // Listed like a study (state and progress), and as a line of `ragmop cases`.
+    std::string listing;
+    EXPECT_EQ(s.ragmop({"studies"}, "studies", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-open +finished +20 +20 +" + orbit + " "))) << listing;
+    EXPECT_EQ(s.ragmop({"cases"}, "cases", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-open +finished .*dispersions \\(open_loop\\): 20 of 20")))
+        << listing;
+    EXPECT_NE(listing.find(reopt_id + ".s2"), std::string::npos) << listing;
+
+    // Kept: fetched from a restarted coordinator.
+    s.coordinator->kill(SIGTERM);
+    ASSERT_TRUE(s.coordinator->wait_for(20s));
+    s.start_coordinator({}, "coordinator-2.log");
+    const fs::path fetched = s.dir / "fetched";
+    EXPECT_EQ(s.ragmop({"fetch", id, "--out", fetched.string(), "--listen", "20"}, "fetch", &log), 0) << log;
+    expect_same_tables(fetched, want_open, "fetched after a restart");
+}
+
+// SIGKILL the coordinator while the samples are being flown: the restarted one takes the
+// samples it kept from the store, flies only the rest, and the tables are the embedded ones.
+TEST(ServiceDispersions, RunResumesAfterACoordinatorRestart) {
+    use_domain(154);
+    Services s{scratch("dispersions-restart")};
+    constexpr int kSamples = 40;
+    const fs::path file = demo_dispersions(s.dir, "demo-restart", kSamples, "open_loop");
+    const fs::path want = embedded(file, s.dir / "embedded");
+    s.start_coordinator();
+    s.start_worker(2, 60);
+    s.start_worker(2, 60);
+    const fs::path out = s.dir / "submitted";
+    Process submit({bin("ragmop"), "submit", file.string(), "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
+    const std::regex progress(": ([1-9][0-9]*) of 40 samples");
+    const auto end = std::chrono::steady_clock::now() + 90s;
+    std::smatch m;
+    std::string log;
+    while (std::chrono::steady_clock::now() < end) {
+        log = submit.log();
+        if (std::regex_search(log, m, progress) && std::stoi(m[1]) >= 4) break;
+        std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_TRUE(std::regex_search(log, m, progress)) << log;
+    ASSERT_LT(std::stoi(m[1]), kSamples) << "the run ended before the restart\n" << log;
+    s.coordinator->kill(SIGKILL);
+    s.coordinator->wait();
+    s.start_coordinator({}, "coordinator-2.log");
+    ASSERT_TRUE(submit.wait_for(120s)) << submit.log();
+    EXPECT_EQ(submit.wait(), 0) << submit.log();
+    expect_same_tables(out, want, "after a coordinator restart mid-run");
+    const std::string clog = s.coordinator->log();
+    std::smatch r;
+    ASSERT_TRUE(std::regex_search(clog, r, std::regex("resuming dispersions (demo-restart-[0-9]+): ([0-9]+) of 40 samples")))
+        << clog;
+    const int kept = std::stoi(r[2]);
+    EXPECT_GE(kept, 1) << clog;
+    // Only the samples not kept are flown again.
+    std::smatch f;
+    ASSERT_TRUE(std::regex_search(clog, f, std::regex("finished: .* \\(([0-9]+) samples flown, ([0-9]+) from the store")))
+        << clog;
+    EXPECT_EQ(std::stoi(f[2]), kept);
+    EXPECT_EQ(std::stoi(f[1]) + kept, kSamples) << clog;
+}
