@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     app.add_option("--test-slow-ms", test_slow_ms, "testing only: sleep this long before each job (and log it)");
     double test_forge_add = 0.0;
     app.add_option("--test-forge-add", test_forge_add,
-                   "testing only: add this to the first constraint of every result (a forging worker)");
+                   "testing only: add this to the first constraint of every result and to every dispersion sample's payload (a forging worker)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -169,3 +169,26 @@ TEST(ServiceDispersions, RunResumesAfterACoordinatorRestart) {
     EXPECT_EQ(std::stoi(f[2]), kept);
     EXPECT_EQ(std::stoi(f[1]) + kept, kSamples) << clog;
 }
+
+// --verify-fraction 1 on sample jobs: every sample is flown on two workers and their
+// outcomes compared bit for bit; a forging worker (adds 5000 kg to every sample's
+// payload) is caught by the coordinator's own flight of the sample and quarantined, and
+// the tables are still the embedded ones.
+TEST(ServiceDispersions, VerifyFractionOneCatchesAWorkerForgingSamples) {
+    use_domain(155);
+    Services s{scratch("dispersions-forging")};
+    const fs::path file = demo_dispersions(s.dir, "demo-verify", 8, "open_loop");
+    const fs::path want = embedded(file, s.dir / "embedded");
+    s.start_coordinator({"--verify-fraction", "1"});
+    s.start_worker(2);
+    s.start_worker(2, 0, {}, {"--test-forge-add", "5000"});
+    ASSERT_TRUE(s.wait_workers_joined(60s)) << s.coordinator->log();
+    const fs::path out = s.dir / "out";
+    std::string log;
+    EXPECT_EQ(s.ragmop({"submit", file.string(), "--wait", "--out", out.string()}, "submit", &log), 0) << log;
+    expect_same_tables(out, want, "an honest and a forging worker, --verify-fraction 1");
+    const std::string clog = s.coordinator->log();
+    EXPECT_NE(clog.find("worker w2 quarantined: its result for job"), std::string::npos) << clog;
+    EXPECT_NE(clog.find("payload"), std::string::npos) << clog;
+    EXPECT_EQ(clog.find("worker w1 quarantined"), std::string::npos) << clog;
+}
