@@ -20,10 +20,20 @@
 //   demo    re-optimised    14.8  /  41.5 /  19.0          28
 // Run on an idle 2-core machine the wall rate per core is about per_cpu_s.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -31,10 +41,15 @@
 #include "ragmop/dispersions/dispersions.hpp"
 #include "ragmop/dispersions/run_dispersions.hpp"
 #include "ragmop/io/case_json.hpp"
+#ifdef RAGMOP_BINARY_DIR
+#include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/topics.hpp"
+#endif
 
 namespace {
 
 using nlohmann::json;
+using namespace std::chrono_literals;
 
 json bench_file(bool sample, bool reoptimized, int samples) {
     const std::string src = RAGMOP_SOURCE_DIR;
@@ -90,6 +105,114 @@ void BM_Dispersions(benchmark::State& state) {
     state.counters["per_cpu_s"] = samples / cpu_s;
 }
 
+#ifdef RAGMOP_BINARY_DIR
+// ---- The same over DDS (issue 15 item 6): `ragmop submit` of the dispersion file to a
+// ragmop-coordinator with W one-slot ragmop-worker processes (loopback, DDS domain 204
+// unless RAGMOP_DDS_DOMAIN is set). This process is the client: it submits the file as
+// `ragmop submit` does (base inline) and times from the request to the run's status
+// with every sample settled (published before the statistics and report.html are
+// written, so those are not in the figure). per_cpu_s: samples per CPU-second of the
+// coordinator and worker processes together (/proc/PID/stat utime + stime).
+
+std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
+
+struct Child {
+    pid_t pid = -1;
+    explicit Child(std::vector<std::string> argv) {
+        std::vector<char*> args;
+        for (auto& a : argv) args.push_back(a.data());
+        args.push_back(nullptr);
+        pid = fork();
+        if (pid == 0) {
+            const int fd = open("/dev/null", O_WRONLY);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            execv(args[0], args.data());
+            _exit(127);
+        }
+    }
+    ~Child() {
+        if (pid > 0) {
+            kill(pid, SIGTERM);
+            waitpid(pid, nullptr, 0);
+        }
+    }
+    double cpu_s() const {
+        std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+        std::string text((std::istreambuf_iterator<char>(f)), {});
+        const auto close = text.rfind(')');
+        if (close == std::string::npos) return 0.0;
+        std::istringstream rest(text.substr(close + 2));
+        std::string field;
+        double utime = 0, stime = 0;
+        for (int i = 3; i <= 15 && rest >> field; ++i) {
+            if (i == 14) utime = std::stod(field);
+            if (i == 15) stime = std::stod(field);
+        }
+        return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+    }
+};
+
+void BM_DispersionsDds(benchmark::State& state) {
+    namespace tp = ragmop::transport;
+    setenv("RAGMOP_DDS_DOMAIN", "204", 0);
+    const bool sample = state.range(0) == 0;
+    const bool reoptimized = state.range(1) == 1;
+    const int workers = static_cast<int>(state.range(2));
+    const int samples = reoptimized ? (sample ? 8 : 16) : (sample ? 100 : 200);
+    state.SetLabel(std::string(sample ? "sample " : "demo ") + (reoptimized ? "reoptimized" : "open_loop") + " DDS");
+    json doc = bench_file(sample, reoptimized, samples);
+    doc["base_source"] = doc["base"];
+    doc["base"] = ragmop::read_json_file(doc["base"].get<std::string>());
+    const auto dir = std::filesystem::temp_directory_path() / "ragmop-bench-dispersions-dds";
+    std::filesystem::remove_all(dir);
+    std::vector<std::unique_ptr<Child>> procs;
+    procs.push_back(std::make_unique<Child>(
+        std::vector<std::string>{bin("ragmop-coordinator"), "--results", (dir / "results").string(), "--no-http"}));
+    for (int k = 0; k < workers; ++k)
+        procs.push_back(std::make_unique<Child>(std::vector<std::string>{bin("ragmop-worker"), "--slots", "1"}));
+    tp::Domain domain;
+    tp::Writer<tp::CaseRequest> requests(domain);
+    tp::Reader<tp::CaseReply> replies(domain);
+    tp::Reader<tp::StudyStatus> statuses(domain);
+    while (requests.matched_readers() == 0) std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(2000ms);  // the workers' discovery by the coordinator
+    double wall_s = 0.0, cpu_s = 0.0;
+    int orbit = 0, request = 0;
+    for (auto _ : state) {
+        double cpu0 = 0.0;
+        for (const auto& p : procs) cpu0 += p->cpu_s();
+        const auto t0 = std::chrono::steady_clock::now();
+        const tp::CaseRequest rq{"bench-dispersions", std::to_string(++request), doc.dump()};
+        requests.write(rq);
+        std::string id;
+        bool settled = false;
+        while (!settled) {
+            std::this_thread::sleep_for(5ms);
+            for (const auto& r : replies.take())
+                if (r.valid && r.data.request_id == rq.request_id) id = r.data.case_id;
+            for (const auto& st : statuses.take())
+                if (st.valid && !id.empty() && st.data.study_id == id && st.data.finished == st.data.cases) {
+                    settled = true;
+                    orbit = st.data.converged;
+                }
+        }
+        wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        double cpu1 = 0.0;
+        for (const auto& p : procs) cpu1 += p->cpu_s();
+        cpu_s = cpu1 - cpu0;
+        std::this_thread::sleep_for(1000ms);  // its statistics and report.html, off the clock
+    }
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    state.counters["workers"] = workers;
+    state.counters["samples"] = samples;
+    state.counters["reached_orbit"] = orbit;
+    state.counters["samples_per_s"] = samples / wall_s;
+    state.counters["per_core"] = samples / wall_s / std::min(workers, cores);
+    state.counters["per_cpu_s"] = cpu_s > 0.0 ? samples / cpu_s : 0.0;
+}
+#endif
+
 }  // namespace
 
 BENCHMARK(BM_Dispersions)
@@ -97,3 +220,11 @@ BENCHMARK(BM_Dispersions)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+#ifdef RAGMOP_BINARY_DIR
+BENCHMARK(BM_DispersionsDds)
+    ->ArgsProduct({{0, 1}, {0, 1}, {1, 2, 4}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+#endif
