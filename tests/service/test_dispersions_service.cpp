@@ -16,6 +16,8 @@
 #include <sstream>
 #include <string>
 
+#include <httplib.h>
+
 #include "services.hpp"
 
 using namespace std::chrono_literals;
@@ -117,6 +119,57 @@ TEST(ServiceDispersions, SubmittedRunsGiveTheEmbeddedTablesWith1And2Workers) {
         << listing;
     EXPECT_NE(listing.find(reopt_id + ".s2"), std::string::npos) << listing;
 
+    // The live view lists the run with its progress and serves its report.html.
+    {
+        const int port = wait_for_port(s.dir / "results" / "live-view.url", *s.coordinator, 10s);
+        ASSERT_GT(port, 0) << s.coordinator->log();
+        httplib::Client web("127.0.0.1", port);
+        web.set_read_timeout(20, 0);
+        auto studies = web.Get("/api/studies");
+        ASSERT_TRUE(studies);
+        bool listed = false;
+        for (const auto& st : nlohmann::json::parse(studies->body))
+            if (st.at("id") == id) {
+                listed = true;
+                EXPECT_EQ(st.at("state"), "finished") << st.dump();
+                EXPECT_EQ(st.at("finished"), 20) << st.dump();
+            }
+        EXPECT_TRUE(listed) << studies->body;
+        auto report = web.Get("/studies/" + id + "/report.html");
+        ASSERT_TRUE(report);
+        EXPECT_EQ(report->status, 200);
+        EXPECT_NE(report->body.find("<html"), std::string::npos);
+    }
+
+    // An invalid dispersion file is rejected by the coordinator with its pointers, exit 2.
+    {
+        auto bad = read_json(open_loop);
+        bad["base"] = read_json(kCase);
+        bad["inputs"][1]["distribution"] = {{"type", "uniform"}, {"lower", 0.1}, {"upper", -0.1}};
+        bad["inputs"][3]["group"] = nullptr;
+        bad["inputs"][3].erase("group");
+        bad["inputs"][3]["pointer"] = "/stages/0/no_such_key";
+        std::ofstream(s.dir / "bad.json") << bad.dump(2);
+        EXPECT_EQ(s.ragmop({"submit", (s.dir / "bad.json").string(), "--wait"}, "submit-bad", &log), 2) << log;
+        EXPECT_NE(log.find("/inputs/1/distribution"), std::string::npos) << log;
+        EXPECT_NE(log.find("/inputs/3/pointer"), std::string::npos) << log;
+        EXPECT_NE(log.find("rejected"), std::string::npos) << log;
+        // The same problems, worded the same, as `ragmop dispersions` gives.
+        std::string embedded_log;
+        EXPECT_EQ(s.ragmop({"dispersions", (s.dir / "bad.json").string(), "--out", (s.dir / "bad-out").string()},
+                           "dispersions-bad", &embedded_log),
+                  2);
+        auto pointer_lines = [](const std::string& text) {
+            std::vector<std::string> lines;
+            std::istringstream in(text);
+            for (std::string line; std::getline(in, line);)
+                if (!line.empty() && line.front() == '/') lines.push_back(line);
+            return lines;
+        };
+        EXPECT_EQ(pointer_lines(log), pointer_lines(embedded_log)) << log << embedded_log;
+        EXPECT_FALSE(fs::exists(s.dir / "bad-out" / "samples.csv"));
+    }
+
     // Kept: fetched from a restarted coordinator.
     s.coordinator->kill(SIGTERM);
     ASSERT_TRUE(s.coordinator->wait_for(20s));
@@ -191,4 +244,30 @@ TEST(ServiceDispersions, VerifyFractionOneCatchesAWorkerForgingSamples) {
     EXPECT_NE(clog.find("worker w2 quarantined: its result for job"), std::string::npos) << clog;
     EXPECT_NE(clog.find("payload"), std::string::npos) << clog;
     EXPECT_EQ(clog.find("worker w1 quarantined"), std::string::npos) << clog;
+}
+
+// `ragmop cancel` of a running dispersion run: no more of its samples are dispatched, it
+// is recorded cancelled, and a restarted coordinator does not resume it.
+TEST(ServiceDispersions, CancelledRunStopsAndIsNotResumed) {
+    use_domain(156);
+    Services s{scratch("dispersions-cancel")};
+    const fs::path file = demo_dispersions(s.dir, "demo-cancel", 200, "open_loop");
+    s.start_coordinator();
+    s.start_worker(1, 100);
+    std::string log;
+    ASSERT_EQ(s.ragmop({"submit", file.string()}, "submit", &log), 0) << log;
+    const std::string id = first_line(log);
+    ASSERT_TRUE(wait_for_text(*s.coordinator, "accepted dispersions " + id, 30s)) << s.coordinator->log();
+    ASSERT_TRUE(wait_for_text(*s.workers.front(), "testing: job", 60s)) << s.workers.front()->log();
+    EXPECT_EQ(s.ragmop({"cancel", id}, "cancel", &log), 0) << log;
+    ASSERT_TRUE(wait_for_text(*s.coordinator, "dispersions " + id + " stopped: cancelled", 30s)) << s.coordinator->log();
+    std::string listing;
+    EXPECT_EQ(s.ragmop({"studies"}, "studies", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
+    s.coordinator->kill(SIGTERM);
+    ASSERT_TRUE(s.coordinator->wait_for(20s));
+    s.start_coordinator({}, "coordinator-2.log");
+    EXPECT_EQ(s.ragmop({"studies"}, "studies-2", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
+    EXPECT_EQ(s.coordinator->log().find("resuming dispersions"), std::string::npos) << s.coordinator->log();
 }
