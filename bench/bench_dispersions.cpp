@@ -19,6 +19,24 @@
 //   sample  re-optimised     0.56 /  0.77 /  0.71          1.4  (~90 trajectories a sample)
 //   demo    re-optimised    14.8  /  41.5 /  19.0          28
 // Run on an idle 2-core machine the wall rate per core is about per_cpu_s.
+//
+// Over DDS (BM_DispersionsDds, below: `ragmop submit` to a coordinator with W one-slot
+// worker processes), measured 2026-12-18 19:30 with the embedded rows again beside them,
+// `build/bin/ragmop_bench --benchmark_filter=BM_Dispersions`, same sample counts; the
+// load average rose from 8 to 46 during the run (other helpers' builds), so the wall
+// rates are the scheduler's and per_cpu_s (samples per CPU-second of the coordinator and
+// worker processes together) is the figure that carries over:
+//   case    mode          DDS samples/s W = 1 / 2 / 4   per core (/ min(W, 2))   per CPU-s   embedded per CPU-s
+//   sample  open loop        22.1 / 93.9 / 49.9         22.1 / 47.0 / 24.9       88 / 89 / 84     94 / 96 / 94
+//   demo    open loop       444  / 479  / 261          444  / 239  / 130        500 / 465 / 435  695 / 694 / 684
+//   sample  re-optimised     0.63 / 0.87 / 1.05         0.63 / 0.44 / 0.52     1.29 / 1.29 / 1.19  1.38 / 1.36 / 1.28
+//   demo    re-optimised     5.9  / 4.7  / 8.2          5.9  / 2.4  / 4.1      13.2 / 11.2 / 10.4  20.3 / 20.3 / 19.7
+// The §9.5 sample's ~10 ms flights cost the same over DDS (88 vs 94 samples per CPU-s):
+// the SampleResult round trip and the per-job status are small beside a flight. The
+// demo's sub-millisecond flights pay ~0.6 ms of CPU per sample on the wire (500 vs 695),
+// and its re-optimised samples (~100 trajectory batches each) lose a third of their
+// rate to the per-batch round trips, as bench_dds.cpp's BM_OptimisationDds shows for
+// one case.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <signal.h>
