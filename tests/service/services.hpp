@@ -37,7 +37,7 @@ inline fs::path scratch(const std::string& name) {
 
 // DDS domain ids in use (one per test, so ctest -j keeps their traffic apart): 141-145
 // test_broker, 148 and 152 test_secure, 150 tests/cli/service_client.sh (no coordinator
-// on it), 151 tests/service/manage.sh, 153-156 test_dispersions_service, 161-167
+// on it), 151 tests/service/manage.sh, 153-157 test_dispersions_service, 161-167
 // test_service_e2e, 168 test_deadline,
 // 171-174 test_live_view;
 // the benchmarks use 201 (bench_dds), 202 (bench_routing) and 203 (bench/load_clients.sh).

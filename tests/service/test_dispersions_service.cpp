@@ -271,3 +271,47 @@ TEST(ServiceDispersions, CancelledRunStopsAndIsNotResumed) {
     EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
     EXPECT_EQ(s.coordinator->log().find("resuming dispersions"), std::string::npos) << s.coordinator->log();
 }
+
+// The same for a re-optimised run: the samples settled before the SIGKILL come from the
+// store, the sample interrupted mid-optimisation replays its stored trajectories (only
+// the missing ones are flown), and the tables are the embedded ones.
+TEST(ServiceDispersions, ReoptimisedRunResumesAfterACoordinatorRestart) {
+    use_domain(157);
+    Services s{scratch("dispersions-reopt-restart")};
+    constexpr int kSamples = 4;
+    const fs::path file = demo_dispersions(s.dir, "demo-reopt-restart", kSamples, "reoptimized");
+    const fs::path want = embedded(file, s.dir / "embedded");
+    s.start_coordinator();
+    s.start_worker(1, 15);
+    s.start_worker(1, 15);
+    const fs::path out = s.dir / "submitted";
+    Process submit({bin("ragmop"), "submit", file.string(), "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
+    const std::regex progress(": ([1-9][0-9]*) of 4 samples");
+    const auto end = std::chrono::steady_clock::now() + 120s;
+    std::smatch m;
+    std::string log;
+    while (std::chrono::steady_clock::now() < end) {
+        log = submit.log();
+        if (std::regex_search(log, m, progress)) break;
+        std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_TRUE(std::regex_search(log, m, progress)) << log;
+    ASSERT_LT(std::stoi(m[1]), kSamples) << "the run ended before the restart\n" << log;
+    s.coordinator->kill(SIGKILL);
+    s.coordinator->wait();
+    s.start_coordinator({}, "coordinator-2.log");
+    ASSERT_TRUE(submit.wait_for(150s)) << submit.log();
+    EXPECT_EQ(submit.wait(), 0) << submit.log();
+    expect_same_tables(out, want, "re-optimised, after a coordinator restart mid-run");
+    const std::string clog = s.coordinator->log();
+    std::smatch r;
+    ASSERT_TRUE(std::regex_search(clog, r, std::regex("resuming dispersions demo-reopt-restart-[0-9]+: ([0-9]+) of 4 samples")))
+        << clog;
+    const int kept = std::stoi(r[1]);
+    EXPECT_GE(kept, 1) << clog;
+    std::smatch f;
+    ASSERT_TRUE(std::regex_search(clog, f, std::regex("finished: .* \\(([0-9]+) samples flown, ([0-9]+) from the store")))
+        << clog;
+    EXPECT_EQ(std::stoi(f[1]) + kept, kSamples) << clog;
+    EXPECT_TRUE(std::regex_search(clog, std::regex("trajectories flown, [1-9][0-9]* replayed"))) << clog;
+}
