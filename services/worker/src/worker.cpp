@@ -47,7 +47,10 @@ struct Worker::Impl {
     transport::Reader<CaseDefinition> definitions;
     transport::Reader<Job> jobs;
     transport::Writer<JobResult> results;
-    transport::Writer<transport::SampleResult> sample_results;  // dispersion samples (issue 15)
+    // Dispersion samples (issue 15). Null when the DDS permissions do not grant the topic
+    // (a secure profile's worker permissions made before it existed): the worker still
+    // serves trajectories and answers sample jobs with a failure saying why.
+    std::unique_ptr<transport::Writer<transport::SampleResult>> sample_results;
     transport::Writer<WorkerStatus> status;
     transport::Waiter waiter;
 
@@ -64,7 +67,14 @@ struct Worker::Impl {
 
     Impl(transport::Domain& d, WorkerOptions o, std::unique_ptr<JobEvaluator> e)
         : domain(d), options(std::move(o)), evaluator(std::move(e)), definitions(d),
-          jobs(d, transport::worker_partition(options.worker_id)), results(d), sample_results(d), status(d), waiter(d) {
+          jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d) {
+        try {
+            sample_results = std::make_unique<transport::Writer<transport::SampleResult>>(d);
+        } catch (const std::exception& e) {
+            if (options.log)
+                *options.log << "worker: no dispersion samples on this worker: ragmop_SampleResult cannot be published ("
+                             << e.what() << "); regenerate the permissions with docker/make-test-pki.sh" << std::endl;
+        }
         waiter.attach(definitions.condition());
         waiter.attach(jobs.condition());
         char h[256] = {};
@@ -88,7 +98,10 @@ struct Worker::Impl {
     }
 
     // Both result topics must be matched before the coordinator may send a job.
-    int result_readers() const { return std::min(results.matched_readers(), sample_results.matched_readers()); }
+    int result_readers() const {
+        return sample_results ? std::min(results.matched_readers(), sample_results->matched_readers())
+                              : results.matched_readers();
+    }
 
     void announce() {
         WorkerStatus s;
@@ -117,7 +130,11 @@ struct Worker::Impl {
                 std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
             }
             const auto t0 = std::chrono::steady_clock::now();
-            if (auto sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot)) {
+            std::optional<transport::SampleResult> sample;
+            if (sample_results) {
+                sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot);
+            }
+            if (sample) {
                 if (stopping) return;
                 sample->session = job.session;
                 sample->job_id = job.job_id;
@@ -125,7 +142,7 @@ struct Worker::Impl {
                 sample->worker_id = options.worker_id;
                 sample->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 try {
-                    sample_results.write(*sample);
+                    sample_results->write(*sample);
                 } catch (const std::exception& e) {
                     if (options.log) *options.log << "worker: " << e.what() << std::endl;
                 }
