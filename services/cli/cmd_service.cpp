@@ -463,6 +463,9 @@ int run_submit(const ServiceCommandArgs& args) {
     if (reply->kind == "study")
         std::cerr << "study " << reply->case_id << ": " << reply->members.size() << " cases ("
                   << (reply->members.empty() ? std::string() : reply->members.front() + " ...") << ")\n";
+    if (reply->kind == "dispersions")
+        std::cerr << "dispersions " << reply->case_id << ": `ragmop studies` lists its progress, `ragmop fetch "
+                  << reply->case_id << "` returns samples.csv, statistics.json and report.html once it has ended\n";
     if (!args.wait) return 0;
     const auto result = follow(domain, reply->case_id, std::cerr, coordinator);
     if (!result) return 1;
