@@ -264,10 +264,14 @@ TEST(ServiceDispersions, CancelledRunStopsAndIsNotResumed) {
     std::string listing;
     EXPECT_EQ(s.ragmop({"studies"}, "studies", &listing), 0);
     EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
+    EXPECT_EQ(s.ragmop({"cases"}, "cases", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
     s.coordinator->kill(SIGTERM);
     ASSERT_TRUE(s.coordinator->wait_for(20s));
     s.start_coordinator({}, "coordinator-2.log");
     EXPECT_EQ(s.ragmop({"studies"}, "studies-2", &listing), 0);
+    EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
+    EXPECT_EQ(s.ragmop({"cases"}, "cases-2", &listing), 0);
     EXPECT_TRUE(std::regex_search(listing, std::regex(id + " +demo-cancel +cancelled"))) << listing;
     EXPECT_EQ(s.coordinator->log().find("resuming dispersions"), std::string::npos) << s.coordinator->log();
 }

@@ -576,6 +576,9 @@ struct Coordinator::Impl {
             return;
         }
         if (broker.cancelled(id)) {
+            // cancel() recorded the run (a study row) and its members; its own line of
+            // `ragmop cases` says so too.
+            write_status({id, d.name, "cancelled", done, 0.0, "cancelled: " + dispersion_note(d, done, orbit), ""});
             log("dispersions " + id + " stopped: cancelled");
             return;
         }
