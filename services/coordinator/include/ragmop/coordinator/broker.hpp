@@ -22,7 +22,9 @@
 //    logged ("stale result ignored: job J attempt A from worker W (why)"; another
 //    coordinator session's results only counted) and dropped.
 // Results are returned to each case in job order, so the optimizer's decisions never
-// depend on which worker answered or when.
+// depend on which worker answered or when. A job is answered with a JobResult (a
+// trajectory) or, for a dispersion run's open-loop sample (issue 15), a SampleResult;
+// both take the same path (credits, deadlines, staleness, origin checks, verification).
 //
 // Open-profile defences (issue 16; they hold without DDS Security, against a stranger
 // on the domain who is not also able to forge DDS GUIDs):

@@ -4,6 +4,13 @@
 // publishes progress, status and results, writes the run's output files under
 // RESULTS/<case id>/, and records everything in the store so that a restarted
 // coordinator resumes unfinished cases (deterministic replay, store.hpp).
+//
+// Trade studies run through study::run_study and dispersion analyses (issue 15) through
+// dispersions::run_dispersions, the code of `ragmop study` and `ragmop dispersions`, with
+// the workers behind their evaluator seams: a study's members, and a re-optimised run's
+// samples ("<run id>.s<k>"), are cases of one fairness group; an open-loop run's samples
+// are jobs answered with SampleResult. Both are study rows in the store; a dispersion
+// run also keeps every settled sample, so a restart flies only the missing ones.
 #pragma once
 
 #include <chrono>
