@@ -26,7 +26,6 @@
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/study/run_study.hpp"
 #include "ragmop/study/study.hpp"
-#include "ragmop/trajectory/engine.hpp"
 #include "ragmop/transport/topics.hpp"
 
 namespace ragmop::coordinator {
@@ -76,46 +75,6 @@ private:
     Counts& counts_;
     tp::CaseDefinition definition_;
     DdsEvaluator evaluator_;
-};
-
-// The coordinator's own flight of an open-loop sample of a dispersion run, for
-// --verify-fraction (the referee of broker.hpp for SampleResult): the function the
-// embedded path and the workers fly, on the calling thread.
-class LocalSampleReferee {
-public:
-    void define(const std::string& id, const std::string& hash, const dispersions::Dispersions& d) {
-        auto e = std::make_shared<Entry>();
-        e->d = d;
-        e->terminal = dispersions::terminal_errors(case_from_json(d.base));
-        std::lock_guard<std::mutex> lock(mutex_);
-        entries_[{id, hash}] = std::move(e);
-    }
-    void forget(const std::string& id, const std::string& hash) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        entries_.erase({id, hash});
-    }
-    std::optional<tp::SampleResult> fly(const tp::Job& job) {
-        std::shared_ptr<Entry> e;
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            auto it = entries_.find({job.case_id, job.content_hash});
-            if (it == entries_.end()) return std::nullopt;
-            e = it->second;
-        }
-        if (job.parameters.size() != e->d.inputs.size() + 1) return std::nullopt;
-        TrajectoryEngine engine;
-        const std::vector<double> deltas(job.parameters.begin() + 1, job.parameters.end());
-        tp::SampleResult r = dispersion_wire::to_message(dispersions::fly_open_loop_sample(e->d, e->terminal, deltas, engine));
-        return r;
-    }
-
-private:
-    struct Entry {
-        dispersions::Dispersions d;
-        std::vector<dispersions::TerminalError> terminal;
-    };
-    std::mutex mutex_;
-    std::map<std::pair<std::string, std::string>, std::shared_ptr<Entry>> entries_;
 };
 
 // A dispersion run's statistics.json (StudyRecord::table_json): its sample counts.

@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ragmop/dispersion_wire/sample_wire.hpp"
+#include "ragmop/dispersions/dispersions.hpp"
+#include "ragmop/dispersions/run_dispersions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/problem/case_problem.hpp"
 #include "ragmop/trajectory/engine.hpp"
@@ -60,6 +63,41 @@ std::optional<transport::JobResult> LocalReferee::fly(const transport::Job& job)
     out.constraints = r.constraints;
     out.last_burn_partials = r.last_burn_partials;
     return out;
+}
+
+struct LocalSampleReferee::Entry {
+    dispersions::Dispersions d;
+    std::vector<dispersions::TerminalError> terminal;
+};
+
+LocalSampleReferee::LocalSampleReferee() = default;
+LocalSampleReferee::~LocalSampleReferee() = default;
+
+void LocalSampleReferee::define(const std::string& run_id, const std::string& hash, const dispersions::Dispersions& d) {
+    auto e = std::make_shared<Entry>();
+    e->d = d;
+    e->terminal = dispersions::terminal_errors(case_from_json(d.base));
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_[{run_id, hash}] = std::move(e);
+}
+
+void LocalSampleReferee::forget(const std::string& run_id, const std::string& hash) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.erase({run_id, hash});
+}
+
+std::optional<transport::SampleResult> LocalSampleReferee::fly(const transport::Job& job) {
+    std::shared_ptr<Entry> e;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto it = entries_.find({job.case_id, job.content_hash});
+        if (it == entries_.end()) return std::nullopt;
+        e = it->second;
+    }
+    if (job.parameters.size() != e->d.inputs.size() + 1) return std::nullopt;
+    TrajectoryEngine engine;
+    const std::vector<double> deltas(job.parameters.begin() + 1, job.parameters.end());
+    return dispersion_wire::to_message(dispersions::fly_open_loop_sample(e->d, e->terminal, deltas, engine));
 }
 
 }  // namespace ragmop::coordinator
