@@ -12,6 +12,7 @@
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/problem/case_problem.hpp"
+#include "flies_as_edited.hpp"
 #include "validation_issues.hpp"
 
 namespace {
@@ -60,8 +61,10 @@ TEST(CaseOptimization, KdbNamesAndCodes) {
     EXPECT_EQ(ragmop::kdb_parameter_name(18), "CYTBL(3)");
     EXPECT_EQ(ragmop::kdb_parameter_name(19), "CPOTBL(1)");
     EXPECT_EQ(ragmop::kdb_parameter_name(23), "CYOTBL(2)");
-    EXPECT_EQ(ragmop::kdb_parameter_name(24), "");
-    for (int k = 1; k <= 23; ++k) EXPECT_EQ(ragmop::kdb_parameter_code(ragmop::kdb_parameter_name(k)), k);
+    EXPECT_EQ(ragmop::kdb_parameter_name(24), "TAUT(11)");  // beyond Table 9-2 (issue 13): TAUT(11..15)
+    EXPECT_EQ(ragmop::kdb_parameter_name(28), "TAUT(15)");
+    EXPECT_EQ(ragmop::kdb_parameter_name(29), "");
+    for (int k = 1; k <= 28; ++k) EXPECT_EQ(ragmop::kdb_parameter_code(ragmop::kdb_parameter_name(k)), k);
     EXPECT_FALSE(ragmop::kdb_parameter_code("CPTBL(1)").has_value());
 }
 
@@ -316,17 +319,11 @@ TEST(CaseOptimization, PointerDesignVariableFliesExactlyAsEditingTheFile) {
 
     json edited = d;
     for (std::size_t i = 0; i < pointers.size(); ++i) edited[json::json_pointer(pointers[i])] = moved[i];
-    const ragmop::CaseProblem edited_cp(ragmop::case_from_json(edited));
-    std::vector<double> x_edited;
-    for (const auto& p : edited_cp.problem().parameters) x_edited.push_back(p.initial);
-    ASSERT_EQ(x_edited, x);
-    const auto reference = edited_cp.evaluate(x_edited, engine);
-    ASSERT_TRUE(reference.ok) << reference.failure;
-    EXPECT_EQ(flown.payoff, reference.payoff);
-    EXPECT_EQ(flown.constraints, reference.constraints);
+    const auto edited_cp = ragmop::test::expect_flies_as_edited(edited, x, flown, engine);
+    ASSERT_TRUE(edited_cp);
     EXPECT_NE(flown.payoff, nominal.payoff);
     EXPECT_NE(flown.constraints, nominal.constraints);
-    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp.fly_full(x_edited);
+    const ragmop::FlightResult a = cp.fly_full(x), b = edited_cp->fly_full(x);
     EXPECT_EQ(a.final_point.mass_kg, b.final_point.mass_kg);
     EXPECT_EQ(a.final_point.time_s, b.final_point.time_s);
     EXPECT_EQ(a.points.size(), b.points.size());
