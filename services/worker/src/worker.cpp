@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -46,6 +47,10 @@ struct Worker::Impl {
     transport::Reader<CaseDefinition> definitions;
     transport::Reader<Job> jobs;
     transport::Writer<JobResult> results;
+    // Dispersion samples (issue 15). Null when the DDS permissions do not grant the topic
+    // (a secure profile's worker permissions made before it existed): the worker still
+    // serves trajectories and answers sample jobs with a failure saying why.
+    std::unique_ptr<transport::Writer<transport::SampleResult>> sample_results;
     transport::Writer<WorkerStatus> status;
     transport::Waiter waiter;
 
@@ -63,6 +68,13 @@ struct Worker::Impl {
     Impl(transport::Domain& d, WorkerOptions o, std::unique_ptr<JobEvaluator> e)
         : domain(d), options(std::move(o)), evaluator(std::move(e)), definitions(d),
           jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d) {
+        try {
+            sample_results = std::make_unique<transport::Writer<transport::SampleResult>>(d);
+        } catch (const std::exception& e) {
+            if (options.log)
+                *options.log << "worker: no dispersion samples on this worker: ragmop_SampleResult cannot be published ("
+                             << e.what() << "); regenerate the permissions with docker/make-test-pki.sh" << std::endl;
+        }
         waiter.attach(definitions.condition());
         waiter.attach(jobs.condition());
         char h[256] = {};
@@ -81,8 +93,14 @@ struct Worker::Impl {
         s.jobs_received = received;
         s.jobs_done = done;
         s.job_writers = jobs.matched_writers();
-        s.result_readers = results.matched_readers();
+        s.result_readers = result_readers();
         return s;
+    }
+
+    // Both result topics must be matched before the coordinator may send a job.
+    int result_readers() const {
+        return sample_results ? std::min(results.matched_readers(), sample_results->matched_readers())
+                              : results.matched_readers();
     }
 
     void announce() {
@@ -112,6 +130,25 @@ struct Worker::Impl {
                 std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
             }
             const auto t0 = std::chrono::steady_clock::now();
+            std::optional<transport::SampleResult> sample;
+            if (sample_results) {
+                sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot);
+            }
+            if (sample) {
+                if (stopping) return;
+                sample->session = job.session;
+                sample->job_id = job.job_id;
+                sample->attempt = job.attempt;
+                sample->worker_id = options.worker_id;
+                sample->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                try {
+                    sample_results->write(*sample);
+                } catch (const std::exception& e) {
+                    if (options.log) *options.log << "worker: " << e.what() << std::endl;
+                }
+                finished_job();
+                continue;
+            }
             const optimizer::EvaluationResult r =
                 evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
             if (stopping) return;  // cancelled mid-flight: the coordinator re-sends the job
@@ -131,18 +168,22 @@ struct Worker::Impl {
             } catch (const std::exception& e) {
                 if (options.log) *options.log << "worker: " << e.what() << std::endl;
             }
-            WorkerStatus s;
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                --busy;
-                ++done;
-                s = snapshot();
-            }
-            try {
-                status.write(s);
-            } catch (const std::exception& e) {
-                if (options.log) *options.log << "worker: " << e.what() << std::endl;
-            }
+            finished_job();
+        }
+    }
+
+    void finished_job() {
+        WorkerStatus s;
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            --busy;
+            ++done;
+            s = snapshot();
+        }
+        try {
+            status.write(s);
+        } catch (const std::exception& e) {
+            if (options.log) *options.log << "worker: " << e.what() << std::endl;
         }
     }
 
@@ -217,7 +258,7 @@ void Worker::run() {
         if (impl_->stopping) break;
         impl_->on_definitions();
         bool changed = impl_->on_jobs();
-        const int jw = impl_->jobs.matched_writers(), rr = impl_->results.matched_readers();
+        const int jw = impl_->jobs.matched_writers(), rr = impl_->result_readers();
         if (jw != job_writers || rr != result_readers) changed = true;
         job_writers = jw;
         result_readers = rr;
