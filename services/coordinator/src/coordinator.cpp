@@ -433,7 +433,7 @@ struct Coordinator::Impl {
             " samples, hash " + hash + ") from " + rq.client_id);
         replies.write({rq.client_id, rq.request_id, true, id, {}, "dispersions", {}});
         const std::string note = dispersion_note(d, 0, 0);
-        study_statuses.write({id, d.name, "queued", d.samples, 0, 0, note});
+        write_study_status({id, d.name, "queued", d.samples, 0, 0, note});
         write_status({id, d.name, "queued", 0, 0.0, note, ""});
         start_study(id, rq.case_json);
     }
@@ -469,7 +469,7 @@ struct Coordinator::Impl {
             if (std::string(state) == "running" && done < d.samples && now - last_publish < 500ms) return;
             last_publish = now;
             const std::string note = dispersion_note(d, done, orbit);
-            study_statuses.write({id, d.name, state, d.samples, done, orbit, note});
+            write_study_status({id, d.name, state, d.samples, done, orbit, note});
             write_status({id, d.name, state, done, 0.0, note, ""});
         };
         publish("running");
@@ -841,7 +841,7 @@ struct Coordinator::Impl {
                 dispersions::is_dispersion_document(nlohmann::json::parse(st.study_json, nullptr, false));
             if (ended(st.state) && is_dispersions) {
                 const auto [samples, orbit] = dispersion_counts(st.table_json);
-                study_statuses.write({st.study_id, st.name, st.state, samples, samples, orbit, st.message});
+                write_study_status({st.study_id, st.name, st.state, samples, samples, orbit, st.message});
                 write_status({st.study_id, st.name, st.state, samples, 0.0, st.message, ""});
                 study_results.write({st.study_id, st.exit_code,
                                      st.table_json.empty() ? nlohmann::json{{"status", st.state}, {"message", st.message}}.dump(2)
