@@ -179,6 +179,50 @@ TEST(ServiceDispersions, SubmittedRunsGiveTheEmbeddedTablesWith1And2Workers) {
     expect_same_tables(fetched, want_open, "fetched after a restart");
 }
 
+// What a restarted coordinator said of a dispersion run it resumed: the samples it took
+// from the store ("resuming dispersions ID: K of N"), and at the end the samples it flew
+// and those it had from the store.
+struct Resumed {
+    int kept = -1, flown = -1, from_store = -1;
+};
+
+// SIGKILLs the coordinator once `submit`'s progress says at least `min_done` of `samples`
+// are done (waiting up to `start_wait`), and fewer than all; starts another one; waits up
+// to `finish` for `submit --wait` to end with exit 0 and compares the tables it wrote at
+// `out` with the embedded ones at `want`. Then reads the new coordinator's log: it kept
+// at least one sample, and flown plus kept is every sample.
+void kill_mid_run_and_resume(Services& s, Process& submit, int samples, int min_done, std::chrono::seconds start_wait,
+                             std::chrono::seconds finish, const fs::path& out, const fs::path& want,
+                             const std::string& what, Resumed& r) {
+    const std::regex progress(": ([1-9][0-9]*) of " + std::to_string(samples) + " samples");
+    const auto end = std::chrono::steady_clock::now() + start_wait;
+    std::smatch m;
+    std::string log;
+    while (std::chrono::steady_clock::now() < end) {
+        log = submit.log();
+        if (std::regex_search(log, m, progress) && std::stoi(m[1]) >= min_done) break;
+        std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_TRUE(std::regex_search(log, m, progress)) << log;
+    ASSERT_LT(std::stoi(m[1]), samples) << "the run ended before the restart\n" << log;
+    s.coordinator->kill(SIGKILL);
+    s.coordinator->wait();
+    s.start_coordinator({}, "coordinator-2.log");
+    ASSERT_TRUE(submit.wait_for(finish)) << submit.log();
+    EXPECT_EQ(submit.wait(), 0) << submit.log();
+    expect_same_tables(out, want, what);
+    const std::string clog = s.coordinator->log();
+    std::smatch k, f;
+    ASSERT_TRUE(std::regex_search(
+        clog, k, std::regex("resuming dispersions [a-z-]+-[0-9]+: ([0-9]+) of " + std::to_string(samples) + " samples")))
+        << clog;
+    ASSERT_TRUE(std::regex_search(clog, f, std::regex("finished: .* \\(([0-9]+) samples flown, ([0-9]+) from the store")))
+        << clog;
+    r = {std::stoi(k[1]), std::stoi(f[1]), std::stoi(f[2])};
+    EXPECT_GE(r.kept, 1) << clog;
+    EXPECT_EQ(r.flown + r.kept, samples) << clog;
+}
+
 // SIGKILL the coordinator while the samples are being flown: the restarted one takes the
 // samples it kept from the store, flies only the rest, and the tables are the embedded ones.
 TEST(ServiceDispersions, RunResumesAfterACoordinatorRestart) {
@@ -192,35 +236,10 @@ TEST(ServiceDispersions, RunResumesAfterACoordinatorRestart) {
     s.start_worker(2, 60);
     const fs::path out = s.dir / "submitted";
     Process submit({bin("ragmop"), "submit", file.string(), "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
-    const std::regex progress(": ([1-9][0-9]*) of 40 samples");
-    const auto end = std::chrono::steady_clock::now() + 90s;
-    std::smatch m;
-    std::string log;
-    while (std::chrono::steady_clock::now() < end) {
-        log = submit.log();
-        if (std::regex_search(log, m, progress) && std::stoi(m[1]) >= 4) break;
-        std::this_thread::sleep_for(20ms);
-    }
-    ASSERT_TRUE(std::regex_search(log, m, progress)) << log;
-    ASSERT_LT(std::stoi(m[1]), kSamples) << "the run ended before the restart\n" << log;
-    s.coordinator->kill(SIGKILL);
-    s.coordinator->wait();
-    s.start_coordinator({}, "coordinator-2.log");
-    ASSERT_TRUE(submit.wait_for(120s)) << submit.log();
-    EXPECT_EQ(submit.wait(), 0) << submit.log();
-    expect_same_tables(out, want, "after a coordinator restart mid-run");
-    const std::string clog = s.coordinator->log();
-    std::smatch r;
-    ASSERT_TRUE(std::regex_search(clog, r, std::regex("resuming dispersions (demo-restart-[0-9]+): ([0-9]+) of 40 samples")))
-        << clog;
-    const int kept = std::stoi(r[2]);
-    EXPECT_GE(kept, 1) << clog;
-    // Only the samples not kept are flown again.
-    std::smatch f;
-    ASSERT_TRUE(std::regex_search(clog, f, std::regex("finished: .* \\(([0-9]+) samples flown, ([0-9]+) from the store")))
-        << clog;
-    EXPECT_EQ(std::stoi(f[2]), kept);
-    EXPECT_EQ(std::stoi(f[1]) + kept, kSamples) << clog;
+    Resumed r;
+    kill_mid_run_and_resume(s, submit, kSamples, 4, 90s, 120s, out, want, "after a coordinator restart mid-run", r);
+    if (HasFatalFailure()) return;
+    EXPECT_EQ(r.from_store, r.kept);  // only the samples not kept are flown again
 }
 
 // --verify-fraction 1 on sample jobs: every sample is flown on two workers and their
@@ -290,32 +309,10 @@ TEST(ServiceDispersions, ReoptimisedRunResumesAfterACoordinatorRestart) {
     s.start_worker(1, 15);
     const fs::path out = s.dir / "submitted";
     Process submit({bin("ragmop"), "submit", file.string(), "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
-    const std::regex progress(": ([1-9][0-9]*) of 4 samples");
-    const auto end = std::chrono::steady_clock::now() + 120s;
-    std::smatch m;
-    std::string log;
-    while (std::chrono::steady_clock::now() < end) {
-        log = submit.log();
-        if (std::regex_search(log, m, progress)) break;
-        std::this_thread::sleep_for(20ms);
-    }
-    ASSERT_TRUE(std::regex_search(log, m, progress)) << log;
-    ASSERT_LT(std::stoi(m[1]), kSamples) << "the run ended before the restart\n" << log;
-    s.coordinator->kill(SIGKILL);
-    s.coordinator->wait();
-    s.start_coordinator({}, "coordinator-2.log");
-    ASSERT_TRUE(submit.wait_for(150s)) << submit.log();
-    EXPECT_EQ(submit.wait(), 0) << submit.log();
-    expect_same_tables(out, want, "re-optimised, after a coordinator restart mid-run");
+    Resumed r;
+    kill_mid_run_and_resume(s, submit, kSamples, 1, 120s, 150s, out, want,
+                            "re-optimised, after a coordinator restart mid-run", r);
+    if (HasFatalFailure()) return;
     const std::string clog = s.coordinator->log();
-    std::smatch r;
-    ASSERT_TRUE(std::regex_search(clog, r, std::regex("resuming dispersions demo-reopt-restart-[0-9]+: ([0-9]+) of 4 samples")))
-        << clog;
-    const int kept = std::stoi(r[1]);
-    EXPECT_GE(kept, 1) << clog;
-    std::smatch f;
-    ASSERT_TRUE(std::regex_search(clog, f, std::regex("finished: .* \\(([0-9]+) samples flown, ([0-9]+) from the store")))
-        << clog;
-    EXPECT_EQ(std::stoi(f[1]) + kept, kSamples) << clog;
     EXPECT_TRUE(std::regex_search(clog, std::regex("trajectories flown, [1-9][0-9]* replayed"))) << clog;
 }
