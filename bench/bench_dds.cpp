@@ -41,43 +41,15 @@
 
 #include "ragmop/coordinator/broker.hpp"
 #include "ragmop/transport/topics.hpp"
+#include "child_process.hpp"
 
 namespace {
 
 namespace tp = ragmop::transport;
 using namespace std::chrono_literals;
+using ragmop::bench::bin;
+using ragmop::bench::Child;
 
-std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
-
-// A child process with output discarded; SIGTERM then wait on destruction.
-struct Child {
-    pid_t pid = -1;
-    explicit Child(std::vector<std::string> argv) {
-        std::vector<char*> args;
-        for (auto& a : argv) args.push_back(a.data());
-        args.push_back(nullptr);
-        pid = fork();
-        if (pid == 0) {
-            const int fd = open("/dev/null", O_WRONLY);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            execv(args[0], args.data());
-            _exit(127);
-        }
-    }
-    int wait() {
-        int st = 0;
-        waitpid(pid, &st, 0);
-        pid = -1;
-        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    }
-    ~Child() {
-        if (pid > 0) {
-            kill(pid, SIGTERM);
-            waitpid(pid, nullptr, 0);
-        }
-    }
-};
 
 void use_bench_domain() { setenv("RAGMOP_DDS_DOMAIN", "201", 0); }
 

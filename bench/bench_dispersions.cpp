@@ -62,6 +62,7 @@
 #ifdef RAGMOP_BINARY_DIR
 #include "ragmop/transport/domain.hpp"
 #include "ragmop/transport/topics.hpp"
+#include "child_process.hpp"
 #endif
 
 namespace {
@@ -132,44 +133,8 @@ void BM_Dispersions(benchmark::State& state) {
 // written, so those are not in the figure). per_cpu_s: samples per CPU-second of the
 // coordinator and worker processes together (/proc/PID/stat utime + stime).
 
-std::string bin(const std::string& name) { return std::string(RAGMOP_BINARY_DIR) + "/bin/" + name; }
-
-struct Child {
-    pid_t pid = -1;
-    explicit Child(std::vector<std::string> argv) {
-        std::vector<char*> args;
-        for (auto& a : argv) args.push_back(a.data());
-        args.push_back(nullptr);
-        pid = fork();
-        if (pid == 0) {
-            const int fd = open("/dev/null", O_WRONLY);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            execv(args[0], args.data());
-            _exit(127);
-        }
-    }
-    ~Child() {
-        if (pid > 0) {
-            kill(pid, SIGTERM);
-            waitpid(pid, nullptr, 0);
-        }
-    }
-    double cpu_s() const {
-        std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-        std::string text((std::istreambuf_iterator<char>(f)), {});
-        const auto close = text.rfind(')');
-        if (close == std::string::npos) return 0.0;
-        std::istringstream rest(text.substr(close + 2));
-        std::string field;
-        double utime = 0, stime = 0;
-        for (int i = 3; i <= 15 && rest >> field; ++i) {
-            if (i == 14) utime = std::stod(field);
-            if (i == 15) stime = std::stod(field);
-        }
-        return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-    }
-};
+using ragmop::bench::bin;
+using ragmop::bench::Child;
 
 void BM_DispersionsDds(benchmark::State& state) {
     namespace tp = ragmop::transport;
