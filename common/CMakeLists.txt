@@ -72,7 +72,9 @@ set(RAGMOP_REPORT_SOURCES
   src/report/html_report.cpp
   src/report/plot.cpp
   src/report/progress_display.cpp
+  src/report/optimality_html.cpp
   src/report/progress_line.cpp
+  src/report/run_facts.cpp
   src/report/study_progress.cpp
   src/report/study_report.cpp)
 set(RAGMOP_APP_SOURCES

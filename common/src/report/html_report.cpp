@@ -13,6 +13,8 @@
 
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/convergence_plot.hpp"
+#include "ragmop/report/optimality_html.hpp"
+#include "ragmop/report/run_facts.hpp"
 
 namespace ragmop::report {
 namespace {
@@ -339,15 +341,21 @@ std::string summary_tables_html(const json& s) {
         }
         fmt::format_to(it, "</table>\n");
     }
-    if (s.contains("parameters") && s["parameters"].is_array() && !s["parameters"].empty()) {
-        fmt::format_to(it, "<table class=\"num\"><caption>Parameters</caption><tr><th>name</th><th>value</th>"
-                           "<th>unit</th><th>optimised</th></tr>\n");
+    // The design variables only: a parameter that is not optimised is an input (the
+    // Input tables show it, a burn time as flown), and some of them have no effect on
+    // the flight at all (CPTBL(1) after a vertical rise, CYOTBL(1)).
+    bool any_optimised = false;
+    for (const json& p : s.value("parameters", json::array())) any_optimised = any_optimised || (p.is_object() && p.value("optimized", false));
+    if (any_optimised) {
+        fmt::format_to(it, "<table class=\"num\" id=\"parameters\"><caption>Parameters (optimised)</caption><tr><th>name</th>"
+                           "<th>value</th><th>unit</th></tr>\n");
         for (const json& p : s["parameters"])
-            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(p.value("name", json())),
-                           quantity_cell(p.value("value", json()), p.value("unit", "")), cell(p.value("unit", json())),
-                           cell(p.value("optimized", json())));
+            if (p.is_object() && p.value("optimized", false))
+                fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n", cell(p.value("name", json())),
+                               quantity_cell(p.value("value", json()), p.value("unit", "")), cell(p.value("unit", json())));
         fmt::format_to(it, "</table>\n");
     }
+    fmt::format_to(it, "{}", optimality_html(s));
     if (s.contains("events") && s["events"].is_array() && !s["events"].empty()) {
         fmt::format_to(it, "<table class=\"num\"><caption>Events</caption><tr><th>event</th><th>time [s]</th>"
                            "<th>thrust event</th></tr>\n");
@@ -396,7 +404,18 @@ std::string input_summary_html(const RunFolder& run) {
     fmt::memory_buffer buf;
     auto it = std::back_inserter(buf);
     const json& c = run.case_doc;
-    if (c.contains("launch") && c["launch"].is_object()) key_value_table(buf, "Launch", c["launch"]);
+    // The launch as the input gave it; an optimised launch value is said beside it.
+    json launch_optimised;
+    const json launch = input_launch(c, run.summary, run.iterations, launch_optimised);
+    if (!launch.empty()) {
+        fmt::format_to(it, "<table class=\"num\" id=\"input-launch\"><caption>Launch (input)</caption>\n");
+        for (const auto& [k, v] : launch.items())
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n", escape(k), quantity_cell(v, key_unit(k)),
+                           launch_optimised.contains(k)
+                               ? "optimised: " + quantity_cell(launch_optimised[k], key_unit(k))
+                               : std::string());
+        fmt::format_to(it, "</table>\n");
+    }
     if (c.contains("stages") && c["stages"].is_array() && !c["stages"].empty()) {
         fmt::format_to(it, "<table><caption>Vehicle: {} stage(s)</caption><tr><th>stage</th><th>name</th></tr>\n",
                        c["stages"].size());
@@ -407,18 +426,24 @@ std::string input_summary_html(const RunFolder& run) {
         fmt::format_to(it, "</table>\n");
     }
     if (c.contains("thrust_events") && c["thrust_events"].is_array() && !c["thrust_events"].empty()) {
+        // The duration as flown (summary.json events) beside the input's: a fuel-ended
+        // event does not use its duration_s, and an optimised one has changed.
         static const std::pair<const char*, const char*> cols[] = {
-            {"stage", ""}, {"duration_s", "s"}, {"end_on", ""}, {"liquid_engines", ""}, {"srm_engines", ""},
+            {"stage", ""}, {"end_on", ""}, {"liquid_engines", ""}, {"srm_engines", ""},
             {"thrust_vac_per_engine_N", "N"}, {"mass_flow_per_engine_kg_s", "kg/s"}, {"jettison_mass_kg", "kg"}};
-        fmt::format_to(it, "<table class=\"num\"><caption>Thrust events (burn times as flown)</caption><tr><th>event</th>");
+        const std::vector<double> flown = as_flown_durations(run.summary, c["thrust_events"].size());
+        fmt::format_to(it, "<table class=\"num\" id=\"thrust-events\"><caption>Thrust events (burn times as flown)</caption>"
+                           "<tr><th>event</th><th>duration as flown<br>[s]</th>");
         for (const auto& [k, u] : cols) fmt::format_to(it, "<th>{}</th>", escape(column_label(k)));
         fmt::format_to(it, "</tr>\n");
-        int n = 1;
+        std::size_t n = 0;
         for (const json& e : c["thrust_events"]) {
-            fmt::format_to(it, "<tr><th>{}</th>", n++);
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td>", n + 1,
+                           std::isfinite(flown[n]) ? escape(quantity_text(flown[n], "s")) : std::string("&ndash;"));
             for (const auto& [k, u] : cols)
                 fmt::format_to(it, "<td>{}</td>", e.is_object() && e.contains(k) ? quantity_cell(e[k], u) : "&ndash;");
             fmt::format_to(it, "</tr>\n");
+            ++n;
         }
         fmt::format_to(it, "</table>\n");
     }
@@ -451,7 +476,7 @@ std::string input_summary_html(const RunFolder& run) {
     }
     if (opt.is_object() && !opt.empty()) {
         fmt::format_to(it, "<table><caption>Optimisation</caption>");
-        fmt::format_to(it, "<tr><th>method</th><td>{}</td></tr>", escape(opt.value("method", std::string("gradient_projection"))));
+        fmt::format_to(it, "<tr><th>method</th><td>{}</td></tr>", escape(run_method(run.summary, c)));
         if (opt.contains("payoff") && opt["payoff"].is_object())
             fmt::format_to(it, "<tr><th>payoff</th><td>{} ({})</td></tr>", escape(opt["payoff"].value("name", std::string())),
                            opt["payoff"].value("maximize", true) ? "maximised" : "minimised");
