@@ -55,6 +55,7 @@ set(RAGMOP_IO_SOURCES
   src/io/case_json_pointer.cpp
   src/io/case_json_settings.cpp
   src/io/case_optimization_limits.cpp
+  src/io/inert_parameters.cpp
   src/io/json_limits.cpp
   src/io/namelist.cpp
   src/io/namelist_import.cpp
@@ -64,7 +65,8 @@ set(RAGMOP_IO_SOURCES
   src/io/run_outputs.cpp
   src/io/summary_json.cpp
   src/io/text_file.cpp
-  src/io/trajectory_csv.cpp)
+  src/io/trajectory_csv.cpp
+  src/io/warnings.cpp)
 set(RAGMOP_REPORT_SOURCES
   src/report/boptbl.cpp
   src/report/convergence_plot.cpp

@@ -22,6 +22,7 @@
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
+#include "ragmop/io/warnings.hpp"
 #include "ragmop/trajectory/engine.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
 
@@ -63,6 +64,18 @@ std::vector<SummaryParameter> parameter_list(const CaseSettings& cs, const Fligh
     return out;
 }
 
+// The warnings of a valid case (io/warnings.hpp) on stderr; the file was read already.
+std::vector<CaseWarning> print_case_warnings(const std::string& path) {
+    std::vector<CaseWarning> warnings;
+    try {
+        warnings = case_warnings(read_json_file(path));
+    } catch (const CaseError&) {
+        return warnings;
+    }
+    for (const CaseWarning& w : warnings) std::cerr << format_warning(w) << "\n";
+    return warnings;
+}
+
 // Checked before anything is flown (issue 16 item 3): a read-only, full or impossible
 // --out is a usage error, not an abort after the whole optimisation.
 bool out_dir_usable(const char* command, const std::string& out_dir) {
@@ -84,6 +97,7 @@ int run_validate(const std::string& case_path) {
     if (!cs) return 2;
     std::cout << case_path << ": valid case '" << cs->name << "' (" << cs->stages.size() << " stage"
               << (cs->stages.size() == 1 ? "" : "s") << ", " << cs->events.size() << " thrust events)\n";
+    print_case_warnings(case_path);
     return 0;
 }
 
@@ -91,6 +105,7 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
     auto cs = load_or_report(case_path);
     if (!cs) return 2;
     if (!out_dir_usable("simulate", out_dir)) return 2;
+    const std::vector<CaseWarning> warnings = print_case_warnings(case_path);
     const auto start = std::chrono::steady_clock::now();
     std::optional<Vehicle> vehicle;
     try {
@@ -143,6 +158,7 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
         ctx.equatorial_radius_m = cs->earth.equatorial_radius_m;
         ctx.payoff = payoff;
         ctx.weights = weights;
+        ctx.warnings = warnings;
         try {
             write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
             write_text_file(std::filesystem::path(out_dir) / "summary.json", simulation_summary(result, ctx).dump(2) + "\n");
@@ -182,6 +198,8 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
                      "use `ragmop simulate` to fly the nominal only\n";
         return 2;
     }
+    const std::vector<CaseWarning> warnings = case_warnings(doc);
+    for (const CaseWarning& w : warnings) std::cerr << format_warning(w) << "\n";
     try {
         // On a terminal a live display (iteration, step kind, a bar for the batch in
         // flight, payoff, worst error); off a terminal one plain line per iteration.
@@ -199,6 +217,11 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
         };
         const RunReport report = run_case(doc, *evaluator, options);
         const auto& s = report.summary;
+        // The warnings only the run could find (after the case's own, in summary.json).
+        const nlohmann::json listed = s.value("warnings", nlohmann::json::array());
+        for (std::size_t i = warnings.size(); i < listed.size(); ++i)
+            std::cerr << format_warning({listed[i].value("pointer", std::string()), listed[i].value("message", std::string())})
+                      << "\n";
         std::cerr << "ragmop run: " << s.value("status", std::string("?")) << ": " << s.value("message", std::string())
                   << "\n";
         if (tables) {

@@ -11,6 +11,7 @@
 #include "ragmop/io/printout.hpp"
 #include "ragmop/io/run_outputs.hpp"
 #include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/warnings.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/problem/case_problem.hpp"
 #include "ragmop/optimizer/kdb.hpp"
@@ -96,6 +97,9 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
 
     RunReport report;
     report.summary = run_summary(cp, result, flight, wall);
+    std::vector<CaseWarning> warnings = case_warnings(case_doc);
+    for (CaseWarning& w : inert_parameter_warnings(case_doc, problem, result)) warnings.push_back(std::move(w));
+    report.summary["warnings"] = warnings_json(warnings);
     report.exit_code = result.status == optimizer::OptimizationStatus::Converged ? 0 : 1;
     if (options.out_dir) {
         write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);

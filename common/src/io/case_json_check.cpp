@@ -743,8 +743,11 @@ private:
                 seen[*name] = i;
                 optimised.insert(*name);
                 if (const auto prm = parse_parameter(*name)) check_parameter(*prm, *name, ptr);
-                else if (is_pointer_parameter(*name))
-                    attitude_pointer(*name, (*params)[i].is_object() ? ptr + "/pointer" : ptr);
+                else if (is_pointer_parameter(*name)) {
+                    const std::string at = (*params)[i].is_object() ? ptr + "/pointer" : ptr;
+                    attitude_pointer(*name, at);
+                    if (value_at(doc_, split_pointer(*name))) inert_pointer_issues(doc_, *name, at, out_);
+                }
             }
         }
 

@@ -51,6 +51,13 @@ void sort_unique(Issues& issues);
 // ---- consistency (case_json_check.cpp)
 void consistency_issues(const json& doc, Issues& out);
 
+// ---- inert design variables (inert_parameters.cpp)
+// A pointer design variable whose value, as far as the case file alone tells, changes
+// neither the payoff nor any constraint: a print or step interval, an integrator
+// setting, an exit area where there is no ambient pressure or no engine of its kind.
+// `ptr` is where the entry sits in /optimization/parameters.
+void inert_pointer_issues(const json& doc, const std::string& name, const std::string& ptr, Issues& out);
+
 // ---- conversion (case_json_settings.cpp); doc must be valid.
 CaseSettings settings_from_json(json doc);
 

@@ -159,6 +159,7 @@ json simulation_summary(const FlightResult& result, const SummaryContext& contex
         {"qy_searches", 0},
         {"wall_time_s", finite_or_null(context.wall_time_s)},
     };
+    summary["warnings"] = warnings_json(context.warnings);
     return summary;
 }
 

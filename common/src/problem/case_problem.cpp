@@ -43,16 +43,52 @@ optimizer::ConstraintSense sense_of(const FunctionSpec& f) {
 // the fuel root, and the Appendix G last-burn partial there is the burning one.
 // Set only when the depletion time is known before the flight (depletion_duration_s),
 // the nominal is not already past it, and no earlier event of the same burn is itself
-// optimised (its duration would move the bound); a tighter user bound is kept.
+// optimised (its duration would move the bound) nor moved by a pointer design variable;
+// a tighter user bound is kept.
 constexpr double kDepletionBoundMargin = 1e-7;
 
-void bound_burn_times_at_depletion(const CaseSettings& settings, const std::vector<KdbParameter>& kdb,
-                                   std::vector<ParameterSpec>& parameters) {
+std::vector<double> event_durations(const CaseSettings& settings) {
     std::vector<double> durations;
     for (const ThrustEventSettings& ev : settings.events) durations.push_back(ev.duration_s);
+    return durations;
+}
+
+// Per thrust event: whether a pointer design variable moves its depletion time (a load,
+// a flow, an engine count, the duration of an earlier event of the burn). Each pointer
+// parameter is perturbed by its step and the depletion times of the rebuilt case are
+// compared with the case's; a pointer that moves none of them (a jettison mass, a
+// reference area, an attitude point) leaves every automatic bound in place.
+std::vector<bool> depletion_moved_by_pointers(const CaseSettings& settings, const OptimizationSettings& o) {
+    const std::size_t n = settings.events.size();
+    std::vector<bool> moved(n, false);
+    if (o.pointer_parameters.empty() || !o.case_builder) return moved;
+    const std::vector<double> durations = event_durations(settings);
+    std::vector<double> values;
+    for (const PointerParameter& pp : o.pointer_parameters) values.push_back(pp.initial);
+    for (std::size_t q = 0; q < values.size(); ++q) {
+        std::vector<double> perturbed = values;
+        perturbed[q] += o.pointer_parameters[q].perturbation;
+        try {
+            const CaseSettings other = o.case_builder->build(perturbed);
+            if (other.events.size() != n) return std::vector<bool>(n, true);
+            const std::vector<double> other_durations = event_durations(other);
+            for (std::size_t k = 0; k < n; ++k)
+                moved[k] = moved[k] || depletion_duration_s(settings, static_cast<int>(k), durations) !=
+                                           depletion_duration_s(other, static_cast<int>(k), other_durations);
+        } catch (const std::exception&) {
+            return std::vector<bool>(n, true);  // not known before the flight: no bound
+        }
+    }
+    return moved;
+}
+
+void bound_burn_times_at_depletion(const CaseSettings& settings, const std::vector<KdbParameter>& kdb,
+                                   const std::vector<bool>& moved_by_pointers, std::vector<ParameterSpec>& parameters) {
+    const std::vector<double> durations = event_durations(settings);
     for (std::size_t j = 0; j < kdb.size(); ++j) {
         if (kdb[j].kind != ParameterKind::BurnTime) continue;
         const int k = kdb[j].index;
+        if (moved_by_pointers.at(static_cast<std::size_t>(k))) continue;
         const ThrustEventSettings& ev = settings.events.at(static_cast<std::size_t>(k));
         if (ev.end_on != EventEnd::Time) continue;
         bool earlier_in_burn_optimised = false;
@@ -180,12 +216,9 @@ CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<
     }
     if (!o.pointer_parameters.empty() && !o.case_builder)
         throw std::invalid_argument("the case has pointer parameters but no case builder (load it with case_from_json)");
-    // A pointer into the thrust events can change a load, a flow or a duration the
-    // depletion time is computed from: no automatic bound then.
-    bool pointer_into_events = false;
-    for (const PointerParameter& pp : o.pointer_parameters)
-        pointer_into_events = pointer_into_events || pp.pointer.rfind("/thrust_events/", 0) == 0;
-    if (!pointer_into_events) bound_burn_times_at_depletion(settings, m.kdb, m.problem.parameters);
+    // Per burn time: a pointer design variable that moves its depletion time (a load, a
+    // flow, an earlier duration of the burn) leaves that one unbounded; any other keeps it.
+    bound_burn_times_at_depletion(settings, m.kdb, depletion_moved_by_pointers(settings, o), m.problem.parameters);
 
     m.functions = o.terminal;
     m.terminal_count = o.terminal.size();

@@ -10,6 +10,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "ragmop/evaluation/payload.hpp"
+#include "ragmop/io/warnings.hpp"
 #include "ragmop/trajectory/record.hpp"
 
 namespace ragmop {
@@ -42,6 +43,8 @@ struct SummaryContext {
     // RAGMOP prints them with NMAX = 0. Absent: "payoff" and "weights" are null.
     std::optional<SummaryPayoff> payoff = std::nullopt;
     std::optional<PayloadResult> weights = std::nullopt;
+    // "warnings" (io/warnings.hpp): an empty list when there are none.
+    std::vector<CaseWarning> warnings = {};
 };
 
 // The "weights" block of summary.json (Figure 9-4) with the flight's unburned
