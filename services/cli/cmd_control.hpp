@@ -48,6 +48,7 @@ struct ListFilter {
     bool matches(const std::string& state, const std::string& study_id, std::int64_t submitted_unix_s) const;
     bool matches(const transport::CaseStatus& c) const { return matches(c.state, c.study_id, c.submitted_unix_s); }
     bool matches(const transport::StudyStatus& s) const { return matches(s.state, "", s.submitted_unix_s); }
+    bool filtered() const { return !states.empty() || !study.empty() || since_unix_s.has_value(); }
 };
 // The filter of the arguments of `ragmop COMMAND` (cases or studies); nullopt after
 // printing the problem (exit 2).

@@ -1,4 +1,5 @@
 #include "cmd_report.hpp"
+#include "report_pdf.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -22,7 +23,7 @@ std::string accepted_names(const report::CsvTable& t) {
 
 }  // namespace
 
-int run_report(const std::string& dir) {
+int run_report(const std::string& dir, bool pdf) {
     try {
         if (!std::filesystem::is_regular_file(std::filesystem::path(dir) / "trajectory.csv")) {
             std::cerr << "ragmop report: " << dir
@@ -36,6 +37,13 @@ int run_report(const std::string& dir) {
                   << (d / "table-01.csv").string() << " ... " << (d / "table-15.csv").string() << "\n"
                   << (d / "report.html").string() << " (" << html.plots << " plots)\n";
         for (const auto& w : html.warnings) std::cerr << "ragmop report: plot not drawn: " << w << "\n";
+        if (pdf) {
+            if (const std::string why = print_report_pdf(d); !why.empty()) {
+                std::cerr << "ragmop report: --pdf: " << why << "; report.html is written\n";
+                return 1;
+            }
+            std::cout << (d / "report.pdf").string() << "\n";
+        }
         return html.warnings.empty() ? 0 : 1;
     } catch (const std::exception& e) {
         std::cerr << "ragmop report: " << e.what() << "\n";

@@ -10,7 +10,8 @@ namespace ragmop::cli {
 // Writes DIR/tables.txt, DIR/table-01.csv ... table-15.csv and DIR/report.html; prints
 // the files written. 0 on success, 1 when a plot could not be drawn (report still
 // written, with a note), 2 when DIR is not a readable run folder.
-int run_report(const std::string& dir);
+// pdf: also DIR/report.pdf through Chromium (report_pdf.hpp).
+int run_report(const std::string& dir, bool pdf = false);
 
 // y_list: comma-separated trajectory.csv column names. format "svg" or "png"; out_file
 // default DIR/plot-Y1[-Y2...]-vs-X.FORMAT. Exit 2 for an unknown column (listing the

@@ -102,6 +102,22 @@ struct Outcome {
     }
 };
 
+// The readers follow() takes its lines and results from; created before a case is sent
+// (submit --wait), they hold every line from its first iteration on.
+struct Followers {
+    explicit Followers(tp::Domain& domain)
+        : progress(domain), results(domain), study_statuses(domain), study_results(domain) {}
+    // Matched with a writer of each topic the coordinator announces progress and results on.
+    bool matched() const { return progress.matched_writers() > 0 && results.matched_writers() > 0; }
+    tp::Reader<tp::Progress> progress;
+    tp::Reader<tp::CaseResult> results;
+    tp::Reader<tp::StudyStatus> study_statuses;
+    tp::Reader<tp::StudyResult> study_results;
+};
+
+// A dispersion run's line on CaseStatus: its iteration is its samples done, its payoff 0.
+bool is_dispersion_status(const tp::CaseStatus& c) { return c.message.find("dispersions (") != std::string::npos; }
+
 // Follows one case or study (id), or every case when id is empty, until its result
 // arrives; prints progress lines on `out` (for a study: every member case's lines, each
 // member's end and the study's count). Returns nullopt only when following everything.
@@ -109,11 +125,14 @@ struct Outcome {
 // given, progress, statuses and results from any other participant are ignored (issue
 // 16: a stranger's forged CaseResult was taken in 1 of 3 tries).
 std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::ostream& out,
-                              const std::string& coordinator = "") {
-    tp::Reader<tp::Progress> progress(domain);
-    tp::Reader<tp::CaseResult> results(domain);
-    tp::Reader<tp::StudyStatus> study_statuses(domain);
-    tp::Reader<tp::StudyResult> study_results(domain);
+                              const std::string& coordinator = "", Followers* early = nullptr) {
+    std::optional<Followers> own;
+    if (!early) own.emplace(domain);
+    Followers& f = early ? *early : *own;
+    tp::Reader<tp::Progress>& progress = f.progress;
+    tp::Reader<tp::CaseResult>& results = f.results;
+    tp::Reader<tp::StudyStatus>& study_statuses = f.study_statuses;
+    tp::Reader<tp::StudyResult>& study_results = f.study_results;
     tp::Waiter waiter(domain);
     waiter.attach(progress.condition());
     waiter.attach(results.condition());
@@ -430,7 +449,18 @@ int run_submit(const ServiceCommandArgs& args) {
     tp::Writer<tp::CaseRequest> requests(domain);
     const tp::CaseRequest rq{client_id(), "1", payload};
     const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.timeout_s * 1000));
-    while (requests.matched_readers() == 0) {
+    // The follower's readers exist before the case is sent, so a case that starts at
+    // once has every progress line to show (not only the last ones the topic keeps).
+    std::optional<Followers> followers;
+    if (args.wait) followers.emplace(domain);
+    const auto waiting_from = Clock::now();
+    bool said_waiting = false;
+    while (requests.matched_readers() == 0 || (followers && !followers->matched())) {
+        if (!said_waiting && Clock::now() > waiting_from + 1s) {
+            std::cerr << "ragmop submit: waiting for a coordinator (" << args.timeout_s
+                      << " s; --timeout S to change)" << std::endl;
+            said_waiting = true;
+        }
         if (Clock::now() > deadline) {
             std::cerr << "ragmop: no coordinator answered within " << args.timeout_s << " s (DDS domain "
                       << domain.domain_id() << ", configuration " << tp::describe_config(dds_options(args))
@@ -471,7 +501,7 @@ int run_submit(const ServiceCommandArgs& args) {
         std::cerr << "dispersions " << reply->case_id << ": `ragmop studies` lists its progress, `ragmop fetch "
                   << reply->case_id << "` returns samples.csv, statistics.json and report.html once it has ended\n";
     if (!args.wait) return 0;
-    const auto result = follow(domain, reply->case_id, std::cerr, coordinator);
+    const auto result = follow(domain, reply->case_id, std::cerr, coordinator, &*followers);
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";
     if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, result->origin); rc != 0) return rc;
@@ -548,9 +578,9 @@ int no_coordinator(const std::string& message) {
     return 1;
 }
 
-// "N cases" or, when the filter left some out, "N of M cases".
-void print_count(std::size_t shown, std::size_t all, const char* one, const char* many) {
-    if (shown == all)
+// "N cases", or "N of M cases" when a filter was given (also when it matched all).
+void print_count(std::size_t shown, std::size_t all, const char* one, const char* many, bool filtered) {
+    if (!filtered)
         std::printf("%zu %s\n", shown, shown == 1 ? one : many);
     else
         std::printf("%zu of %zu %s\n", shown, all, all == 1 ? one : many);
@@ -571,12 +601,36 @@ int run_studies(const ServiceCommandArgs& args) {
         std::printf("%-32s %-24s %-9s %6d %6d %9d  %s\n", id.c_str(), st.name.c_str(), st.state.c_str(), st.cases,
                     st.finished, st.converged, st.message.c_str());
     }
-    print_count(shown, seen.size(), "study", "studies");
+    print_count(shown, seen.size(), "study", "studies", filter->filtered());
     return 0;
 }
 
 int run_workers(const ServiceCommandArgs& args) {
-    const auto seen = collect<tp::WorkerStatus>(args, &tp::WorkerStatus::worker_id, true);
+    // The pool is the coordinator's: without one, the listing is an error as for `cases`
+    // (workers announce themselves whether a coordinator is there or not).
+    bool coordinator = false;
+    std::map<std::string, tp::WorkerStatus> seen;
+    {
+        tp::Domain domain(dds_options(args));
+        tp::Reader<tp::WorkerStatus> reader(domain);
+        tp::Reader<tp::CaseStatus> statuses(domain);
+        const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(args.listen_s * 1000));
+        while (Clock::now() < end) {
+            std::this_thread::sleep_for(100ms);
+            for (auto& s : reader.take()) {
+                if (s.valid && s.state == tp::InstanceState::Alive) seen[s.data.worker_id] = s.data;
+                else if (!s.valid) seen.erase(s.data.worker_id);
+            }
+            statuses.take();
+            coordinator = coordinator || statuses.matched_writers() > 0;
+        }
+        if (!coordinator) {
+            std::cerr << no_coordinator_message("workers", args.listen_s, domain, args.dds_config);
+            if (!seen.empty()) std::cerr << " (" << seen.size() << " worker" << (seen.size() == 1 ? "" : "s") << " announce themselves without one)";
+            std::cerr << "\n";
+            return 1;
+        }
+    }
     std::printf("%-36s %-20s %8s %6s %6s %10s\n", "WORKER", "HOST", "PID", "SLOTS", "FREE", "JOBS-DONE");
     for (const auto& [id, w] : seen)
         std::printf("%-36s %-20s %8d %6d %6d %10llu\n", id.c_str(), w.host.c_str(), w.pid, w.slots, w.free_slots,
@@ -596,10 +650,14 @@ int run_cases(const ServiceCommandArgs& args) {
     for (const auto& [id, c] : seen) {
         if (!filter->matches(c)) continue;
         ++shown;
-        std::printf("%-32s %-24s %-9s %5d %14.6g  %s\n", id.c_str(), c.name.c_str(), c.state.c_str(), c.iteration,
-                    c.payoff, c.message.c_str());
+        if (is_dispersion_status(c))  // its ITER is samples done and it has no payoff: said as such
+            std::printf("%-32s %-24s %-9s %5s %14s  %s\n", id.c_str(), c.name.c_str(), c.state.c_str(), "-", "-",
+                        c.message.c_str());
+        else
+            std::printf("%-32s %-24s %-9s %5d %14.6g  %s\n", id.c_str(), c.name.c_str(), c.state.c_str(), c.iteration,
+                        c.payoff, c.message.c_str());
     }
-    print_count(shown, seen.size(), "case", "cases");
+    print_count(shown, seen.size(), "case", "cases", filter->filtered());
     return 0;
 }
 

@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "cmd_validate_files.hpp"
 
 #include <chrono>
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/core/units.hpp"
+#include "ragmop/dispersions/dispersions.hpp"
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/evaluation/orbit_summary.hpp"
 #include "ragmop/evaluation/payload.hpp"
@@ -93,6 +95,15 @@ bool out_dir_usable(const char* command, const std::string& out_dir) {
 }  // namespace
 
 int run_validate(const std::string& case_path) {
+    // A trade study or a dispersion analysis is validated as such, every generated case too.
+    try {
+        const nlohmann::json doc = read_json_file(case_path);
+        if (doc.is_object() && dispersions::is_dispersion_document(doc) && !doc.contains("stages"))
+            return validate_dispersions_file(case_path, doc);
+        if (doc.is_object() && doc.contains("variations")) return validate_study_file(case_path, doc);
+    } catch (const CaseError&) {
+        // unreadable or not JSON: load_or_report says so
+    }
     auto cs = load_or_report(case_path);
     if (!cs) return 2;
     std::cout << case_path << ": valid case '" << cs->name << "' (" << cs->stages.size() << " stage"

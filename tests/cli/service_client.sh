@@ -39,6 +39,13 @@ expect_nobody watch 1 watch no-such-id --timeout 2
 expect_nobody watch-all 1 watch --timeout 2
 expect_nobody cancel 1 cancel no-such-id --timeout 2
 grep -q "0 cases" "$work/cases.out" && fail "cases printed a listing with no coordinator"
+# `workers` as `cases`: the pool is the coordinator's; it printed "0 workers" and exited 0.
+expect_nobody workers 1 workers --listen 1
+grep -q "0 workers" "$work/workers.out" && fail "workers printed a listing with no coordinator"
+# `submit` says it waits (it was silent for the whole --timeout), then exits 1.
+expect_nobody submit-wait 1 submit "$src/configs/cases/two-stage-demo.json" --timeout 3
+grep -q "^ragmop submit: waiting for a coordinator (3 s; --timeout S to change)$" "$work/submit-wait.err" ||
+    fail "submit with no coordinator does not say it waits: $(cat "$work/submit-wait.err")"
 
 # --- usage errors: exit 2 before anything is sent ---------------------------------------
 timeout 10 "$ragmop" submit "$src/configs/cases/two-stage-demo.json" --out "$work/x" >"$work/submit.out" 2>"$work/submit.err"

@@ -31,6 +31,9 @@ if command -v gnuplot >/dev/null 2>&1; then
         [ -s "$work/grid/payoff-vs-$v.svg" ] || fail "no payoff-vs-$v.svg"
         [ -s "$work/grid/payoff-vs-$v.png" ] || fail "no payoff-vs-$v.png"
     done
+    # gnuplot's working files are not outputs: none left once the plots are drawn.
+    leftover=$(cd "$work/grid" && ls -- *.gp *.dat *.gnuplot.log 2>/dev/null)
+    [ -z "$leftover" ] || fail "the study folder keeps gnuplot's working files: $leftover"
 fi
 
 # --- a linked variation over a downward range (issue 14): the shipped orbit-altitude ---

@@ -258,6 +258,29 @@ TEST(CaseOptimization, PointerDesignVariablesLoadWithUnitsPerturbationsAndScales
     EXPECT_NEAR(*plain_cp.problem().parameters[0].upper, 25000.0 / 73.8925, 1e-4);
 }
 
+// The depletion bound is per burn time: a pointer design variable keeps TAUT(2)'s bound
+// unless it moves stage 2's depletion time (25 000 kg / 73.8925 kg/s = 338.33 s): its
+// load and flow do; stage 1's jettison mass, stage 1's flow (another burn) and an
+// attitude point do not.
+TEST(CaseOptimization, DepletionBoundOnlyDroppedByPointersThatMoveIt) {
+    json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    auto taut2_upper = [&](const std::string& pointer) {
+        json c = d;
+        c["optimization"]["parameters"] = {"TAUT(2)", "CPTBL(2)", pointer};
+        const ragmop::CaseProblem cp(ragmop::case_from_json(c));
+        return cp.problem().parameters[0].upper;
+    };
+    const double depletion = 25000.0 / 73.8925;
+    for (const char* unrelated : {"/thrust_events/0/jettison_mass_kg", "/thrust_events/0/mass_flow_per_engine_kg_s",
+                                  "/thrust_events/1/jettison_mass_kg", "/stages/1/pitch/angle_deg/1"}) {
+        const auto upper = taut2_upper(unrelated);
+        ASSERT_TRUE(upper.has_value()) << unrelated;
+        EXPECT_NEAR(*upper, depletion, 1e-4) << unrelated;
+    }
+    for (const char* moving : {"/thrust_events/1/fuel_kg", "/thrust_events/1/mass_flow_per_engine_kg_s"})
+        EXPECT_FALSE(taut2_upper(moving).has_value()) << moving;
+}
+
 // An unknown or non-numeric pointer, one into the optimization block, an input listed by
 // its Table 9-2 name and its pointer, a zero value without a perturbation and a malformed
 // entry are validation errors naming the entry (the CLI exits 2 on them: tests/cli/validate.sh).

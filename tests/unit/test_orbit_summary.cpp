@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "ragmop/core/units.hpp"
 #include "ragmop/evaluation/orbit_summary.hpp"
 
@@ -50,6 +52,12 @@ TEST(OrbitSummary, ElementsAndHeightsAboveTheEquatorialRadius) {
     EXPECT_NE(text.find("4.99992"), std::string::npos) << text;             // perigee height, n mi
     EXPECT_NE(text.find("3.69716920E+05 LBS"), std::string::npos) << text;  // weight
     EXPECT_NE(text.find("9.00000000E+01 DEG"), std::string::npos) << text;  // flight azimuth
+    // Beside the manual's n mi and lb: the perigee height in km (49.9992 n mi x 1.852) and
+    // the weight in kg (369 716.92 lb x 0.45359237).
+    EXPECT_NE(text.find(fmt::format("{:15.8E} KM", s.perigee_height_m / 1000.0)), std::string::npos) << text;
+    EXPECT_NEAR(s.perigee_height_m / 1000.0, 4.99992e1 * 1.852, 1e-3);
+    EXPECT_NE(text.find(fmt::format("{:15.8E} KG", s.mass_kg)), std::string::npos) << text;
+    EXPECT_NEAR(s.mass_kg, 3.6971692e5 * 0.45359237, 0.1);
 }
 
 TEST(OrbitSummary, WeightBlockInPoundsWithTheManualsSign) {

@@ -374,7 +374,8 @@ TEST(SummaryJson, HasExactlyTheInterfaceKeys) {
     const std::set<std::string> expected = {
         "status",  "message", "payoff",   "constraints", "parameters", "events",  "liftoff",
         "injection", "weights", "extremes", "losses_m_s", "counters",
-        "propellant"};  // issue 13 item 6: the propellant of each burn with a load
+        "propellant",  // the propellant of each burn with a load
+        "warnings"};   // io/warnings.hpp: [] when the case has none
     EXPECT_EQ(keys, expected);
 
     EXPECT_EQ(summary["status"], "simulated");
@@ -404,6 +405,7 @@ TEST(SummaryJson, HasExactlyTheInterfaceKeys) {
     EXPECT_EQ(summary["counters"]["trajectories"], 1);
     EXPECT_EQ(summary["counters"]["iterations"], 0);
     EXPECT_EQ(summary["counters"]["wall_time_s"], 1.5);
+    EXPECT_EQ(summary["warnings"], nlohmann::json::array());
 }
 
 TEST(SummaryJson, FailedFlightSaysWhyAndKeepsTheKeys) {

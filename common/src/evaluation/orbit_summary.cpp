@@ -86,6 +86,10 @@ void write_orbit_summary(std::ostream& out, const OrbitSummary& s) {
                {"APOGEE RADIUS", s.apogee_radius_m, "M"},
                {"PERIGEE RADIUS", s.perigee_radius_m, "M"}});
     line(out, {{"APOGEE HEIGHT", s.apogee_height_m / u::nmi, "NM"}, {"PERIGEE HEIGHT", s.perigee_height_m / u::nmi, "NM"}});
+    // The same in SI beside the manual's units: heights above RE in km, weight as a mass.
+    line(out, {{"APOGEE HEIGHT", s.apogee_height_m / 1000.0, "KM"},
+               {"PERIGEE HEIGHT", s.perigee_height_m / 1000.0, "KM"},
+               {"WEIGHT", s.mass_kg, "KG"}});
 }
 
 void write_weight_summary(std::ostream& out, const PayloadResult& w, bool payload_is_maximized_payoff) {
@@ -102,6 +106,10 @@ void write_weight_summary(std::ostream& out, const PayloadResult& w, bool payloa
            pair("WTANK=", lb(w.tank_kg)) + pair("CTNKWT=", lb(w.constant_tank_kg)));
     finish(pair("WDROP=", lb(w.drop_kg)) + pair("WPOMS=", lb(w.oms_propellant_kg)) +
            pair("PAYLOD=", lb(payload_is_maximized_payoff ? -w.payload_kg : w.payload_kg)));
+    // The same weights in kg (the manual prints lb), the payload with its plain sign.
+    out << fmt::format("IN KG: WPORB {:.1f}  FPR {:.1f}  WTANK {:.1f}  WDROP {:.1f}  WPOMS {:.1f}  PAYLOAD {:.1f}\n",
+                       w.propellant_burned_kg, w.flight_performance_reserve_kg, w.tank_kg, w.drop_kg,
+                       w.oms_propellant_kg, w.payload_kg);
 }
 
 }  // namespace ragmop

@@ -154,7 +154,10 @@ th,td{border:1px solid #ccc;padding:.2em .5em;text-align:left}td{font-variant-nu
 table.num td{text-align:right}.ok{color:#060}.bad{color:#a00;font-weight:bold}
 figure{margin:1em 0}figure svg{width:100%;height:auto;border:1px solid #eee}
 .warn{color:#a00}.status{font-size:1.1em}details{margin:.3em 0}summary{cursor:pointer}
-.failure{border:2px solid #a00;background:#fff0f0;padding:.6em 1em;margin:1em 0;font-size:1.05em})";
+.failure{border:2px solid #a00;background:#fff0f0;padding:.6em 1em;margin:1em 0;font-size:1.05em}
+@page{margin:14mm}
+@media print{body{margin:0;max-width:none;font-size:10pt}h2{break-before:page}h2:first-of-type{break-before:auto}
+figure,table,tr{break-inside:avoid}figure svg{width:100%;max-height:23cm;border:none}})";
 
 }  // namespace
 

@@ -237,9 +237,14 @@ void write_plots(const Study& study, const StudyReport& report, const std::files
             const std::string command =
                 "cd " + shell_quote(dir.string()) + " && gnuplot " + shell_quote(base + ".gp") + " 2>" +
                 shell_quote(base + ".gnuplot.log");
-            if (std::system(command.c_str()) != 0)
+            if (std::system(command.c_str()) != 0) {
                 warnings.push_back("gnuplot failed on " + (dir / (base + ".gp")).string() + "; see " +
                                    (dir / (base + ".gnuplot.log")).string());
+            } else {
+                // Drawn: the working files are not outputs (kept only to debug a failure).
+                std::error_code ec;
+                for (const char* ext : {".gp", ".dat", ".gnuplot.log"}) std::filesystem::remove(dir / (base + ext), ec);
+            }
         }
     }
 }
