@@ -27,7 +27,7 @@ python3 - "$study" "$work/bad-study.json" "$src" <<'PY'
 import json, sys, os
 d = json.load(open(sys.argv[1]))
 if isinstance(d.get("base"), str):
-    d["base"] = os.path.join(os.path.dirname(sys.argv[1]), d["base"])
+    d["base"] = os.path.abspath(os.path.join(os.path.dirname(sys.argv[1]), d["base"]))
 d["variations"][0]["grid"][0]["values"][0] = -5.0
 json.dump(d, open(sys.argv[2], "w"))
 PY
@@ -40,11 +40,11 @@ python3 - "$disp" "$work/bad-disp.json" <<'PY'
 import json, sys, os
 d = json.load(open(sys.argv[1]))
 if isinstance(d.get("base"), str):
-    d["base"] = os.path.join(os.path.dirname(sys.argv[1]), d["base"])
+    d["base"] = os.path.abspath(os.path.join(os.path.dirname(sys.argv[1]), d["base"]))
 d["no_such_key"] = 1
 json.dump(d, open(sys.argv[2], "w"))
 PY
-expect bad-disp 2 "^/no_such_key: " err "$work/bad-disp.json"
+expect bad-disp 2 "^/: unknown key" err "$work/bad-disp.json"
 
 [ "$failures" -eq 0 ] || exit 1
 echo "validate_files: ok"

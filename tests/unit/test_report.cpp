@@ -531,7 +531,7 @@ TEST(Report, ConvergencePlotsSeparateStepKinds) {
     ASSERT_EQ(plots.size(), 2u);
     std::vector<std::string> titles;
     for (const auto& s : plots[0].series) titles.push_back(s.title);
-    EXPECT_EQ(titles, (std::vector<std::string>{"path", "nominal", "restoration", "optimization (QY search)", "final"}));
+    EXPECT_EQ(titles, (std::vector<std::string>{"path", "nominal", "restoration", "optimization step", "final"}));
     EXPECT_EQ(plots[0].series[2].x.size(), 2u);  // restoration and restoration_scaled
     EXPECT_NE(plots[0].series[2].point_type, plots[0].series[3].point_type);
     EXPECT_TRUE(plots[1].log_y);

@@ -13,7 +13,7 @@ struct Kind {
 };
 constexpr Kind kinds[] = {{"nominal", "nominal", 5, "#444444"},
                           {"restoration", "restoration", 7, "#1f77b4"},
-                          {"optimization", "optimization (QY search)", 9, "#ff7f0e"},
+                          {"optimization", "optimization step", 9, "#ff7f0e"},  // QY search or SQP line search
                           {"final", "final", 13, "#2ca02c"}};
 
 enum class Quantity { Payoff, WorstError };
@@ -95,6 +95,7 @@ Plot convergence_overview_plot(const std::vector<ConvergencePoint>& points, cons
     p.y_label = payoff_label + " (solid line, filled markers)";
     p.y2_label = "worst |psi - target| / END (dashed line, open markers; log)";
     p.log_y2 = true;
+    p.integer_x = true;
     p.height_px = 420;
     add_series(p, points, Quantity::Payoff, false, false, "payoff", "#333333", true);
     add_series(p, points, Quantity::WorstError, true, true, "worst error / END", "#999999", false);

@@ -129,7 +129,9 @@ Margins margins_of(const Plot& plot) {
         longest = std::max(longest, plot.markers[i].label.size() + std::to_string(i + 1).size() + 1);
     const double strip_px = plot.markers.empty() ? 0.0 : std::min(200.0, 5.6 * static_cast<double>(longest) + 16);
     m.left = 90.0 / w;
-    const double right_px = (y2 ? 90.0 : 25.0) + strip_px;
+    // A right axis needs its tick labels and its rotated label between the graph and the
+    // event legend strip: 90 px without a strip, 120 px before one.
+    const double right_px = (y2 ? (strip_px > 0 ? 120.0 : 90.0) : 25.0) + strip_px;
     m.right = 1.0 - right_px / w;
     m.strip = 1.0 - (strip_px - 8) / w;
     return m;
@@ -184,6 +186,8 @@ PlotUnit plot_unit(const std::string& unit, double largest) {
         if (unit == "N m") return largest >= 1e7 ? PlotUnit{1e-6, "MN m"} : PlotUnit{1e-3, "kN m"};
         if (unit == "Pa") return {1e-3, "kPa"};
         if (unit == "Pa deg") return {1e-3, "kPa deg"};
+        // Masses of thousands of kg in tonnes ("2500" t, not the tick "2.5e+06" kg).
+        if (unit == "kg") return {1e-3, "t"};
     }
     return {1.0, unit};
 }
@@ -376,6 +380,7 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
     const Margins margins = margins_of(plot);
     fmt::format_to(it, "set lmargin at screen {:.4f}\nset rmargin at screen {:.4f}\n", margins.left, margins.right);
     if (any_y2) fmt::format_to(it, "set y2label {}\nset y2tics\nset ytics nomirror\n", quoted(plot.y2_label));
+    if (plot.equal_axes) fmt::format_to(it, "set size ratio -1\n");
     if (plot.log_y) fmt::format_to(it, "set logscale y\n");
     if (plot.log_y2 && any_y2) fmt::format_to(it, "set logscale y2\n");
     if (std::isfinite(plot.y_min) && !plot.log_y) fmt::format_to(it, "set yrange [{:.10g}:*]\n", plot.y_min);
@@ -390,8 +395,11 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
     // strip "N CAPTION" in the key.
     const std::vector<EventTag> tags = event_tags(plot);
     const Frame frame = frame_of(plot);
+    // A count (iterations): whole-number tics, and half a step of room at both ends so
+    // the first and last markers are not cut by the border.
     if (plot.integer_x && frame.x_hi > frame.x_lo)
-        fmt::format_to(it, "set xtics {:g}\nset format x '%.0f'\n", std::max(1.0, std::ceil((frame.x_hi - frame.x_lo) / 10)));
+        fmt::format_to(it, "set xtics {:g}\nset format x '%.0f'\nset xrange [{:.10g}:{:.10g}]\n",
+                       std::max(1.0, std::ceil((frame.x_hi - frame.x_lo) / 10)), frame.x_lo - 0.5, frame.x_hi + 0.5);
     auto event_marks = [&] {
         int n = 1;
         for (const auto& m : plot.markers) {
@@ -468,6 +476,21 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
             const double lo = p < plot.panel_y_min.size() ? plot.panel_y_min[p] : std::nan("");
             if (std::isfinite(lo)) fmt::format_to(it, "set yrange [{:.10g}:*]\n", lo);
             else fmt::format_to(it, "set autoscale y\n");
+            // A short panel gets at most about five y tics (gnuplot's own choice crams
+            // ten into 160 px): a 1, 2 or 5 step of a quarter of the panel's range.
+            double ylo = INFINITY, yhi = -INFINITY;
+            for (const auto& sr : plot.series)
+                if (sr.panel == static_cast<int>(p))
+                    for (double v : sr.y)
+                        if (std::isfinite(v)) ylo = std::min(ylo, v), yhi = std::max(yhi, v);
+            if (std::isfinite(lo)) ylo = std::min(ylo, lo);
+            if (yhi > ylo) {
+                const double raw = (yhi - ylo) / 4.0, decade = std::pow(10.0, std::floor(std::log10(raw)));
+                const double step = raw <= decade ? decade : raw <= 2 * decade ? 2 * decade : raw <= 5 * decade ? 5 * decade : 10 * decade;
+                fmt::format_to(it, "set ytics {:.6g}\n", step);
+            } else {
+                fmt::format_to(it, "set ytics autofreq\n");
+            }
             fmt::format_to(it, "set xlabel {}\n", p + 1 == n_panels ? quoted(plot.x_label) : "''");
             if (p > 0) {  // the tags and the legend strip once, on the top panel
                 fmt::format_to(it, "unset label\nunset arrow\n");

@@ -20,8 +20,12 @@ async function refreshWorkers() {
   } catch (e) {
   }
 }
-function text(v) {
+// Ratios (worst error / END, optimality) to 3 significant digits in one notation, as
+// the page the server renders; other numbers to 8.
+const ratios = new Set(["worst_error_in_end", "optimality"]);
+function text(v, k) {
   if (v === null || v === undefined) return "\u2013";
+  if (typeof v === "number" && ratios.has(k)) return v.toExponential(2);
   if (typeof v === "number" && !Number.isInteger(v)) return v.toPrecision(8);
   return String(v);
 }
@@ -58,7 +62,7 @@ async function refresh() {
       } else if (k === "payoff" && c.payoff !== null && c.payoff !== undefined && c.payoff_unit) {
         td.textContent = text(c[k]) + " " + c.payoff_unit;
       } else {
-        td.textContent = text(c[k]);
+        td.textContent = text(c[k], k);
       }
       tr.appendChild(td);
     }

@@ -101,7 +101,10 @@ json case_json(const CaseView& c) {
     } else {
         const IterationRecord& last = c.history.back();
         j["iteration"] = last.iteration;
-        j["payoff"] = finite_or_null(last.payoff);
+        // An ended case's payoff is its result's (the best feasible point, as `ragmop
+        // cases` shows it), not the last iterate's.
+        const bool ended = c.state == "finished" || c.state == "failed" || c.state == "cancelled";
+        j["payoff"] = finite_or_null(ended && std::isfinite(c.status_payoff) ? c.status_payoff : last.payoff);
         j["worst_error_in_end"] = finite_or_null(last.worst_error_in_end);
         j["step_kind"] = last.step_kind;
         j["trajectories"] = last.trajectories;
@@ -324,7 +327,9 @@ struct LiveView::Impl {
             points.push_back({static_cast<double>(r.iteration), r.step_kind, r.payoff, r.worst_error_in_end});
         const std::string title =
             "Convergence of " + c.id + (c.name.empty() ? "" : " (" + c.name + ")") + ": " + c.state;
-        std::string svg = report::render_plot(report::convergence_overview_plot(points, title), report::PlotFormat::Svg);
+        const std::string payoff_label = c.payoff_unit.empty() ? "payoff" : "payoff [" + c.payoff_unit + "]";
+        std::string svg = report::render_plot(report::convergence_overview_plot(points, title, payoff_label),
+                                              report::PlotFormat::Svg);
         std::lock_guard<std::mutex> lock(svg_mutex);
         svg_cache[c.id] = {c.history.size(), svg};
         return svg;
@@ -358,7 +363,9 @@ struct LiveView::Impl {
                            report::html_escape(httplib::detail::encode_query_param(id)), report::html_escape(id));
             for (const char* k : {"name", "study", "state", "iteration", "payoff", "worst_error_in_end", "optimality",
                                   "step_kind", "trajectories", "message"}) {
-                std::string cell = format_cell(c[k]);
+                // Ratios to 3 significant digits in one notation (live_view.js does the same).
+                const bool ratio = std::string_view(k) == "worst_error_in_end" || std::string_view(k) == "optimality";
+                std::string cell = ratio && c[k].is_number() ? fmt::format("{:.2e}", c[k].get<double>()) : format_cell(c[k]);
                 // The payoff with its unit (issue 14), e.g. "5594.678 kg".
                 if (std::string_view(k) == "payoff" && !c[k].is_null() && !c["payoff_unit"].get<std::string>().empty())
                     cell += " " + report::html_escape(c["payoff_unit"].get<std::string>());
@@ -407,7 +414,7 @@ struct LiveView::Impl {
             fmt::format_to(it,
                            "<h2>Convergence history: {}</h2>\n<p>Payoff (solid line, filled markers) and worst "
                            "constraint error / END (dashed line, open markers, log scale) per iteration; the marker "
-                           "shape shows the step: restoration or optimization (QY search).</p>\n<img id=\"plot\" width=\"900\" alt=\"convergence plot of {}\""
+                           "shape shows the step: restoration or optimization (the QY search of gradient projection, the line search of SQP).</p>\n<img id=\"plot\" width=\"900\" alt=\"convergence plot of {}\""
                            " src=\"/cases/{}/convergence.svg?n={}\"{}>\n",
                            report::html_escape(selected), report::html_escape(selected),
                            report::html_escape(httplib::detail::encode_query_param(selected)), records,
