@@ -2,7 +2,8 @@
 # No plot of report.html has a label over another one (the right-axis label into the
 # event legend, tick labels into the key): Chromium lays the page out, a script measures
 # every <text> box of every inline SVG (getBoundingClientRect) and lists the pairs of one
-# plot that overlap by more than 4 px^2; the list must be empty. On the three-stage
+# plot that overlap by 3 px or more both across and along (a box holds the font's line
+# gap, so boxes of labels set edge to edge share a pixel or two); the list must be empty. On the three-stage
 # example (under a second to run) and the §9.5 sample. Skips (exit 77) without Chromium
 # or gnuplot.
 # Usage: bash label_overlap.sh PATH_TO_ragmop SOURCE_DIR
@@ -28,7 +29,7 @@ addEventListener("load", () => {
         const p = boxes[a].r, q = boxes[b].r;
         const w = Math.min(p.right, q.right) - Math.max(p.left, q.left);
         const h = Math.min(p.bottom, q.bottom) - Math.max(p.top, q.top);
-        if (w > 0 && h > 0 && w * h > 4) out.push(title + ": \"" + boxes[a].t + "\" over \"" + boxes[b].t + "\" (" + Math.round(w) + " x " + Math.round(h) + " px)");
+        if (w >= 3 && h >= 3) out.push(title + ": \"" + boxes[a].t + "\" over \"" + boxes[b].t + "\" (" + Math.round(w) + " x " + Math.round(h) + " px)");
       }
   });
   const pre = document.createElement("pre");
@@ -60,6 +61,6 @@ PY
 }
 
 check_case three "$source_dir/configs/cases/three-stage-example.json"
-#check_case sample "$source_dir/configs/cases/shuttle-1972-sample.json"
+check_case sample "$source_dir/configs/cases/shuttle-1972-sample.json"
 
 finish "browser/label_overlap.sh: no label of any plot over another"

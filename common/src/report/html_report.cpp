@@ -245,7 +245,7 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
     add({"chi_pitch_deg", "chi_yaw_deg"}, "Attitude angles chi-p, chi-y")->y_label = "attitude [deg]";
     add({"pitch_gimbal_deg", "yaw_gimbal_deg"}, "Gimbal angles")->y_label = "gimbal angle [deg]";
     add({"altitude_m"}, "Altitude against downrange", "range_m");
-    add({"geodetic_latitude_deg"}, "Ground track (equal degree scales)", "longitude_deg")->equal_axes = true;
+    add({"geodetic_latitude_deg"}, "Ground track", "longitude_deg");
 
     // Constraint bounds and terminal targets (summary.json) as lines on their plots.
     const std::vector<double> radius = t.numbers("radius_m"), altitude = t.numbers("altitude_m");

@@ -380,7 +380,6 @@ std::string gnuplot_script(const Plot& plot, PlotFormat format, const std::strin
     const Margins margins = margins_of(plot);
     fmt::format_to(it, "set lmargin at screen {:.4f}\nset rmargin at screen {:.4f}\n", margins.left, margins.right);
     if (any_y2) fmt::format_to(it, "set y2label {}\nset y2tics\nset ytics nomirror\n", quoted(plot.y2_label));
-    if (plot.equal_axes) fmt::format_to(it, "set size ratio -1\n");
     if (plot.log_y) fmt::format_to(it, "set logscale y\n");
     if (plot.log_y2 && any_y2) fmt::format_to(it, "set logscale y2\n");
     if (std::isfinite(plot.y_min) && !plot.log_y) fmt::format_to(it, "set yrange [{:.10g}:*]\n", plot.y_min);

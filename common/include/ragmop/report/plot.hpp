@@ -55,7 +55,6 @@ struct Plot {
     // go to the panel they name.
     std::vector<std::string> panel_labels;
     std::vector<double> panel_y_min;  // per panel, as y_min (missing or NaN: autoscale)
-    bool equal_axes = false; // one unit of x as long as one of y (a ground track in degrees)
     bool integer_x = false;  // x is a count (iterations): whole-number tics
 };
 
