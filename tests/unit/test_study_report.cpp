@@ -45,7 +45,8 @@ json row(const std::string& id, double mass, const std::string& status, const st
             {"payoff", payoff.is_null() ? json(nullptr) : json{{"name", "payload"}, {"value", payoff}, {"unit", "kg"}}},
             {"constraints",
              {{{"name", "inertial_velocity"}, {"value", 7784.1}, {"target", 7784.0}, {"error", 0.1}, {"unit", "m/s"}},
-              {{"name", "radius"}, {"value", 6578165.5}, {"target", 6578165.0}, {"error", 0.5}, {"unit", "m"}}}},
+              {{"name", "radius"}, {"value", 6578165.5}, {"target", 6578165.0}, {"error", 0.5}, {"unit", "m"},
+               {"trade_factor", {{"value", -0.0914939763512226}, {"unit", "kg/m"}}}}}},
             {"iterations", 42},
             {"trajectories", 300},
             {"trajectories_total", 300}};
@@ -98,6 +99,9 @@ TEST(StudyReport, TableRowsStatusesAndEmbeddedPlots) {
     EXPECT_NE(html.find("<abbr title=\"error inertial_velocity [m/s]\">error v_I [m/s]</abbr>"), std::string::npos);
     EXPECT_NE(html.find("<abbr title=\"error radius [m]\">error r [m]</abbr>"), std::string::npos);
     EXPECT_NE(html.find("<th>payload [kg]</th>"), std::string::npos);
+    // A trade-factor column per constraint, to 4 significant digits.
+    EXPECT_NE(html.find("<abbr title=\"trade factor of radius [kg/m]\">trade r [kg/m]</abbr>"), std::string::npos) << html;
+    EXPECT_NE(html.find("<td>-0.09149</td>"), std::string::npos);
     EXPECT_NE(html.find("<td>5500.0</td>"), std::string::npos);
     EXPECT_NE(html.find("1 of 2"), std::string::npos);  // counters: converged of cases
     // Plots: inline SVG for the numeric axis, a note for the text axis; nothing by reference.

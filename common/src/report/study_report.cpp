@@ -156,6 +156,17 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
     for (const auto& c : constraints)
         fmt::format_to(it, "{}", heading("error " + abbreviation(c.name) + " [" + c.unit + "]",
                                          "error " + c.name + " [" + c.unit + "]"));
+    // Each constraint's trade factor (d optimal payoff / d target, study.json's SI unit).
+    std::vector<std::string> trade_units(constraints.size());
+    for (const json& row : cases)
+        for (const json& c : row.value("constraints", json::array()))
+            for (std::size_t k = 0; k < constraints.size(); ++k)
+                if (trade_units[k].empty() && text_of(c, "name") == constraints[k].name && text_of(c, "unit") == constraints[k].unit &&
+                    c.contains("trade_factor") && c["trade_factor"].is_object())
+                    trade_units[k] = text_of(c["trade_factor"], "unit");
+    for (std::size_t k = 0; k < constraints.size(); ++k)
+        fmt::format_to(it, "{}", heading("trade " + abbreviation(constraints[k].name) + " [" + trade_units[k] + "]",
+                                         "trade factor of " + constraints[k].name + " [" + trade_units[k] + "]"));
     fmt::format_to(it, "{}{}{}{}</tr>\n", heading("iter.", "iterations"), heading("traj.", "trajectories"),
                    heading("all traj.", "trajectories over all attempts"),
                    heading("nominal", "nominal"));
@@ -178,6 +189,15 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
             for (const json& c : row.value("constraints", json::array()))
                 if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit) err = c.value("error", json());
             fmt::format_to(it, "<td>{}</td>", err.is_number() ? format_deviation(err.get<double>()) : cell(err));
+        }
+        for (const auto& col : constraints) {
+            json trade;
+            for (const json& c : row.value("constraints", json::array()))
+                if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit && c.contains("trade_factor") &&
+                    c["trade_factor"].is_object())
+                    trade = c["trade_factor"].value("value", json());
+            fmt::format_to(it, "<td>{}</td>",
+                           trade.is_number() ? html_escape(fmt::format("{:.4g}", trade.get<double>())) : cell(trade));
         }
         fmt::format_to(it, "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(row.value("iterations", json())),
                        cell(row.value("trajectories", json())), cell(row.value("trajectories_total", json())),
