@@ -260,8 +260,8 @@ TEST(CaseOptimization, PointerDesignVariablesLoadWithUnitsPerturbationsAndScales
 
 // The depletion bound is per burn time: a pointer design variable keeps TAUT(2)'s bound
 // unless it moves stage 2's depletion time (25 000 kg / 73.8925 kg/s = 338.33 s): its
-// load and flow do; stage 1's jettison mass, stage 1's flow (another burn) and an
-// attitude point do not.
+// load and flow do; stage 1's jettison mass, flow (another burn) and reference area and
+// an attitude point do not.
 TEST(CaseOptimization, DepletionBoundOnlyDroppedByPointersThatMoveIt) {
     json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
     auto taut2_upper = [&](const std::string& pointer) {
@@ -272,7 +272,7 @@ TEST(CaseOptimization, DepletionBoundOnlyDroppedByPointersThatMoveIt) {
     };
     const double depletion = 25000.0 / 73.8925;
     for (const char* unrelated : {"/thrust_events/0/jettison_mass_kg", "/thrust_events/0/mass_flow_per_engine_kg_s",
-                                  "/thrust_events/1/jettison_mass_kg", "/stages/1/pitch/angle_deg/1"}) {
+                                  "/thrust_events/0/reference_area_m2", "/stages/1/pitch/angle_deg/1"}) {
         const auto upper = taut2_upper(unrelated);
         ASSERT_TRUE(upper.has_value()) << unrelated;
         EXPECT_NEAR(*upper, depletion, 1e-4) << unrelated;

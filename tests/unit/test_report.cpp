@@ -357,9 +357,9 @@ TEST(Plot, SecondAxisForASecondUnitPanelsForMore) {
     EXPECT_FALSE(two.series[0].right_axis);
     EXPECT_TRUE(two.series[1].right_axis);
     EXPECT_EQ(two.y_label, "thrust [kN]");
-    EXPECT_EQ(two.y2_label, "mass [kg]");
+    EXPECT_EQ(two.y2_label, "mass [t]");  // thousands of kg in tonnes (no "2.5e+06" ticks)
     const std::string s2 = gnuplot_script(two, PlotFormat::Svg, "d", "o");
-    EXPECT_NE(s2.find("set y2label 'mass [kg]'"), std::string::npos);
+    EXPECT_NE(s2.find("set y2label 'mass [t]'"), std::string::npos);
     EXPECT_NE(s2.find("axes x1y2"), std::string::npos);
     // Room for the y2 tick labels: the graph ends 90 px (of 900) before the strip.
     EXPECT_NE(s2.find("set lmargin at screen 0.1000"), std::string::npos);
@@ -368,7 +368,7 @@ TEST(Plot, SecondAxisForASecondUnitPanelsForMore) {
     EXPECT_LE(std::stod(s2.substr(rm + 22, 6)), 0.9);
 
     const Plot three = trajectory_plot(t, "time_s", {"thrust_N", "mass_kg", "altitude_m"});
-    EXPECT_EQ(three.panel_labels, (std::vector<std::string>{"thrust [kN]", "mass [kg]", "altitude [km]"}));
+    EXPECT_EQ(three.panel_labels, (std::vector<std::string>{"thrust [kN]", "mass [t]", "altitude [km]"}));
     EXPECT_EQ(three.series[2].panel, 2);
     // Every panel of a magnitude from zero (altitude too, though it starts 0.4 m below).
     EXPECT_EQ(three.panel_y_min, (std::vector<double>{0.0, 0.0, 0.0}));

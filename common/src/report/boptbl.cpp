@@ -120,8 +120,6 @@ std::string boptbl_event_caption(const std::string& event_name, int thrust_event
     };
     if (event_name.empty()) return "";
     if (event_name == "thrust_event") return fmt::format("THRUST EVENT {}", thrust_event);
-    // Each staging said apart: the thrust event the separation starts.
-    if (event_name == "separation" && thrust_event > 0) return fmt::format("SEPARATION, EVENT {}", thrust_event);
     const auto it = captions.find(event_name);
     if (it != captions.end()) return it->second;
     std::string upper = event_name;

@@ -164,9 +164,6 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
                 if (trade_units[k].empty() && text_of(c, "name") == constraints[k].name && text_of(c, "unit") == constraints[k].unit &&
                     c.contains("trade_factor") && c["trade_factor"].is_object())
                     trade_units[k] = text_of(c["trade_factor"], "unit");
-    for (std::size_t k = 0; k < constraints.size(); ++k)
-        fmt::format_to(it, "{}", heading("trade " + abbreviation(constraints[k].name) + " [" + trade_units[k] + "]",
-                                         "trade factor of " + constraints[k].name + " [" + trade_units[k] + "]"));
     fmt::format_to(it, "{}{}{}{}</tr>\n", heading("iter.", "iterations"), heading("traj.", "trajectories"),
                    heading("all traj.", "trajectories over all attempts"),
                    heading("nominal", "nominal"));
@@ -190,21 +187,37 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
                 if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit) err = c.value("error", json());
             fmt::format_to(it, "<td>{}</td>", err.is_number() ? format_deviation(err.get<double>()) : cell(err));
         }
-        for (const auto& col : constraints) {
-            json trade;
-            for (const json& c : row.value("constraints", json::array()))
-                if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit && c.contains("trade_factor") &&
-                    c["trade_factor"].is_object())
-                    trade = c["trade_factor"].value("value", json());
-            fmt::format_to(it, "<td>{}</td>",
-                           trade.is_number() ? html_escape(fmt::format("{:.4g}", trade.get<double>())) : cell(trade));
-        }
+
         fmt::format_to(it, "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(row.value("iterations", json())),
                        cell(row.value("trajectories", json())), cell(row.value("trajectories_total", json())),
                        cell(row.value("nominal", json())));
         ++report.rows;
     }
-    fmt::format_to(it, "</table></div>\n</body></html>\n");
+    fmt::format_to(it, "</table></div>\n");
+    // Each case's trade factors, in a table of their own (the case table keeps its width).
+    if (std::any_of(trade_units.begin(), trade_units.end(), [](const std::string& u) { return !u.empty(); })) {
+        fmt::format_to(it, "<h2>Trade factors</h2>\n<div class=\"table-scroll\"><table id=\"trade-factors\" "
+                           "class=\"num\"><tr><th>case</th>");
+        for (std::size_t k = 0; k < constraints.size(); ++k)
+            fmt::format_to(it, "{}", heading("trade " + abbreviation(constraints[k].name) + " [" + trade_units[k] + "]",
+                                             "trade factor of " + constraints[k].name + " [" + trade_units[k] + "]"));
+        fmt::format_to(it, "</tr>\n");
+        for (const json& row : cases) {
+            fmt::format_to(it, "<tr><td>{}</td>", html_escape(text_of(row, "case")));
+            for (const auto& col : constraints) {
+                json trade;
+                for (const json& c : row.value("constraints", json::array()))
+                    if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit && c.contains("trade_factor") &&
+                        c["trade_factor"].is_object())
+                        trade = c["trade_factor"].value("value", json());
+                fmt::format_to(it, "<td>{}</td>",
+                               trade.is_number() ? html_escape(fmt::format("{:.4g}", trade.get<double>())) : cell(trade));
+            }
+            fmt::format_to(it, "</tr>\n");
+        }
+        fmt::format_to(it, "</table></div>\n");
+    }
+    fmt::format_to(it, "</body></html>\n");
     report.html = fmt::to_string(buf);
     return report;
 }
