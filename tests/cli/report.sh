@@ -89,10 +89,10 @@ if command -v gnuplot >/dev/null; then
     "$ragmop" plot "$work/r" --x time_s --y thrust_N,mass_kg --out "$work/tm.svg" >/dev/null 2>"$work/err" ||
         fail "plot thrust_N,mass_kg: $(cat "$work/err")"
     grep -Eq '>thrust \[(kN|MN)\]<' "$work/tm.svg" || fail "plot thrust_N,mass_kg: no 'thrust [kN or MN]' axis label"
-    grep -q '>mass \[kg\]<' "$work/tm.svg" || fail "plot thrust_N,mass_kg: no 'mass [kg]' axis label"
+    grep -q '>mass \[t\]<' "$work/tm.svg" || fail "plot thrust_N,mass_kg: no 'mass [t]' axis label (thousands of kg in tonnes)"
     "$ragmop" plot "$work/r" --x time_s --y thrust_N,mass_kg,altitude_m --out "$work/three.svg" >/dev/null 2>"$work/err" ||
         fail "plot of three units: $(cat "$work/err")"
-    for label in 'thrust \[(kN|MN)\]' 'mass \[kg\]' 'altitude \[km\]'; do
+    for label in 'thrust \[(kN|MN)\]' 'mass \[t\]' 'altitude \[km\]'; do
         grep -Eq ">$label<" "$work/three.svg" || fail "plot of three units: no panel titled '$label'"
     done
 
