@@ -96,7 +96,8 @@ rc=$?
 [ "$rc" -eq 2 ] || fail "study given a case: exit $rc, expected 2"
 grep -q "is a case .*not a trade study: .*ragmop run" "$work/err" || fail "study given a case: $(cat "$work/err")"
 [ "$(wc -l <"$work/err")" -eq 1 ] || fail "study given a case printed more than one line: $(cat "$work/err")"
-for cmd in validate simulate run; do
+# `validate` validates a study instead (every generated case, nothing run: validate_files.sh).
+for cmd in simulate run; do
     "$ragmop" $cmd "$source_dir/configs/studies/demo-grid.json" >"$work/out" 2>"$work/err"
     rc=$?
     [ "$rc" -eq 2 ] || fail "$cmd given a study: exit $rc, expected 2"
