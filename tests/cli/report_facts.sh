@@ -61,6 +61,9 @@ if mt:
     for row, c, m in zip(mt[1:], s["constraints"], s["optimality"]["multipliers"]):
         check(row[0] == c["name"] and abs(float(row[2]) - m["value"]) <= 5e-4 * abs(m["value"]) and
               abs(float(row[3]) - c["trade_factor"]["value"]) <= 5e-4 * abs(c["trade_factor"]["value"]), "multiplier row %s" % row)
+# Targets to the digits of their values: the radius target 6563165.0 m, not "6.56316e+06".
+m = re.search(r"<caption>Constraints</caption>.*?<tr><th>radius</th><td>terminal</td><td>([^<]*)</td><td>([^<]*)</td>", h, re.S)
+check(m and m.group(2) == "6563165.0" and re.fullmatch(r"\d+\.\d", m.group(1)), "radius value/target cells %s" % (m and m.groups(),))
 sys.exit(1 if bad else 0)
 PY
 

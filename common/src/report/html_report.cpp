@@ -327,8 +327,10 @@ std::string summary_tables_html(const json& s) {
             const double err = c.contains("error") ? num("error") : v - target;
             json target_cell = c.value("target", json());
             if (target_cell.is_null() && (c.contains("lower") || c.contains("upper"))) {
-                const std::string lo = c.contains("lower") ? fmt::format("{:g}", num("lower")) : "";
-                const std::string up = c.contains("upper") ? fmt::format("{:g}", num("upper")) : "";
+                // Bounds and targets to the digits of the value beside them (not "6.47076e+06").
+                const std::string unit = c.value("unit", "");
+                const std::string lo = c.contains("lower") ? quantity_text(num("lower"), unit) : "";
+                const std::string up = c.contains("upper") ? quantity_text(num("upper"), unit) : "";
                 target_cell = lo.empty() ? "<= " + up : up.empty() ? ">= " + lo : lo + " .. " + up;
             }
             const bool met = std::isfinite(err) && std::isfinite(tol) && std::abs(err) <= tol;
@@ -337,7 +339,7 @@ std::string summary_tables_html(const json& s) {
                            "<td class=\"{}\">{}</td></tr>\n",
                            cell(c.value("name", json())), cell(c.value("where", json())),
                            quantity_cell(c.value("value", json()), c.value("unit", "")),
-                           target_cell.is_number() ? escape(fmt::format("{:g}", target_cell.get<double>())) : cell(target_cell),
+                           target_cell.is_number() ? quantity_cell(target_cell, c.value("unit", "")) : cell(target_cell),
                            deviation_text(err),
                            c.value("tolerance", json()).is_number() ? escape(fmt::format("{:g}", num("tolerance"))) : cell(json()),
                            cell(c.value("unit", json())), met ? "ok" : "bad", met ? "yes" : "no");
