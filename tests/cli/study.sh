@@ -31,6 +31,9 @@ if command -v gnuplot >/dev/null 2>&1; then
         [ -s "$work/grid/payoff-vs-$v.svg" ] || fail "no payoff-vs-$v.svg"
         [ -s "$work/grid/payoff-vs-$v.png" ] || fail "no payoff-vs-$v.png"
     done
+    # gnuplot's working files are not outputs: none left once the plots are drawn.
+    leftover=$(cd "$work/grid" && ls -- *.gp *.dat *.gnuplot.log 2>/dev/null)
+    [ -z "$leftover" ] || fail "the study folder keeps gnuplot's working files: $leftover"
 fi
 
 # --- a linked variation over a downward range (issue 14): the shipped orbit-altitude ---
@@ -93,7 +96,8 @@ rc=$?
 [ "$rc" -eq 2 ] || fail "study given a case: exit $rc, expected 2"
 grep -q "is a case .*not a trade study: .*ragmop run" "$work/err" || fail "study given a case: $(cat "$work/err")"
 [ "$(wc -l <"$work/err")" -eq 1 ] || fail "study given a case printed more than one line: $(cat "$work/err")"
-for cmd in validate simulate run; do
+# `validate` validates a study instead (every generated case, nothing run: validate_files.sh).
+for cmd in simulate run; do
     "$ragmop" $cmd "$source_dir/configs/studies/demo-grid.json" >"$work/out" 2>"$work/err"
     rc=$?
     [ "$rc" -eq 2 ] || fail "$cmd given a study: exit $rc, expected 2"

@@ -13,6 +13,8 @@
 
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/convergence_plot.hpp"
+#include "ragmop/report/optimality_html.hpp"
+#include "ragmop/report/run_facts.hpp"
 
 namespace ragmop::report {
 namespace {
@@ -152,7 +154,10 @@ th,td{border:1px solid #ccc;padding:.2em .5em;text-align:left}td{font-variant-nu
 table.num td{text-align:right}.ok{color:#060}.bad{color:#a00;font-weight:bold}
 figure{margin:1em 0}figure svg{width:100%;height:auto;border:1px solid #eee}
 .warn{color:#a00}.status{font-size:1.1em}details{margin:.3em 0}summary{cursor:pointer}
-.failure{border:2px solid #a00;background:#fff0f0;padding:.6em 1em;margin:1em 0;font-size:1.05em})";
+.failure{border:2px solid #a00;background:#fff0f0;padding:.6em 1em;margin:1em 0;font-size:1.05em}
+@page{margin:14mm}
+@media print{body{margin:0;max-width:none;font-size:10pt}h2{break-before:page}h2:first-of-type{break-before:auto}
+figure,table,tr{break-inside:avoid}figure svg{width:100%;max-height:23cm;border:none}})";
 
 }  // namespace
 
@@ -322,8 +327,10 @@ std::string summary_tables_html(const json& s) {
             const double err = c.contains("error") ? num("error") : v - target;
             json target_cell = c.value("target", json());
             if (target_cell.is_null() && (c.contains("lower") || c.contains("upper"))) {
-                const std::string lo = c.contains("lower") ? fmt::format("{:g}", num("lower")) : "";
-                const std::string up = c.contains("upper") ? fmt::format("{:g}", num("upper")) : "";
+                // Bounds and targets to the digits of the value beside them (not "6.47076e+06").
+                const std::string unit = c.value("unit", "");
+                const std::string lo = c.contains("lower") ? quantity_text(num("lower"), unit) : "";
+                const std::string up = c.contains("upper") ? quantity_text(num("upper"), unit) : "";
                 target_cell = lo.empty() ? "<= " + up : up.empty() ? ">= " + lo : lo + " .. " + up;
             }
             const bool met = std::isfinite(err) && std::isfinite(tol) && std::abs(err) <= tol;
@@ -332,22 +339,28 @@ std::string summary_tables_html(const json& s) {
                            "<td class=\"{}\">{}</td></tr>\n",
                            cell(c.value("name", json())), cell(c.value("where", json())),
                            quantity_cell(c.value("value", json()), c.value("unit", "")),
-                           target_cell.is_number() ? escape(fmt::format("{:g}", target_cell.get<double>())) : cell(target_cell),
+                           target_cell.is_number() ? quantity_cell(target_cell, c.value("unit", "")) : cell(target_cell),
                            deviation_text(err),
                            c.value("tolerance", json()).is_number() ? escape(fmt::format("{:g}", num("tolerance"))) : cell(json()),
                            cell(c.value("unit", json())), met ? "ok" : "bad", met ? "yes" : "no");
         }
         fmt::format_to(it, "</table>\n");
     }
-    if (s.contains("parameters") && s["parameters"].is_array() && !s["parameters"].empty()) {
-        fmt::format_to(it, "<table class=\"num\"><caption>Parameters</caption><tr><th>name</th><th>value</th>"
-                           "<th>unit</th><th>optimised</th></tr>\n");
+    // The design variables only: a parameter that is not optimised is an input (the
+    // Input tables show it, a burn time as flown), and some of them have no effect on
+    // the flight at all (CPTBL(1) after a vertical rise, CYOTBL(1)).
+    bool any_optimised = false;
+    for (const json& p : s.value("parameters", json::array())) any_optimised = any_optimised || (p.is_object() && p.value("optimized", false));
+    if (any_optimised) {
+        fmt::format_to(it, "<table class=\"num\" id=\"parameters\"><caption>Parameters (optimised)</caption><tr><th>name</th>"
+                           "<th>value</th><th>unit</th></tr>\n");
         for (const json& p : s["parameters"])
-            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(p.value("name", json())),
-                           quantity_cell(p.value("value", json()), p.value("unit", "")), cell(p.value("unit", json())),
-                           cell(p.value("optimized", json())));
+            if (p.is_object() && p.value("optimized", false))
+                fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n", cell(p.value("name", json())),
+                               quantity_cell(p.value("value", json()), p.value("unit", "")), cell(p.value("unit", json())));
         fmt::format_to(it, "</table>\n");
     }
+    fmt::format_to(it, "{}", optimality_html(s));
     if (s.contains("events") && s["events"].is_array() && !s["events"].empty()) {
         fmt::format_to(it, "<table class=\"num\"><caption>Events</caption><tr><th>event</th><th>time [s]</th>"
                            "<th>thrust event</th></tr>\n");
@@ -396,7 +409,18 @@ std::string input_summary_html(const RunFolder& run) {
     fmt::memory_buffer buf;
     auto it = std::back_inserter(buf);
     const json& c = run.case_doc;
-    if (c.contains("launch") && c["launch"].is_object()) key_value_table(buf, "Launch", c["launch"]);
+    // The launch as the input gave it; an optimised launch value is said beside it.
+    json launch_optimised;
+    const json launch = input_launch(c, run.summary, run.iterations, launch_optimised);
+    if (!launch.empty()) {
+        fmt::format_to(it, "<table class=\"num\" id=\"input-launch\"><caption>Launch (input)</caption>\n");
+        for (const auto& [k, v] : launch.items())
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n", escape(k), quantity_cell(v, key_unit(k)),
+                           launch_optimised.contains(k)
+                               ? "optimised: " + quantity_cell(launch_optimised[k], key_unit(k))
+                               : std::string());
+        fmt::format_to(it, "</table>\n");
+    }
     if (c.contains("stages") && c["stages"].is_array() && !c["stages"].empty()) {
         fmt::format_to(it, "<table><caption>Vehicle: {} stage(s)</caption><tr><th>stage</th><th>name</th></tr>\n",
                        c["stages"].size());
@@ -407,18 +431,24 @@ std::string input_summary_html(const RunFolder& run) {
         fmt::format_to(it, "</table>\n");
     }
     if (c.contains("thrust_events") && c["thrust_events"].is_array() && !c["thrust_events"].empty()) {
+        // The duration as flown (summary.json events) beside the input's: a fuel-ended
+        // event does not use its duration_s, and an optimised one has changed.
         static const std::pair<const char*, const char*> cols[] = {
-            {"stage", ""}, {"duration_s", "s"}, {"end_on", ""}, {"liquid_engines", ""}, {"srm_engines", ""},
+            {"stage", ""}, {"end_on", ""}, {"liquid_engines", ""}, {"srm_engines", ""},
             {"thrust_vac_per_engine_N", "N"}, {"mass_flow_per_engine_kg_s", "kg/s"}, {"jettison_mass_kg", "kg"}};
-        fmt::format_to(it, "<table class=\"num\"><caption>Thrust events (burn times as flown)</caption><tr><th>event</th>");
+        const std::vector<double> flown = as_flown_durations(run.summary, c["thrust_events"].size());
+        fmt::format_to(it, "<table class=\"num\" id=\"thrust-events\"><caption>Thrust events (burn times as flown)</caption>"
+                           "<tr><th>event</th><th>duration as flown<br>[s]</th>");
         for (const auto& [k, u] : cols) fmt::format_to(it, "<th>{}</th>", escape(column_label(k)));
         fmt::format_to(it, "</tr>\n");
-        int n = 1;
+        std::size_t n = 0;
         for (const json& e : c["thrust_events"]) {
-            fmt::format_to(it, "<tr><th>{}</th>", n++);
+            fmt::format_to(it, "<tr><th>{}</th><td>{}</td>", n + 1,
+                           std::isfinite(flown[n]) ? escape(quantity_text(flown[n], "s")) : std::string("&ndash;"));
             for (const auto& [k, u] : cols)
                 fmt::format_to(it, "<td>{}</td>", e.is_object() && e.contains(k) ? quantity_cell(e[k], u) : "&ndash;");
             fmt::format_to(it, "</tr>\n");
+            ++n;
         }
         fmt::format_to(it, "</table>\n");
     }
@@ -451,7 +481,7 @@ std::string input_summary_html(const RunFolder& run) {
     }
     if (opt.is_object() && !opt.empty()) {
         fmt::format_to(it, "<table><caption>Optimisation</caption>");
-        fmt::format_to(it, "<tr><th>method</th><td>{}</td></tr>", escape(opt.value("method", std::string("gradient_projection"))));
+        fmt::format_to(it, "<tr><th>method</th><td>{}</td></tr>", escape(run_method(run.summary, c)));
         if (opt.contains("payoff") && opt["payoff"].is_object())
             fmt::format_to(it, "<tr><th>payoff</th><td>{} ({})</td></tr>", escape(opt["payoff"].value("name", std::string())),
                            opt["payoff"].value("maximize", true) ? "maximised" : "minimised");
