@@ -2,15 +2,23 @@
 # docker/make-test-pki.sh DIR: a test PKI for the secure profile (Cyclone DDS Security,
 # README "Security"). Makes, with openssl:
 #
-#   DIR/ca/ca.pem, DIR/ca/ca_key.pem   the test CA (identity CA and permissions CA in one);
-#                                      the key stays here, never copied to a machine
+#   DIR/ca/identity_ca.pem, DIR/ca/identity_ca_key.pem
+#                                      the identity CA: issues the role certificates and
+#                                      signs nothing else
+#   DIR/ca/permissions_ca.pem, DIR/ca/permissions_ca_key.pem
+#                                      the permissions CA: signs the governance and the
+#                                      permissions documents and issues no certificate
+#                                      (so no role key chains to it: a document a role
+#                                      signs with its own key is not trusted anywhere).
+#                                      Both keys stay here, never copied to a machine.
 #   DIR/governance.xml                 the domain rules, unsigned (for reading)
 #   DIR/<role>/                        one self-contained folder per role: coordinator,
 #                                      worker, client
-#       identity_ca.pem permissions_ca.pem   the CA certificate (trust anchors)
+#       identity_ca.pem permissions_ca.pem   the two CA certificates (trust anchors)
 #       cert.pem key.pem                     the role's identity certificate and key
-#       governance.p7s                       governance.xml signed by the CA (S/MIME)
-#       permissions.xml permissions.p7s      the role's grant, and signed by the CA
+#       governance.p7s                       governance.xml signed by the permissions CA
+#       permissions.xml permissions.p7s      the role's grant, and signed by the
+#                                            permissions CA (S/MIME)
 #
 # A program started with `--secure DIR` uses DIR/<its role> (ragmop-coordinator:
 # coordinator, ragmop-worker: worker, ragmop: client); `--secure DIR/<role>` names a role
@@ -48,12 +56,17 @@ export OPENSSL_CONF=/dev/null   # no site configuration changes what is made
 
 key() { openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$1" 2>/dev/null; chmod 600 "$1"; }
 
-# The CA: self-signed, EC P-256 (Cyclone's PKI-DH plugin takes RSA-2048 or P-256); it signs the
-# governance and permissions documents too, so digitalSignature (S/MIME purpose).
-key "$DIR/ca/ca_key.pem"
-openssl req -new -x509 -sha256 -days "$DAYS" -key "$DIR/ca/ca_key.pem" -out "$DIR/ca/ca.pem" \
-  -subj "/O=$ORG/CN=RAGMOP test CA" \
-  -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature"
+# ca NAME CN KEYUSAGE: a self-signed CA, EC P-256 (Cyclone's PKI-DH plugin takes RSA-2048
+# or P-256), as DIR/ca/NAME.pem and DIR/ca/NAME_key.pem.
+ca() {
+  key "$DIR/ca/$1_key.pem"
+  openssl req -new -x509 -sha256 -days "$DAYS" -key "$DIR/ca/$1_key.pem" -out "$DIR/ca/$1.pem" \
+    -subj "/O=$ORG/CN=$2" -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,$3"
+}
+# The identity CA signs certificates only. The permissions CA signs documents only
+# (digitalSignature, the S/MIME purpose; no keyCertSign, so nothing chains to it).
+ca identity_ca "RAGMOP test identity CA" "keyCertSign,cRLSign"
+ca permissions_ca "RAGMOP test permissions CA" "digitalSignature"
 
 # Domain ids 0..230: every id RAGMOP_DDS_DOMAIN accepts.
 cat > "$DIR/governance.xml" <<'EOF'
@@ -115,17 +128,17 @@ role() {
   mkdir -p "$d"
   key "$d/key.pem"
   openssl req -new -sha256 -key "$d/key.pem" -subj "/O=$ORG/CN=ragmop $role" -out "$d/cert.csr"
-  openssl x509 -req -sha256 -days "$DAYS" -in "$d/cert.csr" -CA "$DIR/ca/ca.pem" -CAkey "$DIR/ca/ca_key.pem" \
+  openssl x509 -req -sha256 -days "$DAYS" -in "$d/cert.csr" -CA "$DIR/ca/identity_ca.pem" -CAkey "$DIR/ca/identity_ca_key.pem" \
     -set_serial "0x$(openssl rand -hex 8)" -out "$d/cert.pem" \
     -extfile <(printf 'basicConstraints=critical,CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n') 2>/dev/null
   rm -f "$d/cert.csr"
-  cp "$DIR/ca/ca.pem" "$d/identity_ca.pem"
-  cp "$DIR/ca/ca.pem" "$d/permissions_ca.pem"
+  cp "$DIR/ca/identity_ca.pem" "$d/identity_ca.pem"
+  cp "$DIR/ca/permissions_ca.pem" "$d/permissions_ca.pem"
   grant "$role" "$pub" "$sub" > "$d/permissions.xml"
   openssl smime -sign -text -in "$d/permissions.xml" -out "$d/permissions.p7s" \
-    -signer "$DIR/ca/ca.pem" -inkey "$DIR/ca/ca_key.pem"
+    -signer "$DIR/ca/permissions_ca.pem" -inkey "$DIR/ca/permissions_ca_key.pem"
   openssl smime -sign -text -in "$DIR/governance.xml" -out "$d/governance.p7s" \
-    -signer "$DIR/ca/ca.pem" -inkey "$DIR/ca/ca_key.pem"
+    -signer "$DIR/ca/permissions_ca.pem" -inkey "$DIR/ca/permissions_ca_key.pem"
 }
 
 role coordinator "ragmop_*" "ragmop_*"
@@ -133,5 +146,5 @@ role worker "ragmop_JobResult ragmop_SampleResult ragmop_WorkerStatus" "ragmop_J
 role client "ragmop_*Request" \
   "ragmop_CaseReply ragmop_ControlReply ragmop_CaseStatus ragmop_CaseResult ragmop_Progress ragmop_StudyStatus ragmop_StudyResult ragmop_WorkerStatus"
 
-echo "make-test-pki: test CA and coordinator, worker, client identities in $DIR" \
+echo "make-test-pki: test identity and permissions CAs and coordinator, worker, client identities in $DIR" \
      "(start each program with --secure $DIR, or copy $DIR/<role> to a machine and pass --secure that folder)"

@@ -2,7 +2,8 @@
 // processes on loopback: a test PKI from docker/make-test-pki.sh, the demo through a
 // secure coordinator and worker gives `ragmop run`'s bits, and a participant without
 // certificates, one with certificates of another CA, and a worker certificate trying
-// to publish a case result are all refused. DDS domains 148 and 152.
+// to publish a case result, or a worker or client key signing itself a coordinator's
+// permissions, are all refused. DDS domains 148, 152 and 181.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -167,7 +168,7 @@ TEST(Secure, AWorkerCertificateCannotPublishACaseResult) {
     const auto rogue = s.dir / "rogue";
     fs::create_directories(rogue);
     for (const char* f : {"cert.pem", "key.pem", "identity_ca.pem"}) fs::copy_file(pki / "worker" / f, rogue / f);
-    fs::copy_file(other / "ca" / "ca.pem", rogue / "permissions_ca.pem");
+    fs::copy_file(other / "ca" / "permissions_ca.pem", rogue / "permissions_ca.pem");
     fs::copy_file(other / "worker" / "governance.p7s", rogue / "governance.p7s");  // same rules, the other CA's signature
     {
         std::ifstream in(pki / "coordinator" / "permissions.xml");
@@ -178,7 +179,8 @@ TEST(Secure, AWorkerCertificateCannotPublishACaseResult) {
     }
     const std::string sign = "OPENSSL_CONF=/dev/null openssl smime -sign -text -in " + (rogue / "permissions.xml").string() +
                              " -out " + (rogue / "permissions.p7s").string() + " -signer " +
-                             (other / "ca" / "ca.pem").string() + " -inkey " + (other / "ca" / "ca_key.pem").string();
+                             (other / "ca" / "permissions_ca.pem").string() + " -inkey " +
+                             (other / "ca" / "permissions_ca_key.pem").string();
     ASSERT_EQ(std::system(sign.c_str()), 0) << sign;
 
     tp::Domain rogue_domain({"", rogue.string(), tp::Role::Worker});
@@ -202,4 +204,69 @@ TEST(Secure, AWorkerCertificateCannotPublishACaseResult) {
     EXPECT_EQ(fetch_rc, 0) << fetch_log;
     expect_identical(read_json(s.dir / "fetch" / "summary.json"), want, "fetched while a rogue publishes");
     EXPECT_EQ(matched, 0) << "a secure participant matched the rogue's case-result writer";
+}
+
+// A role key that signs itself a coordinator's permissions: the worker's (and then the
+// client's) certificate and key, the coordinator's grant (every ragmop_* topic) under
+// the role's subject, the permissions and the governance signed with the role's own
+// key, and as permissions CA the identity CA its certificate chains to. With one CA for
+// both roles this rogue was a coordinator that every secure participant served; with
+// a permissions CA that issues no certificate, no secure participant accepts it: its
+// case-status writer (what `ragmop cases` and the live view believe) matches no reader,
+// and `ragmop cases` never lists the forged case.
+TEST(Secure, PermissionsSignedWithARoleKeyAreRefused) {
+    use_domain(181);
+    Services s{scratch("secure-self-signed")};
+    const auto pki = s.dir / "pki";
+    ASSERT_TRUE(make_pki(pki));
+    s.start_coordinator({"--secure", secure_arg(pki)});
+    s.start_worker(1, 0, {}, {"--secure", secure_arg(pki)});
+    ASSERT_TRUE(s.wait_workers_joined(60s)) << s.coordinator->log();
+
+    for (const std::string role : {"worker", "client"}) {
+        SCOPED_TRACE(role + " key");
+        const auto rogue = s.dir / ("rogue-" + role);
+        fs::create_directories(rogue);
+        for (const char* f : {"cert.pem", "key.pem", "identity_ca.pem"}) fs::copy_file(pki / role / f, rogue / f);
+        fs::copy_file(pki / role / "identity_ca.pem", rogue / "permissions_ca.pem");
+        {
+            std::ifstream in(pki / "coordinator" / "permissions.xml");
+            std::string text(std::istreambuf_iterator<char>(in), {});
+            const std::string from = "CN=ragmop coordinator", to = "CN=ragmop " + role;
+            text.replace(text.find(from), from.size(), to);
+            std::ofstream(rogue / "permissions.xml") << text;
+        }
+        const auto sign = [&](const fs::path& in, const fs::path& out) {
+            return "OPENSSL_CONF=/dev/null openssl smime -sign -text -in " + in.string() + " -out " + out.string() +
+                   " -signer " + (pki / role / "cert.pem").string() + " -inkey " + (pki / role / "key.pem").string();
+        };
+        ASSERT_EQ(std::system(sign(rogue / "permissions.xml", rogue / "permissions.p7s").c_str()), 0);
+        ASSERT_EQ(std::system(sign(pki / "governance.xml", rogue / "governance.p7s").c_str()), 0);
+
+        // Its own plugin may refuse it outright (that is a refusal too); otherwise it
+        // publishes a forged case status for as long as `ragmop cases` listens.
+        std::unique_ptr<tp::Domain> domain;
+        try {
+            domain = std::make_unique<tp::Domain>(tp::DomainOptions{"", rogue.string(), tp::Role::Coordinator});
+        } catch (const tp::TransportError&) {
+            continue;
+        }
+        tp::Writer<tp::CaseStatus> forged(*domain);
+        const std::string forged_id = "forged-by-" + role;
+        std::atomic<bool> stop{false};
+        std::thread forger([&] {
+            while (!stop) {
+                forged.write({forged_id, "forged", "finished", 1, 1e9, "", "", 0});
+                std::this_thread::sleep_for(100ms);
+            }
+        });
+        std::string cases;
+        const int rc = s.ragmop({"cases", "--listen", "4", "--secure", secure_arg(pki)}, "cases-" + role, &cases);
+        const int matched = forged.matched_readers();
+        stop = true;
+        forger.join();
+        EXPECT_EQ(rc, 0) << cases;
+        EXPECT_EQ(cases.find(forged_id), std::string::npos) << cases;
+        EXPECT_EQ(matched, 0) << "a secure participant matched the self-signed " << role << " rogue's case-status writer";
+    }
 }
