@@ -1,6 +1,7 @@
 #include "ragmop/coordinator/broker.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 
 #include "ragmop/dispersion_wire/sample_wire.hpp"
 #include "ragmop/transport/topics.hpp"
+#include "worker_admission.hpp"
 
 namespace ragmop::coordinator {
 
@@ -58,7 +60,12 @@ struct JobRecord {
     Clock::time_point deadline{};
     bool verify = false;              // flown twice (verify_fraction)
     std::optional<Reply> first;       // the first flight's accepted result
-    std::string first_worker;         // ... and who flew it (the second flight goes elsewhere)
+    std::string first_worker;         // ... and who flew it (the second flight goes elsewhere:
+    std::string first_origin, first_host;  // another participant on another host)
+    // Workers, participants and hosts that timed out on it or were lost with it: it goes
+    // to one outside them first (a black hole or a crash-looping worker does not get it
+    // back while another worker can take it).
+    std::set<std::string> avoid_ids, avoid_origins, avoid_hosts;
 };
 
 // An accepted result on its way to the case's thread; `check`: the referee decides
@@ -91,6 +98,8 @@ struct WorkerEntry {
     std::string origin;      // the DDS participant that announced it
     int timeouts = 0;        // jobs timed out since its last accepted result
     bool quarantined = false;
+    std::uint64_t answered = 0;  // results accepted (or late); 0: on probation
+    Clock::time_point joined{};
 
     int credit() const {
         const std::uint64_t received = status.jobs_received >= baseline_received ? status.jobs_received - baseline_received : 0;
@@ -145,6 +154,9 @@ struct JobBroker::Impl {
     std::map<std::string, int> group_batches;  // batches in flight per group
     std::set<std::string> quarantined_origins;     // participants never served again
     std::set<std::pair<std::string, std::string>> refused;  // (id, participant) logged once
+    std::set<std::pair<std::string, int>> delayed;            // (id, losses) rate limit logged once
+    WorkerAdmission admission;
+    std::deque<double> recent_walls;  // wall times (s) of the last accepted results
     BrokerCounters counters;
     std::thread thread;
 
@@ -182,6 +194,65 @@ struct JobBroker::Impl {
             std::to_string(rec.job.attempt) + " (" + why + ")");
     }
 
+    // Caller holds mutex. The job is to go elsewhere than worker `id` first.
+    void avoid(std::uint64_t job_id, const std::string& id) {
+        auto it = jobs.find(job_id);
+        if (it == jobs.end()) return;
+        it->second.avoid_ids.insert(id);
+        auto w = workers.find(id);
+        if (w == workers.end()) return;
+        if (!w->second.origin.empty()) it->second.avoid_origins.insert(w->second.origin);
+        if (!w->second.status.host.empty()) it->second.avoid_hosts.insert(w->second.status.host);
+    }
+
+    // Caller holds mutex. A worker on probation (no answer yet) has one job at a time, with
+    // this deadline: eight times the slowest of the last accepted flights, at least 2 s,
+    // at most the job timeout (the job timeout itself until any flight was accepted).
+    std::chrono::milliseconds probation_timeout() const {
+        if (recent_walls.empty()) return options.job_timeout;
+        const double slowest = *std::max_element(recent_walls.begin(), recent_walls.end());
+        const auto t = std::chrono::milliseconds(static_cast<long long>(8000.0 * slowest));
+        return std::clamp<std::chrono::milliseconds>(t, std::min<std::chrono::milliseconds>(2000ms, options.job_timeout),
+                                                     options.job_timeout);
+    }
+
+    void note_wall_time(double s) {
+        const double cap = std::chrono::duration<double>(options.job_timeout).count();
+        recent_walls.push_back(std::isfinite(s) ? std::clamp(s, 0.0, cap) : cap);
+        if (recent_walls.size() > 64) recent_walls.pop_front();
+    }
+
+    static bool usable(const WorkerEntry& w) { return w.matched && !w.quarantined; }
+
+    // Caller holds mutex. A job's second flight goes to another participant on another
+    // host than its first (two ids of one participant or host never verify each other).
+    static bool verifies(const std::string& id, const WorkerEntry& w, const JobRecord& rec) {
+        return id != rec.first_worker && w.origin != rec.first_origin && w.status.host != rec.first_host;
+    }
+    bool verifier_exists(const JobRecord& rec) const {
+        for (const auto& [id, w] : workers)
+            if (usable(w) && verifies(id, w, rec)) return true;
+        return false;
+    }
+
+    static int penalty(const std::string& id, const WorkerEntry& w, const JobRecord& rec) {
+        return (rec.avoid_ids.count(id) || rec.avoid_origins.count(w.origin) ? 2 : 0) +
+               (rec.avoid_hosts.count(w.status.host) ? 1 : 0);
+    }
+
+    // Caller holds mutex. Whether worker `id` may take the job now: a second flight only
+    // on a verifier; a job that timed out or was lost goes to the workers least like
+    // the ones it was lost on (another id and participant, then another host).
+    bool may_take(const std::string& id, const WorkerEntry& w, const JobRecord& rec) const {
+        if (rec.first) return verifies(id, w, rec);
+        if (rec.avoid_ids.empty()) return true;
+        const int mine = penalty(id, w, rec);
+        if (mine == 0) return true;
+        for (const auto& [other, o] : workers)
+            if (usable(o) && penalty(other, o, rec) < mine) return false;
+        return true;
+    }
+
     // Caller holds mutex.
     void quarantine(const std::string& id, const std::string& why) {
         auto it = workers.find(id);
@@ -193,14 +264,10 @@ struct JobBroker::Impl {
         log("worker " + id + " quarantined: " + why + "; it gets no more jobs");
         const auto in_flight = w.in_flight;
         w.in_flight.clear();
-        for (auto job_id : in_flight) requeue(job_id, "worker " + id + " quarantined");
-    }
-
-    // Caller holds mutex. Another worker that could fly the second flight of a job.
-    bool other_worker_for(const std::string& first) const {
-        for (const auto& [id, w] : workers)
-            if (id != first && w.matched && !w.quarantined) return true;
-        return false;
+        for (auto job_id : in_flight) {
+            avoid(job_id, id);
+            requeue(job_id, "worker " + id + " quarantined");
+        }
     }
 
     // Caller holds mutex. Hands an accepted result to its case and forgets the job.
@@ -220,7 +287,7 @@ struct JobBroker::Impl {
         if (options.verify_fraction <= 0) return;
         std::vector<std::uint64_t> orphans;
         for (auto& [id, rec] : jobs)
-            if (rec.first && rec.worker.empty() && !other_worker_for(rec.first_worker)) orphans.push_back(id);
+            if (rec.first && rec.worker.empty() && !verifier_exists(rec)) orphans.push_back(id);
         for (auto id : orphans) {
             auto it = jobs.find(id);
             auto& pending = it->second.queue->pending;
@@ -236,8 +303,12 @@ struct JobBroker::Impl {
     void lose_worker(const std::string& id, const std::string& why) {
         auto it = workers.find(id);
         if (it == workers.end()) return;
-        for (auto job_id : it->second.in_flight) requeue(job_id, "worker " + id + " " + why);
+        for (auto job_id : it->second.in_flight) {
+            avoid(job_id, id);
+            requeue(job_id, "worker " + id + " " + why);
+        }
         log("worker " + id + " " + why + "; " + std::to_string(it->second.in_flight.size()) + " jobs taken back");
+        admission.lost(id, it->second.joined, Clock::now());
         workers.erase(it);
     }
 
@@ -265,8 +336,10 @@ struct JobBroker::Impl {
                 continue;
             }
             auto it = workers.find(id);
+            if (it == workers.end() && !admit(id, s.origin)) continue;
             if (it == workers.end()) {
                 WorkerEntry w;
+                w.joined = Clock::now();
                 w.status = s.data;
                 w.baseline_received = s.data.jobs_received;
                 w.writer = std::make_unique<transport::Writer<Job>>(domain, transport::worker_partition(id));
@@ -278,6 +351,31 @@ struct JobBroker::Impl {
                 if (it->second.origin.empty()) it->second.origin = s.origin;
             }
         }
+    }
+
+    // Caller holds mutex. A new worker id from participant `origin`: refused while the
+    // participant already has kMaxIdsPerParticipant ids, or while the id waits out its
+    // rejoin delay (worker_admission.hpp); each refusal logged once.
+    bool admit(const std::string& id, const std::string& origin) {
+        if (!origin.empty()) {
+            int ids = 0;
+            for (const auto& [other, w] : workers) ids += w.origin == origin ? 1 : 0;
+            if (ids >= kMaxIdsPerParticipant) {
+                if (refused.insert({id, origin}).second)
+                    log("worker " + id + " announced by participant " + origin + " refused: that participant has " +
+                        std::to_string(kMaxIdsPerParticipant) + " worker ids already (the cap per participant)");
+                return false;
+            }
+        }
+        const auto wait = admission.wait(id, Clock::now());
+        if (wait > Clock::duration::zero()) {
+            if (delayed.insert({id, admission.losses(id)}).second)
+                log(fmt::format("worker {} rejoins too often ({} losses within {} s); admitted again in {:.1f} s", id,
+                                admission.losses(id), kRejoinWindow.count(),
+                                std::chrono::duration<double>(wait).count()));
+            return false;
+        }
+        return true;
     }
 
     void on_results() {
@@ -297,6 +395,11 @@ struct JobBroker::Impl {
                 // Another session's results are its business; ours are late or duplicated
                 // (a hung worker that woke up, a re-dispatched job answered twice).
                 if (r.session == session) {
+                    // A late answer from the worker itself still shows it is alive: it
+                    // ends its probation (not its timeouts).
+                    auto late = workers.find(r.worker_id);
+                    if (late != workers.end() && (late->second.origin.empty() || late->second.origin == origin))
+                        ++late->second.answered;
                     const std::string why = it == jobs.end()          ? "job already answered or case over"
                                             : it->second.worker.empty() ? "job queued for re-dispatch"
                                                                         : "live attempt is " + std::to_string(it->second.job.attempt);
@@ -322,11 +425,17 @@ struct JobBroker::Impl {
             if (w != workers.end()) {
                 w->second.in_flight.erase(r.job_id);
                 w->second.timeouts = 0;
+                ++w->second.answered;
             }
+            note_wall_time(r.wall_time_s);
             if (rec.verify && !rec.first) {
                 rec.first = reply;
                 rec.first_worker = rec.worker;
-                if (other_worker_for(rec.first_worker)) {
+                if (w != workers.end()) {
+                    rec.first_origin = w->second.origin;
+                    rec.first_host = w->second.status.host;
+                }
+                if (verifier_exists(rec)) {
                     // The second flight, on another worker (dispatch skips first_worker).
                     rec.worker.clear();
                     ++rec.job.attempt;
@@ -368,6 +477,7 @@ struct JobBroker::Impl {
             const std::string late = rec.worker;
             auto w = workers.find(late);
             if (w != workers.end()) w->second.in_flight.erase(id);
+            avoid(id, late);
             requeue(id, "no result from worker " + late + " within the job timeout");
             if (w != workers.end() && ++w->second.timeouts >= kQuarantineTimeouts)
                 quarantine(late, std::to_string(w->second.timeouts) + " jobs timed out without a result in between");
@@ -384,7 +494,8 @@ struct JobBroker::Impl {
             WorkerEntry* best = nullptr;
             std::string best_id;
             for (auto& [id, w] : workers) {
-                if (!w.matched || w.quarantined || nothing_for.count(id)) continue;
+                if (!usable(w) || nothing_for.count(id)) continue;
+                if (w.answered == 0 && !w.in_flight.empty()) continue;  // probation: one job at a time
                 if (w.credit() > 0 && (!best || w.credit() > best->credit())) {
                     best = &w;
                     best_id = id;
@@ -392,8 +503,8 @@ struct JobBroker::Impl {
             }
             if (!best) return;
             // Next group in rotation with a job this worker may take, then its next case
-            // in rotation, then that case's first such job (a job's second flight never
-            // goes to the worker that flew the first).
+            // in rotation, then that case's first such job (may_take: a second flight on
+            // a verifier, a job lost or timed out elsewhere than where it was lost).
             CaseQueue* q = nullptr;
             std::size_t pick = 0;
             for (std::size_t g = 0; g < groups.size() && !q; ++g) {
@@ -402,7 +513,7 @@ struct JobBroker::Impl {
                 for (auto it = rotation.begin(); it != rotation.end() && !q; ++it) {
                     if ((*it)->group != group) continue;
                     for (std::size_t k = 0; k < (*it)->pending.size(); ++k)
-                        if (jobs.at((*it)->pending[k]).first_worker != best_id) {
+                        if (may_take(best_id, *best, jobs.at((*it)->pending[k]))) {
                             q = *it;
                             pick = k;
                             rotation.splice(rotation.end(), rotation, it);
@@ -426,7 +537,7 @@ struct JobBroker::Impl {
                 continue;
             }
             rec.worker = best_id;
-            rec.deadline = Clock::now() + options.job_timeout;
+            rec.deadline = Clock::now() + (best->answered == 0 ? probation_timeout() : options.job_timeout);
             best->in_flight.insert(job_id);
             ++best->sent;
             ++counters.dispatched;
