@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fetch_parts.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/transport/error.hpp"
 #include "ragmop/transport/topics.hpp"
@@ -157,8 +158,25 @@ int fetch_files(tp::Domain& domain, const std::string& command, const std::strin
             return -1;
         }
     }
+    // Names past the contents: files over the reply limit (or that the coordinator could
+    // not read into it), fetched in parts. Any file not written is an error naming it.
+    std::vector<std::string> in_parts, missing;
+    for (std::size_t k = reply->file_contents.size(); k < reply->file_names.size(); ++k) {
+        if (safe_relative(reply->file_names[k])) in_parts.push_back(reply->file_names[k]);
+        else std::cerr << "ragmop " << command << ": refusing the file name '" << reply->file_names[k]
+                       << "' from the coordinator (not a plain relative path inside --out)\n";
+    }
+    missing = fetch_in_parts(domain, id, in_parts, out_dir, timeout_s, coordinator);
+    written += static_cast<int>(in_parts.size() - missing.size());
     if (reply->message.find("not sent:") != std::string::npos)
         std::cerr << "ragmop " << command << ": " << reply->message << "\n";
+    if (!missing.empty()) {
+        std::cerr << "ragmop " << command << ": " << missing.size() << " of " << reply->file_names.size()
+                  << " files of " << id << " could not be fetched:";
+        for (const auto& m : missing) std::cerr << "\n  " << m;
+        std::cerr << "\n";
+        return -1;
+    }
     return written;
 }
 

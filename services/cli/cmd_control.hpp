@@ -33,8 +33,10 @@ std::optional<transport::ControlReply> control_request(transport::Domain& domain
                                                        const std::string& coordinator = "");
 
 // Writes every file the coordinator holds for id (RESULTS/<id>/) under out_dir; each
-// name must stay inside out_dir. Returns the number written, or -1 after printing why
-// none could be (the caller has already written summary.json / study.json).
+// name must stay inside out_dir. Files over the coordinator's reply limit are fetched in
+// parts (fetch_parts.hpp). Returns the number written, or -1 after printing why none
+// could be or naming every file that could not (the caller has already written
+// summary.json / study.json; it exits non-zero).
 int fetch_files(transport::Domain& domain, const std::string& command, const std::string& id,
                 const std::string& out_dir, double timeout_s, const std::string& dds_config,
                 const std::string& coordinator = "");

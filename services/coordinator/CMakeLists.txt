@@ -11,6 +11,7 @@ add_library(ragmop_coordinator_lib STATIC
   src/dds_evaluator.cpp
   src/live_view.cpp
   src/referee.cpp
+  src/result_files.cpp
   src/store.cpp
   src/store_check.cpp
   src/task_runner.cpp

@@ -56,9 +56,14 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     double verify_fraction = 0.0;
     app.add_option("--verify-fraction", verify_fraction,
-                   "fly this fraction of jobs (0..1) a second time on a different worker; a worker whose bits "
-                   "differ from the coordinator's own flight is quarantined (default 0)")
+                   "fly this fraction of jobs (0..1) a second time, on a worker of another participant and "
+                   "host or else by the coordinator itself; a worker whose bits differ from the coordinator's "
+                   "own flight is quarantined (default 0)")
         ->check(CLI::Range(0.0, 1.0));
+    std::uintmax_t test_reply_limit = 0;
+    app.add_option("--test-reply-limit", test_reply_limit,
+                   "testing only: bytes per `fetch` reply and per file part (default 48 MiB and 16 MiB)")
+        ->check(CLI::PositiveNumber);
     int http_port = 8470;
     std::string http_bind = "127.0.0.1";
     bool no_http = false;
@@ -100,6 +105,7 @@ int main(int argc, char** argv) {
         options.broker.log = &std::cerr;
         options.broker.verify_fraction = verify_fraction;
         options.log = &std::cerr;
+        options.test_reply_limit_bytes = test_reply_limit;
         ragmop::coordinator::Coordinator coordinator(domain, options);
         // After the coordinator (it reads its store), so destroyed before it.
         std::unique_ptr<ragmop::coordinator::LiveView> live_view;

@@ -3,7 +3,8 @@
 # The case must fail cleanly — `submit --wait` ends with the failure and a message
 # naming the results store, the coordinator stays up and keeps answering — a restart
 # with the disk still full publishes the case's status, and once space is back a
-# restart resumes the case by replay and finishes it with `ragmop run`'s bits.
+# restart resumes the case by replay and finishes it with `ragmop run`'s bits. A case
+# submitted while the disk is full is refused with a reply naming the full store.
 # Needs root and CAP_SYS_ADMIN for the tmpfs mount; otherwise skipped (exit 77).
 # Usage: bash full_disk.sh BIN_DIR SOURCE_DIR
 set -u
@@ -66,6 +67,14 @@ timeout 30 "$bin/ragmop" cases --listen 4 >"$work/cases2.out" 2>&1
 grep -q "$case_id .* failed" "$work/cases2.out" ||
     fail "restart on a full disk: no status for $case_id: $(cat "$work/cases2.out"; tail -5 "$work/coordinator-2.log")"
 kill -0 "$coordinator" 2>/dev/null || fail "the restarted coordinator died: $(tail -5 "$work/coordinator-2.log")"
+# A case that arrives while the disk is full is refused with a reply that says so (it
+# got no reply: "cannot rollback - no transaction is active"; submit said "did not reply").
+timeout 60 "$bin/ragmop" submit "$demo" --timeout 30 >"$work/submit2.out" 2>"$work/submit2.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "submit on a full disk: exit $rc, expected 2: $(cat "$work/submit2.err")"
+grep -q "cannot store the submission: store $res/coordinator.sqlite: .*full" "$work/submit2.err" ||
+    fail "submit on a full disk: no reply saying the store is full: $(cat "$work/submit2.err")"
+grep -q "no transaction is active" "$work/coordinator-2.log" && fail "the store's first error was hidden by ROLLBACK"
 
 # 3. Space back: a restart resumes the case and finishes it identically.
 stop_coordinator

@@ -28,6 +28,7 @@
 #include "ragmop/study/run_study.hpp"
 #include "ragmop/study/study.hpp"
 #include "ragmop/transport/topics.hpp"
+#include "result_files.hpp"
 
 namespace ragmop::coordinator {
 
@@ -196,8 +197,10 @@ struct Coordinator::Impl {
             cancel(rq.target_id, reply);
         else if (rq.action == "files")
             collect_files(rq.target_id, reply);
+        else if (rq.action == "file-part")
+            collect_part(rq.target_id, reply);
         else
-            reply.message = "unknown request '" + rq.action + "' (this coordinator knows cancel and files)";
+            reply.message = "unknown request '" + rq.action + "' (this coordinator knows cancel, files and file-part)";
         control_replies.write(reply);
         // Transient-local (a client whose reader matched late still gets it), but only the
         // last 16 are held: a fetched report is not kept in memory for ever.
@@ -266,65 +269,51 @@ struct Coordinator::Impl {
         reply.message = "case " + id + " cancelled: no more of its jobs dispatched";
     }
 
-    // The output files of a case (RESULTS/<id>/, a study member's RESULTS/<study>/<case>/)
-    // or of a study (RESULTS/<id>/ with its member folders). Only ids the store knows
-    // reach the file system. Binary files (the PNG copies of the study plots) are left
-    // out: the SVGs and report.html carry the same plots.
-    void collect_files(const std::string& id, tp::ControlReply& reply) {
-        fs::path folder;
-        bool recursive = false;
+    // The results folder of a case (RESULTS/<id>/, a study member's RESULTS/<study>/<case>/)
+    // or of a study (RESULTS/<id>/ with its member folders: recursive); empty when the
+    // store knows no such id. Only ids the store knows reach the file system.
+    fs::path result_folder(const std::string& id, bool& recursive) {
+        recursive = false;
         if (store.find_study(id)) {
-            folder = options.results_dir / id;
             recursive = true;
-        } else if (const auto c = find_case(id)) {
-            if (c->study_id.empty()) folder = options.results_dir / id;
-            else if (is_plain_file_name(c->name)) folder = options.results_dir / c->study_id / c->name;
+            return options.results_dir / id;
         }
+        if (const auto c = find_case(id)) {
+            if (c->study_id.empty()) return options.results_dir / id;
+            if (is_plain_file_name(c->name)) return options.results_dir / c->study_id / c->name;
+        }
+        return {};
+    }
+
+    // Its files (result_files.hpp): "files" sends what fits one reply and names the rest,
+    // "file-part" one part of one of them.
+    void collect_files(const std::string& id, tp::ControlReply& reply) {
+        bool recursive = false;
+        const fs::path folder = result_folder(id, recursive);
         if (folder.empty()) {
             reply.message = "no case or study '" + id + "' on this coordinator";
             return;
         }
-        constexpr std::uintmax_t kMaxTotal = 48u << 20;
-        std::uintmax_t total = 0;
-        std::vector<std::string> skipped;
-        std::error_code ec;
-        auto take = [&](const fs::directory_entry& e) {
-            if (!e.is_regular_file(ec) || e.is_symlink(ec)) return;
-            const std::string rel = fs::relative(e.path(), folder, ec).generic_string();
-            std::string text;
-            try {
-                text = read_text_file(e.path());
-            } catch (const std::exception&) {
-                skipped.push_back(rel + " (unreadable)");
-                return;
-            }
-            if (text.find('\0') != std::string::npos) {
-                skipped.push_back(rel + " (binary)");
-                return;
-            }
-            if (total + text.size() > kMaxTotal) {
-                skipped.push_back(rel + " (over the 48 MiB reply limit)");
-                return;
-            }
-            total += text.size();
-            reply.file_names.push_back(rel);
-            reply.file_contents.push_back(std::move(text));
-        };
-        if (recursive) {
-            for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) take(*it);
-        } else {
-            for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) take(*it);
-        }
-        if (reply.file_names.empty() && ec) {
-            reply.message = "the results folder " + folder.string() + " of '" + id + "' cannot be read: " + ec.message();
+        collect_folder_files(folder, recursive, id, reply, reply_limits());
+    }
+    void collect_part(const std::string& target, tp::ControlReply& reply) {
+        PartRequest part;
+        if (!parse_part_request(target, part)) {
+            reply.message = "a file-part request names ID, file and offset on three lines";
             return;
         }
-        reply.ok = true;
-        reply.message = std::to_string(reply.file_names.size()) + " files from " + folder.string();
-        if (!skipped.empty()) {
-            reply.message += "; not sent:";
-            for (const auto& k : skipped) reply.message += " " + k;
+        bool recursive = false;
+        const fs::path folder = result_folder(part.id, recursive);
+        if (folder.empty()) {
+            reply.message = "no case or study '" + part.id + "' on this coordinator";
+            return;
         }
+        collect_file_part(folder, recursive, part, reply, reply_limits());
+    }
+    ReplyLimits reply_limits() const {
+        ReplyLimits l;
+        if (options.test_reply_limit_bytes > 0) l.reply_bytes = l.part_bytes = options.test_reply_limit_bytes;
+        return l;
     }
 
     void log(const std::string& line) {
@@ -341,6 +330,22 @@ struct Coordinator::Impl {
         log("rejected request " + rq.request_id + " from " + rq.client_id + ": " + std::to_string(messages.size()) +
             " problem(s)");
         replies.write({rq.client_id, rq.request_id, false, "", std::move(messages), "case", {}});
+    }
+
+    // A request the store cannot take (a full disk) is refused with a reply that says so,
+    // and the other requests taken with it are still served.
+    void serve_request(const tp::CaseRequest& rq) {
+        try {
+            on_request(rq);
+        } catch (const std::exception& e) {
+            log("request " + rq.request_id + " from " + rq.client_id + " not stored: " + e.what());
+            try {
+                reject(rq, {std::string("the coordinator cannot store the submission: ") + e.what() +
+                            "; nothing was run (free space for the coordinator's store, then submit again)"});
+            } catch (const std::exception& again) {
+                log(std::string("the refusal could not be sent either: ") + again.what());
+            }
+        }
     }
 
     void on_request(const tp::CaseRequest& rq) {
@@ -895,7 +900,7 @@ void Coordinator::run() {
         if (impl_->stopping) break;
         try {
             for (auto& s : impl_->requests.take())
-                if (s.valid) impl_->on_request(s.data);
+                if (s.valid) impl_->serve_request(s.data);
             for (auto& s : impl_->controls.take())
                 if (s.valid) impl_->on_control(s.data);
         } catch (const std::exception& e) {

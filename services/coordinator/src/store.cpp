@@ -1,5 +1,7 @@
 #include "ragmop/coordinator/store.hpp"
 
+#include "ragmop/io/text_file.hpp"
+
 #include <sqlite3.h>
 
 #include <cctype>
@@ -101,11 +103,8 @@ long long double_to_bits(double d) {
 }
 
 // A case or study id stem: the name reduced to [A-Za-z0-9_-].
-std::string id_stem(const std::string& name, const char* fallback) {
-    std::string clean;
-    for (char c : name) clean += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-    return clean.empty() ? std::string(fallback) : clean;
-}
+// The same rule as a local study's folder (text_file.hpp), so both are plain names.
+std::string id_stem(const std::string& name, const char* fallback) { return plain_folder_name(name, fallback); }
 
 }  // namespace
 
@@ -142,7 +141,10 @@ struct Store::Impl {
             exec("COMMIT");
             return id;
         } catch (...) {
-            exec("ROLLBACK");
+            // SQLite has already rolled back after SQLITE_FULL (and some other errors):
+            // ROLLBACK then fails with "no transaction is active" and would hide the
+            // reason. Roll back only an open transaction, and keep the first error.
+            if (sqlite3_get_autocommit(db.get()) == 0) sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
             throw;
         }
     }

@@ -30,6 +30,9 @@ struct CoordinatorOptions {
     std::string store_path;  // empty: RESULTS/coordinator.sqlite
     BrokerOptions broker;
     std::ostream* log = nullptr;
+    // Testing only (0: the defaults of result_files.hpp, 48 MiB per reply and 16 MiB
+    // per part): both bounds on the files sent to `fetch`.
+    std::uintmax_t test_reply_limit_bytes = 0;
 };
 
 class Store;
