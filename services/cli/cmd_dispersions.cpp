@@ -27,7 +27,8 @@ int run_dispersions_command(const std::string& path, const std::string& out_dir,
         return 2;
     }
     const std::filesystem::path out =
-        out_dir.empty() ? std::filesystem::path("out") / d.name : std::filesystem::path(out_dir);
+        out_dir.empty() ? std::filesystem::path("out") / plain_folder_name(d.name, "dispersions")
+                        : std::filesystem::path(out_dir);
     std::error_code ec;
     if (!force && std::filesystem::exists(out / "statistics.json", ec)) {
         std::cerr << "ragmop dispersions: " << out.string() << " already holds a dispersion analysis (statistics.json); "

@@ -25,7 +25,8 @@ int run_study_command(const std::string& study_path, const std::string& out_dir,
         return 2;
     }
     const std::filesystem::path out =
-        out_dir.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(out_dir);
+        out_dir.empty() ? std::filesystem::path("out") / plain_folder_name(s.name, "study")
+                        : std::filesystem::path(out_dir);
     std::error_code ec;
     if (!force && std::filesystem::exists(out / "study.json", ec)) {
         std::cerr << "ragmop study: " << out.string() << " already holds a study's results (study.json); nothing "

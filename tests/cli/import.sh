@@ -71,6 +71,14 @@ run "$work/no-such-deck.nml"
 [ "$rc" -eq 2 ] || fail "missing deck: exit $rc, expected 2"
 grep -q 'no-such-deck.nml: cannot read the deck' "$work/err" || fail "missing deck: unclear message: $err"
 
+# --- a file that never ends (/dev/zero): refused at the 4 MiB bound, not read whole ------
+start=$(date +%s)
+run /dev/zero
+[ "$rc" -eq 2 ] || fail "/dev/zero: exit $rc, expected 2"
+grep -q '/dev/zero: the deck is more than 4194304 bytes; at most 4194304 (50 000 cards) are read' "$work/err" ||
+    fail "/dev/zero: no size-limit message: $err"
+[ $(( $(date +%s) - start )) -lt 20 ] || fail "/dev/zero: took more than 20 s"
+
 if [ "$failures" -gt 0 ]; then
     echo "$failures check(s) failed" >&2
     exit 1

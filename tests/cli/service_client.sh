@@ -47,6 +47,14 @@ rc=$?
 grep -q -- "--wait" "$work/submit.err" || fail "submit --out without --wait does not name --wait: $(cat "$work/submit.err")"
 [ ! -e "$work/x" ] || fail "submit --out without --wait created the folder"
 
+# A file that never ends (/dev/zero) is refused at the 16 MiB bound before anything is
+# sent, as `validate` refuses it (it was read whole: 4.2 GB in 15-20 s).
+timeout 20 "$ragmop" submit /dev/zero --timeout 2 >"$work/zero.out" 2>"$work/zero.err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "submit /dev/zero: exit $rc, expected 2: $(cat "$work/zero.err")"
+grep -q "/dev/zero: more than 16777216 bytes; at most 16777216 bytes (16 MiB, as validate) are read" "$work/zero.err" ||
+    fail "submit /dev/zero: no size-limit message: $(cat "$work/zero.err")"
+
 timeout 10 "$ragmop" cases --state done --listen 1 >/dev/null 2>"$work/state.err"
 rc=$?
 [ "$rc" -eq 2 ] || fail "cases --state done: exit $rc, expected 2"

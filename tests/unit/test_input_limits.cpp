@@ -60,6 +60,39 @@ TEST(InputLimits, OnlyPlainNamesMayBeJoinedOntoAFolder) {
     EXPECT_FALSE(is_plain_file_name(std::string("a\0b", 3)));
 }
 
+// A study's name from its file becomes one plain folder (out/<name>), as the
+// coordinator makes its ids: "../../x" or "/abs" cannot write outside out/.
+TEST(InputLimits, StudyNamesBecomePlainFolderNames) {
+    EXPECT_EQ(plain_folder_name("demo-grid", "study"), "demo-grid");
+    EXPECT_EQ(plain_folder_name("../../x", "study"), "______x");
+    EXPECT_EQ(plain_folder_name("/etc/passwd", "study"), "_etc_passwd");
+    EXPECT_EQ(plain_folder_name("", "study"), "study");
+    EXPECT_EQ(plain_folder_name("a b\nc", "study"), "a_b_c");
+    EXPECT_EQ(plain_folder_name(std::string(300, 'a'), "study").size(), 200u);
+    for (const char* name : {"..", ".", "../../x", "/abs", "a/b"}) EXPECT_TRUE(is_plain_file_name(plain_folder_name(name, "s")));
+}
+
+// Every file read from outside is bounded before it is kept: a file at the bound is
+// read, one byte more is refused naming the bound, and a device that never ends
+// (/dev/zero) is refused after at most bound + 1 bytes.
+TEST(InputLimits, BoundedReadsStopAtTheBound) {
+    const auto dir = std::filesystem::path(RAGMOP_BINARY_DIR) / "unit-scratch" / "bounded-read";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    write_text_file(dir / "ten.txt", "0123456789");
+    EXPECT_EQ(read_bounded_file(dir / "ten.txt", 10, "ten bytes"), "0123456789");
+    try {
+        read_bounded_file(dir / "ten.txt", 9, "nine bytes");
+        ADD_FAILURE() << "a 10-byte file read with a 9-byte bound";
+    } catch (const InputTooLarge& e) {
+        EXPECT_EQ(std::string(e.what()), (dir / "ten.txt").string() +
+                                             ": more than 9 bytes; at most 9 bytes (nine bytes) are read");
+    }
+    EXPECT_THROW(read_bounded_file("/dev/zero", 3u << 20, "3 MiB"), InputTooLarge);
+    EXPECT_THROW(read_bounded_file(dir, 10, "a folder"), std::runtime_error);
+    EXPECT_THROW(read_bounded_file(dir / "missing", 10, "none"), std::runtime_error);
+}
+
 // Issue 16 item 3: a file is replaced only when complete; the temporary never stays.
 TEST(InputLimits, WriteTextFileIsAtomicAndNamesThePath) {
     const auto dir = std::filesystem::path(RAGMOP_BINARY_DIR) / "unit-scratch" / "atomic-write";

@@ -15,6 +15,7 @@
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/namelist.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/optimizer/kdb.hpp"
 
 namespace ragmop::namelist {
@@ -960,28 +961,24 @@ ImportResult import_deck(std::string_view text, const ImportOptions& options) {
 
 ImportResult import_deck_file(const std::string& path, ImportOptions options) {
     options.source = path;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
+    // A deck is cards of 80 columns: 4 MiB is 50 000 cards, far beyond any case. The
+    // bound holds before anything is kept (a pipe or /dev/zero has no size to ask).
+    constexpr std::size_t kMaxDeckBytes = 4 * 1024 * 1024;
+    std::string text;
+    try {
+        text = read_bounded_file(path, kMaxDeckBytes, "50 000 cards");
+    } catch (const InputTooLarge&) {
+        ImportResult r;
+        r.diagnostics.push_back({{}, "the deck is more than " + std::to_string(kMaxDeckBytes) + " bytes; at most " +
+                                         std::to_string(kMaxDeckBytes) + " (50 000 cards) are read",
+                                 false});
+        return r;
+    } catch (const std::exception&) {
         ImportResult r;
         r.diagnostics.push_back({{}, "cannot read the deck", false});
         return r;
     }
-    // A deck is cards of 80 columns: 4 MiB is 50 000 cards, far beyond any case
-    // (issue 16: bounded size for every parsed input).
-    constexpr std::streamoff kMaxDeckBytes = 4 * 1024 * 1024;
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    in.seekg(0, std::ios::beg);
-    if (size > kMaxDeckBytes) {
-        ImportResult r;
-        r.diagnostics.push_back({{}, "the deck is " + std::to_string(size) + " bytes; at most " +
-                                         std::to_string(kMaxDeckBytes) + " (50 000 cards) are read",
-                                 false});
-        return r;
-    }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return import_deck(ss.str(), options);
+    return import_deck(text, options);
 }
 
 }  // namespace ragmop::namelist

@@ -1,5 +1,6 @@
 #include "ragmop/io/text_file.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -27,6 +28,28 @@ std::string read_text_file(const std::filesystem::path& path) {
     std::ostringstream s;
     s << f.rdbuf();
     return s.str();
+}
+
+std::string read_bounded_file(const std::filesystem::path& path, std::size_t max_bytes, const std::string& what) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw std::runtime_error("cannot read " + path.string() + ": it is a folder");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + std::strerror(errno));
+    std::string text;
+    constexpr std::size_t kPiece = 1 << 20;
+    while (text.size() <= max_bytes) {
+        const std::size_t at = text.size();
+        text.resize(at + std::min(kPiece, max_bytes + 1 - at));
+        in.read(text.data() + at, static_cast<std::streamsize>(text.size() - at));
+        text.resize(at + static_cast<std::size_t>(in.gcount()));
+        if (in.bad()) throw std::runtime_error("cannot read " + path.string() + ": read error");
+        if (!in) break;  // end of file
+    }
+    if (text.size() > max_bytes)
+        throw InputTooLarge(path.string() + ": more than " + std::to_string(max_bytes) + " bytes; at most " +
+                            std::to_string(max_bytes) + " bytes (" + what + ") are read");
+    return text;
 }
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {
@@ -74,6 +97,16 @@ bool is_plain_file_name(std::string_view name) {
         if (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) return false;
     }
     return true;
+}
+
+std::string plain_folder_name(std::string_view name, std::string_view fallback) {
+    std::string clean;
+    for (const char c : name.substr(0, 200)) {  // room for a "-<number>" suffix within 255 bytes
+        const auto u = static_cast<unsigned char>(c);
+        const bool plain = (u >= '0' && u <= '9') || (u >= 'A' && u <= 'Z') || (u >= 'a' && u <= 'z') || c == '-' || c == '_';
+        clean += plain ? c : '_';
+    }
+    return clean.empty() ? std::string(fallback) : clean;
 }
 
 }  // namespace ragmop
