@@ -224,7 +224,8 @@ TEST(Trust, IdleConnectionsDoNotBlockTheLiveView) {
         for (int fd : fds)
             if (fd >= 0) close(fd);
     });
-    std::this_thread::sleep_for(500ms);
+    // Past one idle limit: the server has closed (and the flood reopened) connections.
+    std::this_thread::sleep_for(2500ms);
     int answered = 0;
     for (int k = 0; k < 5; ++k) {
         httplib::Client c("127.0.0.1", port);

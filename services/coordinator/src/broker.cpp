@@ -378,6 +378,19 @@ struct JobBroker::Impl {
         return true;
     }
 
+    // Caller holds mutex. A worker whose participant no longer writes worker status is
+    // lost, even while a new process under the same id keeps the status instance alive
+    // (a restarted worker: its jobs would otherwise wait out the job timeout).
+    void drop_departed() {
+        if (workers.empty()) return;
+        const auto origins = status_reader.writer_origins();
+        const std::set<std::string> alive(origins.begin(), origins.end());
+        std::vector<std::string> gone;
+        for (const auto& [id, w] : workers)
+            if (!w.origin.empty() && !alive.count(w.origin)) gone.push_back(id);
+        for (const auto& id : gone) lose_worker(id, "lost (its participant left the domain)");
+    }
+
     void on_results() {
         for (auto& s : result_reader.take())
             if (s.valid) on_reply(Reply{s.data, std::nullopt}, s.origin);
@@ -600,6 +613,7 @@ struct JobBroker::Impl {
             if (stopping) break;
             try {
                 on_status();
+                drop_departed();
                 on_results();
                 check_deadlines();
                 settle_orphans();
