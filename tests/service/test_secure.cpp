@@ -3,7 +3,7 @@
 // secure coordinator and worker gives `ragmop run`'s bits, and a participant without
 // certificates, one with certificates of another CA, and a worker certificate trying
 // to publish a case result, or a worker or client key signing itself a coordinator's
-// permissions, are all refused. DDS domains 148, 152 and 181.
+// permissions, are all refused. DDS domains 148, 152 and 187.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -215,7 +215,7 @@ TEST(Secure, AWorkerCertificateCannotPublishACaseResult) {
 // case-status writer (what `ragmop cases` and the live view believe) matches no reader,
 // and `ragmop cases` never lists the forged case.
 TEST(Secure, PermissionsSignedWithARoleKeyAreRefused) {
-    use_domain(181);
+    use_domain(187);
     Services s{scratch("secure-self-signed")};
     const auto pki = s.dir / "pki";
     ASSERT_TRUE(make_pki(pki));
