@@ -37,7 +37,11 @@ extern const std::string_view live_view_js;
 namespace ragmop::coordinator {
 
 namespace {
-constexpr std::size_t kHttpThreads = 16;
+// More threads than connections a flood of idle clients keeps open at once (64 in the
+// red team's probe), each idle connection let go after kIdleSeconds: a request waits
+// at most about kIdleSeconds behind connections that send nothing.
+constexpr std::size_t kHttpThreads = 128;
+constexpr int kIdleSeconds = 1;
 constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 constexpr std::size_t kMaxHeaders = 64;
 }  // namespace
@@ -547,8 +551,8 @@ LiveView::LiveView(tp::Domain& domain, Store& store, LiveViewOptions options)
     // small and requests with more headers than a browser sends are refused (431).
     m.server.new_task_queue = [] { return new httplib::ThreadPool(kHttpThreads); };
     m.server.set_keep_alive_max_count(10);
-    m.server.set_keep_alive_timeout(1);
-    m.server.set_read_timeout(2, 0);
+    m.server.set_keep_alive_timeout(kIdleSeconds);
+    m.server.set_read_timeout(kIdleSeconds, 0);
     m.server.set_write_timeout(5, 0);
     m.server.set_payload_max_length(kMaxBodyBytes);
     m.server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
