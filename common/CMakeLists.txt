@@ -85,6 +85,7 @@ set(RAGMOP_STUDY_SOURCES
 set(RAGMOP_DISPERSIONS_SOURCES
   src/dispersions/dispersion_report.cpp
   src/dispersions/dispersions.cpp
+  src/dispersions/normal_tail.cpp
   src/dispersions/run_dispersions.cpp)
 
 # The schemas are compiled into the library so that validation never depends on where

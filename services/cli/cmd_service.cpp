@@ -19,7 +19,9 @@
 #include <thread>
 
 #include "ragmop/app/run_case.hpp"
+#include "ragmop/dispersions/dispersions.hpp"
 #include "ragmop/io/case_json.hpp"
+#include "ragmop/io/json_limits.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/report/progress_display.hpp"
 #include "ragmop/transport/domain.hpp"
@@ -396,24 +398,28 @@ int ServiceCommands::run_selected() const {
 }
 
 int run_submit(const ServiceCommandArgs& args) {
-    std::ifstream in(args.case_path, std::ios::binary);
-    if (!in) {
+    // Bounded before it is read (16 MiB, as `validate`): a pipe or /dev/zero is refused
+    // at the limit instead of filling the memory.
+    std::string payload;
+    try {
+        payload = read_bounded_file(args.case_path, kMaxJsonBytes, "16 MiB, as validate");
+    } catch (const InputTooLarge& e) {
+        std::cerr << "ragmop: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception&) {
         std::cerr << "ragmop: cannot read " << args.case_path << "; check the path\n";
         return 2;
     }
-    std::stringstream text;
-    text << in.rdbuf();
     // A study (top-level "variations") travels with its base inline; a case travels as
     // written (the coordinator reports its JSON errors like `ragmop validate`).
-    std::string payload = text.str();
     {
         auto doc = nlohmann::json::parse(payload, nullptr, false, true);  // comments allowed, as for a case
         if (doc.is_object() && doc.contains("inputs") && doc.contains("samples") && !doc.contains("stages")) {
             // A dispersion analysis (issue 15): its base travels inline, named as
             // `ragmop dispersions` names it (statistics.json "base").
             if (doc.contains("base") && doc["base"].is_string()) {
-                const std::string source =
-                    (std::filesystem::path(args.case_path).parent_path() / doc["base"].get<std::string>()).string();
+                const std::string source = dispersions::base_source_name(
+                    std::filesystem::path(args.case_path).parent_path(), doc["base"].get<std::string>());
                 if (!inline_study_base(doc, args.case_path)) return 2;
                 if (!doc.contains("base_source")) doc["base_source"] = source;
             }
@@ -444,7 +450,18 @@ int run_submit(const ServiceCommandArgs& args) {
     waiter.attach(replies.condition());
     std::optional<tp::CaseReply> reply;
     std::string coordinator;  // the participant that accepted it: the only one believed
+    // A busy coordinator (150 clients at once) may be slow to take the request: it is
+    // written again after 2, 4, 8 and then every 16 s until --timeout. The coordinator
+    // answers a repeated (client id, request id) with the id it gave the first time, so
+    // a request is never run twice.
+    auto resend_at = Clock::now() + 2s;
+    auto resend_every = 2s;
     while (!reply) {
+        if (Clock::now() >= resend_at) {
+            requests.write(rq);
+            resend_every = std::min<std::chrono::seconds>(resend_every * 2, 16s);
+            resend_at = Clock::now() + resend_every;
+        }
         if (Clock::now() > deadline) {
             std::cerr << "ragmop: the coordinator did not reply within " << args.timeout_s << " s; is it overloaded? "
                       << "retry with --timeout\n";
@@ -475,9 +492,12 @@ int run_submit(const ServiceCommandArgs& args) {
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";
     if (const int rc = write_outcome(domain, *result, args.out_dir, 10.0, result->origin); rc != 0) return rc;
+    // Outputs complete or an error: a file that could not be fetched is named and exits 1.
     if (!args.out_dir.empty() && fetch_files(domain, "submit", reply->case_id, args.out_dir, 30.0, args.dds_config,
-                                             result->origin) < 0)
-        std::cerr << "ragmop submit: only the summaries were written to " << args.out_dir << "\n";
+                                             result->origin) < 0) {
+        std::cerr << "ragmop submit: the outputs in " << args.out_dir << " are incomplete (exit 1)\n";
+        return 1;
+    }
     return result->exit_code();
 }
 
@@ -535,8 +555,10 @@ int run_fetch(const ServiceCommandArgs& args) {
     if (const int rc = write_outcome(domain, *found, out_dir, args.listen_s); rc != 0) return rc;
     // The files from the participant that announced the result (origins has one entry here).
     if (fetch_files(domain, "fetch", args.case_id, out_dir, std::max(10.0, args.listen_s), args.dds_config,
-                    origins.empty() ? std::string() : *origins.begin()) < 0)
-        std::cerr << "ragmop fetch: only the summaries were written to " << out_dir << "\n";
+                    origins.empty() ? std::string() : *origins.begin()) < 0) {
+        std::cerr << "ragmop fetch: the outputs in " << out_dir << " are incomplete (exit 1)\n";
+        return 1;
+    }
     std::cerr << args.case_id << ": " << found->status() << "; written to " << out_dir << "\n";
     return 0;
 }

@@ -150,6 +150,39 @@ TEST(Dispersions, DistributionsAndCorrelationHaveTheirMoments) {
     EXPECT_NEAR(cross / n, 0.8, 4.0 * (1 - 0.64) / std::sqrt(n));
 }
 
+// Truncated normals with the window far in a tail, where Phi(lower) and Phi(upper) are
+// one double and the plain inverse CDF pinned every sample to one bound (the far one).
+// For a window [a, b] (standardised) a sigma-multiple a >> 1 above the mean, the
+// density exp(-x^2/2) on it is a exp(-a t) (t = x - a) to a relative 1/a^2, so its
+// quantile at u is a - ln(1 - u)/a: the median is a + ln 2 / a. Checked at quantiles
+// u = (k + 1/2)/n, mapped through z = Phi^-1(u), to 1e-3 of the offset from the bound.
+TEST(Dispersions, TruncatedNormalsFarInATailAreExact) {
+    struct Window {
+        double mean, sigma, lower, upper, near;  // near: the bound the samples crowd
+    };
+    for (const Window w : {Window{0.0, 1e-6, 0.5, 0.6, 0.5}, Window{10.0, 0.02, -0.01, 0.01, 0.01}}) {
+        SCOPED_TRACE(w.lower);
+        const Distribution d{DistributionKind::TruncatedNormal, w.mean, w.sigma, w.lower, w.upper};
+        const double a = std::abs(w.near - w.mean) / w.sigma;  // the near bound, in sigmas
+        const int n = 1001;
+        const double ulp = std::nextafter(w.near, INFINITY) - w.near;  // the result's resolution
+        double previous = -INFINITY;
+        for (int k = 0; k < n; ++k) {
+            const double u = (k + 0.5) / n;
+            const double x = d.from_standard_normal(normal_quantile(u));
+            ASSERT_GE(x, w.lower);
+            ASSERT_LE(x, w.upper);
+            EXPECT_GE(x, previous);  // increasing in z
+            previous = x;
+            // The probability between the sample and the near bound: u when the near
+            // bound is the lower one (window above the mean), 1 - u when it is the upper.
+            const double from_near = w.near > w.mean ? u : 1.0 - u;
+            const double want = w.sigma * -std::log1p(-from_near) / a;
+            EXPECT_NEAR(std::abs(x - w.near), want, 1e-3 * want + 4.0 * ulp) << "u " << u;
+        }
+    }
+}
+
 // Hyndman & Fan type 7 (R's default): quantile(c(1,2,3,4), 0.5) = 2.5,
 // quantile(1:10, 0.9) = 9.1, quantile(1:10, 0.02275) = 1.20475.
 TEST(Dispersions, PercentilesInterpolateOrderStatistics) {

@@ -1,5 +1,7 @@
 #include "ragmop/dispersions/dispersions.hpp"
 
+#include "normal_tail.hpp"
+
 #include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
 
@@ -47,10 +49,10 @@ json load_base(const json& doc, const std::filesystem::path& base_dir, std::stri
         return b;
     }
     const std::filesystem::path path = base_dir / b.get<std::string>();
-    source = path.string();
+    source = base_source_name(base_dir, b.get<std::string>());
     json base;
     try {
-        base = read_json_file(source);
+        base = read_json_file(path.string());
     } catch (const CaseError& e) {
         for (const auto& issue : e.issues()) out.push_back({"/base", issue.message});
         return json();
@@ -404,9 +406,15 @@ double Distribution::from_standard_normal(double z) const {
         case DistributionKind::Normal: return mean + sigma * z;
         case DistributionKind::Uniform: return lower + (upper - lower) * normal_cdf(z);
         case DistributionKind::TruncatedNormal: {
-            const double a = normal_cdf((lower - mean) / sigma), b = normal_cdf((upper - mean) / sigma);
-            const double x = mean + sigma * normal_quantile(a + normal_cdf(z) * (b - a));
-            return std::min(upper, std::max(lower, x));
+            // A window wholly above the mean is sampled in log space from its upper tail
+            // (normal_tail.hpp), one wholly below as the mirror image; one that holds the
+            // mean by the plain inverse CDF (Phi(a) and Phi(b) are then well apart).
+            const double a = (lower - mean) / sigma, b = (upper - mean) / sigma, u = normal_cdf(z);
+            double x;
+            if (a >= 0.0) x = upper_tail_truncated_quantile(a, b, u);
+            else if (b <= 0.0) x = -upper_tail_truncated_quantile(-b, -a, 1.0 - u);
+            else x = normal_quantile(normal_cdf(a) + u * (normal_cdf(b) - normal_cdf(a)));
+            return std::min(upper, std::max(lower, mean + sigma * x));
         }
     }
     return 0.0;
@@ -470,6 +478,12 @@ Dispersions dispersions_from_json(const json& doc, const std::filesystem::path& 
 Dispersions load_dispersions_file(const std::string& path) {
     const json doc = read_json_file(path);
     return dispersions_from_json(doc, std::filesystem::path(path).parent_path());
+}
+
+std::string base_source_name(const std::filesystem::path& dir, const std::string& base) {
+    std::error_code ec;
+    const std::filesystem::path p = std::filesystem::absolute(dir / base, ec);
+    return (ec ? dir / base : p).lexically_normal().string();
 }
 
 bool is_dispersion_document(const json& doc) {

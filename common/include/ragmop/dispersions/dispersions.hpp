@@ -99,6 +99,12 @@ std::vector<double> sample_deltas(const Dispersions& d, std::uint64_t k);
 // The base case with the deltas applied (sample_case(d, sample_deltas(d, k)) is sample k).
 nlohmann::json sample_case(const Dispersions& d, const std::vector<double>& deltas);
 
+// The name statistics.json "base" gives a base file `base` written in a dispersion file
+// in folder `dir`: absolute and lexically normal, so `ragmop dispersions FILE` and
+// `ragmop submit FILE` (which sends it as "base_source") give the same bytes whatever
+// the working folder and however FILE was spelled.
+std::string base_source_name(const std::filesystem::path& dir, const std::string& base);
+
 // The standard normal CDF and its inverse (Wichura 1988, AS 241 PPND16, ~1e-16 relative).
 double normal_cdf(double z);
 double normal_quantile(double p);
