@@ -38,6 +38,15 @@ for key in fraction_reached_orbit propellant_reserve dispersion_reserve_kg fpr_k
     grep -q "\"$key\"" "$work/run1/statistics.json" || fail "statistics.json has no $key"
 done
 grep -q 'reached orbit' "$work/err" || fail "no closing line: $(tail -2 "$work/err")"
+# statistics.json "base" is the base file's absolute normal path (as `submit` sends it),
+# whatever the working folder and however the file was named: a relative run from
+# another folder names the same base.
+grep -q "\"base\": \"$work/shuttle-1972-sample-converged.json\"" "$work/run1/statistics.json" ||
+    fail "statistics.json base is not the absolute path: $(grep '"base"' "$work/run1/statistics.json")"
+ragmop_abs="$(cd "$(dirname "$ragmop")" && pwd)/$(basename "$ragmop")"
+(cd "$work" && "$ragmop_abs" dispersions ./small.json --out "$work/run-relative" --workers 1 >/dev/null 2>&1)
+[ "$(grep '"base": "' "$work/run1/statistics.json")" = "$(grep '"base": "' "$work/run-relative/statistics.json")" ] ||
+    fail "statistics.json base differs when run with a relative path from another folder"
 if command -v gnuplot >/dev/null 2>&1; then
     n=$(grep -c '<svg' "$work/run1/report.html")
     [ "$n" -ge 8 ] || fail "report.html has $n plots"
