@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
     app.add_option("--test-evaluator-delay-ms", test_delay_ms,
                    "testing only: answer jobs with an analytic function after this delay instead of flying");
     app.add_option("--test-slow-ms", test_slow_ms, "testing only: sleep this long before each job (and log it)");
+    bool test_instant = false;
+    app.add_flag("--test-instant-answers", test_instant,
+                 "testing and benchmarks only: answer every job at once with one result per case (its first job "
+                 "flown once; a dispersion sample with zero deltas), not a flight per job");
     double test_forge_add = 0.0;
     app.add_option("--test-forge-add", test_forge_add,
                    "testing only: add this to the first constraint of every result and to every dispersion sample's payload (a forging worker)");
@@ -52,7 +56,11 @@ int main(int argc, char** argv) {
     try {
         ragmop::transport::Domain domain(dds);
         auto evaluator = test_delay_ms >= 0 ? ragmop::worker::make_test_evaluator(test_delay_ms)
+                         : test_instant     ? ragmop::worker::make_instant_evaluator(slots)
                                             : ragmop::worker::make_case_evaluator(slots);
+        if (test_instant)
+            std::cerr << "ragmop-worker: testing: instant answers (one result per case, no flight per job)"
+                      << std::endl;
         if (test_forge_add != 0.0) {
             evaluator = ragmop::worker::make_forging_evaluator(std::move(evaluator), test_forge_add);
             std::cerr << "ragmop-worker: testing: forging results (first constraint + " << test_forge_add << ")"

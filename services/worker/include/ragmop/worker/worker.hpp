@@ -49,6 +49,11 @@ std::unique_ptr<JobEvaluator> make_case_evaluator(int slots);
 // payoff = -sum_i (p_i - i)^2, constraints = parameters; sleeps delay_ms per job.
 std::unique_ptr<JobEvaluator> make_test_evaluator(int delay_ms);
 
+// Testing and benchmarks only: every job answered at once with a result computed once
+// per definition (its first job flown; a sample with zero deltas), so a benchmark
+// measures the coordinator's cost per job rather than the flights.
+std::unique_ptr<JobEvaluator> make_instant_evaluator(int slots);
+
 // Testing only (issue 16, the forging worker of the open-profile probe): the inner
 // evaluator's results with `add` added to the first constraint, as a stranger's worker
 // that adds 5000 to one constraint would return them.
