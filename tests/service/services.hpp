@@ -38,9 +38,10 @@ inline fs::path scratch(const std::string& name) {
 // DDS domain ids in use (one per test, so ctest -j keeps their traffic apart): 141-145
 // test_broker, 148 and 152 test_secure, 150 tests/cli/service_client.sh (no coordinator
 // on it), 151 tests/service/manage.sh, 153-157 test_dispersions_service, 161-167
-// test_service_e2e, 168 test_deadline,
+// test_service_e2e, 168 test_deadline, 192 test_many_hosts (in network namespaces),
 // 171-174 test_live_view;
-// the benchmarks use 201 (bench_dds), 202 (bench_routing) and 203 (bench/load_clients.sh).
+// the benchmarks use 201 (bench_dds), 202 (bench_routing), 203 (bench/load_clients.sh) and
+// 204 (bench/coordinator_ceiling.sh).
 // RAGMOP_TEST_DOMAIN_OFFSET shifts every test domain id, so the suites of two checkouts
 // run at once on one machine do not meet on the bus.
 inline void use_domain(int id) {
@@ -115,12 +116,13 @@ struct Services {
         return false;
     }
     // `ragmop ARGS...`; returns the exit code; output in dir/NAME.log.
-    int ragmop(const std::vector<std::string>& args, const std::string& name, std::string* output = nullptr) {
+    int ragmop(const std::vector<std::string>& args, const std::string& name, std::string* output = nullptr,
+               std::chrono::seconds timeout = 120s) {
         std::vector<std::string> argv = prefix;
         argv.push_back(bin("ragmop"));
         argv.insert(argv.end(), args.begin(), args.end());
         Process p(argv, (dir / (name + ".log")).string());
-        if (!p.wait_for(120s)) {
+        if (!p.wait_for(timeout)) {
             ADD_FAILURE() << "ragmop " << args.front() << " did not finish";
             return -1;
         }
