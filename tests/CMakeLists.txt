@@ -54,3 +54,6 @@ endforeach()
 
 # Service tests (coordinator and worker processes over loopback DDS).
 add_subdirectory(service)
+
+# Container test (label container): the image and compose file run with podman.
+add_subdirectory(container)

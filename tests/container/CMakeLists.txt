@@ -1,0 +1,8 @@
+# The container path of the README (docker/test-containers.sh): the image built from
+# docker/Dockerfile and docker/compose.yaml run with podman and podman-compose, one
+# coordinator and three workers, then six. It builds the image from the source tree,
+# not from this build folder. Exit 77 = skipped (podman cannot run here). The first run
+# on a machine compiles the programs in the image (about 20 minutes on 2 cores); a rerun
+# reuses the layers and the ccache mount.
+add_test(NAME container.compose COMMAND bash ${PROJECT_SOURCE_DIR}/docker/test-containers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(container.compose PROPERTIES TIMEOUT 3600 SKIP_RETURN_CODE 77 LABELS container)
