@@ -32,8 +32,13 @@ fail() { say "FAIL: $*"; exit 1; }
 skip() { echo "SKIP: $*"; exit 77; }
 
 # This test's podman configuration (the system's is left alone): runc and the cgroupfs
-# cgroup manager (no systemd here), events to a file.
-cat > "$WORK/containers.conf" <<'EOF'
+# cgroup manager (no systemd here), events to a file, and ulimits no higher than this
+# shell's: podman's defaults (nofile and nproc raised to their maximum) make runc fail
+# with "error setting rlimit ... operation not permitted" where raising them is
+# forbidden, as on the VM this was written on.
+cat > "$WORK/containers.conf" <<EOF
+[containers]
+default_ulimits = ["nofile=$(ulimit -Hn):$(ulimit -Hn)", "nproc=4096:4096"]
 [engine]
 runtime = "runc"
 cgroup_manager = "cgroupfs"
