@@ -2,7 +2,8 @@
 # docker/Dockerfile and docker/compose.yaml run with podman and podman-compose, one
 # coordinator and three workers, then six. It builds the image from the source tree,
 # not from this build folder. Exit 77 = skipped (podman cannot run here). The first run
-# on a machine compiles the programs in the image (about 20 minutes on 2 cores); a rerun
-# reuses the layers and the ccache mount.
+# on a machine fetches the build packages and compiles the programs in the image (about
+# 48 minutes on the loaded 2-core VM); a rerun reuses the layers and the ccache mount
+# (about 6 minutes after a source change; README "With containers").
 add_test(NAME container.compose COMMAND bash ${PROJECT_SOURCE_DIR}/docker/test-containers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(container.compose PROPERTIES TIMEOUT 3600 SKIP_RETURN_CODE 77 LABELS container)
