@@ -33,6 +33,7 @@ set(RAGMOP_EVALUATION_SOURCES
 set(RAGMOP_OPTIMIZER_SOURCES
   src/optimizer/batch_runner.cpp
   src/optimizer/dense_qp.cpp
+  src/optimizer/flying_start.cpp
   src/optimizer/influence.cpp
   src/optimizer/kdb.cpp
   src/optimizer/optimize.cpp

@@ -201,6 +201,7 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
         const auto& s = report.summary;
         std::cerr << "ragmop run: " << s.value("status", std::string("?")) << ": " << s.value("message", std::string())
                   << "\n";
+        std::cerr << result_line(s) << "\n";
         if (tables) {
             // BOPTBL (manual §9.3.2) of the final trajectory, as `ragmop report` writes them.
             report::write_boptbl_files(out_dir);

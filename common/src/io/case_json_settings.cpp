@@ -251,7 +251,8 @@ OptimizationSettings optimization_settings(const json& o, const json& doc) {
         pp.pointer = parameter_entry_name(*entry);
         pp.unit = pointer_unit(pp.pointer);
         pp.initial = doc.at(json::json_pointer(pp.pointer)).get<double>();
-        pp.perturbation = entry->is_object() && entry->contains("perturbation")
+        pp.perturbation_given = entry->is_object() && entry->contains("perturbation");
+        pp.perturbation = pp.perturbation_given
                               ? entry->at("perturbation").get<double>()
                               : kPointerPerturbationFraction * std::abs(pp.initial);
         s.weights.push_back(weights.contains(pp.pointer) ? weights[pp.pointer].get<double>() : 1.0);

@@ -137,7 +137,9 @@ std::vector<ValidationIssue> check_pointer_parameters(const json& doc) {
                 out.push_back({ptr, "'" + name + "' is the value of " + alias +
                                         ", listed too: list the input once, by its Table 9-2 name or its pointer"});
         const bool has_perturbation = entry.is_object() && entry.contains("perturbation");
-        if (!has_perturbation && value->get<double>() == 0.0)
+        const std::string unit = pointer_unit(name);
+        const bool unit_preset = unit == "deg" || unit == "s" || unit == "kg";  // presets that do not scale with the value
+        if (!has_perturbation && !unit_preset && value->get<double>() == 0.0)
             out.push_back({child("/optimization/parameters", i),
                            "the value at " + name +
                                " is 0, so the preset perturbation (1e-4 of |value|) is 0: give it as {\"pointer\": \"" +

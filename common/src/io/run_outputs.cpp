@@ -20,6 +20,7 @@
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/optimizer/kdb.hpp"
+#include "ragmop/optimizer/optimality.hpp"
 #include "ragmop/io/json_number.hpp"
 
 namespace ragmop {
@@ -96,7 +97,12 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
                    {"name", function_name(payoff_code)},
                    {"value", finite_or_null(result.payoff)},
                    {"unit", problem.payoff_unit},
-                   {"maximize", problem.maximize}};
+                   {"maximize", problem.maximize},
+                   // φ − Σ tf_i e_i: the payoff corrected to the exact targets by the trade
+                   // factors, what results compare by without the END slack.
+                   {"at_targets", result.payoff_at_targets ? finite_or_null(*result.payoff_at_targets)
+                                                           : nlohmann::json(nullptr)},
+                   {"iteration", result.returned_iteration}};
     nlohmann::json constraints = nlohmann::json::array();
     for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
         const auto& c = problem.constraints[i];
@@ -144,6 +150,9 @@ void write_run_printouts(std::ostream& out, const CaseProblem& cp, const optimiz
                        "TARGET / BOUNDS", "ERROR", "END", "UNIT", "STATUS");
     out << fmt::format("{:<28s} {:18.8E} {:>33s} {:>15s} {:>12s} {:<8s}\n", "PAYOFF " + problem.payoff_name,
                        result.payoff, problem.maximize ? "(maximise)" : "(minimise)", "", "", problem.payoff_unit);
+    if (result.payoff_at_targets)
+        out << fmt::format("{:<28s} {:18.8E} {:>33s} {:>15s} {:>12s} {:<8s}\n", "PAYOFF AT THE TARGETS",
+                           *result.payoff_at_targets, "(payoff - sum tf*error)", "", "", problem.payoff_unit);
     for (std::size_t i = 0; i < problem.constraints.size() && i < result.constraints.size(); ++i) {
         const auto& c = problem.constraints[i];
         const double v = result.constraints[i];
@@ -239,6 +248,21 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
     nlohmann::json next = case_with_parameters(case_doc, cp, result.parameters);
     next["description"] = converged_case_description(summary, case_doc);
     write_file(dir / "converged-case.json", next.dump(2) + "\n");
+}
+
+std::string result_line(const nlohmann::json& summary) {
+    const nlohmann::json p = summary.value("payoff", nlohmann::json::object());
+    if (!p.is_object() || !p.contains("value") || !p["value"].is_number()) return "ragmop run: result: no payoff";
+    const bool at = p.contains("at_targets") && p["at_targets"].is_number();
+    std::vector<double> values{p["value"].get<double>()};
+    if (at) values.push_back(p["at_targets"].get<double>());
+    const std::vector<std::string> text = optimizer::distinct_digits(values);
+    const std::string unit = p.value("unit", std::string());
+    std::string line = "ragmop run: result: " + p.value("name", std::string("payoff")) + " " + text[0] + " " + unit;
+    if (at) line += " (" + text[1] + " " + unit + " at the targets)";
+    if (p.contains("iteration") && p["iteration"].is_number_integer())
+        line += " from iteration " + std::to_string(p["iteration"].get<int>());
+    return line;
 }
 
 std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc) {

@@ -70,16 +70,22 @@ InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std:
         }
     }
 
-    // Two rounds: the perturbations, then half of them for the parameters whose runs
-    // failed (§ "a failed perturbation run is retried once at half the step").
+    // Rounds for the parameters whose runs failed: the perturbation, then the other side
+    // at full, then both sides at half the step (a failed forward run at +ΔP is flown at
+    // -ΔP before the step is halved: a trajectory that crashes when pitched one way
+    // usually flies when pitched the other). A central difference with one side failed
+    // becomes one-sided from the side that flew, in the same round.
+    constexpr int kRounds = 4;
+    const double round_factor[kRounds] = {1.0, -1.0, 0.5, -0.5};
     std::vector<std::string> last_failure(static_cast<std::size_t>(n));
     std::vector<Offsets> offsets(static_cast<std::size_t>(n));
-    for (int round = 0; round < 2 && !pending.empty(); ++round) {
+    const std::vector<double> full_step = step;
+    for (int round = 0; round < kRounds && !pending.empty(); ++round) {
         std::vector<Job> jobs;
         std::vector<std::vector<double>> batch;
         for (int j : pending) {
             const auto ju = static_cast<std::size_t>(j);
-            if (round == 1) step[ju] *= 0.5;
+            step[ju] = round_factor[round] * full_step[ju];
             offsets[ju] = plan.offsets(problem.parameters[ju], beta[ju], step[ju], central);
             const Offsets& off = offsets[ju];
             ic.perturbations[ju] = plan.record_offset ? (off.hi != 0.0 ? off.hi : off.lo) : step[ju];
@@ -97,11 +103,11 @@ InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std:
 
         std::vector<const EvaluationResult*> plus(static_cast<std::size_t>(n), nullptr);
         std::vector<const EvaluationResult*> minus(static_cast<std::size_t>(n), nullptr);
-        std::vector<bool> failed(static_cast<std::size_t>(n), false);
+        std::vector<bool> plus_failed(static_cast<std::size_t>(n), false), minus_failed(static_cast<std::size_t>(n), false);
         for (std::size_t k = 0; k < jobs.size(); ++k) {
             const auto j = static_cast<std::size_t>(jobs[k].parameter);
             if (!results[k].ok) {
-                failed[j] = true;
+                (jobs[k].side > 0 ? plus_failed : minus_failed)[j] = true;
                 last_failure[j] = results[k].failure;
             }
             (jobs[k].side > 0 ? plus : minus)[j] = &results[k];
@@ -109,11 +115,22 @@ InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std:
         std::vector<int> retry;
         for (int j : pending) {
             const auto ju = static_cast<std::size_t>(j);
-            if (failed[ju]) {
+            Offsets off = offsets[ju];
+            if (plus_failed[ju] && minus_failed[ju]) {
                 retry.push_back(j);
                 continue;
             }
-            const Offsets& off = offsets[ju];
+            if (plus_failed[ju] || minus_failed[ju]) {
+                // One side of a central pair flew: one-sided from it.
+                if (plus_failed[ju]) off.hi = 0.0;
+                else off.lo = 0.0;
+                if (off.hi == off.lo) {
+                    retry.push_back(j);
+                    continue;
+                }
+                ic.perturbations[ju] = plan.record_offset ? (off.hi != 0.0 ? off.hi : off.lo)
+                                                          : (off.hi != 0.0 ? std::abs(step[ju]) : -std::abs(step[ju]));
+            }
             if (off.hi == off.lo) {
                 if (!plan.retry_without_room) {
                     out.failure = "the bounds of " + problem.parameters[ju].name +
@@ -124,8 +141,8 @@ InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std:
                 retry.push_back(j);
                 continue;
             }
-            const EvaluationResult& hi = plus[ju] ? *plus[ju] : base;
-            const EvaluationResult& lo = minus[ju] ? *minus[ju] : base;
+            const EvaluationResult& hi = off.hi != 0.0 && plus[ju] ? *plus[ju] : base;
+            const EvaluationResult& lo = off.lo != 0.0 && minus[ju] ? *minus[ju] : base;
             const double span = off.hi - off.lo;
             ic.partials(j, 0) = (hi.payoff - lo.payoff) / span;
             for (int i = 0; i < m; ++i)
@@ -137,7 +154,7 @@ InfluenceOutcome difference_batch(const OptimizationProblem& problem, const std:
     if (!pending.empty()) {
         const auto j = static_cast<std::size_t>(pending.front());
         out.failure = "influence-coefficient run for " + problem.parameters[j].name +
-                      " failed at the full and at half the perturbation: " + last_failure[j];
+                      " failed on both sides at the full and at half the perturbation: " + last_failure[j];
         return out;
     }
     out.ok = true;

@@ -220,12 +220,54 @@ ConvergedIterate make_converged_iterate(int iteration, const std::vector<double>
 }
 
 std::string describe(const ConvergedIterate& c) {
+    const std::vector<std::string> v = distinct_digits({c.payoff, c.payoff_at_targets, c.returned_payoff_at_targets});
     std::ostringstream s;
     s.precision(6);
     s << "; the converged iterate (iteration " << c.iteration << ", first-order measure " << c.optimality.measure
-      << ") has payoff " << c.payoff << ", " << c.payoff_at_targets << " at the targets against the result's "
-      << c.returned_payoff_at_targets << " (the difference is END slack)";
+      << ") has payoff " << v[0] << ", " << v[1] << " at the targets against the result's " << v[2]
+      << " (the difference is END slack)";
     return s.str();
+}
+
+int best_at_targets(const std::vector<double>& payoffs, const std::vector<std::vector<double>>& errors,
+                    const std::vector<double>& multipliers, double sigma) {
+    int best = -1;
+    double best_j = 0.0;
+    for (std::size_t k = 0; k < payoffs.size() && k < errors.size(); ++k) {
+        const double j = sigma * payoff_at_targets(payoffs[k], errors[k], multipliers);
+        if (!std::isfinite(j)) continue;
+        if (best < 0 || j <= best_j) {
+            best = static_cast<int>(k);
+            best_j = j;
+        }
+    }
+    return best;
+}
+
+void set_payoff_at_targets(OptimizationResult& r, std::size_t constraint_count) {
+    r.payoff_at_targets.reset();
+    if (constraint_count == 0) r.payoff_at_targets = r.payoff;
+    else if (r.trade_factors.size() == constraint_count && r.constraint_errors.size() == constraint_count)
+        r.payoff_at_targets = payoff_at_targets(r.payoff, r.constraint_errors, r.trade_factors);
+}
+
+std::vector<std::string> distinct_digits(const std::vector<double>& values) {
+    std::vector<std::string> out;
+    for (int digits = 6; digits <= 15; ++digits) {
+        out.clear();
+        for (double v : values) {
+            std::ostringstream s;
+            s.precision(digits);
+            s << v;
+            out.push_back(s.str());
+        }
+        bool apart = true;
+        for (std::size_t a = 0; a < values.size() && apart; ++a)
+            for (std::size_t b = a + 1; b < values.size() && apart; ++b)
+                apart = values[a] == values[b] || out[a] != out[b];
+        if (apart) break;
+    }
+    return out;
 }
 
 }  // namespace ragmop::optimizer

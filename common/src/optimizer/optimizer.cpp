@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "flying_start.hpp"
 #include "internal.hpp"
 #include "ragmop/optimizer/optimality.hpp"
 #include "ragmop/optimizer/step_fits.hpp"
@@ -119,6 +120,14 @@ public:
     }
 
 private:
+    struct Visited {
+        std::vector<double> beta;
+        EvaluationResult result;
+        std::vector<double> errors;
+        int iteration = 0;
+        std::optional<Optimality> optimality;
+    };
+
     bool first_order() const { return o_.convergence_test == ConvergenceTest::FirstOrder; }
 
     // The 10 × END guard of issue 11 once the constraints have been met (0 disables it).
@@ -135,9 +144,21 @@ private:
         errors_ = detail::constraint_errors(p_, base_);
         if (!within_end(errors_)) return;
         first_met_ = true;
-        if (best_ && best_->beta == beta_) return;  // the same point flown again (final record)
-        if (!best_ || sigma_ * base_.payoff < sigma_ * best_->result.payoff)
-            best_ = Visited{beta_, base_, errors_, counters_.iterations, std::nullopt};
+        if (!feasible_.empty() && feasible_.back().beta == beta_) return;  // flown again (final record)
+        feasible_.push_back(Visited{beta_, base_, errors_, counters_.iterations, std::nullopt});
+    }
+
+    // The feasible point returned: the best by the payoff at the targets with the run's
+    // final trade factors (END slack does not decide), or nullptr.
+    const Visited* best_feasible() const {
+        std::vector<double> payoffs;
+        std::vector<std::vector<double>> errors;
+        for (const Visited& v : feasible_) {
+            payoffs.push_back(v.result.payoff);
+            errors.push_back(v.errors);
+        }
+        const int k = best_at_targets(payoffs, errors, result_.trade_factors, sigma_);
+        return k < 0 ? nullptr : &feasible_[static_cast<std::size_t>(k)];
     }
 
     double worst(const std::vector<double>& e) const { return detail::worst_error(p_, e); }
@@ -193,37 +214,41 @@ private:
     bool finish(OptimizationStatus status, std::string message) {
         result_.status = status;
         result_.message = std::move(message);
-        result_.parameters = beta_;
-        result_.payoff = base_.payoff;
-        result_.constraints = base_.constraints;
-        result_.constraint_errors = errors_;
-        result_.optimality.reset();
-        if (current_optimality_ && current_optimality_->first == beta_)
-            result_.optimality = current_optimality_->second;
-        const bool current_is_best = best_ && best_->beta == beta_;
-        const bool better_seen = best_ && !current_is_best &&
-                                 (!within_end(errors_) || sigma_ * best_->result.payoff < sigma_ * base_.payoff);
-        if (better_seen && status == OptimizationStatus::Converged && result_.optimality)
-            result_.converged_iterate = make_converged_iterate(counters_.iterations, beta_, base_.payoff, errors_,
-                                                               *result_.optimality, best_->result.payoff, best_->errors);
-        if (better_seen) {
-            result_.parameters = best_->beta;
-            result_.payoff = best_->result.payoff;
-            result_.constraints = best_->result.constraints;
-            result_.constraint_errors = best_->errors;
-            result_.optimality = best_->optimality;
-            result_.message += "; the result is the best point that met every constraint (iteration " +
-                               std::to_string(best_->iteration) + ")";
-            if (result_.converged_iterate) result_.message += describe(*result_.converged_iterate);
-        }
-        counters_.evaluations = runner_.evaluations();
-        result_.counters = counters_;
         if (last_eq_) {
             result_.gnu = last_eq_->gnu;
             result_.trade_factors = scaled(last_eq_->gnu, -sigma_);
             result_.total_derivative = scaled(last_eq_->total_derivative, sigma_);
             result_.pcon = scaled(last_eq_->pcon, sigma_);
         }
+        result_.parameters = beta_;
+        result_.payoff = base_.payoff;
+        result_.constraints = base_.constraints;
+        result_.constraint_errors = errors_;
+        result_.returned_iteration = counters_.iterations;
+        result_.optimality.reset();
+        if (current_optimality_ && current_optimality_->first == beta_)
+            result_.optimality = current_optimality_->second;
+        const Visited* best = best_feasible();
+        const bool better_seen = best && best->beta != beta_;
+        if (better_seen && status == OptimizationStatus::Converged && result_.optimality)
+            result_.converged_iterate = make_converged_iterate(counters_.iterations, beta_, base_.payoff, errors_,
+                                                               *result_.optimality, best->result.payoff, best->errors);
+        if (better_seen) {
+            result_.parameters = best->beta;
+            result_.payoff = best->result.payoff;
+            result_.constraints = best->result.constraints;
+            result_.constraint_errors = best->errors;
+            result_.optimality = best->optimality;
+            result_.returned_iteration = best->iteration;
+            result_.message += "; the result is the best point that met every constraint, by the payoff at the "
+                               "targets (iteration " +
+                               std::to_string(best->iteration) + ")";
+            if (result_.converged_iterate) result_.message += describe(*result_.converged_iterate);
+        }
+        if (!start_note_.empty()) result_.message += "; " + start_note_;
+        set_payoff_at_targets(result_, p_.constraints.size());
+        counters_.evaluations = runner_.evaluations();
+        result_.counters = counters_;
         return true;
     }
 
@@ -312,9 +337,16 @@ private:
         EvaluationResult r = runner_.run_one(beta_);
         ++counters_.trajectories;
         if (!r.ok) {
-            base_.constraints.assign(static_cast<std::size_t>(m_), 0.0);
-            errors_.assign(static_cast<std::size_t>(m_), 0.0);
-            return finish(OptimizationStatus::EvaluationFailed, "the nominal trajectory failed: " + r.failure);
+            detail::FlyingStart start = detail::find_flying_start(p_, beta_, r.failure, runner_);
+            counters_.trajectories += start.consumed;
+            if (!start.ok) {
+                base_.constraints.assign(static_cast<std::size_t>(m_), 0.0);
+                errors_.assign(static_cast<std::size_t>(m_), 0.0);
+                return finish(OptimizationStatus::EvaluationFailed, start.note);
+            }
+            start_note_ = start.note;
+            beta_ = std::move(start.beta);
+            r = std::move(start.result);
         }
         accept(beta_, std::move(r));
         return emit(StepKind::Nominal, std::nullopt, 0.0, 0.0);
@@ -350,7 +382,8 @@ private:
         for (double& v : curvature.values) v *= last_qy_;
         const Optimality opt = optimality_here(influence, last_qy_ > 0.0 ? &curvature : nullptr);
         current_optimality_ = std::make_pair(beta_, opt);
-        if (best_ && best_->beta == beta_) best_->optimality = opt;
+        for (Visited& v : feasible_)
+            if (v.beta == beta_) v.optimality = opt;
 
         UpdateReport report;
         report.influence = influence;
@@ -628,14 +661,8 @@ private:
     std::optional<UpdateEquations> last_eq_;
     std::optional<std::pair<std::vector<double>, Optimality>> current_optimality_;
 
-    struct Visited {
-        std::vector<double> beta;
-        EvaluationResult result;
-        std::vector<double> errors;
-        int iteration = 0;
-        std::optional<Optimality> optimality;
-    };
-    std::optional<Visited> best_;  // the best point met every constraint
+    std::string start_note_;  // the feasibility phase's account, when the nominal did not fly
+    std::vector<Visited> feasible_;  // every accepted point that met every constraint, in order
 
     std::optional<double> stall_reference_;
     int stall_count_ = 0;

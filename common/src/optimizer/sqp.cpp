@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "flying_start.hpp"
 #include "internal.hpp"
 #include "ragmop/optimizer/dense_qp.hpp"
 #include "ragmop/optimizer/optimality.hpp"
@@ -29,6 +30,7 @@ constexpr double kMinTrust = 1e-4;
 constexpr double kMaxTrust = 1e4;
 constexpr int kMaxBacktracks = 12;        // α down to 2^-12
 constexpr int kStaleBacktracks = 3;       // with an updated B: α down to 2^-3, then reset B
+constexpr int kTrustResets = 2;           // shrinks of the trust box before "stalled"
 constexpr double kArmijo = 1e-4;
 constexpr double kNormalFraction = 0.8;   // of the trust box, for the restoration part
 
@@ -111,6 +113,12 @@ public:
     }
 
 private:
+    struct Best {
+        Point point;
+        std::optional<Optimality> optimality;
+        int iteration = 0;
+    };
+
     // ---- points ------------------------------------------------------------------------
 
     std::vector<double> beta_of(const VectorXd& x) const {
@@ -171,15 +179,37 @@ private:
 
     double merit(const Point& pt) const { return objective(pt) + nu_ * violation(pt.c); }
 
-    // Consumed feasible points: the best one is what the run returns when not converged.
-    void note(const Point& pt, const std::optional<Optimality>& optimality = std::nullopt) {
+    // Consumed feasible points, each with the iteration whose update flew it: the one best
+    // by the payoff at the targets is what the run returns (finish).
+    void note(const Point& pt, int iteration, const std::optional<Optimality>& optimality = std::nullopt) {
         if (!pt.result.ok || !pt.feasible) return;
         const double j = sigma_ * pt.result.payoff;
-        if (!best_ || j < sigma_ * best_->point.result.payoff) {
-            best_ = Best{pt, optimality, counters_.iterations};
-        } else if (optimality && best_->point.beta == pt.beta) {
-            best_->optimality = optimality;
+        if (!best_j_ || j < *best_j_) best_j_ = j;
+        for (Best& b : feasible_)
+            if (b.point.beta == pt.beta) {
+                if (optimality) b.optimality = optimality;
+                return;
+            }
+        feasible_.push_back(Best{pt, optimality, iteration});
+    }
+
+    // The latest multipliers known (the trade factors the returned point is chosen by).
+    std::vector<double> reference_multipliers() const {
+        if (current_optimality_) return current_optimality_->multipliers;
+        for (auto it = feasible_.rbegin(); it != feasible_.rend(); ++it)
+            if (it->optimality) return it->optimality->multipliers;
+        return {};
+    }
+
+    const Best* best_feasible() const {
+        std::vector<double> payoffs;
+        std::vector<std::vector<double>> errors;
+        for (const Best& b : feasible_) {
+            payoffs.push_back(b.point.result.payoff);
+            errors.push_back(b.point.errors);
         }
+        const int k = best_at_targets(payoffs, errors, reference_multipliers(), sigma_);
+        return k < 0 ? nullptr : &feasible_[static_cast<std::size_t>(k)];
     }
 
     // ---- records -----------------------------------------------------------------------
@@ -219,20 +249,23 @@ private:
         publish(std::nullopt);  // a stop it asks for is moot: the run ends here
         const Point* out = &current_;
         std::optional<Optimality> optimality = current_optimality_;
-        const bool better_seen =
-            best_ && best_->point.beta != current_.beta &&
-            (!current_.feasible || sigma_ * best_->point.result.payoff < sigma_ * current_.result.payoff);
+        const Best* best = best_feasible();
+        const bool better_seen = best && best->point.beta != current_.beta;
+        result_.returned_iteration = counters_.iterations;
         if (better_seen && status == OptimizationStatus::Converged && optimality)
             result_.converged_iterate =
                 make_converged_iterate(counters_.iterations, current_.beta, current_.result.payoff, current_.errors,
-                                       *optimality, best_->point.result.payoff, best_->point.errors);
+                                       *optimality, best->point.result.payoff, best->point.errors);
         if (better_seen) {
-            out = &best_->point;
-            optimality = best_->optimality;
-            message += "; the result is the best point that met every constraint (iteration " +
-                       std::to_string(best_->iteration) + ")";
+            out = &best->point;
+            optimality = best->optimality;
+            result_.returned_iteration = best->iteration;
+            message += "; the result is the best point that met every constraint, by the payoff at the targets "
+                       "(iteration " +
+                       std::to_string(best->iteration) + ")";
             if (result_.converged_iterate) message += describe(*result_.converged_iterate);
         }
+        if (!start_note_.empty()) message += "; " + start_note_;
         result_.status = status;
         result_.message = std::move(message);
         result_.parameters = out->beta;
@@ -262,6 +295,7 @@ private:
                 result_.total_derivative[static_cast<std::size_t>(j)] = v;
             }
         }
+        set_payoff_at_targets(result_, p_.constraints.size());
     }
 
     // ---- the flow ----------------------------------------------------------------------
@@ -271,12 +305,20 @@ private:
         for (int j = 0; j < n_; ++j) x(j) = p_.parameters[static_cast<std::size_t>(j)].initial / scale_(j);
         EvaluationResult r = runner_.run_one(beta_of(x));
         ++counters_.trajectories;
-        current_ = make_point(x, std::move(r));
-        if (!current_.result.ok) {
-            finish(OptimizationStatus::EvaluationFailed, "the nominal trajectory failed: " + current_.result.failure);
-            return;
+        if (!r.ok) {
+            detail::FlyingStart start = detail::find_flying_start(p_, beta_of(x), r.failure, runner_);
+            counters_.trajectories += start.consumed;
+            if (!start.ok) {
+                current_ = make_point(x, std::move(r));
+                finish(OptimizationStatus::EvaluationFailed, start.note);
+                return;
+            }
+            start_note_ = start.note;
+            for (int j = 0; j < n_; ++j) x(j) = start.beta[static_cast<std::size_t>(j)] / scale_(j);
+            r = std::move(start.result);
         }
-        note(current_);
+        current_ = make_point(x, std::move(r));
+        note(current_, 0);
         ever_feasible_ = current_.feasible;
         emit(StepKind::Nominal, 0.0);
         if (p_.max_iterations == 0) finish(OptimizationStatus::MaxIterations, "NMAX = 0: the nominal only");
@@ -379,7 +421,7 @@ private:
                 pending_secant_.reset();
             }
             current_optimality_ = optimality_at(current_, *derivatives_);
-            note(current_, current_optimality_);
+            note(current_, counters_.iterations, current_optimality_);
             publish(current_optimality_->measure);
             if (done_) return;
             // Convergence is only judged on central differences (forward ones, far from
@@ -506,7 +548,7 @@ private:
         const Point start = current_;
         const double merit0 = merit(start);
         const double j_ref = start.feasible ? sigma_ * start.result.payoff
-                                            : (best_ ? sigma_ * best_->point.result.payoff
+                                            : (best_j_ ? *best_j_
                                                      : std::numeric_limits<double>::infinity());
         auto acceptable = [&](const Point& trial, double alpha) {
             if (!trial.result.ok) return false;
@@ -536,7 +578,7 @@ private:
                 for (std::size_t k = 0; k < results.size(); ++k) {
                     ++counters_.trajectories;
                     Point trial = make_point(xs[k], results[k]);
-                    note(trial);
+                    note(trial, counters_.iterations + 1);
                     if (acceptable(trial, alphas[k])) {
                         accepted = std::move(trial);
                         alpha_accepted = alphas[k];
@@ -602,6 +644,15 @@ private:
                 trust_ = std::max(kMinTrust, trust_ / 4.0);
                 return;
             }
+            if (step_norm > 0.0 && trust_resets_ < kTrustResets && trust_ > kMinTrust) {
+                // A fresh model and still no acceptable step: the model is trusted too far
+                // (a curved constraint, a trajectory failing beyond a short distance).
+                // Shrink the trust box well inside the failed step and solve the QP again
+                // with the same derivatives (no new gradient batch) before giving up.
+                ++trust_resets_;
+                trust_ = std::max(kMinTrust, std::min(trust_, step_norm) / 16.0);
+                return;
+            }
             const std::string why = step_norm > 0.0
                                         ? "no acceptable step down to alpha = " + number(std::ldexp(1.0, -kMaxBacktracks))
                                         : "the QP step is zero";
@@ -638,13 +689,14 @@ private:
                 const auto results = runner_.run({beta_of(xc)});
                 ++counters_.trajectories;
                 Point fixed = make_point(xc, results.front());
-                note(fixed);
+                note(fixed, counters_.iterations + 1);
                 const bool guard_ok =
                     !(o_.feasibility_guard > 0.0 && ever_feasible_ && fixed.worst > o_.feasibility_guard);
                 if (fixed.result.ok && guard_ok && fixed.worst < accepted->worst && merit(fixed) <= merit(*accepted))
                     accepted = std::move(fixed);
             }
         }
+        trust_resets_ = 0;
         // Trust box update.
         if (alpha_accepted == 1.0) {
             if (step_norm >= 0.5 * trust_) trust_ = std::min(kMaxTrust, 2.0 * trust_);
@@ -678,8 +730,10 @@ private:
     bool b_fresh_ = true;
     bool b_updated_ = false;
     double trust_ = kInitialTrust;
+    int trust_resets_ = 0;  // trust-box shrinks since the last accepted step
     double nu_ = 0.0;
     bool ever_feasible_ = false;
+    std::string start_note_;  // the feasibility phase's account, when the nominal did not fly
     bool done_ = false;  // finish() was called
     std::optional<ProgressRecord> pending_record_;  // emitted, not yet published
 
@@ -693,12 +747,8 @@ private:
         VectorXd grad_lagrangian_before;
     };
     std::optional<Secant> pending_secant_;
-    struct Best {
-        Point point;
-        std::optional<Optimality> optimality;
-        int iteration = 0;
-    };
-    std::optional<Best> best_;
+    std::vector<Best> feasible_;        // every feasible point consumed, in order
+    std::optional<double> best_j_;      // the lowest J = σφ among them (the line search's reference)
 
     OptimizationCounters counters_;
     OptimizationResult result_;

@@ -18,12 +18,12 @@ double room_down(const ParameterSpec& p, double value) {
 }
 
 // A central pair of |ΔP| when both sides fit; else one-sided: the manual's sign first,
-// then the other side, then the larger room (the step cut to it).
+// then the other side, then the larger room; the retry rounds flip the sign (the step cut to it).
 Offsets bounded_offsets(const ParameterSpec& p, double value, double perturbation, bool central) {
     const double h = std::abs(perturbation);
     const double up = room_up(p, value), down = room_down(p, value);
     if (central && h <= up && h <= down) return {h, -h};
-    const double preferred = p.perturbation >= 0.0 ? +1.0 : -1.0;
+    const double preferred = perturbation >= 0.0 ? +1.0 : -1.0;  // the round's side (see difference_batch)
     double step = 0.0;
     if ((preferred > 0 ? up : down) >= h) {
         step = preferred * h;

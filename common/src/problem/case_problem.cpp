@@ -110,6 +110,31 @@ struct CaseProblem::Impl {
     }
 };
 
+namespace {
+
+// The perturbation preset of a pointer design variable by its unit, as the Table 9-2
+// parameter of that kind would get (manual §3.3.4): an angle the pitch preset (0.1°),
+// a yaw angle (a key or segment naming yaw) the yaw preset (0.5°), an azimuth the
+// azimuth preset (0.25°) — booster presets under /stages/0, orbiter ones elsewhere; a
+// time the burn-time preset (1 s); a mass the W01 fraction (1e-4) of its value (of the
+// liftoff mass when the value is 0); anything else 1e-4 of |value|.
+double pointer_preset(const PointerParameter& pp, const OptimizationSettings& o, double liftoff_mass_kg) {
+    const std::string& ptr = pp.pointer;
+    const bool booster = ptr.rfind("/stages/0/", 0) == 0;
+    if (pp.unit == "deg") {
+        if (ptr.find("azimuth") != std::string::npos) return units::to_deg(o.perturb_azimuth_rad);
+        if (ptr.find("yaw") != std::string::npos)
+            return units::to_deg(booster ? o.perturb_booster_yaw_rad : o.perturb_orbiter_yaw_rad);
+        return units::to_deg(booster ? o.perturb_booster_pitch_rad : o.perturb_orbiter_pitch_rad);
+    }
+    if (pp.unit == "s") return o.perturb_burn_time_s;
+    if (pp.unit == "kg")
+        return o.perturb_liftoff_fraction * (pp.initial != 0.0 ? std::abs(pp.initial) : liftoff_mass_kg);
+    return pp.perturbation;  // the reader's generic preset, 1e-4 of |value|
+}
+
+}  // namespace
+
 CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<Impl>(settings)) {
     Impl& m = *impl_;
     if (!settings.optimization) throw std::invalid_argument("the case has no optimization block");
@@ -168,7 +193,7 @@ CaseProblem::CaseProblem(const CaseSettings& settings) : impl_(std::make_unique<
         p.unit = pp.unit;
         p.kind = ParameterKind::Generic;
         p.initial = pp.initial;
-        p.perturbation = pp.perturbation;
+        p.perturbation = pp.perturbation_given ? pp.perturbation : pointer_preset(pp, o, nominal.liftoff_mass_kg);
         p.weight = j < o.weights.size() ? o.weights[j] : 1.0;
         if (j < o.limits.size()) {
             p.lower = o.limits[j].lower;

@@ -302,10 +302,10 @@ std::string summary_tables_html(const json& s) {
     auto it = std::back_inserter(buf);
     if (s.contains("payoff") && s["payoff"].is_object()) {
         const json& p = s["payoff"];
-        fmt::format_to(it, "<table><caption>Payoff</caption><tr><th>name</th><th>value</th><th>unit</th></tr>"
-                           "<tr><td>{}</td><td>{}</td><td>{}</td></tr></table>\n",
+        fmt::format_to(it, "<table><caption>Payoff</caption><tr><th>name</th><th>value</th><th>at the targets</th>"
+                           "<th>unit</th></tr><tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr></table>\n",
                        cell(p.value("name", json())), quantity_cell(p.value("value", json()), p.value("unit", "")),
-                       cell(p.value("unit", json())));
+                       quantity_cell(p.value("at_targets", json()), p.value("unit", "")), cell(p.value("unit", json())));
     }
     if (s.contains("constraints") && s["constraints"].is_array() && !s["constraints"].empty()) {
         fmt::format_to(it, "<table class=\"num\"><caption>Constraints</caption><tr><th>name</th><th>where</th>"

@@ -151,8 +151,9 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
     // headings abbreviated with the full name as tooltip.
     fmt::format_to(it, "<h2>Cases</h2>\n<div class=\"table-scroll\"><table id=\"cases\" class=\"num\"><tr><th>case</th>");
     for (const auto& a : axis_names) fmt::format_to(it, "{}", heading(abbreviation(a), a));
-    fmt::format_to(it, "<th>status</th><th>reason</th><th>{} [{}]</th>",
-                   html_escape(payoff_name.empty() ? "payoff" : payoff_name), html_escape(payoff_unit));
+    fmt::format_to(it, "<th>status</th><th>reason</th><th>{} [{}]</th>{}",
+                   html_escape(payoff_name.empty() ? "payoff" : payoff_name), html_escape(payoff_unit),
+                   heading("at targets [" + payoff_unit + "]", "payoff corrected to the exact targets by the trade factors"));
     for (const auto& c : constraints)
         fmt::format_to(it, "{}", heading("error " + abbreviation(c.name) + " [" + c.unit + "]",
                                          "error " + c.name + " [" + c.unit + "]"));
@@ -173,6 +174,8 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
                        status == "converged" ? "ok" : "bad", html_escape(status), html_escape(text_of(row, "reason")));
         const json pv = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("value", json()) : json();
         fmt::format_to(it, "<td>{}</td>", pv.is_number() ? html_escape(format_quantity(pv.get<double>(), payoff_unit)) : cell(pv));
+        const json pt = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("at_targets", json()) : json();
+        fmt::format_to(it, "<td>{}</td>", pt.is_number() ? html_escape(format_quantity(pt.get<double>(), payoff_unit)) : cell(pt));
         for (const auto& col : constraints) {
             json err;
             for (const json& c : row.value("constraints", json::array()))

@@ -110,6 +110,7 @@ json row_json(const StudyRow& row) {
         const json& p = s.value("payoff", json::object());
         j["payoff"] = {{"name", p.value("name", std::string())},
                        {"value", p.contains("value") ? p["value"] : json(nullptr)},
+                       {"at_targets", p.contains("at_targets") ? p["at_targets"] : json(nullptr)},
                        {"unit", p.value("unit", std::string())}};
         json constraints = json::array();
         for (const auto& c : s.value("constraints", json::array())) {
@@ -262,7 +263,8 @@ std::string study_csv(const Study& study, const StudyReport& report) {
     }
     std::string csv = "case,variation";
     for (const auto* a : axes) csv += "," + csv_field(a->name);
-    csv += ",status,reason,payoff_" + unit_token(payoff_unit);
+    // at_targets: the payoff corrected to the exact targets by the trade factors (payoff unit).
+    csv += ",status,reason,payoff_" + unit_token(payoff_unit) + ",at_targets";
     for (const auto& [name, unit] : constraints) csv += ",error_" + name + "_" + unit_token(unit);
     csv += ",iterations,trajectories,trajectories_total,wall_time_s,nominal,warm_start_failure";
     for (const auto& [name, unit] : constraints)
@@ -280,6 +282,7 @@ std::string study_csv(const Study& study, const StudyReport& report) {
         }
         csv += "," + csv_field(row["status"].get<std::string>()) + "," + csv_field(row["reason"].get<std::string>());
         csv += "," + (row["payoff"].is_object() ? number_text(row["payoff"]["value"]) : std::string());
+        csv += "," + (row["payoff"].is_object() ? number_text(row["payoff"].value("at_targets", json())) : std::string());
         auto find = [&](const std::string& name, const std::string& unit) -> const json* {
             for (const auto& x : row["constraints"])
                 if (x.value("name", std::string()) == name && x.value("unit", std::string()) == unit) return &x;

@@ -27,6 +27,11 @@ nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CasePr
 // converged-case.json's "description": what its parameters are (the optimum of a
 // converged run, or where a run that did not converge stopped: not an optimum), then
 // the input case's own description.
+// The last line `ragmop run` prints (to stderr, with --quiet too): the returned point's
+// payoff and its payoff at the targets, to the digits that tell them apart, and the
+// iteration that produced it, from summary.json.
+std::string result_line(const nlohmann::json& summary);
+
 std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc);
 
 // Writes summary.json, trajectory.csv, iterations.csv and converged-case.json into dir.

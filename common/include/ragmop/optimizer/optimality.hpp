@@ -78,6 +78,20 @@ ConvergedIterate make_converged_iterate(int iteration, const std::vector<double>
                                         double returned_payoff, const std::vector<double>& returned_errors);
 std::string describe(const ConvergedIterate& iterate);
 
+// The returned point among the feasible points flown: the index of the largest
+// -σ · payoff_at_targets(payoff_k, errors_k, multipliers) (J = σφ minimised), the lowest
+// index (the later point) on a tie; -1 when there are none.
+int best_at_targets(const std::vector<double>& payoffs, const std::vector<std::vector<double>>& errors,
+                    const std::vector<double>& multipliers, double sigma);
+
+// The numbers formatted with the fewest significant digits (6 at least, 15 at most)
+// that tell every two different values apart ("7529.512, 7529.518", not "7529.5, 7529.5").
+std::vector<std::string> distinct_digits(const std::vector<double>& values);
+
+// OptimizationResult::payoff_at_targets from its payoff, constraint errors and trade
+// factors (none when the trade factors are not known for all `constraint_count`).
+void set_payoff_at_targets(OptimizationResult& result, std::size_t constraint_count);
+
 // Fills every field of Optimality except method, test and tolerance (the caller's).
 // Throws std::invalid_argument when the sizes do not match the problem.
 Optimality first_order_optimality(const OptimalityInput& input);

@@ -6,7 +6,9 @@
 //     |ψ_i| > END_i (a restoration follows), by central differences when all are within
 //     END (a QY search follows). All perturbation runs of one update are one batch. The
 //     last-burn-time column comes from the evaluator's Appendix G partials when it
-//     supplies them. A failed perturbation run is retried once at half the perturbation.
+//     supplies them. A failed perturbation run is flown on the other side of the
+//     parameter (−ΔP), then at ±ΔP/2, before the run gives up; a central pair with one
+//     side failed is differenced one-sided from the side that flew.
 //  3. H (§3.3.5): the log10 normalisation at every update until the first QY search is
 //     complete; after each completed search, at the next update (the manual: "using
 //     the updated weighting matrix, the restoration step is again performed"), the DFP
@@ -82,8 +84,10 @@
 // that would leave them is taken on the other side), so nothing is flown outside them.
 // With equalities only and no bounds this is the manual's update exactly.
 //
-// Never worse than what was seen (issue 11): the run returns the best point it accepted
-// whose constraints were all within END (best payoff), whatever its status — a restart
+// Never worse than what was seen (issue 11): the run returns the best point it flew
+// whose constraints were all within END — best by the payoff at the targets,
+// φ − Σ tf_i e_i with the run's final trade factors, so END slack does not decide —
+// whatever its status — a restart
 // from a feasible nominal therefore never ends below it. The step safeguard is a trust
 // region on the constraint errors rather than a merit function: once every constraint
 // has been met, a QY trial whose worst END-normalised error exceeds feasibility_guard
@@ -93,7 +97,7 @@
 // whose scale differs per case; the END-normalised error needs none.
 //
 // Ends with a typed status: Converged; MaxIterations (NMAX updates without convergence);
-// Infeasible (I_ψψ singular; a perturbation run failing twice; restoration not reducing
+// Infeasible (I_ψψ singular; a perturbation run failing on both sides at full and half the step; restoration not reducing
 // the worst END-normalised error for `restoration_stall_limit` consecutive steps; every
 // step-halving of a permanent update failing); Stalled (the QY search finds no descent
 // with Pcon not small — FirstOrder: with the measure above its tolerance — even after
@@ -333,6 +337,14 @@ struct OptimizationResult {
     std::vector<UpdateReport> updates;
     std::optional<Optimality> optimality;    // at `parameters` when their gradient is known
     std::optional<ConvergedIterate> converged_iterate;
+    // The returned point's payoff corrected to the exact targets by the trade factors,
+    // φ − Σ tf_i e_i (summary.json payoff.at_targets): what two results compare by,
+    // without the END slack. The payoff itself when there are no constraints; none when
+    // no trade factors are known (the run ended before its first update).
+    std::optional<double> payoff_at_targets;
+    // The iteration whose update produced the returned point (0: the nominal). A trial
+    // flown during an update that was not taken carries that update's number.
+    int returned_iteration = 0;
 };
 
 class Optimizer {

@@ -220,6 +220,10 @@ struct PointerParameter {
     std::string unit;           // from the key's unit suffix ("kg", "N", "deg"); "" if none
     double initial = 0.0;       // the case's value
     double perturbation = 0.0;  // §3.3.4 step, in `unit`; preset 1e-4 of |initial| (as W01)
+    // The case gave the perturbation; otherwise CaseProblem picks the preset of the
+    // pointer's unit (an angle the pitch/yaw/azimuth preset, a time the burn-time
+    // preset, a mass the W01 fraction; see case-format.md).
+    bool perturbation_given = false;
 };
 
 // Builds the case with the pointer parameters set to `values` (one per pointer
