@@ -99,6 +99,12 @@ TEST(Study, DemoGridTwoByThreeConvergesWithPayloadRisingWithLiftoffWeight) {
     EXPECT_NE(header.find("liftoff_mass_kg,azimuth_deg"), std::string::npos) << header;
     EXPECT_NE(header.find("trade_radius_kg_per_m"), std::string::npos) << header;
     EXPECT_NE(header.find("nominal"), std::string::npos) << header;
+    // Beside the raw payoff, the payoff corrected to the exact targets (issue 20), the
+    // number of the case's summary.json.
+    EXPECT_NE(header.find(",payoff_kg,at_targets,"), std::string::npos) << header;
+    EXPECT_TRUE(r.table["cases"][0]["payoff"]["at_targets"].is_number());
+    EXPECT_EQ(r.table["cases"][0]["payoff"]["at_targets"], r.rows[0].summary["payoff"]["at_targets"]);
+    EXPECT_NE(read_text(dir / "report.html").find("at targets [kg]"), std::string::npos);
     EXPECT_EQ(r.table["cases"][0]["constraints"][2]["trade_factor"]["unit"], "kg per m");
     // ... and the same number as the case's summary.json (it was 1000 times it).
     EXPECT_EQ(r.table["cases"][0]["constraints"][2]["trade_factor"]["value"],

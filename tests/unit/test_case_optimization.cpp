@@ -457,3 +457,31 @@ TEST(CaseOptimization, RelativeVelocityTriggerNeedsVrcut) {
 }
 
 }  // namespace
+
+// A pointer design variable without a perturbation gets the preset of its unit, as the
+// Table 9-2 parameter of that kind (manual §3.3.4 presets, optimization.perturbations):
+// a pitch angle 0.1°, a yaw angle 0.5°, an azimuth 0.25°, a time 1 s, a mass 1e-4 of its
+// value; another unit keeps 1e-4 of |value|, and a given perturbation is kept.
+TEST(CaseOptimization, PointerPerturbationPresetsFollowTheUnit) {
+    json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    d["optimization"]["parameters"] = {"TAUT(2)",
+                                       "/stages/0/pitch/angle_deg/1",
+                                       "/stages/1/yaw/angle_deg/0",
+                                       "/launch/azimuth_deg",
+                                       "/thrust_events/0/duration_s",
+                                       "/thrust_events/1/fuel_kg",
+                                       "/thrust_events/1/thrust_vac_per_engine_N",
+                                       json{{"pointer", "/stages/1/pitch/angle_deg/0"}, {"perturbation", 0.3}}};
+    ASSERT_TRUE(ragmop::validate_case(d).empty()) << dump(ragmop::validate_case(d));
+    const ragmop::CaseProblem cp(ragmop::case_from_json(d));
+    const auto& ps = cp.problem().parameters;
+    ASSERT_EQ(ps.size(), 8u);
+    EXPECT_EQ(ps[1].name, "/stages/0/pitch/angle_deg/1");
+    EXPECT_DOUBLE_EQ(ps[1].perturbation, 0.1);
+    EXPECT_DOUBLE_EQ(ps[2].perturbation, 0.5);
+    EXPECT_DOUBLE_EQ(ps[3].perturbation, 0.25);
+    EXPECT_DOUBLE_EQ(ps[4].perturbation, 1.0);
+    EXPECT_DOUBLE_EQ(ps[5].perturbation, 1e-4 * 25000.0);
+    EXPECT_DOUBLE_EQ(ps[6].perturbation, 1e-4 * 250000.0);
+    EXPECT_DOUBLE_EQ(ps[7].perturbation, 0.3);
+}

@@ -301,7 +301,7 @@ TEST(Optimizer, NominalFailureIsEvaluationFailed) {
     EXPECT_STREQ(to_string(r.status), "trajectory_failed");
 }
 
-TEST(Optimizer, PerturbationRunsFailingTwiceIsInfeasible) {
+TEST(Optimizer, PerturbationRunsFailingOnBothSidesIsInfeasible) {
     const OptimizationProblem p = curved_problem();
     const std::vector<double> x0{1.0, 0.5, 1.0};
     const OptimizationResult r = solve(p, [&](const std::vector<double>& x) {
@@ -311,11 +311,12 @@ TEST(Optimizer, PerturbationRunsFailingTwiceIsInfeasible) {
     });
     EXPECT_EQ(r.status, OptimizationStatus::Infeasible);
     EXPECT_NE(r.message.find("X1"), std::string::npos) << r.message;
-    // n + 1 forward runs: X0, X1, X2, then X1 again at half the perturbation.
-    EXPECT_EQ(r.counters.trajectories, 1 + 3 + 1);
+    // The nominal, n forward runs X0, X1, X2, then X1 at -ΔP, +ΔP/2 and -ΔP/2.
+    EXPECT_EQ(r.counters.trajectories, 1 + 3 + 3);
+    EXPECT_NE(r.message.find("failed on both sides"), std::string::npos) << r.message;
 }
 
-TEST(Optimizer, PerturbationRunFailingOnceIsRetriedAtHalfTheStep) {
+TEST(Optimizer, PerturbationRunFailingOnceIsFlownOnTheOtherSide) {
     const OptimizationProblem p = curved_problem();
     const double x1_perturbed = p.parameters[1].initial + p.parameters[1].perturbation;
     const OptimizationResult r = solve(p, [&](const std::vector<double>& x) {
@@ -326,9 +327,10 @@ TEST(Optimizer, PerturbationRunFailingOnceIsRetriedAtHalfTheStep) {
     ASSERT_FALSE(r.updates.empty());
     const InfluenceCoefficients& first = r.updates.front().influence;
     EXPECT_EQ(first.perturbations[0], p.parameters[0].perturbation);
-    EXPECT_EQ(first.perturbations[1], 0.5 * p.parameters[1].perturbation);
-    EXPECT_NEAR(first.partials(1, 1), 4.0 * p.parameters[1].initial, 1e-3);  // ∂ψ/∂x1 = 4 x1
-    EXPECT_EQ(r.history[1].trajectories, 1 + 3 + 1 + 2);  // nominal, 3 + 1 retry, E2 trial + update
+    EXPECT_EQ(first.perturbations[1], -p.parameters[1].perturbation);
+    // ∂ψ/∂x1 = 4 x1; the backward difference of 2 x1² is 4 x1 - 2 ΔP (ΔP = 1e-3).
+    EXPECT_NEAR(first.partials(1, 1), 4.0 * p.parameters[1].initial - 2.0 * p.parameters[1].perturbation, 1e-9);
+    EXPECT_EQ(r.history[1].trajectories, 1 + 3 + 1 + 2);  // nominal, 3 + 1 on the other side, E2 trial + update
 }
 
 TEST(Optimizer, FailedRestorationTrialIsHalved) {

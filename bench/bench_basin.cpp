@@ -1,0 +1,75 @@
+// The random-nominal basin (issue 20): each shipped case of bench/random_nominals.hpp
+// optimised from N seeded random nominals in its box, with gradient projection and SQP,
+// two in-process slots. Per case and method:
+//   converged     — fraction of the N runs that converged
+//   traj_median   — median trajectories of a converged run (the algorithm's count)
+//   spread_pct    — (best − worst) payoff at the targets over the converged runs, % of best
+//   wall_s        — wall time of all N runs
+//   failed_start  — runs that ended trajectory_failed (nothing around the nominal flew)
+// Run: build/bin/ragmop_bench --benchmark_filter=BM_Basin  (N = 24 per configuration;
+// about 2 minutes of CPU for the three cases and both methods on the 2-core machine).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "random_nominals.hpp"
+#include "ragmop/app/local_evaluator.hpp"
+#include "ragmop/io/case_json.hpp"
+#include "ragmop/optimizer/optimizer.hpp"
+#include "ragmop/problem/case_problem.hpp"
+
+namespace {
+
+constexpr int kRuns = 24;
+
+void BM_Basin(benchmark::State& state) {
+    const auto& box = ragmop::basin::boxes().at(static_cast<std::size_t>(state.range(0)));
+    const auto method = state.range(1) == 0 ? ragmop::optimizer::Method::GradientProjection
+                                            : ragmop::optimizer::Method::Sqp;
+    state.SetLabel(box.case_file + " " + ragmop::optimizer::to_string(method));
+    const nlohmann::json doc =
+        ragmop::read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + box.case_file);
+    int converged = 0, failed_start = 0;
+    std::vector<double> trajectories, at_targets;
+    double wall_s = 0.0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int seed = 1; seed <= kRuns; ++seed) {
+            const ragmop::CaseSettings settings =
+                ragmop::case_from_json(ragmop::basin::random_nominal(doc, box, static_cast<std::uint64_t>(seed)));
+            const ragmop::CaseProblem cp(settings);
+            auto evaluator = ragmop::make_local_evaluator(settings, 2);
+            ragmop::optimizer::OptimizerOptions options;
+            options.method = method;
+            const auto r = ragmop::optimizer::optimize(cp.problem(), *evaluator, options);
+            if (r.status == ragmop::optimizer::OptimizationStatus::EvaluationFailed) ++failed_start;
+            if (r.status != ragmop::optimizer::OptimizationStatus::Converged) continue;
+            ++converged;
+            trajectories.push_back(r.counters.trajectories);
+            if (r.payoff_at_targets) at_targets.push_back(*r.payoff_at_targets);
+        }
+        wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    std::sort(trajectories.begin(), trajectories.end());
+    state.counters["converged"] = static_cast<double>(converged) / kRuns;
+    state.counters["failed_start"] = failed_start;
+    state.counters["traj_median"] = trajectories.empty() ? 0.0 : trajectories[trajectories.size() / 2];
+    if (!at_targets.empty()) {
+        const auto [lo, hi] = std::minmax_element(at_targets.begin(), at_targets.end());
+        state.counters["best_at_targets"] = *hi;
+        state.counters["spread_pct"] = 100.0 * (*hi - *lo) / std::abs(*hi);
+    }
+    state.counters["wall_s"] = wall_s;
+}
+
+void configurations(benchmark::internal::Benchmark* b) {
+    for (int c = 0; c < 3; ++c)
+        for (int method : {1, 0}) b->Args({c, method});
+}
+
+}  // namespace
+
+BENCHMARK(BM_Basin)->Apply(configurations)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
