@@ -24,6 +24,12 @@ for f in "$work/run.err" "$work/run.out" "$work/run/report.html"; do
 done
 grep -q "^ragmop run: converged: first-order optimality" "$work/run.err" || fail "status line: $(cat "$work/run.err")"
 grep -q "^STATUS converged: first-order optimality" "$work/run.out" || fail "printout STATUS: $(grep STATUS "$work/run.out")"
+# Issue 20: the last line names the returned point's payoff, its payoff at the targets
+# and the iteration that flew it (summary.json payoff.value / at_targets / iteration).
+grep -qE "^ragmop run: result: payload [0-9.]+ kg \([0-9.]+ kg at the targets\) from iteration [0-9]+$" "$work/run.err" ||
+    fail "result line: $(tail -1 "$work/run.err")"
+grep -q '"at_targets":' "$work/run/summary.json" || fail "summary.json has no payoff.at_targets"
+grep -q "^PAYOFF AT THE TARGETS" "$work/run.out" || fail "the printout has no PAYOFF AT THE TARGETS line"
 grep -q '"description": "OPTIMISED parameters: the converged iterate' "$work/run/converged-case.json" ||
     fail "converged-case.json description: $(grep -m1 description "$work/run/converged-case.json")"
 

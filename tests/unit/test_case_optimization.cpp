@@ -464,9 +464,11 @@ TEST(CaseOptimization, RelativeVelocityTriggerNeedsVrcut) {
 // value; another unit keeps 1e-4 of |value|, and a given perturbation is kept.
 TEST(CaseOptimization, PointerPerturbationPresetsFollowTheUnit) {
     json d = ragmop::read_json_file((kSource / "configs/cases/two-stage-demo.json").string());
+    // A yaw program with a second point (0°: a zero value needs no perturbation here).
+    d["stages"][1]["yaw"] = {{"order", 1}, {"time_s", {0.0, 300.0}}, {"angle_deg", {0.0, 0.0}}};
     d["optimization"]["parameters"] = {"TAUT(2)",
                                        "/stages/0/pitch/angle_deg/1",
-                                       "/stages/1/yaw/angle_deg/0",
+                                       "/stages/1/yaw/angle_deg/1",
                                        "/launch/azimuth_deg",
                                        "/thrust_events/0/duration_s",
                                        "/thrust_events/1/fuel_kg",

@@ -61,10 +61,11 @@ OptimizationResult solve(const OptimizationProblem& p, Trajectory f, Method meth
     return optimize(p, ev, o);
 }
 
-// The nominal x2 = 1.2 lies in a region that "crashes" (x2 > 1.15); the optimum
-// (x2* ≈ 0.27) does not.
+// The nominal x2 = 1.6 lies in a region that "crashes" (x2 > 1.55); the optimum
+// (x2* ≈ 0.27) does not, and restoring the ellipsoid from the nominal's side (ψ = 4.06
+// above 3.25) moves away from it.
 EvaluationResult crashes_above(const std::vector<double>& x) {
-    if (x[2] > 1.15) return EvaluationResult{false, "crashed: the vehicle fell back to the ground", 0.0, {}, std::nullopt};
+    if (x[2] > 1.55) return EvaluationResult{false, "crashed: the vehicle fell back to the ground", 0.0, {}, std::nullopt};
     return curved(x);
 }
 
@@ -73,12 +74,12 @@ class BothMethods : public ::testing::TestWithParam<Method> {};
 }  // namespace
 
 // A nominal that does not fly starts the search: the feasibility phase's probes (at most
-// 8 × the 0.01 perturbation = 0.08 from the nominal in its first round, so x2 ≥ 1.12
-// flies) find a flying start, and the run converges to the KKT point (x within 1e-2, the
+// 8 × the 0.01 perturbation = 0.08 from the nominal in its first round, so x2 ≥ 1.52:
+// some of them fly) find a flying start, and the run converges to the KKT point (x within 1e-2, the
 // payoff within 1e-4: the default tolerance on a payoff of ~1.3).
 TEST_P(BothMethods, NominalThatDoesNotFlyStartsTheSearch) {
-    const OptimizationProblem p = curved_problem(1.2);
-    ASSERT_FALSE(crashes_above({1.0, 0.5, 1.2}).ok);
+    const OptimizationProblem p = curved_problem(1.6);
+    ASSERT_FALSE(crashes_above({1.0, 0.5, 1.6}).ok);
     const OptimizationResult r = solve(p, crashes_above, GetParam());
     ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
     EXPECT_NE(r.message.find("the nominal did not fly (crashed"), std::string::npos) << r.message;
@@ -86,12 +87,12 @@ TEST_P(BothMethods, NominalThatDoesNotFlyStartsTheSearch) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.parameters[i], xs[i], 1e-2) << "x" << i;
     EXPECT_NEAR(r.payoff, curved(xs).payoff, 1e-4);
     EXPECT_GT(r.history.front().trajectories, 1);  // the nominal record is the flying start
-    EXPECT_LE(r.history.front().parameters[2], 1.15);
+    EXPECT_LE(r.history.front().parameters[2], 1.55);
 }
 
 // The probes are fixed (seed and count), so the run is bit-identical for any slot count.
 TEST_P(BothMethods, FlyingStartIsBitIdenticalForAnySlotCount) {
-    const OptimizationProblem p = curved_problem(1.2);
+    const OptimizationProblem p = curved_problem(1.6);
     const OptimizationResult a = solve(p, crashes_above, GetParam(), 1);
     const OptimizationResult b = solve(p, crashes_above, GetParam(), 5);
     ASSERT_EQ(a.history.size(), b.history.size());

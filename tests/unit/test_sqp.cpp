@@ -292,11 +292,13 @@ TEST(Sqp, ActiveParameterBoundIsHeldExactly) {
     EXPECT_NEAR(r.optimality->bound_multipliers[0], 1.0, 1e-3);
 }
 
-// Never worse than what was seen: the nominal (0.09, 0) meets x0 + x1 = 0 within its END
-// of 0.1 and uses the slack for payoff φ = x0 - 10 x1² = 0.09; the KKT point on the
-// constraint, x1 = -0.05, has φ = 0.025, so steps toward it lose payoff. The run must
-// return the best feasible point it flew (nominal or a trial using the slack), never the
-// worse KKT point it converges to.
+// The returned point is the best feasible point flown by the payoff at the targets
+// (issue 20: END slack does not decide). The nominal (0.09, 0) meets x0 + x1 = 0 within
+// its END of 0.1 and uses the slack for payoff φ = x0 - 10 x1² = 0.09, but at the target
+// (trade factor dφ*/db = 1) it is worth 0.09 - 1 × 0.09 = 0; the KKT point on the
+// constraint, x1 = -0.05, has φ = 0.025 exactly at the target. The run returns the KKT
+// point (a raw payoff below the nominal's), and no feasible point of its history is
+// better at the targets with the run's trade factor.
 TEST(Sqp, ReturnsTheBestFeasiblePointVisited) {
     auto f = [](const std::vector<double>& x) {
         EvaluationResult r;
@@ -311,17 +313,18 @@ TEST(Sqp, ReturnsTheBestFeasiblePointVisited) {
     p.payoff_name = "PHI";
     p.max_iterations = 20;
     const OptimizationResult r = solve(p, f);
-    EXPECT_GE(r.payoff, 0.09) << r.message;
+    ASSERT_EQ(r.status, OptimizationStatus::Converged) << r.message;
     EXPECT_LE(std::abs(r.constraint_errors[0]), 0.1);
     EXPECT_EQ(f(r.parameters).payoff, r.payoff);
-    bool worse_visited = false;
-    for (const auto& h : r.history) {
-        if (h.worst_constraint_error <= 1.0) {
-            EXPECT_LE(h.payoff, r.payoff) << "iteration " << h.iteration;
-        }
-        worse_visited = worse_visited || h.payoff < 0.05;
-    }
-    EXPECT_TRUE(worse_visited);  // the run did step toward the KKT point
+    ASSERT_EQ(r.trade_factors.size(), 1u);
+    EXPECT_NEAR(r.trade_factors[0], 1.0, 1e-3);
+    ASSERT_TRUE(r.payoff_at_targets.has_value());
+    EXPECT_NEAR(*r.payoff_at_targets, 0.025, 1e-4);
+    for (const auto& h : r.history)
+        if (h.worst_constraint_error <= 1.0)
+            EXPECT_LE(h.payoff - r.trade_factors[0] * h.constraint_errors[0], *r.payoff_at_targets + 1e-12)
+                << "iteration " << h.iteration;
+    EXPECT_LT(r.payoff, 0.09);  // the slack-rich nominal is not returned
 }
 
 TEST(Sqp, UnreachableConstraintEndsTypedInBoundedIterations) {

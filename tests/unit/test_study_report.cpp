@@ -173,7 +173,7 @@ TEST(StudyReport, CaseTableFitsA1400PxPage) {
     }
     double px = 0;
     for (std::size_t w : widest) px += 7.0 * static_cast<double>(w) + 14.4 + 1;
-    EXPECT_EQ(widest.size(), 13u);
+    EXPECT_EQ(widest.size(), 14u);  // with the payoff at the targets beside the payoff (issue 20)
     EXPECT_LT(px, 1400 - 2 * 24) << "estimated case table width " << px << " px";
 }
 
