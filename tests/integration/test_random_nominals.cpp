@@ -8,14 +8,18 @@
 //  - three-stage example: every run converges, within 0.1 % of the best (measured 8 of
 //    8, spread 0.046 %: the default tolerance does not yet put every converged answer
 //    within the 0.01 %);
-//  - §9.5 sample: at least half converge and the best of them is the shipped sample's
-//    optimum, 36 228.35 kg at the targets, within 0.01 % (measured from 12 nominals: 8
-//    converge, 3 of them from a nominal that crashed; 5 end near 36 011–36 016 kg with
-//    TAUT(5) = 385.869 s, see the README).
+//  - §9.5 sample (6 seeds: each run takes seconds): measured, 5 of the 6 nominals
+//    crash (before the feasibility phase every one of them ended `trajectory_failed`
+//    after one trajectory) and those 5 converge to 36 228.35–36 228.43 kg at the
+//    targets; seed 2 ends at NMAX near 36 011.8 kg (the second point of the README's
+//    "Random nominals"). Asserted: at least 5 converge, every converged answer within
+//    0.01 % of the best, and the best is the shipped sample's optimum (36 228.35 kg at
+//    the targets) within 0.01 %.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -76,9 +80,11 @@ TEST(RandomNominals, ThreeStageExampleConvergesNearOneOptimum) {
 }
 
 TEST(RandomNominals, ShuttleSampleReachesTheShippedOptimum) {
-    const Basin b = fly_basin(0, 10);
+    const Basin b = fly_basin(0, 6);
+    std::cout << b.outcomes;  // the basin's figures, in the log
     EXPECT_GE(b.converged, 5) << b.outcomes;
     ASSERT_FALSE(b.at_targets.empty()) << b.outcomes;
+    for (double a : b.at_targets) EXPECT_LE(best_of(b) - a, 1e-4 * best_of(b)) << b.outcomes;
     constexpr double kShippedAtTargets = 36228.35;  // the shipped nominal's answer, kg
     EXPECT_LE(std::abs(best_of(b) - kShippedAtTargets), 1e-4 * kShippedAtTargets) << b.outcomes;
 }
