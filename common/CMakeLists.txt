@@ -22,6 +22,7 @@ set(RAGMOP_VEHICLE_SOURCES
 set(RAGMOP_TRAJECTORY_SOURCES
   src/trajectory/dynamics.cpp
   src/trajectory/engine.cpp
+  src/trajectory/iip.cpp
   src/trajectory/orbit.cpp
   src/trajectory/point.cpp
   src/trajectory/record.cpp
@@ -55,16 +56,20 @@ set(RAGMOP_IO_SOURCES
   src/io/case_json_pointer.cpp
   src/io/case_json_settings.cpp
   src/io/case_optimization_limits.cpp
+  src/io/exchange_files.cpp
   src/io/json_limits.cpp
+  src/io/kml.cpp
   src/io/namelist.cpp
   src/io/namelist_import.cpp
+  src/io/oem.cpp
   src/io/optimality_json.cpp
   src/io/pointer_parameters.cpp
   src/io/printout.cpp
   src/io/run_outputs.cpp
   src/io/summary_json.cpp
   src/io/text_file.cpp
-  src/io/trajectory_csv.cpp)
+  src/io/trajectory_csv.cpp
+  src/io/utc_time.cpp)
 set(RAGMOP_REPORT_SOURCES
   src/report/boptbl.cpp
   src/report/convergence_plot.cpp
@@ -77,7 +82,8 @@ set(RAGMOP_REPORT_SOURCES
   src/report/study_report.cpp)
 set(RAGMOP_APP_SOURCES
   src/app/local_evaluator.cpp
-  src/app/run_case.cpp)
+  src/app/run_case.cpp
+  src/app/simulate_case.cpp)
 set(RAGMOP_STUDY_SOURCES
   src/study/run_study.cpp
   src/study/shared_pool.cpp

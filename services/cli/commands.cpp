@@ -9,6 +9,7 @@
 
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/app/run_case.hpp"
+#include "ragmop/app/simulate_case.hpp"
 #include "ragmop/core/units.hpp"
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/evaluation/orbit_summary.hpp"
@@ -44,25 +45,6 @@ std::optional<CaseSettings> load_or_report(const std::string& path) {
     }
 }
 
-std::vector<SummaryParameter> parameter_list(const CaseSettings& cs, const FlightParameters& p) {
-    std::vector<SummaryParameter> out;
-    for (std::size_t i = 0; i < p.duration_s.size(); ++i)
-        out.push_back({"TAUT(" + std::to_string(i + 1) + ")", p.duration_s[i], "s", false});
-    out.push_back({"W01", p.liftoff_mass_kg, "kg", false});
-    out.push_back({"AZ", units::to_deg(p.azimuth_rad), "deg", false});
-    const char* pitch_names[] = {"CPTBL", "CPOTBL"};
-    const char* yaw_names[] = {"CYTBL", "CYOTBL"};
-    for (std::size_t s = 0; s < cs.stages.size() && s < 2; ++s) {
-        for (std::size_t i = 0; i < p.pitch_rad[s].size(); ++i)
-            out.push_back({std::string(pitch_names[s]) + "(" + std::to_string(i + 1) + ")",
-                           units::to_deg(p.pitch_rad[s][i]), "deg", false});
-        for (std::size_t i = 0; i < p.yaw_rad[s].size(); ++i)
-            out.push_back({std::string(yaw_names[s]) + "(" + std::to_string(i + 1) + ")",
-                           units::to_deg(p.yaw_rad[s][i]), "deg", false});
-    }
-    return out;
-}
-
 // Checked before anything is flown (issue 16 item 3): a read-only, full or impossible
 // --out is a usage error, not an abort after the whole optimisation.
 bool out_dir_usable(const char* command, const std::string& out_dir) {
@@ -91,62 +73,31 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
     auto cs = load_or_report(case_path);
     if (!cs) return 2;
     if (!out_dir_usable("simulate", out_dir)) return 2;
-    const auto start = std::chrono::steady_clock::now();
-    std::optional<Vehicle> vehicle;
+    // With --out, every integrator step too, for trajectory-dense.csv (the plots' curves;
+    // the printed points and the answer are unchanged by it).
+    SimulationReport sim;
     try {
-        vehicle.emplace(*cs);
+        sim = simulate_case(*cs, !out_dir.empty());
     } catch (const std::exception& e) {
         std::cerr << case_path << ": the vehicle cannot be built: " << e.what() << "\n";
         return 2;
     }
-    for (const auto& w : vehicle->warnings()) std::cerr << "warning: " << w << "\n";
-    const FlightParameters params = vehicle->nominal_parameters();
-    // With --out, every integrator step too, for trajectory-dense.csv (the plots' curves;
-    // the printed points and the answer are unchanged by it).
-    FlightOptions flight_options;
-    flight_options.record_steps = !out_dir.empty();
-    const FlightResult result = fly(*vehicle, params, flight_options);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const auto& w : sim.warnings) std::cerr << "warning: " << w << "\n";
+    const FlightResult& result = sim.flight;
 
     if (!quiet) write_trajectory_blocks(std::cout, result, cs->name);
-
     // The nominal's payoff and weight block, as RAGMOP prints them with NMAX = 0.
-    std::optional<SummaryPayoff> payoff;
-    std::optional<PayloadResult> weights;
-    if (result.ok()) {
-        try {
-            const int code = cs->optimization ? cs->optimization->payoff_code : 1;
-            SummaryPayoff p;
-            p.code = code;
-            p.value = evaluate_function(code, make_function_inputs(*cs, result)) / function_display_scale(code);
-            p.unit = function_display_unit(code);
-            p.maximize = cs->optimization ? cs->optimization->maximize : true;
-            payoff = p;
-            weights = compute_payload(cs->payload, payload_flight_data(*cs, result), cs->earth.g0_m_s2);
-        } catch (const std::invalid_argument& e) {
-            std::cerr << "warning: the nominal's payoff cannot be evaluated: " << e.what() << "\n";
-        }
-    }
-    if (!quiet && weights) {
-        write_weight_summary(std::cout, *weights, payoff && payoff->code == 1 && payoff->maximize);
+    const auto& payoff = sim.payoff;
+    if (!quiet && sim.weights) {
+        write_weight_summary(std::cout, *sim.weights, payoff && payoff->code == 1 && payoff->maximize);
         write_propellant_summary(std::cout, result);
         if (payoff)
             std::cout << fmt::format("PAYOFF {} {:.8E} {}\n", function_name(payoff->code), payoff->value, payoff->unit);
     }
 
     if (!out_dir.empty()) {
-        SummaryContext ctx;
-        ctx.case_name = cs->name;
-        ctx.wall_time_s = wall;
-        ctx.parameters = parameter_list(*cs, params);
-        ctx.mu_m3_s2 = cs->earth.mu_m3_s2;
-        ctx.equatorial_radius_m = cs->earth.equatorial_radius_m;
-        ctx.payoff = payoff;
-        ctx.weights = weights;
         try {
-            write_trajectory_csv_file(std::filesystem::path(out_dir) / "trajectory.csv", result);
-            write_text_file(std::filesystem::path(out_dir) / "summary.json", simulation_summary(result, ctx).dump(2) + "\n");
-            write_plot_trajectories(out_dir, result, nullptr);
+            write_simulation_files(out_dir, *cs, sim);
         } catch (const OutputError& e) {
             std::cerr << "ragmop simulate: " << e.what() << "; free space or choose another --out\n";
             return 1;
@@ -157,7 +108,7 @@ int run_simulate(const std::string& case_path, const std::string& out_dir, bool 
         return 1;
     }
     std::cerr << "simulated '" << cs->name << "': " << result.message << ", " << result.counters.rhs_evaluations
-              << " right-hand-side evaluations, " << wall << " s\n";
+              << " right-hand-side evaluations, " << sim.wall_time_s << " s\n";
     return 0;
 }
 

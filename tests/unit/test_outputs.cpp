@@ -260,11 +260,12 @@ TEST(Printout, WholeFlightHasPageHeadersLegendAndFailureReason) {
 }
 
 TEST(TrajectoryCsv, HeaderHasTimeFirstAndOneColumnPerQuantity) {
-    // Tripwire: a field added to TrajectoryPoint must get a CSV column and a block label.
-    // 62 doubles + event + thrust_event.
-    static_assert(sizeof(TrajectoryPoint) == 65 * sizeof(double) + 2 * sizeof(int));
+    // Tripwire: a field added to TrajectoryPoint must get a CSV column and a block label
+    // (the ellipsoid IIP, iip_*, is CSV-only: the manual's block prints LTIMP/LNGMP).
+    // 67 doubles (time_s and the 66 numeric columns) + event + thrust_event.
+    static_assert(sizeof(TrajectoryPoint) == 67 * sizeof(double) + 2 * sizeof(int));
     const auto& columns = trajectory_csv_columns();
-    ASSERT_EQ(columns.size(), 67u);
+    ASSERT_EQ(columns.size(), 69u);
     EXPECT_EQ(columns[0], "time_s");
     EXPECT_EQ(columns[1], "event");
     EXPECT_EQ(columns[2], "thrust_event");

@@ -97,6 +97,9 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     RunReport report;
     report.summary = run_summary(cp, result, flight, wall);
     report.exit_code = result.status == optimizer::OptimizationStatus::Converged ? 0 : 1;
+    report.iterations_csv = iterations_csv(cp, result);
+    report.converged_case = case_with_parameters(case_doc, cp, result.parameters);
+    report.converged_case["description"] = converged_case_description(report.summary, case_doc);
     if (options.out_dir) {
         write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
         {
@@ -113,6 +116,7 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         const auto html = report::write_report_html(*options.out_dir);
         for (const auto& w : html.warnings) text << "report.html: plot not drawn: " << w << "\n";
     }
+    report.flight = flight;
     return report;
 }
 

@@ -5,6 +5,7 @@
 #include "ragmop/io/pointer_parameters.hpp"
 
 #include "ragmop/io/case_optimization_limits.hpp"
+#include "ragmop/io/utc_time.hpp"
 
 #include <cmath>
 #include <optional>
@@ -67,6 +68,7 @@ public:
         check_stages();
         check_events();
         check_control();
+        check_launch_epoch();
         check_jump_start();
         check_relative_velocity_cutoff();
         check_moment_balance();
@@ -417,6 +419,17 @@ private:
         if (alpha_control && (!tilt_node || tilt_node->is_null()))
             add("/control/tilt_end_s", "missing: alpha_mode \"" + *mode +
                                            "\" is flown after the programmed tilt-over, so its end (TTILT) is required");
+    }
+
+    // A date the schema's pattern lets through but the calendar has not (2023-02-30).
+    void check_launch_epoch() {
+        const auto epoch = string(member(member(&doc_, "launch"), "epoch_utc"));
+        if (!epoch) return;
+        try {
+            parse_utc(*epoch);
+        } catch (const std::invalid_argument& e) {
+            add("/launch/epoch_utc", e.what());
+        }
     }
 
     void check_jump_start() {

@@ -307,6 +307,7 @@ CaseSettings settings_from_json(json d) {
     c.launch.azimuth_rad = launch.at("azimuth_deg").get<double>() * kRadPerDeg;
     c.launch.liftoff_mass_kg = launch.at("liftoff_mass_kg").get<double>();
     c.launch.time_s = launch.at("time_s").get<double>();
+    c.launch.epoch_utc = launch.at("epoch_utc").get<std::string>();
 
     const json& atm = d.at("atmosphere");
     c.atmosphere.model = atm.at("model").get<std::string>();

@@ -1,4 +1,6 @@
 #include "ragmop/io/run_outputs.hpp"
+
+#include "ragmop/io/exchange_files.hpp"
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -219,6 +221,14 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
     ensure_writable_dir(dir);
     write_file(dir / "summary.json", summary.dump(2) + "\n");
     write_trajectory_csv_file(dir / "trajectory.csv", flight);
+    write_file(dir / "iterations.csv", iterations_csv(cp, result));
+    nlohmann::json next = case_with_parameters(case_doc, cp, result.parameters);
+    next["description"] = converged_case_description(summary, case_doc);
+    write_file(dir / "converged-case.json", next.dump(2) + "\n");
+    write_exchange_files(dir, cp.settings(), flight);
+}
+
+std::string iterations_csv(const CaseProblem& cp, const optimizer::OptimizationResult& result) {
     const optimizer::OptimizationProblem& problem = cp.problem();
     // max_pcon, e2: gradient projection (empty / 0 for SQP); optimality: SQP's
     // first-order measure at the iterate (empty for gradient projection); qy: QY, or SQP's α.
@@ -235,10 +245,7 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
         for (double v : r.constraint_errors) csv += fmt::format(",{:.17g}", v);
         csv += "\n";
     }
-    write_file(dir / "iterations.csv", csv);
-    nlohmann::json next = case_with_parameters(case_doc, cp, result.parameters);
-    next["description"] = converged_case_description(summary, case_doc);
-    write_file(dir / "converged-case.json", next.dump(2) + "\n");
+    return csv;
 }
 
 std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc) {

@@ -99,6 +99,10 @@ constexpr Column numeric_columns[] = {
     {"balanced_pitch_moment_Nm", [](P p) { return p.balanced_pitch_moment_Nm; }},
     {"balanced_yaw_moment_Nm", [](P p) { return p.balanced_yaw_moment_Nm; }},
     {"balanced_roll_moment_Nm", [](P p) { return p.balanced_roll_moment_Nm; }},
+    // The instantaneous impact point on the ellipsoid (geodetic; empty when the arc
+    // from the state does not come down).
+    {"iip_geodetic_latitude_deg", [](P p) { return deg(p.iip_geodetic_latitude_rad); }},
+    {"iip_longitude_deg", [](P p) { return deg(p.iip_longitude_rad); }},
 };
 
 }  // namespace

@@ -241,6 +241,10 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
     add({"pitch_gimbal_deg", "yaw_gimbal_deg"}, "Gimbal angles")->y_label = "gimbal angle [deg]";
     add({"altitude_m"}, "Altitude against downrange", "range_m");
     add({"geodetic_latitude_deg"}, "Ground track", "longitude_deg");
+    // The range-safety trace (trajectory.csv's iip_* columns; older folders lack them):
+    // where the vacuum arc from each state lands, ending where the arc reaches orbit.
+    if (t.find("iip_longitude_deg") && t.find("iip_geodetic_latitude_deg"))
+        add({"iip_geodetic_latitude_deg"}, "Instantaneous impact point", "iip_longitude_deg");
 
     // Constraint bounds and terminal targets (summary.json) as lines on their plots.
     const std::vector<double> radius = t.numbers("radius_m"), altitude = t.numbers("altitude_m");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ragmop/trajectory/iip.hpp"
 #include "ragmop/trajectory/orbit.hpp"
 #include "ragmop/core/angles.hpp"
 
@@ -99,6 +100,15 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     } else {
         p.impact_latitude_rad = std::numeric_limits<double>::quiet_NaN();
         p.impact_longitude_rad = std::numeric_limits<double>::quiet_NaN();
+    }
+    // The range-safety IIP: the same arc against the ellipsoid (geodetic latitude).
+    if (const auto ip = ellipsoid_impact_point(d.r_P, d.v_P, earth, f.pole_P)) {
+        const Vec3 ipf = earth_fixed(f, omega, t_since_launch + ip->time_of_flight_s, ip->position);
+        p.iip_geodetic_latitude_rad = earth.geodetic(std::hypot(ipf.x(), ipf.z()), ipf.y()).latitude_rad;
+        p.iip_longitude_rad = wrap_pi(cs.launch.longitude_east_rad + std::atan2(ipf.x(), ipf.z()));
+    } else {
+        p.iip_geodetic_latitude_rad = std::numeric_limits<double>::quiet_NaN();
+        p.iip_longitude_rad = std::numeric_limits<double>::quiet_NaN();
     }
 
     p.chi_pitch_rad = d.chi_p;

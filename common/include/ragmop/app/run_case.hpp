@@ -13,6 +13,7 @@
 
 #include "ragmop/optimizer/evaluator.hpp"
 #include "ragmop/report/progress_line.hpp"
+#include "ragmop/trajectory/record.hpp"
 
 namespace ragmop {
 
@@ -28,6 +29,12 @@ struct RunOptions {
 struct RunReport {
     int exit_code = 0;              // interfaces.md: 0 converged, 1 not converged / failed
     nlohmann::json summary;         // the summary.json content
+    // For callers that keep no files (the Python module): the final flight (with its
+    // integrator steps when out_dir is set), the iterations.csv text and the
+    // converged-case.json document.
+    FlightResult flight;
+    std::string iterations_csv;
+    nlohmann::json converged_case;
 };
 
 // case_doc must be a valid case with an "optimization" block; throws CaseError if not.

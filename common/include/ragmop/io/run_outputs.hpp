@@ -29,7 +29,11 @@ nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CasePr
 // the input case's own description.
 std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc);
 
-// Writes summary.json, trajectory.csv, iterations.csv and converged-case.json into dir.
+// The iterations.csv text: one row per optimizer iteration (history of result).
+std::string iterations_csv(const CaseProblem& problem, const optimizer::OptimizationResult& result);
+
+// Writes summary.json, trajectory.csv, iterations.csv, converged-case.json and the
+// exchange files (trajectory.oem, ground-track.kml: io/exchange_files.hpp) into dir.
 void write_run_files(const std::filesystem::path& dir, const nlohmann::json& case_doc, const CaseProblem& problem,
                      const optimizer::OptimizationResult& result, const FlightResult& flight,
                      const nlohmann::json& summary);

@@ -104,6 +104,11 @@ struct TrajectoryPoint {
     double balanced_pitch_moment_Nm = 0;
     double balanced_yaw_moment_Nm = 0;
     double balanced_roll_moment_Nm = 0;
+    // Instantaneous impact point on the ellipsoid (trajectory/iip.hpp): geodetic
+    // latitude and east longitude where the vacuum arc from this state lands, NaN when it
+    // does not come down.
+    double iip_geodetic_latitude_rad = 0;
+    double iip_longitude_rad = 0;
 };
 
 enum class FlightStatus {

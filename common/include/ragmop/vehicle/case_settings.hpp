@@ -29,6 +29,8 @@ struct LaunchSettings {
     double azimuth_rad = 0.0;             // AZ (parameter KDB 12)
     double liftoff_mass_kg = 0.0;         // W01 (parameter KDB 11)
     double time_s = 0.0;                  // TZERO
+    // UTC of TZERO (lift-off), for the exchange files' epochs and inertial frame only.
+    std::string epoch_utc = "2000-01-01T12:00:00Z";
 };
 
 // Wind-axis drag and lift coefficients (issue 13 item 4) against Mach (the stage's
