@@ -54,8 +54,28 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
+# The Python module `ragmop` (python/, pybind11): built into build/python when pybind11
+# and the Python headers are installed (docker/install-deps.sh). A shared module can only
+# link position-independent code, so with it every library is built with -fPIC (which
+# changes no result: the same instructions, addressed through the GOT).
+option(RAGMOP_BUILD_PYTHON "Build the Python module ragmop into build/python" ON)
+if(RAGMOP_BUILD_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(pybind11_FOUND AND Python3_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(WARNING "pybind11 or the Python headers not found: the Python module is not built "
+                    "(docker/install-deps.sh installs pybind11-dev and python3-dev)")
+    set(RAGMOP_BUILD_PYTHON OFF)
+  endif()
+endif()
+
 add_subdirectory(common)
 add_subdirectory(services)
+if(RAGMOP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(RAGMOP_BUILD_TESTS)
   enable_testing()

@@ -23,6 +23,10 @@ PACKAGES=(
   chromium                 # tests/browser: report.html rendered headless
   openssl                  # docker/make-test-pki.sh: the secure profile's test CA, certificates, signed documents
   clang libclang-rt-dev    # tests/fuzz: libFuzzer targets (clang with its fuzzer and sanitizer runtimes)
+  pybind11-dev python3-dev # the Python module ragmop (python/)
+  python3-numpy python3-pandas python3-matplotlib  # its arrays and tables; the notebooks' plots
+  python3-pytest           # tests/python
+  python3-nbclient python3-nbformat python3-ipykernel  # examples/*.ipynb executed by CTest
 )
 
 missing=()

@@ -4,5 +4,5 @@ add_subdirectory(dispersion_wire)
 add_subdirectory(worker)
 add_subdirectory(coordinator)
 add_subdirectory(cli)
-# `ragmop submit/watch/workers/cases` (services/cli/cmd_service.cpp) talk DDS.
-target_link_libraries(ragmop PRIVATE ragmop_transport)
+# `ragmop submit/watch/workers/cases` (services/cli/cmd_service.cpp) talk DDS: ragmop_cli_lib
+# links ragmop_transport (services/cli/CMakeLists.txt).

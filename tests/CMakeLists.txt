@@ -54,3 +54,8 @@ endforeach()
 
 # Service tests (coordinator and worker processes over loopback DDS).
 add_subdirectory(service)
+
+# The Python module and the example notebooks (label python).
+if(RAGMOP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
