@@ -40,9 +40,14 @@ def run(case, workers=0, progress=None, out=None):
 
 def study(study, workers=0, out=None):
     """Runs a trade study file (``ragmop study``): the study.csv table (a pandas
-    DataFrame, or a numpy structured array without pandas)."""
+    DataFrame, or a numpy structured array without pandas). study.csv rounds numbers to
+    10 significant digits; the DataFrame's ``attrs["study"]`` is the study.json content,
+    each case's summary values in full."""
     core = _core.study(os.fspath(study), int(workers), _out(out))
-    return _tables.table(core["csv"])
+    t = _tables.table(core["csv"])
+    if hasattr(t, "attrs"):
+        t.attrs["study"] = json.loads(core["json"])
+    return t
 
 
 def dispersions(file, workers=0, out=None):
