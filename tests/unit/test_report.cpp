@@ -550,10 +550,10 @@ TEST(Report, HtmlIsSelfContainedWithEveryPlot) {
     write(dir.path / "iterations.csv", "iteration,step_kind,payoff,worst_error_in_end\n0,nominal,1,2\n1,restoration,2,1\n");
     const HtmlReport r = write_report_html(dir.path);
     EXPECT_TRUE(r.warnings.empty());
-    EXPECT_EQ(r.plots, 14);  // 12 trajectory plots + 2 convergence plots
+    EXPECT_EQ(r.plots, 15);  // 13 trajectory plots (the IIP trace among them) + 2 convergence plots
     std::size_t svgs = 0;
     for (std::size_t pos = 0; (pos = r.html.find("<svg", pos)) != std::string::npos; ++pos) ++svgs;
-    EXPECT_EQ(svgs, 14u);
+    EXPECT_EQ(svgs, 15u);
     EXPECT_EQ(r.html.find("<script"), std::string::npos);
     EXPECT_EQ(r.html.find("http://www.w3.org/1999/xhtml"), std::string::npos);
     EXPECT_EQ(r.html.find("<link"), std::string::npos);
