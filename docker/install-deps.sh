@@ -36,6 +36,10 @@ TEST=(
   podman runc podman-compose   # docker/test-containers.sh: the image and compose file run in CI (runc, cgroupfs)
   netavark aardvark-dns iptables  # podman's network backend: the compose network and its service-name DNS
   debootstrap              # docker/test-containers.sh: the debian:bookworm base image, made locally (no registry)
+  pybind11-dev python3-dev # the Python module ragmop (python/)
+  python3-numpy python3-pandas python3-matplotlib  # its arrays and tables; the notebooks' plots
+  python3-pytest           # tests/python
+  python3-nbclient python3-nbformat python3-ipykernel  # examples/*.ipynb executed by CTest
 )
 
 case "${1:-all}" in

@@ -57,3 +57,8 @@ add_subdirectory(service)
 
 # Container test (label container): the image and compose file run with podman.
 add_subdirectory(container)
+
+# The Python module and the example notebooks (label python).
+if(RAGMOP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

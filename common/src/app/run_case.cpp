@@ -101,6 +101,9 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     for (CaseWarning& w : inert_parameter_warnings(case_doc, problem, result)) warnings.push_back(std::move(w));
     report.summary["warnings"] = warnings_json(warnings);
     report.exit_code = result.status == optimizer::OptimizationStatus::Converged ? 0 : 1;
+    report.iterations_csv = iterations_csv(cp, result);
+    report.converged_case = case_with_parameters(case_doc, cp, result.parameters);
+    report.converged_case["description"] = converged_case_description(report.summary, case_doc);
     if (options.out_dir) {
         write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
         {
@@ -117,6 +120,7 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         const auto html = report::write_report_html(*options.out_dir);
         for (const auto& w : html.warnings) text << "report.html: plot not drawn: " << w << "\n";
     }
+    report.flight = flight;
     return report;
 }
 
