@@ -6,6 +6,7 @@
 # the ragmop_layering check (check_layers.cmake), which every layer library depends on.
 #
 #   base (core, math) <- models <- vehicle <- trajectory <- evaluation <-+
+#                        models <- guidance <-/
 #   base <- optimizer (sees only the Evaluator interface) <--------------+- problem
 #   problem <- io <- report <- app <- study <- dispersions   ragmop_core = all of them
 
@@ -19,13 +20,16 @@ set(RAGMOP_MODELS_SOURCES
 set(RAGMOP_VEHICLE_SOURCES
   src/vehicle/flyback.cpp
   src/vehicle/vehicle.cpp)
+set(RAGMOP_GUIDANCE_SOURCES src/guidance/linear_tangent.cpp)
 set(RAGMOP_TRAJECTORY_SOURCES
   src/trajectory/dynamics.cpp
   src/trajectory/engine.cpp
+  src/trajectory/guided_stage.cpp
   src/trajectory/orbit.cpp
   src/trajectory/point.cpp
   src/trajectory/record.cpp
-  src/trajectory/step_maxima.cpp)
+  src/trajectory/step_maxima.cpp
+  src/trajectory/target_cutoff.cpp)
 set(RAGMOP_EVALUATION_SOURCES
   src/evaluation/functions.cpp
   src/evaluation/orbit_summary.cpp
@@ -52,6 +56,7 @@ set(RAGMOP_IO_SOURCES
   src/io/case_json.cpp
   src/io/case_json_check.cpp
   src/io/case_json_errors.cpp
+  src/io/case_json_guidance.cpp
   src/io/case_json_pointer.cpp
   src/io/case_json_settings.cpp
   src/io/case_optimization_limits.cpp
@@ -85,6 +90,7 @@ set(RAGMOP_STUDY_SOURCES
 set(RAGMOP_DISPERSIONS_SOURCES
   src/dispersions/dispersion_report.cpp
   src/dispersions/dispersions.cpp
+  src/dispersions/guided_base.cpp
   src/dispersions/run_dispersions.cpp)
 
 # The schemas are compiled into the library so that validation never depends on where
@@ -131,7 +137,8 @@ ragmop_layer(ragmop_base SOURCES ${RAGMOP_MATH_SOURCES}
 target_include_directories(ragmop_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 ragmop_layer(ragmop_models SOURCES ${RAGMOP_MODELS_SOURCES} PUBLIC ragmop_base)
 ragmop_layer(ragmop_vehicle SOURCES ${RAGMOP_VEHICLE_SOURCES} PUBLIC ragmop_models)
-ragmop_layer(ragmop_trajectory SOURCES ${RAGMOP_TRAJECTORY_SOURCES} PUBLIC ragmop_vehicle
+ragmop_layer(ragmop_guidance SOURCES ${RAGMOP_GUIDANCE_SOURCES} PUBLIC ragmop_models)
+ragmop_layer(ragmop_trajectory SOURCES ${RAGMOP_TRAJECTORY_SOURCES} PUBLIC ragmop_vehicle ragmop_guidance
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)
 ragmop_layer(ragmop_evaluation SOURCES ${RAGMOP_EVALUATION_SOURCES} PUBLIC ragmop_trajectory)
 ragmop_layer(ragmop_optimizer SOURCES ${RAGMOP_OPTIMIZER_SOURCES} PUBLIC ragmop_base)

@@ -356,11 +356,17 @@ private:
             }
 
             const json* end_node = member(ev, "end_on");
-            const bool ends_on_fuel = !end_node || (end_node->is_string() && end_node->get<std::string>() == "fuel");
-            const std::string fuel_word = end_node ? "end_on \"fuel\"" : "end_on absent (preset \"fuel\", MSWCH = 4)";
+            // A guided cutoff (end_on a target) burns its liquid load toward the target:
+            // it needs liquid engines and fuel as "fuel" does.
+            const std::string end_word = string(end_node).value_or("fuel");
+            const bool ends_on_fuel = !end_node || (end_node->is_string() && end_word != "time");
+            const std::string fuel_word =
+                end_node ? "end_on \"" + end_word + "\"" : "end_on absent (preset \"fuel\", MSWCH = 4)";
             if (ends_on_fuel && liquid <= 0) {
-                add(p + "/end_on", fuel_word + " ends the event when liquid fuel runs out, but liquid_engines is 0" +
-                                       (use_srm ? "" : " and there is no SRM (a coast)") + ": set end_on to \"time\"");
+                add(p + "/end_on", fuel_word + (end_word == "fuel" ? " ends the event when liquid fuel runs out"
+                                                                   : " cuts off a liquid burn at its target") +
+                                       ", but liquid_engines is 0" + (use_srm ? "" : " and there is no SRM (a coast)") +
+                                       ": set end_on to \"time\"");
             } else if (ends_on_fuel && i >= first_flown) {
                 // Where the engine takes the fuel budget from (ATHREV): the first event of the
                 // burn, or with parallel burn event 1 only; a jump start may bring its own.
@@ -443,6 +449,13 @@ private:
         if (!ev || !ev->is_object()) return 0;
         const json* s = member(ev, "stage");
         return s ? integer(s).value_or(0) : 1;
+    }
+    bool any_guided_stage() const {
+        const json* stages = member(&doc_, "stages");
+        if (!stages || !stages->is_array()) return false;
+        for (const auto& st : *stages)
+            if (member(&st, "guidance")) return true;
+        return false;
     }
     bool ends_on_time(std::size_t i) const { return string(member(event_node(i), "end_on")) == "time"; }
     bool any_event_uses_srm() const {
@@ -795,8 +808,12 @@ private:
         for (const char* list : {"terminal", "intermediate"}) {
             const json* specs = member(opt, list);
             if (!specs || !specs->is_array()) continue;
-            for (const auto& spec : *specs)  // inequalities need no parameter of their own
-                if (!spec.is_object() || !(spec.contains("lower") || spec.contains("upper"))) ++n_constraints;
+            // Inequalities need no parameter of their own, nor the terminal targets a
+            // guided stage's guidance meets.
+            const bool guided = std::string(list) == "terminal" && any_guided_stage();
+            for (const auto& spec : *specs)
+                if (!spec.is_object() || !(spec.contains("lower") || spec.contains("upper")))
+                    n_constraints += guided && met_by_guidance(spec) ? 0 : 1;
             std::map<int, std::size_t> seen;
             for (std::size_t i = 0; i < specs->size(); ++i) {
                 const std::string ptr = child(p + "/" + list, i);
@@ -848,6 +865,7 @@ void consistency_issues(const json& doc, Issues& out) {
     Checker(doc, out).run();
     for (auto& issue : check_optimization_limits(doc)) out.push_back(std::move(issue));  // issue 11 keys
     for (auto& issue : check_pointer_parameters(doc)) out.push_back(std::move(issue));   // issue 13 item 3
+    guidance_issues(doc, out);
 }
 
 }  // namespace ragmop::case_json_detail

@@ -54,4 +54,12 @@ void consistency_issues(const json& doc, Issues& out);
 // ---- conversion (case_json_settings.cpp); doc must be valid.
 CaseSettings settings_from_json(json doc);
 
+// ---- guided flight (case_json_guidance.cpp): end_on targets and stages[i].guidance
+void guidance_issues(const json& doc, Issues& out);
+// Whether a terminal constraint entry is one guidance steers to (radius, flight-path
+// angle, inertial velocity, energy, inclination), so met without a parameter of its own.
+bool met_by_guidance(const json& terminal_entry);
+// Fills the events' target cutoffs and the stages' guidance; doc must be valid.
+void resolve_guidance(const json& doc, CaseSettings& c);
+
 }  // namespace ragmop::case_json_detail

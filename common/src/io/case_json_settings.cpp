@@ -388,6 +388,7 @@ CaseSettings settings_from_json(json d) {
     c.integrator.absolute_tolerance_mass_kg = integ.at("absolute_tolerance_mass_kg").get<double>();
     c.integrator.max_steps = integ.at("max_steps").get<long>();
     c.integrator.max_flight_time_s = integ.at("max_flight_time_s").get<double>();
+    resolve_guidance(d, c);
     return c;
 }
 

@@ -109,6 +109,24 @@ json propellant_json(const FlightResult& flight) {
     return list;
 }
 
+// The guided cutoffs flown (thrust events with end_on a target).
+json guided_cutoffs_json(const FlightResult& flight) {
+    json list = json::array();
+    for (const GuidedCutoffRecord& c : flight.guided_cutoffs)
+        list.push_back({{"thrust_event", c.thrust_event},
+                        {"reached", c.reached},
+                        {"time_s", finite_or_null(c.time_s)},
+                        {"target", finite_or_null(c.target)},
+                        {"value", finite_or_null(c.value)},
+                        {"burned_kg", finite_or_null(c.burned_kg)},
+                        {"propellant_left_kg", finite_or_null(c.propellant_left_kg)},
+                        {"shortfall_kg", finite_or_null(c.shortfall_kg)},
+                        {"guided", c.guided},
+                        {"guidance_cycles", c.guidance_cycles},
+                        {"guidance_converged", c.guidance_converged}});
+    return list;
+}
+
 json simulation_summary(const FlightResult& result, const SummaryContext& context) {
     const TrajectoryPoint& last = result.final_point;
 
@@ -137,6 +155,8 @@ json simulation_summary(const FlightResult& result, const SummaryContext& contex
     summary["injection"] = result.ok() ? injection_block(last, context) : json(nullptr);
     summary["weights"] = context.weights ? weights_json(*context.weights, result) : json(nullptr);
     summary["propellant"] = propellant_json(result);
+    // Only for cases with a guided cutoff, so that other summaries keep their bytes.
+    if (!result.guided_cutoffs.empty()) summary["guided_cutoffs"] = guided_cutoffs_json(result);
     summary["extremes"] = {
         {"max_dynamic_pressure_Pa", finite_or_null(result.max_dynamic_pressure_Pa)},
         {"max_q_alpha_Pa_deg", finite_or_null(deg(result.max_q_alpha_Pa_rad))},

@@ -57,6 +57,11 @@ void Dynamics::attitude(double t, const Segment& seg, const StageModel& stage, c
         const Vec3 n = n0 * std::cos(angle) + k.cross(n0) * std::sin(angle) + k * (k.dot(n0) * (1.0 - std::cos(angle)));
         d.chi_p = std::atan2(n.x(), n.y()) + seg.vertical_pitch_offset_rad;
         d.chi_y = std::asin(std::clamp(n.z(), -1.0, 1.0));
+    } else if (seg.steering) {
+        // Guided: the body's longitudinal axis y' along the law's thrust direction.
+        const Vec3 u = seg.steering->direction(t);
+        d.chi_p = std::atan2(u.x(), u.y());
+        d.chi_y = std::asin(std::clamp(u.z(), -1.0, 1.0));
     } else {
         d.chi_p = eval_polynomial(seg.pitch_poly, t - seg.pitch_ref_s);
         d.chi_y = eval_polynomial(seg.yaw_poly, t - seg.yaw_ref_s);

@@ -9,8 +9,10 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
+#include "ragmop/guidance/linear_tangent.hpp"
 #include "ragmop/models/earth.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
 
@@ -32,10 +34,13 @@ enum class AttitudePhase { VerticalRise, Programmed };
 enum RootIndex : int { kRootFuel, kRootGLimit, kRootAlt10, kRootAlt14, kRootMach1, kRootMaxQ,
                        kRootCrash, kRootRelativeVelocity, kRootCount };
 
+class EventDetector;
+
 struct Segment {
     int event = 0;                 // 0-based thrust event
     int stage = 0;                 // 0-based stage
     double event_start_s = 0.0;
+    double event_start_liquid_used_kg = 0.0;  // kLiquidUsed when the event began
     double stage_start_s = 0.0;
     double stage_start_mass_kg = 0.0;
     AttitudePhase phase = AttitudePhase::VerticalRise;
@@ -56,7 +61,16 @@ struct Segment {
     double vertical_pitch_offset_rad = 0.0;
     bool alpha_control = false;    // FACT 1-3 in force (after TTILT, first stage)
     std::array<bool, kRootCount> root_active{};
+    // The event detectors of this thrust event (event_detector.hpp), owned by the flight;
+    // their roots follow the kRootCount fixed ones.
+    std::vector<const EventDetector*> detectors;
+    // Closed-loop guidance: while set, the thrust axis flies this law instead of the
+    // χ polynomials (the guidance re-solves it every cycle).
+    std::optional<guidance::SteeringLaw> steering;
 };
+
+// Most detectors a thrust event carries.
+constexpr int kMaxDetectors = 4;
 
 // Quantities derived at one (t, y): what the RHS needs, and what a print needs.
 struct Derived {

@@ -14,11 +14,13 @@
 #include <string>
 
 #include "dynamics.hpp"
+#include "guided_stage.hpp"
 #include "ragmop/trajectory/integrator_error.hpp"
 #include "ragmop/vehicle/flyback.hpp"
 #include "point.hpp"
 #include "step_maxima.hpp"
 #include "sundials_handles.hpp"
+#include "target_cutoff.hpp"
 
 namespace ragmop {
 
@@ -38,13 +40,16 @@ const int kRootDirections[kRootCount] = {
     +1,  // relative velocity reaches VRCUT
 };
 
+// Root functions: the kRootCount fixed ones, then the thrust event's detectors.
+constexpr int kMaxRoots = kRootCount + kMaxDetectors;
+
 enum class StepKind { Success, Root, StopTime, Failure };
 
 struct StepOutcome {
     StepKind kind = StepKind::Success;
     double t = 0.0;
     State y{};
-    std::array<int, kRootCount> roots{};  // nonzero where a root was found
+    std::array<int, kMaxRoots> roots{};  // nonzero where a root was found
     std::string error;
 };
 
@@ -69,6 +74,18 @@ struct Flight {
     Segment seg;
     FlightResult result;
     bool model_failure = false;
+    std::optional<TargetCutoff> cutoff;  // the current event's guided cutoff detector
+    GuidedStage guided;
+
+    int root_count() const { return kRootCount + static_cast<int>(seg.detectors.size()); }
+    int root_direction(int i) const {
+        return i < kRootCount ? kRootDirections[i] : seg.detectors[static_cast<std::size_t>(i - kRootCount)]->direction();
+    }
+    // Every root function at (d, y): the fixed ones, then the detectors'.
+    void roots(const Derived& d, const State& y, double* g) const {
+        dyn.roots(d, y, seg, g);
+        for (std::size_t i = 0; i < seg.detectors.size(); ++i) g[kRootCount + i] = seg.detectors[i]->g(d, y);
+    }
 
     const CaseSettings& cs() const { return veh.settings(); }
     const ThrustEventSettings& event(int k) const { return cs().events[static_cast<std::size_t>(k)]; }
@@ -262,6 +279,7 @@ struct Flight {
         const ThrustEventSettings& ev = event(k);
         seg.event = k;
         seg.event_start_s = t;
+        seg.event_start_liquid_used_kg = y[kLiquidUsed];
         seg.throttling = false;
         const bool new_burn = ev.fuel_kg > 0.0 && (!cs().parallel_burn || k == 0);
         if (new_burn) {
@@ -275,6 +293,49 @@ struct Flight {
         // VRCUT ends the last first-stage event (§2.3, Table 9-3 VSUBR trigger).
         seg.root_active[kRootRelativeVelocity] =
             ev.relative_velocity_cutoff && cs().control.relative_velocity_cutoff_m_s > 0.0;
+        seg.detectors.clear();
+        cutoff.reset();
+        if (is_target_cutoff(ev.end_on)) {
+            cutoff.emplace(ev.end_on, ev.end_target, earth.mu());
+            seg.detectors.push_back(&*cutoff);
+        }
+    }
+
+    // Records the guided cutoff of the current event at (t, y): reached, or the load ran
+    // out first (the shortfall by the rocket equation at the event's specific impulse).
+    void record_cutoff(double t, const State& y, bool reached) {
+        Derived d;
+        if (!cutoff || !eval(t, y, d)) return;
+        GuidedCutoffRecord c;
+        c.thrust_event = seg.event + 1;
+        c.reached = reached;
+        c.time_s = t;
+        c.target = event(seg.event).end_target;
+        c.value = cutoff->value(d);
+        c.burned_kg = y[kLiquidUsed] - seg.event_start_liquid_used_kg;
+        if (seg.burn_record >= 0) {
+            const PropellantRecord& r = result.propellant[static_cast<std::size_t>(seg.burn_record)];
+            c.propellant_left_kg = reached ? std::max(r.load_kg - (y[kLiquidUsed] - seg.fuel_used_at_burn_start_kg), 0.0) : 0.0;
+        }
+        if (!reached && d.liquid_flow > 0.0) {
+            const double ve = d.liquid_thrust_vac / d.liquid_flow;
+            c.shortfall_kg = -d.mass * std::expm1(-cutoff->missing_speed_m_s(d) / ve);
+        }
+        c.guided = guided.engaged();
+        c.guidance_cycles = guided.cycles();
+        c.guidance_converged = guided.converged();
+        result.guided_cutoffs.push_back(c);
+    }
+
+    // Engages (or disengages) the guidance of the stage just entered, at (t, y).
+    void enter_guidance(double t, const State& y) {
+        seg.steering.reset();
+        guided.disengage();
+        if (!cs().stages[static_cast<std::size_t>(seg.stage)].guidance) return;
+        Derived d;
+        if (!eval(t, y, d)) return;
+        guided.enter_stage(cs(), seg.stage, earth.mu(), frame.pole_P, d);
+        if (guided.engaged()) seg.steering = guided.cycle(d);
     }
 };
 
@@ -315,7 +376,7 @@ int cvode_roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
     std::copy(NV_DATA_S(y), NV_DATA_S(y) + kStateSize, s.begin());
     Derived d;
     if (!f->eval(t, s, d)) return -1;
-    f->dyn.roots(d, s, f->seg, g);
+    f->roots(d, s, g);
     return 0;
 }
 
@@ -357,12 +418,13 @@ public:
         check_flag(CVodeSetMaxNumSteps(cvode, 1000000), "CVodeSetMaxNumSteps");
     }
 
-    void restart(double t, const State& s, double t_stop) {
+    void restart(const Flight& f, double t, const State& s, double t_stop) {
         std::copy(s.begin(), s.end(), NV_DATA_S(y));
         check_flag(CVodeReInit(cvode, t, y), "CVodeReInit");
-        check_flag(CVodeRootInit(cvode, kRootCount, cvode_roots), "CVodeRootInit");
-        int dirs[kRootCount];
-        std::copy(std::begin(kRootDirections), std::end(kRootDirections), dirs);
+        roots = f.root_count();
+        check_flag(CVodeRootInit(cvode, roots, cvode_roots), "CVodeRootInit");
+        int dirs[kMaxRoots];
+        for (int i = 0; i < roots; ++i) dirs[i] = f.root_direction(i);
         check_flag(CVodeSetRootDirection(cvode, dirs), "CVodeSetRootDirection");
         if (std::isfinite(t_stop)) check_flag(CVodeSetStopTime(cvode, t_stop), "CVodeSetStopTime");
     }
@@ -376,9 +438,9 @@ public:
         std::copy(NV_DATA_S(y), NV_DATA_S(y) + kStateSize, out.y.begin());
         if (flag == CV_ROOT_RETURN) {
             out.kind = StepKind::Root;
-            int info[kRootCount];
+            int info[kMaxRoots];
             check_flag(CVodeGetRootInfo(cvode, info), "CVodeGetRootInfo");
-            std::copy(std::begin(info), std::end(info), out.roots.begin());
+            std::copy(info, info + roots, out.roots.begin());
         } else if (flag == CV_TSTOP_RETURN) {
             out.kind = StepKind::StopTime;
         } else if (flag < 0) {
@@ -419,6 +481,7 @@ private:
     sundials::Cvode cvode{CVodeCreate(CV_ADAMS, ctx)};
     bool initialised = false;  // CVodeInit done (once per engine)
     bool configured = false;   // solver, error handler and roots attached
+    int roots = kRootCount;    // root functions of the current segment
     std::string last_error;
 };
 
@@ -456,7 +519,7 @@ struct Rk4 {
     bool roots_at(double tt, const State& s, double* g) {
         Derived d;
         if (!f->eval(tt, s, d)) return false;
-        f->dyn.roots(d, s, f->seg, g);
+        f->roots(d, s, g);
         return true;
     }
 
@@ -465,7 +528,8 @@ struct Rk4 {
         double h = std::min({h_max, t_stop - t, t_print - t});
         if (h <= 0) h = std::min(h_max, t_stop - t);
         State y1;
-        double g0[kRootCount], g1[kRootCount];
+        double g0[kMaxRoots], g1[kMaxRoots];
+        const int n_roots = f->root_count();
         if (!roots_at(t, y, g0) || !advance(t, y, h, y1) || !roots_at(t + h, y1, g1)) {
             out.kind = StepKind::Failure;
             out.error = "model evaluation failed";
@@ -474,8 +538,8 @@ struct Rk4 {
         ++steps;
         int hit = -1;
         double h_hit = h;
-        for (int i = 0; i < kRootCount; ++i) {
-            const bool crossed = kRootDirections[i] > 0 ? (g0[i] < 0 && g1[i] >= 0) : (g0[i] > 0 && g1[i] <= 0);
+        for (int i = 0; i < n_roots; ++i) {
+            const bool crossed = f->root_direction(i) > 0 ? (g0[i] < 0 && g1[i] >= 0) : (g0[i] > 0 && g1[i] <= 0);
             if (!crossed) continue;
             // Secant/bisection (Illinois) on the step length for root i.
             double a = 0.0, b = h, ga = g0[i], gb = g1[i];
@@ -483,7 +547,7 @@ struct Rk4 {
                 double c = b - gb * (b - a) / (gb - ga);
                 if (!(c > a && c < b)) c = 0.5 * (a + b);
                 State yc;
-                double gc[kRootCount];
+                double gc[kMaxRoots];
                 if (!advance(t, y, c, yc) || !roots_at(t + c, yc, gc)) break;
                 if ((gc[i] > 0) == (gb > 0)) { b = c; gb = gc[i]; ga *= 0.5; }
                 else { a = c; ga = gc[i]; gb *= 0.5; }
@@ -493,16 +557,17 @@ struct Rk4 {
         if (hit >= 0) {
             State yh;
             advance(t, y, h_hit, yh);
-            double gh[kRootCount];
+            double gh[kMaxRoots];
             roots_at(t + h_hit, yh, gh);
             t += h_hit;
             y = yh;
             out.kind = StepKind::Root;
             out.roots.fill(0);
-            for (int i = 0; i < kRootCount; ++i) {
-                const bool crossed = kRootDirections[i] > 0 ? (g0[i] < 0 && gh[i] >= -1e-9 * std::max(1.0, std::abs(g0[i])))
-                                                            : (g0[i] > 0 && gh[i] <= 1e-9 * std::max(1.0, std::abs(g0[i])));
-                if (i == hit || crossed) out.roots[static_cast<std::size_t>(i)] = kRootDirections[i];
+            for (int i = 0; i < n_roots; ++i) {
+                const int dir = f->root_direction(i);
+                const bool crossed = dir > 0 ? (g0[i] < 0 && gh[i] >= -1e-9 * std::max(1.0, std::abs(g0[i])))
+                                             : (g0[i] > 0 && gh[i] <= 1e-9 * std::max(1.0, std::abs(g0[i])));
+                if (i == hit || crossed) out.roots[static_cast<std::size_t>(i)] = dir;
             }
         } else {
             t += h;
@@ -531,8 +596,9 @@ enum class EventAction {
     Fail,            // the flight ends; the status and message are set
 };
 
-// The discontinuity a Restart applies (ATILT): end of the vertical rise or END TILT.
-enum class Transition { None, BeginTilt, EndTilt };
+// The discontinuity a Restart applies: end of the vertical rise or END TILT (ATILT), or
+// a guidance cycle (a new steering law).
+enum class Transition { None, BeginTilt, EndTilt, GuidanceCycle };
 
 struct EventResponse {
     EventAction action = EventAction::Continue;
@@ -545,7 +611,8 @@ struct StopTimes {
     double tlift = kInf;      // end of the vertical rise (TLIFT)
     double ttilt = kInf;      // END TILT (TTILT)
     double limit = kInf;      // integrator.max_flight_time_s
-    double stop() const { return std::min({event_end, tlift, ttilt, limit}); }
+    double guidance = kInf;   // the next guidance cycle of a guided stage
+    double stop() const { return std::min({event_end, tlift, ttilt, limit, guidance}); }
 };
 
 // What ending a thrust event leads to.
@@ -574,7 +641,7 @@ private:
         while (true) {
             const StopTimes stops = stop_times();
             const double t_stop = stops.stop();
-            if (adams_) cvode_.restart(t_, y_, t_stop);
+            if (adams_) cvode_.restart(f_, t_, y_, t_stop);
             rk_.t = t_;
             rk_.y = y_;
             rk_.t_stop = t_stop;
@@ -675,6 +742,7 @@ private:
 
         if (seg_.phase == AttitudePhase::VerticalRise)
             seg_.vertical_pitch_offset_rad = f_.dyn.vertical_rise_pitch_offset(t_, y_, seg_);
+        f_.enter_guidance(t_, y_);
         {
             Derived d;
             if (!f_.eval(t_, y_, d)) {
@@ -717,6 +785,7 @@ private:
                                   seg_.stage == 0 && !seg_.alpha_control && !tilt_done_ && t_ < *cs_.control.tilt_end_s;
         if (tilt_pending) s.ttilt = std::max(*cs_.control.tilt_end_s, tlift_);
         s.limit = t_limit_;
+        s.guidance = f_.guided.next_cycle_s();
         return s;
     }
 
@@ -798,7 +867,7 @@ private:
 
     // A root of the event functions at (t_, y_): crash, print triggers, fuel depletion,
     // VRCUT, g-limit onset (dynamics.hpp RootIndex).
-    EventResponse on_root(const std::array<int, kRootCount>& r, const ThrustEventSettings& ev) {
+    EventResponse on_root(const std::array<int, kMaxRoots>& r, const ThrustEventSettings& ev) {
         if (r[kRootCrash] && seg_.root_active[kRootCrash]) {
             f_.record(t_, y_, EventKind::None);
             fail(FlightStatus::Crashed, "the vehicle fell back to the ground at t = " + std::to_string(t_) + " s");
@@ -814,7 +883,16 @@ private:
         one_shot(kRootAlt14, EventKind::Altitude14km);
         one_shot(kRootMach1, EventKind::MachOne);
         one_shot(kRootMaxQ, EventKind::MaxQ);
+        for (std::size_t i = 0; i < seg_.detectors.size(); ++i) {
+            if (!r[kRootCount + i]) continue;
+            // Only the guided cutoff is a detector so far: it ends the event.
+            f_.record_cutoff(t_, y_, true);
+            seg_.root_active[kRootFuel] = false;
+            return {EventAction::EndThrustEvent};
+        }
         if (r[kRootFuel] && seg_.root_active[kRootFuel]) {
+            // A guided cutoff's load ran out before its target: the shortfall.
+            if (f_.cutoff) f_.record_cutoff(t_, y_, false);
             // The load is burned: this event ends, and the burn's engines stay out in any
             // later event of the burn (from the end of this event: its end is printed
             // still burning, as the manual prints a cutoff).
@@ -846,6 +924,7 @@ private:
         }
         if (t_ >= stops.tlift) return {EventAction::Restart, Transition::BeginTilt};
         if (t_ >= stops.ttilt) return {EventAction::Restart, Transition::EndTilt};
+        if (t_ >= stops.guidance) return {EventAction::Restart, Transition::GuidanceCycle};
         return {EventAction::EndThrustEvent};
     }
 
@@ -868,6 +947,9 @@ private:
             tilt_done_ = true;
             seg_.alpha_control = true;
             f_.record(t_, y_, EventKind::EndTilt);
+        } else if (transition == Transition::GuidanceCycle) {
+            Derived now;
+            if (f_.eval(t_, y_, now)) seg_.steering = f_.guided.cycle(now);
         }
         return true;
     }
@@ -935,6 +1017,7 @@ private:
             seg_.alpha_control = false;
         }
         f_.enter_event(k + 1, t_, y_);
+        if (staging) f_.enter_guidance(t_, y_);
         if (!staging) {
             try {
                 f_.begin_segments(k + 1, t_, have_before ? before.chi_p : 0.0, have_before ? before.chi_y : 0.0);

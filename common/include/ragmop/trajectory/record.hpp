@@ -138,6 +138,27 @@ struct PropellantRecord {
     double unburned_kg() const { return load_kg > burned_kg ? load_kg - burned_kg : 0.0; }
 };
 
+// A thrust event with a guided cutoff (end_on a terminal target): whether the target was
+// reached before its burn's load ran out, and the propellant left at cutoff or, when the
+// load ran out first, the propellant still missing: what the burn would still have burned
+// for the speed the target needed, m (1 − exp(−ΔV/ve)) at the depletion mass and the
+// event's vacuum exhaust speed (the rocket equation).
+struct GuidedCutoffRecord {
+    int thrust_event = 0;           // 1-based
+    bool reached = false;
+    double time_s = 0.0;            // cutoff or depletion
+    double target = 0.0;            // in the unit of the end_on quantity
+    double value = 0.0;             // the quantity at cutoff or depletion
+    double burned_kg = 0.0;         // liquid propellant the event burned up to then
+    double propellant_left_kg = 0.0;  // load − burned at cutoff (0 when not reached)
+    double shortfall_kg = 0.0;        // 0 when reached
+    // Closed-loop guidance of the event's stage (stages[i].guidance), when it has one:
+    // cycles solved, and whether the last solution before the terminal hold converged.
+    bool guided = false;
+    int guidance_cycles = 0;
+    bool guidance_converged = false;
+};
+
 struct FlightCounters {
     long rhs_evaluations = 0;
     long steps = 0;
@@ -178,6 +199,8 @@ struct FlightResult {
             if (r.fate == PropellantFate::OnBoard) sum += r.unburned_kg();
         return sum;
     }
+    // Every thrust event with a guided cutoff that was flown, in flight order.
+    std::vector<GuidedCutoffRecord> guided_cutoffs;
     FlightCounters counters;
     double max_dynamic_pressure_Pa = 0;
     double max_q_alpha_Pa_rad = 0;

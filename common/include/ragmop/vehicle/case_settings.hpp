@@ -80,8 +80,20 @@ struct AttitudeTable {  // one χ polynomial: order and its fitting points
     std::vector<AttitudeSegment> segments;  // later pieces, in increasing thrust_event
 };
 
+// Closed-loop guidance of a stage (stages[i].guidance): linear-tangent steering re-solved
+// every cycle to the targets at a predicted cutoff (ragmop/guidance/linear_tangent.hpp).
+// The targets come from the case's terminal constraints (radius, flight-path angle,
+// inclination) and the cutoff of the stage's last thrust event (the energy).
+struct GuidanceSettings {
+    double cycle_s = 1.0;                   // guidance cycle
+    double radius_m = 0.0;                  // terminal radius
+    double flight_path_rad = 0.0;           // terminal inertial flight-path angle
+    std::optional<double> inclination_rad;  // target plane; absent = the plane at engagement
+};
+
 struct StageSettings {
     std::string name;
+    std::optional<GuidanceSettings> guidance;
     AeroTable aero;
     double reference_length_m = 0.0;          // XLEN
     Point3 aero_reference_point;              // XREF, ZREF (y = 0)
@@ -113,7 +125,9 @@ struct SrmSettings {  // present when any thrust event has JTHR = 1
     bool spline_across_events = false;
 };
 
-enum class EventEnd { Time, Fuel };                 // |MSWCH| 0-3 time, 4-7 fuel
+// |MSWCH| 0-3 time, 4-7 fuel; beyond the manual, a guided cutoff on reaching a terminal
+// target (end_target): inertial velocity, energy C3, or semi-major axis.
+enum class EventEnd { Time, Fuel, InertialVelocity, Energy, SemiMajorAxis };
 enum class GLimitMode { Continuous, Discrete };     // sign of MSWCH
 
 struct ThrustEventSettings {
@@ -128,6 +142,9 @@ struct ThrustEventSettings {
     double throttle_isp_s = 0.0;            // CISP (continuous throttling); 0 = Isp of FLBS/WDOT
     double fuel_kg = 0.0;                   // FUELIQ (first event of a liquid burn)
     EventEnd end_on = EventEnd::Fuel;       // MSWCH preset 4
+    // The target of a guided cutoff (end_on inertial velocity m/s, energy m²/s², or
+    // semi-major axis m); unused for time and fuel.
+    double end_target = 0.0;
     std::optional<double> g_limit_g;        // GLIM; set = g-limit trigger on
     GLimitMode g_limit_mode = GLimitMode::Continuous;
     bool relative_velocity_cutoff = false;  // VSUBR trigger (issue: VRCUT)
