@@ -70,7 +70,10 @@ namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-json bench_file(bool sample, bool reoptimized, int samples) {
+// mode: 0 open loop, 1 re-optimised, 2 guided (the sample's orbiter on guidance).
+const char* const kModeNames[] = {"open_loop", "reoptimized", "guided"};
+
+json bench_file(bool sample, int mode, int samples) {
     const std::string src = RAGMOP_SOURCE_DIR;
     json doc;
     if (sample) {
@@ -89,18 +92,19 @@ json bench_file(bool sample, bool reoptimized, int samples) {
                           })}};
     }
     doc["samples"] = samples;
-    doc["mode"] = reoptimized ? "reoptimized" : "open_loop";
+    doc["mode"] = kModeNames[mode];
     return doc;
 }
 
 void BM_Dispersions(benchmark::State& state) {
     const bool sample = state.range(0) == 0;
-    const bool reoptimized = state.range(1) == 1;
+    const int mode = static_cast<int>(state.range(1));
+    const bool reoptimized = mode == 1;
     const int slots = static_cast<int>(state.range(2));
     const int samples = reoptimized ? (sample ? 8 : 16) : (sample ? 100 : 200);
-    state.SetLabel(std::string(sample ? "sample " : "demo ") + (reoptimized ? "reoptimized" : "open_loop"));
+    state.SetLabel(std::string(sample ? "sample " : "demo ") + kModeNames[mode]);
     const ragmop::dispersions::Dispersions d =
-        ragmop::dispersions::dispersions_from_json(bench_file(sample, reoptimized, samples), ".");
+        ragmop::dispersions::dispersions_from_json(bench_file(sample, mode, samples), ".");
     ragmop::study::SharedPool pool(slots);
     ragmop::dispersions::DispersionOptions options;
     options.report_html = false;
@@ -144,7 +148,7 @@ void BM_DispersionsDds(benchmark::State& state) {
     const int workers = static_cast<int>(state.range(2));
     const int samples = reoptimized ? (sample ? 8 : 16) : (sample ? 100 : 200);
     state.SetLabel(std::string(sample ? "sample " : "demo ") + (reoptimized ? "reoptimized" : "open_loop") + " DDS");
-    json doc = bench_file(sample, reoptimized, samples);
+    json doc = bench_file(sample, reoptimized ? 1 : 0, samples);
     doc["base_source"] = doc["base"];
     doc["base"] = ragmop::read_json_file(doc["base"].get<std::string>());
     const auto dir = std::filesystem::temp_directory_path() / "ragmop-bench-dispersions-dds";
@@ -200,6 +204,12 @@ void BM_DispersionsDds(benchmark::State& state) {
 
 BENCHMARK(BM_Dispersions)
     ->ArgsProduct({{0, 1}, {0, 1}, {1, 2, 4}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// Guided against open loop on the sample (the orbiter on closed-loop guidance).
+BENCHMARK(BM_Dispersions)
+    ->ArgsProduct({{0}, {2}, {1, 2}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <iterator>
+#include <map>
 
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/report/html_report.hpp"
@@ -24,7 +25,7 @@ Plot histogram(const std::string& title, const std::string& x_label, std::vector
     p.title = title;
     p.x_label = x_label;
     p.y_label = "samples";
-    p.width_px = 560;
+    p.width_px = 960;  // the page's width: bins and tick labels readable
     p.height_px = 360;
     v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
     if (v.empty()) return p;
@@ -60,7 +61,37 @@ Plot histogram(const std::string& title, const std::string& x_label, std::vector
     return p;
 }
 
-Plot scatter(const DispersionReport& r, std::size_t a, std::size_t b) {
+// The k-sigma ellipse of the points' covariance (mean + k L (cos θ, sin θ), L L' = C).
+PlotSeries sigma_ellipse(const std::vector<double>& x, const std::vector<double>& y, double k, const std::string& colour) {
+    PlotSeries e;
+    e.title = fmt::format("{:g} sigma", k);
+    e.colour = colour;
+    const double n = static_cast<double>(x.size());
+    if (x.size() < 3) return e;
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
+    mx /= n, my /= n;
+    double sxx = 0, syy = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        syy += (y[i] - my) * (y[i] - my);
+        sxy += (x[i] - mx) * (y[i] - my);
+    }
+    sxx /= n - 1, syy /= n - 1, sxy /= n - 1;
+    const double l11 = std::sqrt(std::max(sxx, 0.0));
+    const double l21 = l11 > 0 ? sxy / l11 : 0.0;
+    const double l22 = std::sqrt(std::max(syy - l21 * l21, 0.0));
+    for (int i = 0; i <= 72; ++i) {
+        const double t = 2.0 * M_PI * i / 72.0;
+        const double c = std::cos(t), s = std::sin(t);
+        e.x.push_back(mx + k * l11 * c);
+        e.y.push_back(my + k * (l21 * c + l22 * s));
+    }
+    return e;
+}
+
+Plot scatter(const DispersionReport& r, std::size_t a, std::size_t b, bool (*shown)(const Dispersions&, const SampleOutcome&),
+             const Dispersions& d) {
     const TerminalError& ta = r.terminal[a];
     const TerminalError& tb = r.terminal[b];
     Plot p;
@@ -74,11 +105,13 @@ Plot scatter(const DispersionReport& r, std::size_t a, std::size_t b) {
     s.style = PlotSeries::Style::Points;
     s.colour = "#1f5fa8";
     for (const auto& o : r.outcomes)
-        if (o.flown && o.terminal_errors.size() > std::max(a, b)) {
+        if (shown(d, o) && o.terminal_errors.size() > std::max(a, b)) {
             s.x.push_back(o.terminal_errors[a]);
             s.y.push_back(o.terminal_errors[b]);
         }
-    p.series.push_back(std::move(s));
+    const char* colours[] = {"#2ca02c", "#ff7f0e", "#9467bd"};
+    for (int k = 1; k <= 3; ++k) p.series.push_back(sigma_ellipse(s.x, s.y, k, colours[k - 1]));
+    p.series.insert(p.series.begin(), std::move(s));
     PlotSeries box;
     box.title = "tolerance (END)";
     box.colour = "#c00000";
@@ -115,6 +148,11 @@ Plot envelope_plot(const json& env, const std::string& title, const std::string&
     return p;
 }
 
+// The samples a plot shows: every sample flown, in guided mode the orbit samples only.
+bool shown(const Dispersions& d, const SampleOutcome& o) {
+    return o.flown && (d.mode != Mode::Guided || o.reached_orbit);
+}
+
 std::string cell(const json& v, const char* fmt_spec = "{:.6g}") {
     return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : std::string("&ndash;");
 }
@@ -141,6 +179,12 @@ DispersionHtmlReport render_dispersion_report_html(const Dispersions& d, const D
         fmt::format_to(it, "<tr><th>FPRFAC reserve (fpr_fraction {})</th><td>{} kg (DELVP {} m/s); covers {} of the samples</td></tr>",
                        cell(res["fprfac"]["fpr_fraction"]), cell(res["fprfac"]["fpr_kg"], "{:.1f}"),
                        cell(res["fprfac"]["reserve_delta_v_m_s"], "{:.2f}"), cell(res["fprfac"]["fraction_covered"], "{:.4f}"));
+    if (res.contains("fpr_kg"))
+        fmt::format_to(it, "<tr><th>flight performance reserve (guided)</th><td>2 sigma {} kg, 3 sigma {} kg, "
+                           "99.865 % {} kg, against FPRFAC's {} kg</td></tr>",
+                       cell(res["fpr_kg"]["2sigma"], "{:.1f}"), cell(res["fpr_kg"]["3sigma"], "{:.1f}"),
+                       cell(res["fpr_kg"]["p99.865"], "{:.1f}"),
+                       res["fprfac"].is_object() ? cell(res["fprfac"]["fpr_kg"], "{:.1f}") : std::string("&ndash;"));
     fmt::format_to(it, "</table>\n<p>Reserve basis: {}.</p>\n", html_escape(res["basis"].get<std::string>()));
 
     fmt::format_to(it, "<h2>Dispersed inputs</h2>\n<table><tr><th>input</th><th>pointer or group</th><th>values moved</th>"
@@ -168,17 +212,24 @@ DispersionHtmlReport render_dispersion_report_html(const Dispersions& d, const D
     auto values = [&](double (*get)(const SampleOutcome&)) {
         std::vector<double> v;
         for (const auto& o : r.outcomes)
-            if (o.flown) v.push_back(get(o));
+            if (shown(d, o)) v.push_back(get(o));
         return v;
     };
     const bool reopt = d.mode == Mode::Reoptimized;
     plots.emplace_back("hist-payload", histogram(reopt ? "payload (re-optimised)" : "payload", "payload [kg]",
                                                  values([](const SampleOutcome& o) { return o.payload_kg; }),
                                                  r.base.payload_kg));
-    plots.emplace_back("hist-margin",
-                       histogram(reopt ? "payload loss against the base" : "propellant to make up the velocity shortfall",
-                                 "kg", values([](const SampleOutcome& o) { return o.propellant_margin_kg; }),
-                                 r.base_fpr_kg));
+    if (d.mode == Mode::Guided) {
+        std::vector<double> v = values([](const SampleOutcome& o) { return o.propellant_margin_kg; });
+        for (double& x : v) x -= r.base.propellant_margin_kg;
+        plots.emplace_back("hist-margin", histogram("guided propellant needed beyond the base flight (FPRFAC's FPR marked)",
+                                                    "kg", v, r.base_fpr_kg));
+    } else {
+        plots.emplace_back("hist-margin",
+                           histogram(reopt ? "payload loss against the base" : "propellant to make up the velocity shortfall",
+                                     "kg", values([](const SampleOutcome& o) { return o.propellant_margin_kg; }),
+                                     r.base_fpr_kg));
+    }
     plots.emplace_back("hist-velocity", histogram("injection inertial velocity", "velocity [m/s]",
                                                   values([](const SampleOutcome& o) { return o.inertial_velocity_m_s; }),
                                                   r.base.inertial_velocity_m_s));
@@ -196,14 +247,14 @@ DispersionHtmlReport render_dispersion_report_html(const Dispersions& d, const D
     for (std::size_t i = 0; i < r.terminal.size(); ++i) {
         std::vector<double> v;
         for (const auto& o : r.outcomes)
-            if (o.flown && i < o.terminal_errors.size()) v.push_back(o.terminal_errors[i]);
+            if (shown(d, o) && i < o.terminal_errors.size()) v.push_back(o.terminal_errors[i]);
         plots.emplace_back("hist-error-" + std::to_string(i),
                            histogram("injection error: " + r.terminal[i].name,
                                      r.terminal[i].name + " error [" + r.terminal[i].unit + "]", v, 0.0));
     }
     for (std::size_t a = 0; a < r.terminal.size(); ++a)
         for (std::size_t b = a + 1; b < r.terminal.size(); ++b)
-            plots.emplace_back(fmt::format("scatter-{}-{}", a, b), scatter(r, a, b));
+            plots.emplace_back(fmt::format("scatter-{}-{}", a, b), scatter(r, a, b, shown, d));
     plots.emplace_back("envelope-altitude", envelope_plot(st["envelopes"]["altitude_m"],
                                                           "altitude envelope of the dispersed flights", "altitude [km]", 1000.0));
     plots.emplace_back("envelope-q", envelope_plot(st["envelopes"]["dynamic_pressure_Pa"],
@@ -223,7 +274,14 @@ DispersionHtmlReport render_dispersion_report_html(const Dispersions& d, const D
         }
     }
 
-    body += "<h2>Samples that did not reach orbit</h2>\n<table><tr><th>sample</th><th>status</th><th>reason</th></tr>\n";
+    // Counted by kind (the status, or the reason's words before ':'), the list collapsed.
+    std::map<std::string, int> kinds;
+    for (const auto& o : r.outcomes)
+        if (!o.reached_orbit) ++kinds[o.status != "completed" ? o.status : o.reason.substr(0, o.reason.find(':'))];
+    body += "<h2>Samples that did not reach orbit</h2>\n<table><tr><th>reason</th><th>samples</th></tr>\n";
+    for (const auto& [kind, count] : kinds) fmt::format_to(it, "<tr><td>{}</td><td>{}</td></tr>\n", html_escape(kind), count);
+    body += "</table>\n<details><summary>the samples</summary>\n"
+            "<table><tr><th>sample</th><th>status</th><th>reason</th></tr>\n";
     int listed = 0, failed = 0;
     for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
         if (r.outcomes[k].reached_orbit) continue;
@@ -232,7 +290,7 @@ DispersionHtmlReport render_dispersion_report_html(const Dispersions& d, const D
             fmt::format_to(it, "<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", k, html_escape(r.outcomes[k].status),
                            html_escape(r.outcomes[k].reason));
     }
-    fmt::format_to(it, "</table>\n<p>{} sample{} did not reach orbit{}; every row is in samples.csv.</p>\n", failed,
+    fmt::format_to(it, "</table></details>\n<p>{} sample{} did not reach orbit{}; every row is in samples.csv.</p>\n", failed,
                    failed == 1 ? "" : "s", listed < failed ? " (the first 200 listed)" : "");
 
     out.html = fmt::format("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{} dispersions</title>"

@@ -223,7 +223,8 @@ Dispersions parse(const json& doc, const std::filesystem::path& base_dir, Issues
     d.description = doc.value("description", std::string());
     d.samples = doc["samples"].get<int>();
     d.seed = doc["seed"].get<std::uint64_t>();
-    d.mode = doc.value("mode", std::string("open_loop")) == "reoptimized" ? Mode::Reoptimized : Mode::OpenLoop;
+    const std::string mode = doc.value("mode", std::string("open_loop"));
+    d.mode = mode == "reoptimized" ? Mode::Reoptimized : mode == "guided" ? Mode::Guided : Mode::OpenLoop;
     d.min_perigee_altitude_m = doc.value("min_perigee_altitude_m", 80000.0);
 
     const std::size_t before_base = out.size();
@@ -232,6 +233,16 @@ Dispersions parse(const json& doc, const std::filesystem::path& base_dir, Issues
     if (base_ok && d.mode == Mode::Reoptimized && !d.base.contains("optimization"))
         out.push_back({"/mode", "\"reoptimized\" re-converges every sample, but the base case has no optimization "
                                 "block (parameters, payoff, constraints); give one or use \"open_loop\""});
+    if (d.mode == Mode::Guided) {
+        const json g = doc.value("guidance", json::object());
+        for (const auto& s : g.value("stages", json::array({2}))) d.guidance.stages.push_back(s.get<int>());
+        d.guidance.cycle_s = g.value("cycle_s", 1.0);
+        if (base_ok) {
+            const auto issues = guided_base_issues(d.base, d.guidance);
+            out.insert(out.end(), issues.begin(), issues.end());
+            if (issues.empty()) d.base = guided_base(std::move(d.base), d.guidance);
+        }
+    }
 
     const json& inputs = doc["inputs"];
     if (base_ok)
@@ -356,7 +367,9 @@ Dispersions parse(const json& doc, const std::filesystem::path& base_dir, Issues
 
 }  // namespace
 
-const char* to_string(Mode mode) { return mode == Mode::Reoptimized ? "reoptimized" : "open_loop"; }
+const char* to_string(Mode mode) {
+    return mode == Mode::Reoptimized ? "reoptimized" : mode == Mode::Guided ? "guided" : "open_loop";
+}
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 

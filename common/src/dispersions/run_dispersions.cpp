@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -50,6 +51,26 @@ namespace {
 double orbiter_isp_s(const CaseSettings& settings, const FlightResult& flight) {
     if (settings.payload.orbiter_isp_s > 0.0) return settings.payload.orbiter_isp_s;
     return flight.final_point.liquid_isp_s;
+}
+
+// A guided flight (mode guided): its margin column holds the propellant its guided burn
+// needed to reach the cutoff (burned, plus the shortfall when its load ran out first);
+// it reached orbit when the cutoff was reached with every injection error within END.
+void judge_guided(const GuidedCutoffRecord& c, const std::vector<TerminalError>& terminal, SampleOutcome& o) {
+    o.propellant_margin_kg = c.burned_kg + (c.reached ? 0.0 : c.shortfall_kg);
+    if (!o.reached_orbit) return;
+    if (!c.reached) {
+        o.reached_orbit = false;
+        o.reason = fmt::format("no cutoff: the load ran out {:.0f} kg short of the target", c.shortfall_kg);
+        return;
+    }
+    for (std::size_t i = 0; i < terminal.size() && i < o.terminal_errors.size(); ++i)
+        if (!(std::abs(o.terminal_errors[i]) <= terminal[i].tolerance)) {
+            o.reached_orbit = false;
+            o.reason = fmt::format("outside END: {} error {:.4g} {} (END {:.4g})", terminal[i].name,
+                                   o.terminal_errors[i], terminal[i].unit, terminal[i].tolerance);
+            return;
+        }
 }
 
 SampleOutcome outcome_from_flight(const CaseSettings& settings, const FlightParameters& parameters,
@@ -105,6 +126,7 @@ SampleOutcome outcome_from_flight(const CaseSettings& settings, const FlightPara
     if (!o.reached_orbit)
         o.reason = fmt::format("no orbit: perigee height {:.0f} m below {:.0f} m", o.perigee_altitude_m,
                                min_perigee_altitude_m);
+    if (!flight.guided_cutoffs.empty()) judge_guided(flight.guided_cutoffs.back(), terminal, o);
     return o;
 }
 
@@ -284,7 +306,9 @@ std::string samples_csv(const Dispersions& d, const DispersionReport& report) {
     for (const auto& c : outcome_columns()) csv += "," + c.name;
     for (const auto& t : report.terminal) csv += ",error_" + t.name + "_" + unit_token(t.unit);
     csv += ",velocity_shortfall_m_s,";
-    csv += d.mode == Mode::Reoptimized ? "payload_loss_kg" : "propellant_margin_kg";
+    csv += d.mode == Mode::Reoptimized ? "payload_loss_kg"
+           : d.mode == Mode::Guided    ? "guided_propellant_kg"
+                                       : "propellant_margin_kg";
     csv += ",iterations,trajectories\n";
     for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
         const SampleOutcome& o = report.outcomes[k];
@@ -300,6 +324,59 @@ std::string samples_csv(const Dispersions& d, const DispersionReport& report) {
     }
     return csv;
 }
+
+namespace {
+
+// The samples the outcome statistics and envelopes are over: every sample flown, or in
+// guided mode only those that reached orbit (the others are counted apart, no_orbit).
+bool counted(const Dispersions& d, const SampleOutcome& o) {
+    return o.flown && (d.mode != Mode::Guided || o.reached_orbit);
+}
+
+// The kind of a sample's failure to reach orbit, for counting: its status when it did
+// not complete, else the reason's words before the first ':'.
+std::string no_orbit_kind(const SampleOutcome& o) {
+    if (o.status != "completed") return o.status;
+    return o.reason.substr(0, o.reason.find(':'));
+}
+
+json no_orbit_summary(const DispersionReport& report) {
+    std::map<std::string, std::size_t> by_reason;
+    json samples = json::array();
+    for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
+        const SampleOutcome& o = report.outcomes[k];
+        if (o.reached_orbit) continue;
+        ++by_reason[no_orbit_kind(o)];
+        samples.push_back({{"sample", k}, {"status", o.status}, {"reason", o.reason}});
+    }
+    json reasons = json::object();
+    for (const auto& [kind, count] : by_reason) reasons[kind] = count;
+    return {{"count", samples.size()}, {"by_reason", reasons}, {"samples", samples}};
+}
+
+// Guided mode: each orbit sample's margin is the propellant its guided burn needed beyond
+// the base flight's; the flight performance reserve (FPR) is that margin's 2σ and 3σ
+// (mean + k σ) and its 99.865 % point, the last also dispersion_reserve_kg.
+void guided_reserve(const Dispersions& d, const DispersionReport& report, json& reserve,
+                    std::vector<double>& margin) {
+    const double base = report.base.propellant_margin_kg;
+    for (const auto& o : report.outcomes)
+        if (counted(d, o)) margin.push_back(o.propellant_margin_kg - base);
+    const json m = stats_of(margin);
+    reserve["basis"] =
+        "propellant each orbit sample's guided burn needed beyond the base flight's (propellant left at cutoff "
+        "against the base flight, with the sign of a need), kg";
+    reserve["base_guided_propellant_kg"] = finite_or_null(base);
+    reserve["margin"] = m;
+    reserve["dispersion_reserve_kg"] = m["p99.865"];
+    const bool spread = m["mean"].is_number() && m["sigma"].is_number();
+    reserve["fpr_kg"] = {
+        {"2sigma", spread ? json(m["mean"].get<double>() + 2.0 * m["sigma"].get<double>()) : json(nullptr)},
+        {"3sigma", spread ? json(m["mean"].get<double>() + 3.0 * m["sigma"].get<double>()) : json(nullptr)},
+        {"p99.865", m["p99.865"]}};
+}
+
+}  // namespace
 
 json dispersion_statistics(const Dispersions& d, const DispersionReport& report) {
     const std::size_t n = report.outcomes.size();
@@ -324,7 +401,7 @@ json dispersion_statistics(const Dispersions& d, const DispersionReport& report)
     for (const auto& c : outcome_columns()) {
         std::vector<double> v;
         for (const auto& o : report.outcomes)
-            if (o.flown) v.push_back(c.get(o));
+            if (counted(d, o)) v.push_back(c.get(o));
         outcomes[c.name] = stats_of(v);
         outcomes[c.name]["base"] = finite_or_null(report.base.flown ? c.get(report.base) : NAN);
     }
@@ -333,7 +410,7 @@ json dispersion_statistics(const Dispersions& d, const DispersionReport& report)
         std::vector<double> v;
         std::size_t within = 0;
         for (const auto& o : report.outcomes)
-            if (o.flown && i < o.terminal_errors.size()) {
+            if (counted(d, o) && i < o.terminal_errors.size()) {
                 v.push_back(o.terminal_errors[i]);
                 within += std::abs(o.terminal_errors[i]) <= report.terminal[i].tolerance ? 1 : 0;
             }
@@ -349,18 +426,22 @@ json dispersion_statistics(const Dispersions& d, const DispersionReport& report)
     // The reserve: what covers 99.865 % of the samples, beside FPRFAC's.
     json reserve = {{"covers_fraction", kCoverage}};
     std::vector<double> margin, shortfall;
-    for (const auto& o : report.outcomes)
-        if (o.flown) {
-            margin.push_back(o.propellant_margin_kg);
-            shortfall.push_back(o.velocity_shortfall_m_s);
-        }
-    const json margin_stats = stats_of(margin);
-    reserve["basis"] = d.mode == Mode::Reoptimized
-                           ? "payload loss of each converged sample against the base case's payload (kg)"
-                           : "propellant that makes up each sample's inertial velocity shortfall at cutoff: "
-                             "m_f (1 - exp(-dV / (g0 Isp_orbiter))), Appendix D's FPR form (kg)";
-    reserve["dispersion_reserve_kg"] = margin_stats["p99.865"];
-    reserve["margin"] = margin_stats;
+    if (d.mode == Mode::Guided) {
+        guided_reserve(d, report, reserve, margin);
+    } else {
+        for (const auto& o : report.outcomes)
+            if (o.flown) {
+                margin.push_back(o.propellant_margin_kg);
+                shortfall.push_back(o.velocity_shortfall_m_s);
+            }
+        const json margin_stats = stats_of(margin);
+        reserve["basis"] = d.mode == Mode::Reoptimized
+                               ? "payload loss of each converged sample against the base case's payload (kg)"
+                               : "propellant that makes up each sample's inertial velocity shortfall at cutoff: "
+                                 "m_f (1 - exp(-dV / (g0 Isp_orbiter))), Appendix D's FPR form (kg)";
+        reserve["dispersion_reserve_kg"] = margin_stats["p99.865"];
+        reserve["margin"] = margin_stats;
+    }
     if (d.mode == Mode::OpenLoop) reserve["velocity_shortfall_m_s"] = stats_of(shortfall);
     reserve["samples_counted"] = margin.size();
     reserve["samples_not_counted"] = n - margin.size();
@@ -376,6 +457,12 @@ json dispersion_statistics(const Dispersions& d, const DispersionReport& report)
         reserve["fprfac"] = nullptr;
     }
 
+    // Envelopes over every sample, or in guided mode over the orbit samples only.
+    std::vector<SampleOutcome> guided_orbits;
+    if (d.mode == Mode::Guided)
+        for (const auto& o : report.outcomes)
+            if (counted(d, o)) guided_orbits.push_back(o);
+    const std::vector<SampleOutcome>& enveloped = d.mode == Mode::Guided ? guided_orbits : report.outcomes;
     json stats = {{"name", d.name},
                   {"description", d.description},
                   {"base", d.base_source},
@@ -392,8 +479,9 @@ json dispersion_statistics(const Dispersions& d, const DispersionReport& report)
                   {"injection_errors", errors},
                   {"propellant_reserve", reserve},
                   {"envelopes",
-                   {{"altitude_m", envelope(report.outcomes, &SampleOutcome::history_altitude_m, report.base)},
-                    {"dynamic_pressure_Pa", envelope(report.outcomes, &SampleOutcome::history_q_Pa, report.base)}}}};
+                   {{"altitude_m", envelope(enveloped, &SampleOutcome::history_altitude_m, report.base)},
+                    {"dynamic_pressure_Pa", envelope(enveloped, &SampleOutcome::history_q_Pa, report.base)}}}};
+    if (d.mode == Mode::Guided) stats["no_orbit"] = no_orbit_summary(report);
     return stats;
 }
 
@@ -446,9 +534,9 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
 
     if (to_fly.empty()) {
         // Every sample came from the store.
-    } else if (d.mode == Mode::OpenLoop && options.open_loop_flyer) {
+    } else if (d.mode != Mode::Reoptimized && options.open_loop_flyer) {
         options.open_loop_flyer(to_fly, settle);
-    } else if (d.mode == Mode::OpenLoop) {
+    } else if (d.mode != Mode::Reoptimized) {
         std::vector<std::unique_ptr<TrajectoryEngine>> engines;
         for (int s = 0; s < pool.slots(); ++s) engines.push_back(std::make_unique<TrajectoryEngine>());
         auto evaluator = pool.make_evaluator([&](const std::vector<double>& job, int slot) {

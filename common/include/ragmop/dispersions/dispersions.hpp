@@ -27,12 +27,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ragmop/dispersions/guided_base.hpp"
 #include "ragmop/io/case_json.hpp"
 
 namespace ragmop::dispersions {
 
-enum class Mode { OpenLoop, Reoptimized };
-const char* to_string(Mode mode);  // "open_loop" | "reoptimized"
+// Guided: the atmospheric stages fly the base case's program open loop, the guided
+// stages (guidance.stages) fly closed-loop guidance to a guided cutoff (guided_base.hpp).
+enum class Mode { OpenLoop, Reoptimized, Guided };
+const char* to_string(Mode mode);  // "open_loop" | "reoptimized" | "guided"
 
 enum class DistributionKind { Normal, Uniform, TruncatedNormal };
 
@@ -73,6 +76,7 @@ struct Dispersions {
     int samples = 0;
     std::uint64_t seed = 0;
     Mode mode = Mode::OpenLoop;
+    GuidedStages guidance;            // mode guided: the stages flown on guidance
     double min_perigee_altitude_m = 80000.0;
     std::vector<DispersedInput> inputs;
     // Lower-triangular Cholesky factor of the correlation matrix (row-major, n x n);
