@@ -356,8 +356,8 @@ private:
             }
 
             const json* end_node = member(ev, "end_on");
-            // A guided cutoff (end_on a target) burns its liquid load toward the target:
-            // it needs liquid engines and fuel as "fuel" does.
+            // A guided cutoff (end_on a target) burns toward its target: it needs liquid
+            // engines as "fuel" does, and a load only to report the propellant left.
             const std::string end_word = string(end_node).value_or("fuel");
             const bool ends_on_fuel = !end_node || (end_node->is_string() && end_word != "time");
             const std::string fuel_word =
@@ -367,7 +367,7 @@ private:
                                                                    : " cuts off a liquid burn at its target") +
                                        ", but liquid_engines is 0" + (use_srm ? "" : " and there is no SRM (a coast)") +
                                        ": set end_on to \"time\"");
-            } else if (ends_on_fuel && i >= first_flown) {
+            } else if (ends_on_fuel && end_word == "fuel" && i >= first_flown) {
                 // Where the engine takes the fuel budget from (ATHREV): the first event of the
                 // burn, or with parallel burn event 1 only; a jump start may bring its own.
                 const bool jump_fuel = jump_fuel_kg > 0.0;
