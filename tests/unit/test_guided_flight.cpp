@@ -188,7 +188,9 @@ TEST(GuidedFlight, OnePercentMoreThrustCutsOffEarlierWithTheRocketEquationsPrope
 // A load too small for the target: the burn runs dry first, and the shortfall is the
 // rocket equation's propellant for the speed still missing, m (1 − exp(−ΔV/ve)), which
 // is what the full burn needed beyond this load but for the gravity loss of the missing
-// ~37 s and the steering (5 % allowed: ΔV is the speed gain at the depletion radius).
+// ~37 s and the steering: ΔV is the speed gain that reaches the target energy at the
+// depletion radius, which leaves out the gravity loss still to come (~7 % of the need
+// here), so 10 % is allowed.
 TEST(GuidedFlight, ShortLoadReportsTheShortfall) {
     json doc = guided_stage_case();
     doc["jump_start"]["liquid_fuel_kg"] = 50000.0;
@@ -200,7 +202,7 @@ TEST(GuidedFlight, ShortLoadReportsTheShortfall) {
     EXPECT_EQ(c.propellant_left_kg, 0.0);
     const double needed_beyond = full.propellant[0].burned_kg - 50000.0;
     std::cout << "shortfall " << c.shortfall_kg << " kg; the full burn needed " << needed_beyond << " kg more\n";
-    EXPECT_NEAR(c.shortfall_kg, needed_beyond, 0.05 * needed_beyond);
+    EXPECT_NEAR(c.shortfall_kg, needed_beyond, 0.10 * needed_beyond);
 }
 
 // Open loop, a velocity cutoff ends the burn at the target speed.
