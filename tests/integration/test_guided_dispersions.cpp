@@ -33,9 +33,9 @@ Dispersions shipped(int samples) {
 // (Appendix D) is the shipped base's fprfac.fpr_kg, printed beside it.
 //
 // Disabled: the reserve bound fails with the shipped input sigmas. Measured on the first
-// 20 samples (`ragmop dispersions` of the shipped file with "samples": 20): 20 of 20
-// reach orbit with injection errors below 1e-3 of END, but the margin's sigma is ~7 t
-// (2 sigma 16.0 t, 3 sigma 23.1 t, 99.865 % 11.3 t against FPRFAC's 3.45 t), dominated
+// 100 samples (`ragmop dispersions` of the shipped file with "samples": 100): 100 of 100
+// reach orbit with injection errors below 0.3 % of END, but the margin's sigma is ~8 t
+// (2 sigma 16.8 t, 3 sigma 24.8 t, 99.865 % 18.2 t against FPRFAC's 3.45 t), dominated
 // by the open-loop booster's dispersions that the orbiter's 537 t parallel burn makes up
 // (correlation with srm_propellant -0.87, srm_thrust -0.54). Either the sigmas or the
 // margin's definition (the event's burn, not the shared tank's) need the lead's review.
