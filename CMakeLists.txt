@@ -60,6 +60,12 @@ pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 # changes no result: the same instructions, addressed through the GOT).
 option(RAGMOP_BUILD_PYTHON "Build the Python module ragmop into build/python" ON)
 if(RAGMOP_BUILD_PYTHON)
+  # Debian's interpreter, the one install-deps.sh installs numpy, pandas, pytest and
+  # nbclient for: an interpreter earlier on PATH (pyenv, a virtualenv) has none of them.
+  # -DPython3_EXECUTABLE=... chooses another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG)
   if(pybind11_FOUND AND Python3_FOUND)

@@ -37,8 +37,9 @@ rows=$(($(wc -l <"$work/r/trajectory.csv") - 1))
 [ -s "$work/r/report.html" ] || fail "report wrote no report.html"
 if command -v gnuplot >/dev/null; then
     svgs=$(grep -o '<svg' "$work/r/report.html" | wc -l)
-    # 12 trajectory plots, 4 nominal-against-optimised, 2 convergence, 2 per-iteration histories
-    [ "$svgs" -eq 20 ] || fail "report.html has $svgs <svg> elements, expected 20"
+    # 13 trajectory plots (the instantaneous impact point among them), 4 nominal-against-
+    # optimised, 2 convergence, 2 per-iteration histories
+    [ "$svgs" -eq 21 ] || fail "report.html has $svgs <svg> elements, expected 21"
     [ -s "$work/r/trajectory-dense.csv" ] || fail "run wrote no trajectory-dense.csv (the plots' dense output)"
     [ -s "$work/r/nominal-trajectory-dense.csv" ] || fail "run wrote no nominal-trajectory-dense.csv"
     dense=$(($(wc -l <"$work/r/trajectory-dense.csv") - 1))

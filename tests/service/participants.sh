@@ -19,11 +19,21 @@ for k in $(seq 200); do
     "$bin/ragmop" workers --listen 6 >"$work/client-$k.log" 2>&1 &
     clients+=("$!")
 done
+# No coordinator runs on this domain: `workers` exits 1 saying so after its listen time,
+# which is the answer a client with its participant gives; a client that could not
+# create its participant fails otherwise.
 ok=0
 for k in "${!clients[@]}"; do
-    if wait "${clients[$k]}"; then ok=$((ok + 1)); else echo "client $((k + 1)) failed: $(cat "$work/client-$((k + 1)).log")" >&2; fi
+    wait "${clients[$k]}"
+    rc=$?
+    log="$work/client-$((k + 1)).log"
+    if [ "$rc" -eq 0 ] || { [ "$rc" -eq 1 ] && grep -q 'no coordinator answered' "$log"; }; then
+        ok=$((ok + 1))
+    else
+        echo "client $((k + 1)) failed (exit $rc): $(cat "$log")" >&2
+    fi
 done
 domain_errors=$(cat "$work"/client-*.log | grep -c 'creating DDS domain')
-saw=$(grep -l '^1 worker$' "$work"/client-*.log | wc -l)
+saw=$(grep -l '1 worker announce' "$work"/client-*.log | wc -l)
 echo "participants: $ok of 200 clients succeeded, $domain_errors DDS domain errors, $saw saw the worker"
 [ "$ok" -eq 200 ] && [ "$domain_errors" -eq 0 ] || exit 1

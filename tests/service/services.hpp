@@ -166,5 +166,19 @@ inline int wait_for_port(const fs::path& url_file, Process& coordinator, std::ch
 
 inline std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
 
+// The id `ragmop submit` printed on stdout: the first line of its log that is one word.
+// The log also holds stderr, where submit says it waits for a coordinator and Cyclone
+// reports the participants it refuses (lines with spaces); an id has none.
+inline std::string submitted_id(const std::string& log) {
+    std::size_t at = 0;
+    while (at < log.size()) {
+        const std::size_t end = std::min(log.find('\n', at), log.size());
+        const std::string line = log.substr(at, end - at);
+        if (!line.empty() && line.find(' ') == std::string::npos) return line;
+        at = end + 1;
+    }
+    return {};
+}
+
 
 }  // namespace ragmop::test

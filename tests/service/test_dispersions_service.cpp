@@ -92,7 +92,7 @@ TEST(ServiceDispersions, SubmittedRunsGiveTheEmbeddedTablesWith1And2Workers) {
         std::string log;
         ASSERT_EQ(s.ragmop({"submit", open_loop.string(), "--wait", "--out", out.string()}, "submit-open-" + std::to_string(n), &log), 0)
             << log << s.coordinator->log();
-        id = first_line(log);
+        id = submitted_id(log);
         EXPECT_NE(log.find(": " + orbit + " of 20 samples reached orbit"), std::string::npos) << log;
         // Progress lines, not one per sample.
         EXPECT_LT(std::count(log.begin(), log.end(), '\n'), 20) << log;
@@ -102,7 +102,7 @@ TEST(ServiceDispersions, SubmittedRunsGiveTheEmbeddedTablesWith1And2Workers) {
     std::string log;
     ASSERT_EQ(s.ragmop({"submit", reopt.string(), "--wait", "--out", out.string()}, "submit-reopt", &log), 0)
         << log << s.coordinator->log();
-    const std::string reopt_id = first_line(log);
+    const std::string reopt_id = submitted_id(log);
     expect_same_tables(out, want_reopt, "re-optimised, 2 worker processes");
     const std::string clog = s.coordinator->log();
     EXPECT_TRUE(std::regex_search(clog, std::regex("dispersions " + reopt_id +
@@ -275,7 +275,7 @@ TEST(ServiceDispersions, CancelledRunStopsAndIsNotResumed) {
     s.start_worker(1, 100);
     std::string log;
     ASSERT_EQ(s.ragmop({"submit", file.string()}, "submit", &log), 0) << log;
-    const std::string id = first_line(log);
+    const std::string id = submitted_id(log);
     ASSERT_TRUE(wait_for_text(*s.coordinator, "accepted dispersions " + id, 30s)) << s.coordinator->log();
     ASSERT_TRUE(wait_for_text(*s.workers.front(), "testing: job", 60s)) << s.workers.front()->log();
     EXPECT_EQ(s.ragmop({"cancel", id}, "cancel", &log), 0) << log;

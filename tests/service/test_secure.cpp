@@ -37,16 +37,6 @@ namespace {
 
 std::string secure_arg(const fs::path& pki) { return pki.string(); }
 
-// The case id `submit` printed: its first line on stdout. The log also holds stderr,
-// where Cyclone reports the participants it refuses, so the id is the first line that
-// names a demo case and nothing else.
-std::string submitted_id(const std::string& log) {
-    std::istringstream lines(log);
-    for (std::string line; std::getline(lines, line);)
-        if (line.rfind("two-stage-demo-", 0) == 0 && line.find(' ') == std::string::npos) return line;
-    return "";
-}
-
 int count(const std::string& text, const std::string& what) {
     int n = 0;
     for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;

@@ -37,7 +37,7 @@ TEST(Service, SubmitWatchAndIdenticalResultsWith1To3Workers) {
         if (n == 2) {
             // Submit without waiting, then watch it to the end.
             ASSERT_EQ(s.ragmop({"submit", kCase}, "submit-2", &case_id), 0) << case_id;
-            case_id = first_line(case_id);
+            case_id = submitted_id(case_id);
             std::string watched;
             EXPECT_EQ(s.ragmop({"watch", case_id}, "watch-2", &watched), 0);
             EXPECT_NE(watched.find(case_id + "  it "), std::string::npos) << watched;
@@ -219,7 +219,7 @@ TEST(Service, StudyThroughTheCoordinatorGivesTheEmbeddedTableAndIsKept) {
     const auto out = s.dir / "submitted";
     std::string log;
     ASSERT_EQ(s.ragmop({"submit", kStudy, "--wait", "--out", out.string()}, "submit", &log), 0) << log;
-    const std::string id = first_line(log);
+    const std::string id = submitted_id(log);
     EXPECT_EQ(id, "demo-grid-1") << log;
     // Issue 14: a compact line per member (start and end), not every iteration of every
     // member interleaved (about 500 lines).

@@ -119,6 +119,14 @@ TEST(Trust, ACrashLoopingWorkerDoesNotStarveAStudy) {
             ++restarts;
         }
     });
+    // The study starts once the loop is under way (two incarnations killed), so the id
+    // keeps reappearing through it however fast the machine flies the study.
+    for (int k = 0; k < 300 && restarts.load() < 2; ++k) std::this_thread::sleep_for(100ms);
+    if (restarts.load() < 2) {
+        done = true;
+        looper.join();
+        FAIL() << "the crash loop did not get under way\n" << s.coordinator->log();
+    }
     const auto study = std::string(RAGMOP_SOURCE_DIR) + "/configs/studies/demo-grid.json";
     std::string log;
     const int rc = s.ragmop({"submit", study, "--wait", "--out", (s.dir / "out").string()}, "submit", &log);
@@ -126,7 +134,6 @@ TEST(Trust, ACrashLoopingWorkerDoesNotStarveAStudy) {
     looper.join();
     EXPECT_EQ(rc, 0) << log;
     const std::string clog = s.coordinator->log();
-    EXPECT_GE(restarts.load(), 2) << clog;
     EXPECT_EQ(clog.find(" as attempt 2 "), std::string::npos) << clog;
     EXPECT_EQ(clog.find("worker w1 lost"), std::string::npos) << clog;
 }
@@ -148,7 +155,7 @@ TEST(Trust, FilesOverTheReplyLimitAreFetchedInParts) {
     EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit", &log),
               want.at("status") == "converged" ? 0 : 1)
         << log;
-    const std::string id = first_line(log);
+    const std::string id = submitted_id(log);
     const auto results = s.dir / "results" / id;
     ASSERT_TRUE(fs::is_directory(results)) << log;
     auto bytes = [](const fs::path& p) {

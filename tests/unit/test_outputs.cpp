@@ -424,7 +424,7 @@ TEST(SummaryJson, FailedFlightSaysWhyAndKeepsTheKeys) {
     EXPECT_NE(message.find("altitude fell below the ground"), std::string::npos) << message;
     EXPECT_TRUE(summary["injection"].is_null());
     EXPECT_EQ(summary["events"].size(), 1u);
-    EXPECT_EQ(summary.size(), 13u);  // the interface keys and "propellant" (issue 13)
+    EXPECT_EQ(summary.size(), 14u);  // the interface keys, "propellant" and "warnings"
 }
 
 TEST(SummaryJson, CircularOrbitHasZeroEccentricityAndEqualApsides) {
