@@ -5,24 +5,13 @@
 #include <ostream>
 
 #include "ragmop/core/units.hpp"
+#include "ragmop/io/text_file.hpp"
 
 namespace ragmop {
 
 namespace {
 
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
+std::string xml_escape(const std::string& s) { return markup_escape(s); }
 
 std::string coordinate(double lon_rad, double lat_rad, double alt_m) {
     return fmt::format("{:.9f},{:.9f},{:.3f}", units::to_deg(lon_rad), units::to_deg(lat_rad), alt_m);

@@ -109,4 +109,19 @@ std::string plain_folder_name(std::string_view name, std::string_view fallback) 
     return clean.empty() ? std::string(fallback) : clean;
 }
 
+std::string markup_escape(const std::string& text) {
+    std::string out;
+    out.reserve(text.size());
+    for (char c : text) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
 }  // namespace ragmop

@@ -21,19 +21,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
+std::string escape(const std::string& s) { return markup_escape(s); }
 
 std::string cell(const json& v) {
     if (v.is_null()) return "&ndash;";

@@ -35,6 +35,10 @@ public:
 // cannot be opened or read (a folder, a missing file).
 std::string read_bounded_file(const std::filesystem::path& path, std::size_t max_bytes, const std::string& what);
 
+// The text with & < > " written as XML/HTML character references (the KML file, the
+// HTML reports).
+std::string markup_escape(const std::string& text);
+
 // Replaces the file with text (temporary file, then rename). Throws OutputError naming
 // the path when it cannot be opened, written or renamed; the temporary is removed.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
