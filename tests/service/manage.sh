@@ -115,7 +115,7 @@ grep -q "^$second .* cancelled" "$work/cancelled.out" || fail "--state cancelled
 grep -q "^$first " "$work/cancelled.out" && fail "--state cancelled lists the finished case"
 grep -q "^1 of 2 cases" "$work/cancelled.out" || fail "--state cancelled count: $(cat "$work/cancelled.out")"
 timeout 30 "$bin/ragmop" cases --listen 3 --since 1h >"$work/since.out" 2>&1
-grep -q "^2 cases" "$work/since.out" || fail "--since 1h: $(cat "$work/since.out")"
+grep -q "^2 of 2 cases" "$work/since.out" || fail "--since 1h: $(cat "$work/since.out")"
 timeout 30 "$bin/ragmop" cases --listen 3 --study no-such-study >"$work/study.out" 2>&1
 grep -q "^0 of 2 cases" "$work/study.out" || fail "--study: $(cat "$work/study.out")"
 
@@ -131,7 +131,7 @@ grep -q "^$study .* cancelled" "$work/studies.out" || fail "studies: $(cat "$wor
 # `studies` filters as `cases` does: state, age.
 timeout 30 "$bin/ragmop" studies --listen 3 --state cancelled --since 1h >"$work/studies-f.out" 2>&1
 grep -q "^$study .* cancelled" "$work/studies-f.out" || fail "studies --state cancelled --since 1h: $(cat "$work/studies-f.out")"
-grep -q "^1 study" "$work/studies-f.out" || fail "studies --state cancelled count: $(cat "$work/studies-f.out")"
+grep -q "^1 of 1 study" "$work/studies-f.out" || fail "studies --state cancelled count: $(cat "$work/studies-f.out")"
 timeout 30 "$bin/ragmop" studies --listen 3 --state finished,running >"$work/studies-g.out" 2>&1
 grep -q "^0 of 1 study" "$work/studies-g.out" || fail "studies --state finished,running: $(cat "$work/studies-g.out")"
 timeout 30 "$bin/ragmop" cases --listen 3 --study "$study" --state running,queued >"$work/members.out" 2>&1
