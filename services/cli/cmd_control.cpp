@@ -115,16 +115,10 @@ std::optional<tp::ControlReply> control_request(tp::Domain& domain, const std::s
         }
         std::this_thread::sleep_for(20ms);
     }
-    requests.write(rq);
     tp::Waiter waiter(domain);
     waiter.attach(replies.condition());
-    while (Clock::now() < deadline) {
-        waiter.wait(200ms);
-        for (auto& s : replies.take())
-            if (s.valid && s.data.client_id == rq.client_id && s.data.request_id == rq.request_id &&
-                (coordinator.empty() || s.origin == coordinator))
-                return std::move(s.data);
-    }
+    const double left_s = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (auto reply = ask_coordinator(requests, replies, waiter, rq, left_s, coordinator)) return reply;
     std::cerr << "ragmop " << command << ": the coordinator did not reply within " << timeout_s
               << " s (a coordinator older than `ragmop cancel` does not know the request); retry with --timeout\n";
     return std::nullopt;

@@ -15,10 +15,7 @@ using namespace std::chrono_literals;
 namespace tp = transport;
 using Clock = std::chrono::steady_clock;
 
-namespace {
-
-// One request and its reply on the given reader and writer; nullopt after timeout_s.
-std::optional<tp::ControlReply> ask(tp::Writer<tp::ControlRequest>& requests, tp::Reader<tp::ControlReply>& replies,
+std::optional<tp::ControlReply> ask_coordinator(tp::Writer<tp::ControlRequest>& requests, tp::Reader<tp::ControlReply>& replies,
                                     tp::Waiter& waiter, const tp::ControlRequest& rq, double timeout_s,
                                     const std::string& coordinator) {
     requests.write(rq);
@@ -32,6 +29,9 @@ std::optional<tp::ControlReply> ask(tp::Writer<tp::ControlRequest>& requests, tp
     }
     return std::nullopt;
 }
+
+namespace {
+
 
 }  // namespace
 
@@ -58,7 +58,7 @@ std::vector<std::string> fetch_in_parts(tp::Domain& domain, const std::string& i
         for (;;) {
             const tp::ControlRequest rq{client, std::to_string(++request), "file-part",
                                         id + "\n" + name + "\n" + std::to_string(text.size())};
-            const auto reply = ask(requests, replies, waiter, rq, timeout_s, coordinator);
+            const auto reply = ask_coordinator(requests, replies, waiter, rq, timeout_s, coordinator);
             if (!reply) {
                 why = "the coordinator did not reply within " + std::to_string(static_cast<int>(timeout_s)) + " s";
                 break;

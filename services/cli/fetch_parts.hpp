@@ -5,12 +5,21 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ragmop/transport/domain.hpp"
+#include "ragmop/transport/topics.hpp"
 
 namespace ragmop::cli {
+
+// Writes one control request and waits for its reply (same client and request id; only
+// from `coordinator` when it is not empty) on the given reader; nullopt after timeout_s.
+std::optional<transport::ControlReply> ask_coordinator(transport::Writer<transport::ControlRequest>& requests,
+                                                       transport::Reader<transport::ControlReply>& replies,
+                                                       transport::Waiter& waiter, const transport::ControlRequest& rq,
+                                                       double timeout_s, const std::string& coordinator);
 
 // Fetches and writes out_dir/NAME for each name (already checked to be a plain relative
 // path). Returns "NAME (why)" for each one not written; empty when all were.
