@@ -55,8 +55,10 @@ set(RAGMOP_OPTIMIZER_SOURCES
   src/optimizer/optimize.cpp
   src/optimizer/optimality.cpp
   src/optimizer/optimizer.cpp
+  src/optimizer/options.cpp
   src/optimizer/problem.cpp
   src/optimizer/qy_search.cpp
+  src/optimizer/run_base.cpp
   src/optimizer/report.cpp
   src/optimizer/sqp.cpp
   src/optimizer/sqp_gradient.cpp

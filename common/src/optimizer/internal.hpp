@@ -132,6 +132,9 @@ std::vector<double> constraint_errors(const OptimizationProblem& problem, const 
 // β clipped to the parameters' bounds (nothing is flown outside them).
 std::vector<double> clip_to_bounds(const OptimizationProblem& problem, std::vector<double> beta);
 
+// Throws std::invalid_argument naming the first invalid option (OptimizerOptions::is_valid).
+void require_valid(const OptimizerOptions& options);
+
 // max_i |error_i| / END_i.
 double worst_error(const OptimizationProblem& problem, const std::vector<double>& errors);
 

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <utility>
 
-#include "flying_start.hpp"
 #include "internal.hpp"
+#include "run_base.hpp"
 #include "ragmop/optimizer/optimality.hpp"
 #include "ragmop/optimizer/step_fits.hpp"
 #include "ragmop/optimizer/weighting.hpp"
@@ -56,7 +56,6 @@ const char* to_string(WeightingSource source) {
 
 namespace {
 
-using detail::BatchRunner;
 using detail::UpdateEquations;
 
 std::string number(double v) {
@@ -91,42 +90,25 @@ struct WorkingSet {
     std::vector<bool> fixed;       // per parameter: on a bound with the gradient pushing outward
 };
 
-class Run {
+class Run : public detail::RunBase {
 public:
     Run(const OptimizationProblem& problem, const OptimizerOptions& options, Evaluator& evaluator,
         const ProgressCallback& progress)
-        : p_(problem),
-          o_(options),
-          progress_(progress),
-          runner_(evaluator, static_cast<int>(problem.constraints.size())),
-          n_(static_cast<int>(problem.parameters.size())),
-          m_(static_cast<int>(problem.constraints.size())),
-          sigma_(problem.maximize ? -1.0 : 1.0) {
+        : RunBase(problem, options, evaluator, progress) {
         for (const auto& ps : p_.parameters) beta_.push_back(ps.initial);
         beta_ = detail::clip_to_bounds(p_, std::move(beta_));
         old_pcon_.assign(static_cast<std::size_t>(n_), 0.0);
     }
 
+private:
     // Each step returns true once result_ is final; the loop holds no other state.
-    OptimizationResult execute() {
-        try {
-            if (!nominal())
-                while (!iterate()) {
-                }
-        } catch (const detail::EvaluatorFailure& e) {
-            finish(OptimizationStatus::EvaluationFailed, e.what());
-        }
-        return std::move(result_);
+    void run() override {
+        if (!nominal())
+            while (!iterate()) {
+            }
     }
 
-private:
-    struct Visited {
-        std::vector<double> beta;
-        EvaluationResult result;
-        std::vector<double> errors;
-        int iteration = 0;
-        std::optional<Optimality> optimality;
-    };
+    void end(OptimizationStatus status, const std::string& message) override { finish(status, message); }
 
     bool first_order() const { return o_.convergence_test == ConvergenceTest::FirstOrder; }
 
@@ -144,21 +126,7 @@ private:
         errors_ = detail::constraint_errors(p_, base_);
         if (!within_end(errors_)) return;
         first_met_ = true;
-        if (!feasible_.empty() && feasible_.back().beta == beta_) return;  // flown again (final record)
-        feasible_.push_back(Visited{beta_, base_, errors_, counters_.iterations, std::nullopt});
-    }
-
-    // The feasible point returned: the best by the payoff at the targets with the run's
-    // final trade factors (END slack does not decide), or nullptr.
-    const Visited* best_feasible() const {
-        std::vector<double> payoffs;
-        std::vector<std::vector<double>> errors;
-        for (const Visited& v : feasible_) {
-            payoffs.push_back(v.result.payoff);
-            errors.push_back(v.errors);
-        }
-        const int k = best_at_targets(payoffs, errors, result_.trade_factors, sigma_);
-        return k < 0 ? nullptr : &feasible_[static_cast<std::size_t>(k)];
+        feasible_.add(beta_, base_, errors_, counters_.iterations);  // a point flown again is there already
     }
 
     double worst(const std::vector<double>& e) const { return detail::worst_error(p_, e); }
@@ -202,53 +170,24 @@ private:
         r.trajectories = counters_.trajectories;
         r.parameters = beta_;
         r.constraint_errors = errors_;
-        result_.history.push_back(r);
-        if (progress_ && !progress_(r))
-            return finish(OptimizationStatus::Aborted,
-                          "stopped by the progress callback after iteration " + std::to_string(counters_.iterations));
+        if (!record(r)) return finish(OptimizationStatus::Aborted, stop_message());
         return false;
     }
 
-    // The returned point: the best feasible point visited ("never worse than
-    // what was seen"), else the last point flown. Always returns true.
+    // The returned point: the best feasible point visited ("never worse than what was
+    // seen"), chosen with the run's final trade factors, else the last point flown.
+    // Always returns true.
     bool finish(OptimizationStatus status, std::string message) {
-        result_.status = status;
-        result_.message = std::move(message);
         if (last_eq_) {
             result_.gnu = last_eq_->gnu;
             result_.trade_factors = scaled(last_eq_->gnu, -sigma_);
             result_.total_derivative = scaled(last_eq_->total_derivative, sigma_);
             result_.pcon = scaled(last_eq_->pcon, sigma_);
         }
-        result_.parameters = beta_;
-        result_.payoff = base_.payoff;
-        result_.constraints = base_.constraints;
-        result_.constraint_errors = errors_;
-        result_.returned_iteration = counters_.iterations;
-        result_.optimality.reset();
-        if (current_optimality_ && current_optimality_->first == beta_)
-            result_.optimality = current_optimality_->second;
-        const Visited* best = best_feasible();
-        const bool better_seen = best && best->beta != beta_;
-        if (better_seen && status == OptimizationStatus::Converged && result_.optimality)
-            result_.converged_iterate = make_converged_iterate(counters_.iterations, beta_, base_.payoff, errors_,
-                                                               *result_.optimality, best->result.payoff, best->errors);
-        if (better_seen) {
-            result_.parameters = best->beta;
-            result_.payoff = best->result.payoff;
-            result_.constraints = best->result.constraints;
-            result_.constraint_errors = best->errors;
-            result_.optimality = best->optimality;
-            result_.returned_iteration = best->iteration;
-            result_.message += "; the result is the best point that met every constraint, by the payoff at the "
-                               "targets (iteration " +
-                               std::to_string(best->iteration) + ")";
-            if (result_.converged_iterate) result_.message += describe(*result_.converged_iterate);
-        }
-        if (!start_note_.empty()) result_.message += "; " + start_note_;
-        set_payoff_at_targets(result_, p_.constraints.size());
-        counters_.evaluations = runner_.evaluations();
-        result_.counters = counters_;
+        std::optional<Optimality> here;
+        if (current_optimality_ && current_optimality_->first == beta_) here = current_optimality_->second;
+        return_point(status, std::move(message), detail::EndPoint{beta_, base_, errors_, here}, result_.trade_factors);
+        close();
         return true;
     }
 
@@ -335,21 +274,13 @@ private:
     // ---- the flow ----------------------------------------------------------------------
 
     bool nominal() {
-        EvaluationResult r = runner_.run_one(beta_);
-        ++counters_.trajectories;
-        if (!r.ok) {
-            detail::FlyingStart start = detail::find_flying_start(p_, beta_, r.failure, runner_);
-            counters_.trajectories += start.consumed;
-            if (!start.ok) {
-                base_.constraints.assign(static_cast<std::size_t>(m_), 0.0);
-                errors_.assign(static_cast<std::size_t>(m_), 0.0);
-                return finish(OptimizationStatus::EvaluationFailed, start.note);
-            }
-            start_note_ = start.note;
-            beta_ = std::move(start.beta);
-            r = std::move(start.result);
+        detail::Start start = fly_nominal(beta_);
+        if (!start.ok) {
+            base_.constraints.assign(static_cast<std::size_t>(m_), 0.0);
+            errors_.assign(static_cast<std::size_t>(m_), 0.0);
+            return finish(OptimizationStatus::EvaluationFailed, start.failure);
         }
-        accept(beta_, std::move(r));
+        accept(std::move(start.beta), std::move(start.result));
         return emit(StepKind::Nominal, std::nullopt, 0.0, 0.0);
     }
 
@@ -385,8 +316,7 @@ private:
         for (double& v : curvature.values) v *= last_qy_;
         const Optimality opt = optimality_here(influence, last_qy_ > 0.0 ? &curvature : nullptr);
         current_optimality_ = std::make_pair(beta_, opt);
-        for (Visited& v : feasible_)
-            if (v.beta == beta_) v.optimality = opt;
+        feasible_.attach(beta_, opt);
 
         UpdateReport report;
         report.influence = influence;
@@ -663,13 +593,6 @@ private:
         return finish(OptimizationStatus::Converged, why);
     }
 
-    const OptimizationProblem& p_;
-    const OptimizerOptions& o_;
-    const ProgressCallback& progress_;
-    BatchRunner runner_;
-    int n_, m_;
-    double sigma_;
-
     std::vector<double> beta_;
     EvaluationResult base_;
     std::vector<double> errors_;
@@ -689,14 +612,8 @@ private:
     std::optional<UpdateEquations> last_eq_;
     std::optional<std::pair<std::vector<double>, Optimality>> current_optimality_;
 
-    std::string start_note_;  // the feasibility phase's account, when the nominal did not fly
-    std::vector<Visited> feasible_;  // every accepted point that met every constraint, in order
-
     std::optional<double> stall_reference_;
     int stall_count_ = 0;
-
-    OptimizationCounters counters_;
-    OptimizationResult result_;
 };
 
 }  // namespace
@@ -706,6 +623,7 @@ Optimizer::Optimizer(OptimizerOptions options) : options_(options) {}
 OptimizationResult Optimizer::run(const OptimizationProblem& problem, Evaluator& evaluator,
                                   const ProgressCallback& progress) const {
     validate(problem);
+    detail::require_valid(options_);
     Run run(problem, options_, evaluator, progress);
     return run.execute();
 }

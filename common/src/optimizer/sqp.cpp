@@ -10,8 +10,8 @@
 #include <optional>
 #include <sstream>
 
-#include "flying_start.hpp"
 #include "internal.hpp"
+#include "run_base.hpp"
 #include "ragmop/optimizer/dense_qp.hpp"
 #include "ragmop/optimizer/optimality.hpp"
 #include "sqp_gradient.hpp"
@@ -23,16 +23,6 @@ namespace {
 using detail::BatchRunner;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-constexpr double kCentralWithin = 10.0;   // END: central differences only this close
-constexpr double kInitialTrust = 30.0;    // Δ0, scaled units
-constexpr double kMinTrust = 1e-4;
-constexpr double kMaxTrust = 1e4;
-constexpr int kMaxBacktracks = 12;        // α down to 2^-12
-constexpr int kStaleBacktracks = 3;       // with an updated B: α down to 2^-3, then reset B
-constexpr int kTrustResets = 2;           // shrinks of the trust box before "stalled"
-constexpr double kArmijo = 1e-4;
-constexpr double kNormalFraction = 0.8;   // of the trust box, for the restoration part
 
 std::string number(double v) {
     std::ostringstream s;
@@ -67,16 +57,57 @@ struct Derivatives {
     MatrixXd jac;     // rows × n: ∂c/∂x
 };
 
-class SqpRun {
+// The trust box around the current point, inside the bounds: offsets lo <= 0 <= hi.
+struct Box {
+    VectorXd lo, hi;
+};
+
+// The QP's step and its multipliers (one per row).
+struct QpStep {
+    VectorXd d;
+    VectorXd multipliers;
+};
+
+// What a line-search trial is judged against: the start's merit, the J = σφ a feasible
+// trial has to beat, and the merit's directional derivative along the step.
+struct Acceptance {
+    double merit0 = 0.0;
+    double j_ref = 0.0;
+    double directional = 0.0;
+};
+
+// The line search's outcome: the accepted trial (none: no acceptable step) and its α.
+struct LineSearch {
+    std::optional<Point> accepted;
+    double alpha = 0.0;
+};
+
+// The minimum-norm least-squares d of A d = -v, A the rows `rows` of `jac` (v their
+// values in `values`), with the columns marked in `held` zeroed: the Gauss–Newton step
+// toward those rows, and the second-order and feasibility corrections. 0 without rows.
+VectorXd min_norm_correction(const MatrixXd& jac, const std::vector<Eigen::Index>& rows, const VectorXd& values,
+                             double rank_threshold, const std::vector<bool>& held = {}) {
+    VectorXd d = VectorXd::Zero(jac.cols());
+    if (rows.empty()) return d;
+    MatrixXd a(static_cast<Eigen::Index>(rows.size()), jac.cols());
+    VectorXd rhs(static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        a.row(static_cast<Eigen::Index>(r)) = jac.row(rows[r]);
+        rhs(static_cast<Eigen::Index>(r)) = -values(rows[r]);
+    }
+    for (std::size_t j = 0; j < held.size(); ++j)
+        if (held[j]) a.col(static_cast<Eigen::Index>(j)).setZero();
+    Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(a);
+    cod.setThreshold(rank_threshold);
+    d = cod.solve(rhs);
+    return d;
+}
+
+class SqpRun : public detail::RunBase {
 public:
     SqpRun(const OptimizationProblem& problem, const OptimizerOptions& options, Evaluator& evaluator,
            const ProgressCallback& progress)
-        : p_(problem),
-          o_(options),
-          progress_(progress),
-          runner_(evaluator, static_cast<int>(problem.constraints.size())),
-          n_(static_cast<int>(problem.parameters.size())),
-          sigma_(problem.maximize ? -1.0 : 1.0) {
+        : RunBase(problem, options, evaluator, progress), trust_(options.sqp.initial_trust) {
         scale_.resize(n_);
         lower_.resize(n_);
         upper_.resize(n_);
@@ -102,22 +133,13 @@ public:
         b_ = initial_hessian();
     }
 
-    OptimizationResult execute() {
-        try {
-            nominal();
-            while (!done_) iterate();
-        } catch (const detail::EvaluatorFailure& e) {
-            finish(OptimizationStatus::EvaluationFailed, e.what());
-        }
-        return std::move(result_);
+private:
+    void run() override {
+        nominal();
+        while (!done_) iterate();
     }
 
-private:
-    struct Best {
-        Point point;
-        std::optional<Optimality> optimality;
-        int iteration = 0;
-    };
+    void end(OptimizationStatus status, const std::string& message) override { finish(status, message); }
 
     // ---- points ------------------------------------------------------------------------
 
@@ -164,7 +186,7 @@ private:
     // B0 = I / Δ0: with f scaled to a unit reduced gradient, the first optimisation step
     // goes to the edge of the initial trust box (the payoff is flat along the
     // constraints; a smaller step would only be grown back over several iterations).
-    MatrixXd initial_hessian() const { return MatrixXd::Identity(n_, n_) / kInitialTrust; }
+    MatrixXd initial_hessian() const { return MatrixXd::Identity(n_, n_) / o_.sqp.initial_trust; }
 
     double objective(const Point& pt) const { return sigma_ * pt.result.payoff / f_scale_; }
 
@@ -179,37 +201,23 @@ private:
 
     double merit(const Point& pt) const { return objective(pt) + nu_ * violation(pt.c); }
 
+    bool beyond_guard(const Point& pt) const {
+        return o_.feasibility_guard > 0.0 && ever_feasible_ && pt.worst > o_.feasibility_guard;
+    }
+
     // Consumed feasible points, each with the iteration whose update flew it: the one best
     // by the payoff at the targets is what the run returns (finish).
     void note(const Point& pt, int iteration, const std::optional<Optimality>& optimality = std::nullopt) {
         if (!pt.result.ok || !pt.feasible) return;
         const double j = sigma_ * pt.result.payoff;
         if (!best_j_ || j < *best_j_) best_j_ = j;
-        for (Best& b : feasible_)
-            if (b.point.beta == pt.beta) {
-                if (optimality) b.optimality = optimality;
-                return;
-            }
-        feasible_.push_back(Best{pt, optimality, iteration});
+        feasible_.add(pt.beta, pt.result, pt.errors, iteration, optimality);
     }
 
     // The latest multipliers known (the trade factors the returned point is chosen by).
     std::vector<double> reference_multipliers() const {
         if (current_optimality_) return current_optimality_->multipliers;
-        for (auto it = feasible_.rbegin(); it != feasible_.rend(); ++it)
-            if (it->optimality) return it->optimality->multipliers;
-        return {};
-    }
-
-    const Best* best_feasible() const {
-        std::vector<double> payoffs;
-        std::vector<std::vector<double>> errors;
-        for (const Best& b : feasible_) {
-            payoffs.push_back(b.point.result.payoff);
-            errors.push_back(b.point.errors);
-        }
-        const int k = best_at_targets(payoffs, errors, reference_multipliers(), sigma_);
-        return k < 0 ? nullptr : &feasible_[static_cast<std::size_t>(k)];
+        return feasible_.latest_multipliers();
     }
 
     // ---- records -----------------------------------------------------------------------
@@ -235,57 +243,25 @@ private:
         ProgressRecord r = std::move(*pending_record_);
         pending_record_.reset();
         r.optimality = optimality;
-        result_.history.push_back(r);
-        if (progress_ && !progress_(r))
-            finish(OptimizationStatus::Aborted,
-                   "stopped by the progress callback after iteration " + std::to_string(counters_.iterations));
+        if (!record(r)) finish(OptimizationStatus::Aborted, stop_message());
     }
 
     // Ends the run (the first call wins; every caller returns right after it, and the
-    // main loop stops on done_).
+    // main loop stops on done_). The returned point's own multipliers are its trade
+    // factors, else (a line-search trial never differenced) the latest known, by which
+    // it was chosen: the payoff at the targets is then still reported.
     void finish(OptimizationStatus status, std::string message) {
         if (done_) return;
         done_ = true;
         publish(std::nullopt);  // a stop it asks for is moot: the run ends here
-        const Point* out = &current_;
-        std::optional<Optimality> optimality = current_optimality_;
-        const Best* best = best_feasible();
-        const bool better_seen = best && best->point.beta != current_.beta;
-        result_.returned_iteration = counters_.iterations;
-        if (better_seen && status == OptimizationStatus::Converged && optimality)
-            result_.converged_iterate =
-                make_converged_iterate(counters_.iterations, current_.beta, current_.result.payoff, current_.errors,
-                                       *optimality, best->point.result.payoff, best->point.errors);
-        if (better_seen) {
-            out = &best->point;
-            optimality = best->optimality;
-            result_.returned_iteration = best->iteration;
-            message += "; the result is the best point that met every constraint, by the payoff at the targets "
-                       "(iteration " +
-                       std::to_string(best->iteration) + ")";
-            if (result_.converged_iterate) message += describe(*result_.converged_iterate);
-        }
-        if (!start_note_.empty()) message += "; " + start_note_;
-        result_.status = status;
-        result_.message = std::move(message);
-        result_.parameters = out->beta;
-        result_.payoff = out->result.payoff;
-        result_.constraints = out->result.constraints;
-        result_.constraint_errors = out->errors;
-        if (result_.constraints.empty()) {
-            result_.constraints.assign(p_.constraints.size(), 0.0);
-            result_.constraint_errors.assign(p_.constraints.size(), 0.0);
-        }
-        counters_.evaluations = runner_.evaluations();
-        result_.counters = counters_;
-        // The returned point's own multipliers, else (a line-search trial never
-        // differenced) the latest known, by which it was chosen: the payoff at the targets
-        // is then still reported.
-        if (optimality) result_.optimality = *optimality;
-        result_.trade_factors = optimality ? optimality->multipliers : reference_multipliers();
+        const std::vector<double> reference = reference_multipliers();
+        const bool at_end = return_point(
+            status, std::move(message),
+            detail::EndPoint{current_.beta, current_.result, current_.errors, current_optimality_}, reference);
+        result_.trade_factors = result_.optimality ? result_.optimality->multipliers : reference;
         result_.gnu.resize(result_.trade_factors.size());
         for (std::size_t i = 0; i < result_.trade_factors.size(); ++i) result_.gnu[i] = -sigma_ * result_.trade_factors[i];
-        if (derivatives_ && out == &current_) {
+        if (derivatives_ && at_end) {
             const DenseMatrix& pm = derivatives_->influence.partials;
             result_.total_derivative.assign(static_cast<std::size_t>(n_), 0.0);
             for (int j = 0; j < n_; ++j) {
@@ -295,7 +271,7 @@ private:
                 result_.total_derivative[static_cast<std::size_t>(j)] = v;
             }
         }
-        set_payoff_at_targets(result_, p_.constraints.size());
+        close();
     }
 
     // ---- the flow ----------------------------------------------------------------------
@@ -303,21 +279,15 @@ private:
     void nominal() {
         VectorXd x(n_);
         for (int j = 0; j < n_; ++j) x(j) = p_.parameters[static_cast<std::size_t>(j)].initial / scale_(j);
-        EvaluationResult r = runner_.run_one(beta_of(x));
-        ++counters_.trajectories;
-        if (!r.ok) {
-            detail::FlyingStart start = detail::find_flying_start(p_, beta_of(x), r.failure, runner_);
-            counters_.trajectories += start.consumed;
-            if (!start.ok) {
-                current_ = make_point(x, std::move(r));
-                finish(OptimizationStatus::EvaluationFailed, start.note);
-                return;
-            }
-            start_note_ = start.note;
-            for (int j = 0; j < n_; ++j) x(j) = start.beta[static_cast<std::size_t>(j)] / scale_(j);
-            r = std::move(start.result);
+        detail::Start start = fly_nominal(beta_of(x));
+        if (!start.ok) {
+            current_ = make_point(x, std::move(start.result));
+            finish(OptimizationStatus::EvaluationFailed, start.failure);
+            return;
         }
-        current_ = make_point(x, std::move(r));
+        if (start.probed)
+            for (int j = 0; j < n_; ++j) x(j) = start.beta[static_cast<std::size_t>(j)] / scale_(j);
+        current_ = make_point(x, std::move(start.result));
         note(current_, 0);
         ever_feasible_ = current_.feasible;
         emit(StepKind::Nominal, 0.0);
@@ -326,7 +296,7 @@ private:
 
     // Empty when the gradient batch failed (the run is then finished).
     std::optional<Derivatives> derivatives(const Point& pt) {
-        const bool central = pt.worst <= kCentralWithin;
+        const bool central = pt.worst <= o_.sqp.central_within;
         auto io = detail::bounded_influence_coefficients(p_, pt.beta, pt.result, central, runner_);
         counters_.trajectories += io.consumed;
         if (!io.ok) {
@@ -411,33 +381,41 @@ private:
         b_fresh_ = false;
     }
 
-    void iterate() {
-        if (!derivatives_) {
-            derivatives_ = derivatives(current_);
-            if (!derivatives_) return;
-            result_.influence = derivatives_->influence;
-            if (o_.on_influence) o_.on_influence(derivatives_->influence);
-            if (pending_secant_) {
-                bfgs_update(pending_secant_->s, lagrangian_gradient(*derivatives_, pending_secant_->multipliers) -
-                                                    pending_secant_->grad_lagrangian_before);
-                pending_secant_.reset();
-            }
-            current_optimality_ = optimality_at(current_, *derivatives_);
-            note(current_, counters_.iterations, current_optimality_);
+    // The current iterate's gradient batch, the BFGS update it completes, its record and
+    // the convergence test (judged on central differences only: forward ones, far from
+    // the constraints, are not accurate enough for the measure).
+    void differentiate() {
+        derivatives_ = derivatives(current_);
+        if (!derivatives_) return;
+        result_.influence = derivatives_->influence;
+        if (o_.on_influence) o_.on_influence(derivatives_->influence);
+        if (pending_secant_) {
+            bfgs_update(pending_secant_->s, lagrangian_gradient(*derivatives_, pending_secant_->multipliers) -
+                                                pending_secant_->grad_lagrangian_before);
+            pending_secant_.reset();
+        }
+        current_optimality_ = optimality_at(current_, *derivatives_);
+        note(current_, counters_.iterations, current_optimality_);
+        publish(current_optimality_->measure);
+        if (done_) return;
+        const bool central = derivatives_->influence.kind == DifferenceKind::Central;
+        if (central && current_.feasible && first_order_converged(*current_optimality_, current_.result.payoff)) {
+            emit(StepKind::Final, 0.0);
             publish(current_optimality_->measure);
             if (done_) return;
-            // Convergence is only judged on central differences (forward ones, far from
-            // the constraints, are not accurate enough for the measure).
-            const bool central = derivatives_->influence.kind == DifferenceKind::Central;
-            if (central && current_.feasible && first_order_converged(*current_optimality_, current_.result.payoff)) {
-                emit(StepKind::Final, 0.0);
-                publish(current_optimality_->measure);
-                if (done_) return;
-                finish(OptimizationStatus::Converged,
-                       describe_first_order(*current_optimality_, current_.result.payoff) +
-                           " with every constraint within END");
-                return;
-            }
+            finish(OptimizationStatus::Converged,
+                   describe_first_order(*current_optimality_, current_.result.payoff) +
+                       " with every constraint within END");
+        }
+    }
+
+    // One SQP iteration: gradient (once per iterate), trust box, normal step, QP,
+    // penalty, line search (with the second-order correction), feasibility correction,
+    // trust update, the new iterate.
+    void iterate() {
+        if (!derivatives_) {
+            differentiate();
+            if (done_) return;
         }
         if (counters_.iterations >= p_.max_iterations) {
             finish(OptimizationStatus::MaxIterations,
@@ -446,68 +424,87 @@ private:
                        number(current_.worst) + " END");
             return;
         }
-
         const Derivatives& d = *derivatives_;
-        const auto rows = static_cast<Eigen::Index>(rows_.size());
-
-        // Trust box, inside the bounds.
-        VectorXd box_lo(n_), box_hi(n_);
-        for (int j = 0; j < n_; ++j) {
-            box_lo(j) = std::max(-trust_, lower_(j) - current_.x(j));
-            box_hi(j) = std::min(trust_, upper_(j) - current_.x(j));
-            box_lo(j) = std::min(box_lo(j), 0.0);
-            box_hi(j) = std::max(box_hi(j), 0.0);
+        const Box box = trust_box();
+        const VectorXd dn = normal_step(d, box);
+        const QpStep qp = qp_step(d, box, dn);
+        const double directional = update_penalty(d, qp);
+        const Point start = current_;
+        const double j_ref =
+            start.feasible ? sigma_ * start.result.payoff : (best_j_ ? *best_j_ : std::numeric_limits<double>::infinity());
+        const Acceptance acceptance{merit(start), j_ref, directional};
+        const double step_norm = qp.d.cwiseAbs().maxCoeff();
+        LineSearch ls = line_search(d, start, qp, acceptance, step_norm);
+        if (!ls.accepted) {
+            no_acceptable_step(step_norm);
+            return;
         }
+        feasibility_correction(d, *ls.accepted);
+        trust_resets_ = 0;
+        update_trust(ls.alpha, step_norm);
+        advance(start, std::move(*ls.accepted), ls.alpha, d, qp.multipliers);
+    }
 
-        // Normal (restoration) part: Gauss–Newton toward the equalities and the violated
-        // inequalities, cut to kNormalFraction of the box.
+    // ---- the steps of an iteration -----------------------------------------------------
+
+    // The trust box |d_j| <= Δ, inside the bounds.
+    Box trust_box() const {
+        Box box{VectorXd(n_), VectorXd(n_)};
+        for (int j = 0; j < n_; ++j) {
+            box.lo(j) = std::max(-trust_, lower_(j) - current_.x(j));
+            box.hi(j) = std::min(trust_, upper_(j) - current_.x(j));
+            box.lo(j) = std::min(box.lo(j), 0.0);
+            box.hi(j) = std::max(box.hi(j), 0.0);
+        }
+        return box;
+    }
+
+    // The normal (restoration) part: Gauss–Newton toward the equalities and the violated
+    // inequalities, cut to normal_fraction of the box. A parameter on a bound with no
+    // room in the direction the Gauss–Newton step wants (an active TAUT(2) bound) would
+    // cut the whole step to zero, and so stop all restoration while the other parameters
+    // could restore the rows: such a parameter is held (its column dropped) and the
+    // minimum-norm solve repeated on the others, until no held-back component pushes
+    // outward.
+    VectorXd normal_step(const Derivatives& d, const Box& box) const {
+        const auto rows = static_cast<Eigen::Index>(rows_.size());
         std::vector<Eigen::Index> target_rows;
         for (Eigen::Index k = 0; k < rows; ++k)
             if (rows_[static_cast<std::size_t>(k)].equality || current_.c(k) > 0.0) target_rows.push_back(k);
         VectorXd dn = VectorXd::Zero(n_);
-        if (!target_rows.empty()) {
-            MatrixXd a(static_cast<Eigen::Index>(target_rows.size()), n_);
-            VectorXd rhs(static_cast<Eigen::Index>(target_rows.size()));
-            for (std::size_t r = 0; r < target_rows.size(); ++r) {
-                a.row(static_cast<Eigen::Index>(r)) = d.jac.row(target_rows[r]);
-                rhs(static_cast<Eigen::Index>(r)) = -current_.c(target_rows[r]);
-            }
-            // A parameter on a bound with no room in the direction the Gauss–Newton step
-            // wants (an active TAUT(2) bound) would cut the whole step below to zero, and
-            // so stop all restoration while the other parameters could restore the rows:
-            // such a parameter is held (its column dropped) and the minimum-norm solve
-            // repeated on the others, until no held-back component pushes outward.
-            std::vector<bool> held(static_cast<std::size_t>(n_), false);
-            VectorXd gn;
-            for (;;) {
-                MatrixXd af = a;
-                for (int j = 0; j < n_; ++j)
-                    if (held[static_cast<std::size_t>(j)]) af.col(j).setZero();
-                Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(af);
-                cod.setThreshold(1e-10);
-                gn = cod.solve(rhs);
-                bool more = false;
-                for (int j = 0; j < n_; ++j) {
-                    if (held[static_cast<std::size_t>(j)]) {
-                        gn(j) = 0.0;
-                        continue;
-                    }
-                    if ((gn(j) > 0.0 && box_hi(j) <= 0.0) || (gn(j) < 0.0 && box_lo(j) >= 0.0)) {
-                        held[static_cast<std::size_t>(j)] = true;
-                        more = true;
-                    }
-                }
-                if (!more) break;
-            }
-            double cut = 1.0;
+        if (target_rows.empty()) return dn;
+        std::vector<bool> held(static_cast<std::size_t>(n_), false);
+        VectorXd gn;
+        for (;;) {
+            gn = min_norm_correction(d.jac, target_rows, current_.c, o_.sqp.rank_threshold, held);
+            bool more = false;
             for (int j = 0; j < n_; ++j) {
-                if (gn(j) > 0.0 && kNormalFraction * box_hi(j) < gn(j)) cut = std::min(cut, kNormalFraction * box_hi(j) / gn(j));
-                if (gn(j) < 0.0 && kNormalFraction * box_lo(j) > gn(j)) cut = std::min(cut, kNormalFraction * box_lo(j) / gn(j));
+                if (held[static_cast<std::size_t>(j)]) {
+                    gn(j) = 0.0;
+                    continue;
+                }
+                if ((gn(j) > 0.0 && box.hi(j) <= 0.0) || (gn(j) < 0.0 && box.lo(j) >= 0.0)) {
+                    held[static_cast<std::size_t>(j)] = true;
+                    more = true;
+                }
             }
-            dn = std::max(cut, 0.0) * gn;
+            if (!more) break;
         }
+        const double fraction = o_.sqp.normal_fraction;
+        double cut = 1.0;
+        for (int j = 0; j < n_; ++j) {
+            if (gn(j) > 0.0 && fraction * box.hi(j) < gn(j)) cut = std::min(cut, fraction * box.hi(j) / gn(j));
+            if (gn(j) < 0.0 && fraction * box.lo(j) > gn(j)) cut = std::min(cut, fraction * box.lo(j) / gn(j));
+        }
+        dn = std::max(cut, 0.0) * gn;
+        return dn;
+    }
 
-        // The relaxed QP.
+    // The relaxed QP: min ∇fᵀd + ½dᵀBd with the linearised rows as far as the normal
+    // part dn satisfies them (equalities A d = A dn, inequalities up to max(0, their
+    // value after dn)), inside the box. A QP that fails leaves the normal part alone.
+    QpStep qp_step(const Derivatives& d, const Box& box, const VectorXd& dn) const {
+        const auto rows = static_cast<Eigen::Index>(rows_.size());
         QuadraticProgram qp;
         qp.h = DenseMatrix(n_, n_);
         for (int i = 0; i < n_; ++i)
@@ -527,202 +524,194 @@ private:
             for (int j = 0; j < n_; ++j) qp.a_in(static_cast<int>(r), j) = d.jac(in_rows[r], j);
             qp.b_in.push_back(std::max(0.0, lin_n(in_rows[r])) - current_.c(in_rows[r]));
         }
-        qp.lower.assign(box_lo.data(), box_lo.data() + n_);
-        qp.upper.assign(box_hi.data(), box_hi.data() + n_);
+        qp.lower.assign(box.lo.data(), box.lo.data() + n_);
+        qp.upper.assign(box.hi.data(), box.hi.data() + n_);
         const QuadraticSolution sol = solve_quadratic_program(qp);
-        VectorXd step = dn;
-        VectorXd multipliers = VectorXd::Zero(rows);
+        QpStep step{dn, VectorXd::Zero(rows)};
         if (sol.ok) {
-            for (int j = 0; j < n_; ++j) step(j) = sol.d[static_cast<std::size_t>(j)];
-            for (std::size_t r = 0; r < eq_rows.size(); ++r) multipliers(eq_rows[r]) = sol.mu[r];
-            for (std::size_t r = 0; r < in_rows.size(); ++r) multipliers(in_rows[r]) = sol.lambda[r];
+            for (int j = 0; j < n_; ++j) step.d(j) = sol.d[static_cast<std::size_t>(j)];
+            for (std::size_t r = 0; r < eq_rows.size(); ++r) step.multipliers(eq_rows[r]) = sol.mu[r];
+            for (std::size_t r = 0; r < in_rows.size(); ++r) step.multipliers(in_rows[r]) = sol.lambda[r];
         }
+        return step;
+    }
 
-        // Penalty parameter and the merit's directional derivative.
+    // The penalty ν of the L1 merit (at least penalty_factor × the largest multiplier,
+    // and enough for the step to be a descent direction of the merit where it reduces the
+    // linearised violation); returns the merit's directional derivative along the step.
+    double update_penalty(const Derivatives& d, const QpStep& qp) {
+        const VectorXd& step = qp.d;
         const double theta0 = violation(current_.c);
         const double theta_lin = violation(current_.c + d.jac * step);
         const double fd = d.grad_f.dot(step);
         const double quad = 0.5 * step.dot(b_ * step);
-        double nu_needed = rows > 0 ? 1.5 * multipliers.cwiseAbs().maxCoeff() : 0.0;
+        double nu_needed = !rows_.empty() ? o_.sqp.penalty_factor * qp.multipliers.cwiseAbs().maxCoeff() : 0.0;
         if (theta0 - theta_lin > 1e-12) nu_needed = std::max(nu_needed, 2.0 * (fd + quad) / (theta0 - theta_lin));
         nu_ = std::max(nu_, nu_needed + 1e-8);
-        const double directional = fd - nu_ * (theta0 - theta_lin);
+        return fd - nu_ * (theta0 - theta_lin);
+    }
 
-        const Point start = current_;
-        const double merit0 = merit(start);
-        const double j_ref = start.feasible ? sigma_ * start.result.payoff
-                                            : (best_j_ ? *best_j_
-                                                     : std::numeric_limits<double>::infinity());
-        auto acceptable = [&](const Point& trial, double alpha) {
-            if (!trial.result.ok) return false;
-            if (o_.feasibility_guard > 0.0 && ever_feasible_ && trial.worst > o_.feasibility_guard) return false;
-            if (trial.feasible && sigma_ * trial.result.payoff < j_ref) return true;
-            return directional < 0.0 && merit(trial) <= merit0 + kArmijo * alpha * directional;
-        };
+    // A trial is accepted when it flew, stays within the feasibility guard, and either
+    // meets every constraint with a better J than the reference or passes Armijo on the
+    // merit.
+    bool acceptable(const Point& trial, double alpha, const Acceptance& a) const {
+        if (!trial.result.ok) return false;
+        if (beyond_guard(trial)) return false;
+        if (trial.feasible && sigma_ * trial.result.payoff < a.j_ref) return true;
+        return a.directional < 0.0 && merit(trial) <= a.merit0 + o_.sqp.armijo * alpha * a.directional;
+    }
 
-        const double step_norm = step.cwiseAbs().maxCoeff();
-        std::optional<Point> accepted;
-        double alpha_accepted = 0.0;
-        // Trials x(α) for α = 2^-first … 2^-kMaxBacktracks, laddered, consumed in order.
-        auto ladder = [&](const std::function<VectorXd(double)>& x_at, int first, int last, int width) {
-            int next = first;
-            while (!accepted && next <= last) {
-                std::vector<std::vector<double>> batch;
-                std::vector<VectorXd> xs;
-                std::vector<double> alphas;
-                for (int w = 0; w < width && next + w <= last; ++w) {
-                    const double alpha = std::ldexp(1.0, -(next + w));
-                    xs.push_back(x_at(alpha));
-                    alphas.push_back(alpha);
-                    batch.push_back(beta_of(xs.back()));
-                }
-                const auto results = runner_.run(batch);
-                if (!results.empty()) last_trial_result_ = results.front();
-                for (std::size_t k = 0; k < results.size(); ++k) {
-                    ++counters_.trajectories;
-                    Point trial = make_point(xs[k], results[k]);
-                    note(trial, counters_.iterations + 1);
-                    if (acceptable(trial, alphas[k])) {
-                        accepted = std::move(trial);
-                        alpha_accepted = alphas[k];
-                        break;
-                    }
-                }
-                next += static_cast<int>(batch.size());
+    // Trials x(α) for α = 2^-first … 2^-last, flown `width` per batch and consumed in
+    // order until one is accepted (the later ones of its batch are discarded).
+    void ladder(const std::function<VectorXd(double)>& x_at, int first, int last, int width, const Acceptance& a,
+                LineSearch& out) {
+        int next = first;
+        while (!out.accepted && next <= last) {
+            std::vector<std::vector<double>> batch;
+            std::vector<VectorXd> xs;
+            std::vector<double> alphas;
+            for (int w = 0; w < width && next + w <= last; ++w) {
+                const double alpha = std::ldexp(1.0, -(next + w));
+                xs.push_back(x_at(alpha));
+                alphas.push_back(alpha);
+                batch.push_back(beta_of(xs.back()));
             }
-        };
-        const int max_backtracks = b_fresh_ ? kMaxBacktracks : kStaleBacktracks;
-        if (step_norm > 0.0) {
-            const int width = std::max(1, std::min(runner_.slots(), std::max(1, o_.max_ladder_width)));
-            // The full step alone first: most steps are taken whole, and when it is not,
-            // its constraint values give the second-order correction.
-            ladder([&](double a) -> VectorXd {
-                VectorXd x = start.x + a * step;
-                return x;
-            }, 0, 0, 1);
-            if (!accepted) {
-                const Point full_trial = make_point(start.x + step, last_trial_result_);
-                if (full_trial.result.ok) {
-                    // Second-order correction (Maratos): remove the part of the constraint
-                    // change the linearisation missed, d̂ = -A⁺ (c(x+d) - c(x) - A d), on
-                    // the rows the step meant to hold; then search along the arc
-                    // x + α d + α² d̂.
-                    const VectorXd missed = full_trial.c - (start.c + d.jac * step);
-                    std::vector<Eigen::Index> hold;
-                    for (Eigen::Index k = 0; k < rows; ++k)
-                        if (rows_[static_cast<std::size_t>(k)].equality || full_trial.c(k) > 0.0 ||
-                            multipliers(k) > 0.0)
-                            hold.push_back(k);
-                    VectorXd soc = VectorXd::Zero(n_);
-                    if (!hold.empty()) {
-                        MatrixXd a(static_cast<Eigen::Index>(hold.size()), n_);
-                        VectorXd rhs(static_cast<Eigen::Index>(hold.size()));
-                        for (std::size_t r = 0; r < hold.size(); ++r) {
-                            a.row(static_cast<Eigen::Index>(r)) = d.jac.row(hold[r]);
-                            rhs(static_cast<Eigen::Index>(r)) = -missed(hold[r]);
-                        }
-                        Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(a);
-                        cod.setThreshold(1e-10);
-                        soc = cod.solve(rhs);
-                    }
-                    ladder([&](double a) -> VectorXd {
-                        VectorXd x = start.x + a * step + a * a * soc;
-                        return x;
-                    }, 0, max_backtracks, width);
-                } else {
-                    ladder([&](double a) -> VectorXd {
-                        VectorXd x = start.x + a * step;
-                        return x;
-                    }, 1, max_backtracks, width);
+            const auto results = runner_.run(batch);
+            if (!results.empty()) last_trial_result_ = results.front();
+            for (std::size_t k = 0; k < results.size(); ++k) {
+                ++counters_.trajectories;
+                Point trial = make_point(xs[k], results[k]);
+                note(trial, counters_.iterations + 1);
+                if (acceptable(trial, alphas[k], a)) {
+                    out.accepted = std::move(trial);
+                    out.alpha = alphas[k];
+                    break;
                 }
             }
+            next += static_cast<int>(batch.size());
         }
+    }
 
-        if (!accepted) {
-            if (!b_fresh_) {
-                // The BFGS model may have lost touch; start it again from the same point.
-                b_ = initial_hessian();
-                b_fresh_ = true;
-                b_updated_ = false;
-                trust_ = std::max(kMinTrust, trust_ / 4.0);
-                return;
-            }
-            if (step_norm > 0.0 && trust_resets_ < kTrustResets && trust_ > kMinTrust) {
-                // A fresh model and still no acceptable step: the model is trusted too far
-                // (a curved constraint, a trajectory failing beyond a short distance).
-                // Shrink the trust box well inside the failed step and solve the QP again
-                // with the same derivatives (no new gradient batch) before giving up.
-                ++trust_resets_;
-                trust_ = std::max(kMinTrust, std::min(trust_, step_norm) / 16.0);
-                return;
-            }
-            const std::string why = step_norm > 0.0
-                                        ? "no acceptable step down to alpha = " + number(std::ldexp(1.0, -kMaxBacktracks))
-                                        : "the QP step is zero";
-            if (current_.feasible)
-                finish(OptimizationStatus::Stalled,
-                       why + " with " + describe_first_order(*current_optimality_, current_.result.payoff));
-            else
-                finish(OptimizationStatus::Infeasible, why + " from a point " + number(current_.worst) +
-                                                           " END outside the constraints");
+    // The backtracking line search: the full step alone first (most steps are taken
+    // whole, and when it is not, its constraint values give the second-order
+    // correction), then the arc x + αd + α²d̂ (or, the full step having failed, the line
+    // from α = ½) down to 2^-max_backtracks — 2^-stale_backtracks with an updated B.
+    LineSearch line_search(const Derivatives& d, const Point& start, const QpStep& qp, const Acceptance& a,
+                           double step_norm) {
+        LineSearch ls;
+        if (!(step_norm > 0.0)) return ls;
+        const VectorXd& step = qp.d;
+        const int max_backtracks = b_fresh_ ? o_.sqp.max_backtracks : o_.sqp.stale_backtracks;
+        const int width = std::max(1, std::min(runner_.slots(), std::max(1, o_.max_ladder_width)));
+        ladder([&](double alpha) -> VectorXd {
+            VectorXd x = start.x + alpha * step;
+            return x;
+        }, 0, 0, 1, a, ls);
+        if (ls.accepted) return ls;
+        const Point full_trial = make_point(start.x + step, last_trial_result_);
+        if (full_trial.result.ok) {
+            const VectorXd soc = second_order_correction(d, start, qp, full_trial);
+            ladder([&](double alpha) -> VectorXd {
+                VectorXd x = start.x + alpha * step + alpha * alpha * soc;
+                return x;
+            }, 0, max_backtracks, width, a, ls);
+        } else {
+            ladder([&](double alpha) -> VectorXd {
+                VectorXd x = start.x + alpha * step;
+                return x;
+            }, 1, max_backtracks, width, a, ls);
+        }
+        return ls;
+    }
+
+    // Second-order correction (Maratos): the part of the constraint change the
+    // linearisation missed, d̂ = -A⁺ (c(x+d) - c(x) - A d), on the rows the step meant to
+    // hold (equalities, violated rows and rows with a positive multiplier).
+    VectorXd second_order_correction(const Derivatives& d, const Point& start, const QpStep& qp,
+                                     const Point& full_trial) const {
+        const auto rows = static_cast<Eigen::Index>(rows_.size());
+        const VectorXd missed = full_trial.c - (start.c + d.jac * qp.d);
+        std::vector<Eigen::Index> hold;
+        for (Eigen::Index k = 0; k < rows; ++k)
+            if (rows_[static_cast<std::size_t>(k)].equality || full_trial.c(k) > 0.0 || qp.multipliers(k) > 0.0)
+                hold.push_back(k);
+        return min_norm_correction(d.jac, hold, missed, o_.sqp.rank_threshold);
+    }
+
+    // No trial accepted: reset an updated B (the model may have lost touch), else shrink
+    // the trust box well inside the failed step and solve the QP again with the same
+    // derivatives (a curved constraint, a trajectory failing beyond a short distance),
+    // else end the run Stalled (feasible) or Infeasible.
+    void no_acceptable_step(double step_norm) {
+        const SqpOptions& q = o_.sqp;
+        if (!b_fresh_) {
+            b_ = initial_hessian();
+            b_fresh_ = true;
+            b_updated_ = false;
+            trust_ = std::max(q.min_trust, trust_ / q.stale_trust_shrink);
             return;
         }
-
-        // Feasibility correction: an accepted step that left constraints outside END is
-        // followed by one Newton step back onto them with the Jacobian already known,
-        // x + d̂, d̂ = -A⁺ c(x) on the equality and violated rows (a second-order
-        // correction after acceptance), taken when it lowers the merit. One run instead of
-        // the restoration iteration (a whole gradient batch) that would follow.
-        if (!accepted->feasible) {
-            std::vector<Eigen::Index> hold;
-            for (Eigen::Index k = 0; k < rows; ++k)
-                if (rows_[static_cast<std::size_t>(k)].equality || accepted->c(k) > 0.0) hold.push_back(k);
-            if (!hold.empty()) {
-                MatrixXd a(static_cast<Eigen::Index>(hold.size()), n_);
-                VectorXd rhs(static_cast<Eigen::Index>(hold.size()));
-                for (std::size_t r = 0; r < hold.size(); ++r) {
-                    a.row(static_cast<Eigen::Index>(r)) = d.jac.row(hold[r]);
-                    rhs(static_cast<Eigen::Index>(r)) = -accepted->c(hold[r]);
-                }
-                Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(a);
-                cod.setThreshold(1e-10);
-                VectorXd xc = accepted->x + cod.solve(rhs);
-                for (int j = 0; j < n_; ++j) xc(j) = std::min(std::max(xc(j), lower_(j)), upper_(j));
-                const auto results = runner_.run({beta_of(xc)});
-                ++counters_.trajectories;
-                Point fixed = make_point(xc, results.front());
-                note(fixed, counters_.iterations + 1);
-                const bool guard_ok =
-                    !(o_.feasibility_guard > 0.0 && ever_feasible_ && fixed.worst > o_.feasibility_guard);
-                if (fixed.result.ok && guard_ok && fixed.worst < accepted->worst && merit(fixed) <= merit(*accepted))
-                    accepted = std::move(fixed);
-            }
+        if (step_norm > 0.0 && trust_resets_ < q.trust_resets && trust_ > q.min_trust) {
+            ++trust_resets_;
+            trust_ = std::max(q.min_trust, std::min(trust_, step_norm) / q.trust_reset_shrink);
+            return;
         }
-        trust_resets_ = 0;
-        // Trust box update.
-        if (alpha_accepted == 1.0) {
-            if (step_norm >= 0.5 * trust_) trust_ = std::min(kMaxTrust, 2.0 * trust_);
+        const std::string why = step_norm > 0.0
+                                    ? "no acceptable step down to alpha = " + number(std::ldexp(1.0, -q.max_backtracks))
+                                    : "the QP step is zero";
+        if (current_.feasible)
+            finish(OptimizationStatus::Stalled,
+                   why + " with " + describe_first_order(*current_optimality_, current_.result.payoff));
+        else
+            finish(OptimizationStatus::Infeasible,
+                   why + " from a point " + number(current_.worst) + " END outside the constraints");
+    }
+
+    // Feasibility correction: an accepted step that left constraints outside END is
+    // followed by one Newton step back onto them with the Jacobian already known,
+    // x + d̂, d̂ = -A⁺ c(x) on the equality and violated rows (clipped to the bounds),
+    // taken when it is nearer the constraints and lowers the merit. One run instead of
+    // the restoration iteration (a whole gradient batch) that would follow.
+    void feasibility_correction(const Derivatives& d, Point& accepted) {
+        if (accepted.feasible) return;
+        const auto rows = static_cast<Eigen::Index>(rows_.size());
+        std::vector<Eigen::Index> hold;
+        for (Eigen::Index k = 0; k < rows; ++k)
+            if (rows_[static_cast<std::size_t>(k)].equality || accepted.c(k) > 0.0) hold.push_back(k);
+        if (hold.empty()) return;
+        VectorXd xc = accepted.x + min_norm_correction(d.jac, hold, accepted.c, o_.sqp.rank_threshold);
+        for (int j = 0; j < n_; ++j) xc(j) = std::min(std::max(xc(j), lower_(j)), upper_(j));
+        const auto results = runner_.run({beta_of(xc)});
+        ++counters_.trajectories;
+        Point fixed = make_point(xc, results.front());
+        note(fixed, counters_.iterations + 1);
+        if (fixed.result.ok && !beyond_guard(fixed) && fixed.worst < accepted.worst && merit(fixed) <= merit(accepted))
+            accepted = std::move(fixed);
+    }
+
+    // Doubled (trust_growth) after a full step that used at least half of the box, cut
+    // to 2α‖d‖∞ after a backtracked one.
+    void update_trust(double alpha, double step_norm) {
+        if (alpha == 1.0) {
+            if (step_norm >= 0.5 * trust_) trust_ = std::min(o_.sqp.max_trust, o_.sqp.trust_growth * trust_);
         } else {
-            trust_ = std::max(kMinTrust, std::min(trust_, 2.0 * alpha_accepted * step_norm));
+            trust_ = std::max(o_.sqp.min_trust, std::min(trust_, 2.0 * alpha * step_norm));
         }
+    }
 
+    // The accepted trial becomes the iterate; its secant pair waits for its gradient.
+    void advance(const Point& start, Point accepted, double alpha, const Derivatives& d, const VectorXd& multipliers) {
         const StepKind kind = start.feasible ? StepKind::Optimization : StepKind::Restoration;
-        pending_secant_ = Secant{accepted->x - start.x, multipliers, lagrangian_gradient(d, multipliers)};
-        current_ = std::move(*accepted);
+        pending_secant_ = Secant{accepted.x - start.x, multipliers, lagrangian_gradient(d, multipliers)};
+        current_ = std::move(accepted);
         ever_feasible_ = ever_feasible_ || current_.feasible;
         derivatives_.reset();
         current_optimality_.reset();
         ++counters_.iterations;
         if (kind == StepKind::Restoration) ++counters_.restoration_steps;
-        emit(kind, alpha_accepted);
+        emit(kind, alpha);
     }
 
-    const OptimizationProblem& p_;
-    const OptimizerOptions& o_;
-    const ProgressCallback& progress_;
-    BatchRunner runner_;
-    int n_;
-    double sigma_;
     VectorXd scale_, lower_, upper_;
     std::vector<Row> rows_;
 
@@ -731,11 +720,10 @@ private:
     MatrixXd b_;
     bool b_fresh_ = true;
     bool b_updated_ = false;
-    double trust_ = kInitialTrust;
+    double trust_;
     int trust_resets_ = 0;  // trust-box shrinks since the last accepted step
     double nu_ = 0.0;
     bool ever_feasible_ = false;
-    std::string start_note_;  // the feasibility phase's account, when the nominal did not fly
     bool done_ = false;  // finish() was called
     std::optional<ProgressRecord> pending_record_;  // emitted, not yet published
 
@@ -749,11 +737,7 @@ private:
         VectorXd grad_lagrangian_before;
     };
     std::optional<Secant> pending_secant_;
-    std::vector<Best> feasible_;        // every feasible point consumed, in order
-    std::optional<double> best_j_;      // the lowest J = σφ among them (the line search's reference)
-
-    OptimizationCounters counters_;
-    OptimizationResult result_;
+    std::optional<double> best_j_;  // the lowest J = σφ among the feasible points (the line search's reference)
 };
 
 }  // namespace
@@ -761,6 +745,7 @@ private:
 OptimizationResult run_sqp(const OptimizationProblem& problem, Evaluator& evaluator, const OptimizerOptions& options,
                            const ProgressCallback& progress) {
     validate(problem);
+    detail::require_valid(options);
     SqpRun run(problem, options, evaluator, progress);
     return run.execute();
 }

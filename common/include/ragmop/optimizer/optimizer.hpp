@@ -145,6 +145,38 @@ const char* to_string(ConvergenceTest test);  // "first_order" | "pcon"
 
 struct InfluenceCoefficients;
 
+// The SQP method's knobs (sqp.hpp describes where each acts). Internal options: the case
+// JSON does not set them; the defaults are the measured values below.
+struct SqpOptions {
+    // Central differences once the worst constraint error is within this many END
+    // (forward ones before: restoration needs direction, not accuracy).
+    double central_within = 10.0;
+    // Δ0, the initial trust box in scaled units (3° of pitch at the manual's 0.1°
+    // perturbation; measured against 10 and 100: fewest trajectories over the §9.5
+    // sample, its poor nominal and the two-stage demo). B0 = I / Δ0.
+    double initial_trust = 30.0;
+    double min_trust = 1e-4, max_trust = 1e4;  // bounds of the trust box
+    // Backtracking: α down to 2^-max_backtracks with a fresh B; with an updated B only
+    // to 2^-stale_backtracks, then B is reset (a model that needs more has lost touch).
+    int max_backtracks = 12;
+    int stale_backtracks = 3;
+    // Shrinks of the trust box (to 1/trust_reset_shrink of the failed step) with a
+    // fresh B before the run ends Stalled.
+    int trust_resets = 2;
+    double trust_reset_shrink = 16.0;
+    double stale_trust_shrink = 4.0;  // the trust box is cut by this when B is reset
+    double trust_growth = 2.0;        // after a full step that used half the box or more
+    double armijo = 1e-4;             // η of the Armijo test on the L1 merit
+    // The restoration (normal) part of a relaxed step uses at most this fraction of the
+    // box (Byrd–Omojokun).
+    double normal_fraction = 0.8;
+    // ν >= penalty_factor × the largest multiplier (Byrd–Omojokun's rule).
+    double penalty_factor = 1.5;
+    // Relative rank threshold of the minimum-norm least-squares solves (Gauss–Newton,
+    // second-order and feasibility corrections).
+    double rank_threshold = 1e-10;
+};
+
 struct OptimizerOptions {
     double pcon_tolerance = 0.025;               // §3.3.6
     double scaled_restoration_factor = 50.0;     // §3.3.1: scale when |ψ_i| > 50 END_i
@@ -190,6 +222,11 @@ struct OptimizerOptions {
     // computed, before the step they produce (a caller's early warnings: a parameter
     // the first batch shows inert). Empty: not called. Does not change the run.
     std::function<void(const InfluenceCoefficients&)> on_influence;
+    SqpOptions sqp;
+
+    // False, with the option and what it accepts in `error` (when given), for options
+    // no run can use (as Ceres' Solver::Options::IsValid). Both methods check them.
+    bool is_valid(std::string* error = nullptr) const;
 };
 
 enum class StepKind { Nominal, Restoration, RestorationScaled, Optimization, Final };

@@ -37,9 +37,9 @@
 //    first step, sᵀy/sᵀs; reset to I/Δ0 if a line search with an updated B fails.
 //  - Line search: α = 1, ½, ¼, … on the L1 merit f + ν Σ|violation| (ν >= 1.5 max
 //    multiplier, Byrd–Omojokun's rule for a relaxed step), Armijo with η = 1e-4: at most
-//    kStaleBacktracks (3) halvings with an updated B — a quasi-Newton model that needs
+//    sqp.stale_backtracks (3) halvings with an updated B — a quasi-Newton model that needs
 //    more has lost touch, and is reset rather than searched down to tiny steps (on the
-//    poor nominal that cost 13 runs twice) — and kMaxBacktracks (12) with a fresh one.
+//    poor nominal that cost 13 runs twice) — and sqp.max_backtracks (12) with a fresh one.
 //    The full step is flown alone first; if it is not accepted, the second-order correction d̂ = -A⁺(c(x+d) - c(x) - A d) from its
 //    constraint values (the Maratos effect: on the sample the curvature of the orbit
 //    constraints over a 1° pitch step is several END) gives the arc x + αd + α²d̂ on
@@ -56,10 +56,13 @@
 //    constraints and lowers the merit. It replaces the restoration iteration (a whole
 //    gradient batch) that would otherwise follow: with it the §9.5 sample converges in
 //    95 trajectories instead of 125, its poor nominal in 117 instead of 162.
-//  - Trust box: Δ0 = 30 scaled units (3° of pitch at the manual's 0.1° perturbation;
+//  - Trust box: Δ0 = sqp.initial_trust = 30 scaled units (3° of pitch at the manual's 0.1° perturbation;
 //    measured against 10 and 100: fewest trajectories over the sample, its poor
 //    nominal and the demo); doubled after a full step that used at least half of it,
 //    cut to 2α‖d‖∞ after a backtracked one.
+//
+// Every knob named here is in OptimizerOptions::sqp (SqpOptions), validated with the
+// other options (OptimizerOptions::is_valid) before anything is flown.
 //
 // Convergence: every constraint within END and the shared first-order
 // measure (optimality.hpp) <= options.optimality_tolerance at an iterate whose
