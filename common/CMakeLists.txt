@@ -47,6 +47,7 @@ set(RAGMOP_EVALUATION_SOURCES
 set(RAGMOP_OPTIMIZER_SOURCES
   src/optimizer/batch_merger.cpp
   src/optimizer/batch_runner.cpp
+  src/optimizer/curvature_model.cpp
   src/optimizer/dense_qp.cpp
   src/optimizer/flying_start.cpp
   src/optimizer/influence.cpp

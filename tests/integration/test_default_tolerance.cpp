@@ -6,12 +6,11 @@
 // three-stage example stopped 48 kg, 0.033 %, short). Embedded evaluator, two slots.
 //
 // Gradient projection is compared on the cases where it converges with the default
-// test (the §9.5 sample, the three-stage example, the max-q and wind-axis demos). At
-// 1e-8 its QY search reaches the central-difference noise floor first (measure 4e-7 on
-// the three-stage example) and ends `stalled` with no descent: the point it stalls at
-// is what is compared. On the two-stage demo it stalls 0.0045 % short (predicted gain
-// 4e-6 of the payoff) and on the poor nominal it reaches NMAX 30 (README "Choosing the
-// method").
+// test (the §9.5 sample, both two-stage demos, the max-q demo and the three-stage
+// example). At 1e-8 its QY search reaches the central-difference noise floor first
+// (measure 2e-7 on the demo, 4e-7 on the wind-axis demo, 5e-6 on the sample) and ends
+// `stalled` with no descent: the point it stalls at is what is compared. On the poor
+// nominal it reaches NMAX 30 (README "Choosing the method").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,9 +67,24 @@ TEST(DefaultTolerance, SqpIsOptimalOnEveryShippedCase) {
 }
 
 TEST(DefaultTolerance, GradientProjectionIsOptimalWhereItConverges) {
-    for (const char* file : {"shuttle-1972-sample.json", "two-stage-demo-max-q.json", "two-stage-demo-wind-axis.json",
-                             "three-stage-example.json"})
+    for (const char* file : {"shuttle-1972-sample.json", "two-stage-demo.json", "two-stage-demo-max-q.json",
+                             "two-stage-demo-wind-axis.json", "three-stage-example.json"})
         expect_default_is_optimal(file, Method::GradientProjection);
+}
+
+// Where gradient projection's measure can reach 1e-7 (below the noise floor of the
+// demos' QY search it cannot, see above) it converges there, within 1e-6 of the 1e-8
+// answer: the three-stage example and the max-q demo (measured 147 046.005 and
+// 5 585.429 kg at the targets).
+TEST(DefaultTolerance, GradientProjectionConvergesAtTolerance1e7WhereTheNoiseAllows) {
+    for (const char* file : {"three-stage-example.json", "two-stage-demo-max-q.json"}) {
+        const OptimizationResult r = optimise(file, Method::GradientProjection, 1e-7);
+        ASSERT_EQ(r.status, OptimizationStatus::Converged) << file << ": " << r.message;
+        const OptimizationResult tight = optimise(file, Method::GradientProjection, 1e-8);
+        ASSERT_TRUE(r.payoff_at_targets && tight.payoff_at_targets) << file;
+        EXPECT_LE(std::abs(*r.payoff_at_targets - *tight.payoff_at_targets), 1e-6 * std::abs(*tight.payoff_at_targets))
+            << file << ": 1e-7 " << *r.payoff_at_targets << ", 1e-8 " << *tight.payoff_at_targets;
+    }
 }
 
 // On the §9.5 sample the converged point's predicted gain is below 1e-6 of the payoff,

@@ -113,6 +113,10 @@ struct SearchContext {
     // failed: along a curved constraint the straight QY line drifts by the square of
     // the step, and the guard would otherwise cut every step short.
     std::function<std::vector<double>(const std::vector<double>&)> correction = {};
+    // When no trial improves, fit the minimum below the smallest one from the slope
+    // TOTSLP before reporting no descent (qy_search.cpp, slope_fit). The run asks for it
+    // with a fresh H only: with a DFP-built H a re-initialisation is tried first.
+    bool fit_below_start = false;
 };
 
 struct SearchOutcome {

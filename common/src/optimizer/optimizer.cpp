@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "ragmop/optimizer/curvature_model.hpp"
 #include "internal.hpp"
 #include "run_base.hpp"
 #include "ragmop/optimizer/optimality.hpp"
@@ -203,6 +204,25 @@ private:
         return opt;
     }
 
+    // First-order optimality here, with the larger of the two predicted gains: by QY·H
+    // (the search's scale of H, the inverse-Hessian estimate along the last direction)
+    // and by the curvature model accumulated over the run (curvature_model.hpp). Either
+    // alone can understate what is left; the test passes only when both are small.
+    Optimality optimality_with_gain(const InfluenceCoefficients& influence, const DenseMatrix& h) const {
+        DenseMatrix along = h;
+        for (double& v : along.values) v *= last_qy_;
+        Optimality opt = optimality_here(influence, last_qy_ > 0.0 ? &along : nullptr);
+        if (const DenseMatrix* model = curvature_.inverse_hessian()) {
+            const Optimality accumulated = optimality_here(influence, model);
+            if (accumulated.predicted_gain_known &&
+                (!opt.predicted_gain_known || accumulated.predicted_gain > opt.predicted_gain)) {
+                opt.predicted_gain = accumulated.predicted_gain;
+                opt.predicted_gain_known = true;
+            }
+        }
+        return opt;
+    }
+
     // Every Equal constraint, the inequalities and bounds that first_order_optimality
     // keeps active (wrong-sign multipliers released). A problem of equalities only and
     // no bounds keeps every constraint and fixes nothing: the manual's update exactly.
@@ -310,11 +330,8 @@ private:
         if (!feasible) hold_bounds_against_restoration(influence, ws, h, eq);
         last_eq_ = eq;
 
-        // First-order optimality here, the predicted gain with QY·H (the search's scale of
-        // H, the inverse-Hessian estimate along the last direction).
-        DenseMatrix curvature = h;
-        for (double& v : curvature.values) v *= last_qy_;
-        const Optimality opt = optimality_here(influence, last_qy_ > 0.0 ? &curvature : nullptr);
+        if (influence.kind == DifferenceKind::Central) curvature_.observe(beta_, influence.partials, eq.gnu, sigma_, h);
+        const Optimality opt = optimality_with_gain(influence, h);
         current_optimality_ = std::make_pair(beta_, opt);
         feasible_.attach(beta_, opt);
 
@@ -530,7 +547,7 @@ private:
             return c.ok ? c.restoration : std::vector<double>(static_cast<std::size_t>(n_), 0.0);
         };
         const detail::SearchContext context{p_,           o_,        beta_,   base_,      sigma_, eq.gnu,
-                                            eq.direction, eq.totslp, guard(), correction};
+                                            eq.direction, eq.totslp, guard(), correction, h_fresh_};
         detail::SearchOutcome s = detail::qy_search(context, runner_);
         counters_.trajectories += s.consumed;
         ++counters_.qy_searches;
@@ -604,6 +621,7 @@ private:
     int searches_completed_ = 0;
     bool pending_dfp_ = false;
     bool force_reinit_ = false;
+    CurvatureModel curvature_;  // for the predicted gain
     bool after_search_ = false;
     bool first_met_ = false;
     double last_qy_ = 0.0;

@@ -234,11 +234,37 @@ private:
             found = p.usable && p.index < 0.0;
             return found;
         });
-        if (found)
+        if (found) {
             fits();
-        else
-            finish_no_descent("no trial improved the composite payoff index, down to QY = " +
-                              number(qys.empty() ? q_first : qys.back()));
+            return;
+        }
+        const std::string why =
+            "no trial improved the composite payoff index, down to QY = " + number(qys.empty() ? q_first : qys.back());
+        if (!c_.fit_below_start || !slope_fit()) finish_no_descent(why);
+    }
+
+    // Every trial down to the last halving is worse than the base, yet the index starts
+    // down (TOTSLP < 0): the minimum along the direction lies below the smallest trial
+    // (near convergence the start QY, set by the test parameter's minimum significant
+    // change, overshoots it). The quadratic through the base with its known slope TOTSLP
+    // and the smallest trial, I(QY) = TOTSLP·QY + ½c·QY², has its minimum at
+    // QY* = -TOTSLP / c inside (0, smallest trial); QY* is flown once and taken if it
+    // improves the index (a fitted, bracketed minimum). True when it did.
+    bool slope_fit() {
+        const Point& low = points_.back();
+        const double q = low.qy;
+        if (!low.usable || !(c_.totslp < 0.0) || !(q > 0.0)) return false;
+        const double curvature = 2.0 * (low.index - c_.totslp * q) / (q * q);
+        if (!(curvature > 0.0) || !std::isfinite(curvature)) return false;
+        const double x = -c_.totslp / curvature;
+        if (!(x > 0.0 && x < q)) return false;
+        const double predicted = 0.5 * c_.totslp * x;
+        const Point& p = record(x, runner_.run_one(beta_at(x)), SearchStepKind::Quadratic, predicted);
+        if (!(p.usable && p.index < 0.0)) return false;
+        choose(points_.size() - 1, "no trial improved the index down to QY = " + number(q) +
+                                       "; quadratic fit with the slope TOTSLP at QY = 0; fitted point taken");
+        out_.line_minimum = true;
+        return true;
     }
 
     std::vector<std::size_t> usable_points() const {

@@ -54,7 +54,13 @@
 //         repeats a point; after the last fit the best flown point is taken — never a
 //         point worse than one already seen;
 //       - the first trial not better than the base: QY is halved (at most twice) to look
-//         below the noise floor; if nothing improves, there is "no descent".
+//         below the noise floor; if nothing improves and H is fresh (normalised), the
+//         minimum below the smallest trial is fitted from the known slope TOTSLP at
+//         QY = 0 and that trial, I(QY) = TOTSLP·QY + ½c·QY², and QY* = -TOTSLP / c is
+//         flown once (beyond the manual: near the optimum the start QY, set by the test
+//         parameter's minimum significant change, overshoots the minimum, and on the
+//         two-stage demo every later search ended "no descent" 0.0045 % short); if
+//         that does not improve either, there is "no descent".
 //     Parallel: the growth and halving trials are flown as a ladder of up to
 //     min(slots, 8) consecutive candidates per batch, and the results are read in
 //     ladder order with exactly the sequential search's stopping rules; trials past the
@@ -63,7 +69,11 @@
 //     whose constraints are all within END, after its central-difference influence
 //     coefficients, the first-order optimality measure of optimality.hpp (the largest
 //     reduced-gradient component in the scaled parameters, relative to max(|φ|, 1)) is
-//     compared with optimality_tolerance; at or below it the run has converged. A QY
+//     compared with optimality_tolerance, and the predicted gain with gain_tolerance:
+//     the larger of the gains by QY·H (the curvature along the last search direction)
+//     and by the curvature model accumulated over the run (curvature_model.hpp: BFGS on
+//     the secant pairs of the Lagrangian gradient), so that a direction the last search
+//     did not take still counts; with both at or below them the run has converged. A QY
 //     search with no descent is not convergence: H is re-initialised and the search
 //     retried from the same point, and a second "no descent" ends the run Stalled.
 //  6'. Convergence, ConvergenceTest::Pcon (§3.3.6, BETCON of ANEWCH): all |Pcon_i| < 0.025, every |dβ_j| below
