@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "force_models.hpp"
 #include "ragmop/models/moment_balance.hpp"
@@ -23,6 +24,23 @@ Mat3 body_to_plumbline(double chi_p, double chi_y) {
 
 constexpr int kAttitudeIterations = 4;  // fixed, so the RHS stays a smooth function
 
+// The pitch-plane angle of attack of the attitude `dcm` (χp, χy), continuous in χp:
+// atan2 of the air-relative velocity in body axes gives α in (−π, π], which jumps by 2π
+// when the body axis passes opposite V_R; here that principal value is moved by the
+// multiple of 2π that brings it nearest `reference` = θ − χp (θ = atan2(V_x, V_y), the
+// velocity's pitch angle in the plumbline frame; α = θ − χp exactly when χy = 0). A χp
+// program that turns the body through the reverse of V_R (a polynomial extrapolated far
+// enough does) then keeps the sign of its α, and the qα limit holds the side the
+// program is on instead of flipping the body to the mirror attitude (§2.3: α is reduced
+// to hold the limit). The remaining branch cut, V_R pointing straight down the
+// plumbline vertical, is not met by an ascent.
+double continuous_alpha(const Mat3& dcm, const Vec3& v_rel, double reference) {
+    const Vec3 vb = dcm.transpose() * v_rel;
+    const double principal = std::atan2(vb.x(), vb.y());
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    return principal + kTwoPi * std::round((reference - principal) / kTwoPi);
+}
+
 }  // namespace
 
 Vec3 Dynamics::cg_body(const Segment& seg, double mass) const {
@@ -33,11 +51,6 @@ Vec3 Dynamics::cg_body(const Segment& seg, double mass) const {
     const double x_in = st.cg_x(dm, cg_cursor_);
     const double z_in = st.cg_z(dm, c2);
     return Vec3(z_in, x_in, 0.0);
-}
-
-double Dynamics::alpha_of(const Mat3& dcm, const Vec3& v_rel) const {
-    const Vec3 vb = dcm.transpose() * v_rel;
-    return std::atan2(vb.x(), vb.y());
 }
 
 // Attitude (§3.2.7): the vertical rise, the stage's χ polynomials, and the overrides
@@ -113,6 +126,8 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
     };
     angles(d.dcm_PB, d.alpha, d.beta);
     if (!moving) return;
+    const double theta = std::atan2(d.v_rel.x(), d.v_rel.y());
+    const double program_alpha = continuous_alpha(d.dcm_PB, d.v_rel, theta - d.chi_p);
 
     // α target: FACT control after the programmed tilt, then the qα limit.
     std::optional<double> alpha_target;
@@ -124,12 +139,13 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
             case AlphaMode::Optimized: break;
         }
     }
-    const double a_now = alpha_target.value_or(d.alpha);
+    const double a_now = alpha_target.value_or(program_alpha);
     if (d.q * std::abs(a_now) > q_alpha_limit) alpha_target = std::copysign(q_alpha_limit / d.q, a_now);
     if (alpha_target) {
         // α decreases one for one with χp (exactly so when χy = 0): fixed-point steps.
         for (int i = 0; i < kAttitudeIterations; ++i) {
-            d.chi_p += alpha_of(body_to_plumbline(d.chi_p, d.chi_y), d.v_rel) - *alpha_target;
+            const Mat3 dcm = body_to_plumbline(d.chi_p, d.chi_y);
+            d.chi_p += continuous_alpha(dcm, d.v_rel, theta - d.chi_p) - *alpha_target;
         }
         d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
         angles(d.dcm_PB, d.alpha, d.beta);

@@ -115,7 +115,6 @@ private:
     Vec3 cg_body(const Segment& seg, double mass) const;
     void attitude(double t, const Segment& seg, const AerodynamicsModel& aero, const double* coef, Derived& d) const;
     void thrust_vector(const Segment& seg, const StageModel& stage, const ThrustEventSettings& ev, Derived& d) const;
-    double alpha_of(const Mat3& dcm, const Vec3& v_rel) const;
 
     const Vehicle& vehicle_;
     const LaunchFrame& frame_;
