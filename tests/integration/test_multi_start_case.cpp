@@ -1,6 +1,6 @@
 // Multi-start (optimization.starts) on the §9.5 sample from a random nominal that alone
 // stalls short: bench/random_nominals.hpp seed 2 of the sample's box ends at NMAX near
-// 36 011.8 kg at the targets, 0.6 % below the shipped nominal's optimum (tests/
+// 36 017.4 kg at the targets, 0.58 % below the shipped nominal's optimum (tests/
 // integration/test_random_nominals.cpp). With six starts in a box half as wide as the
 // random-nominal box around it, three optimised, the
 // run is to reach the shipped nominal's optimum, 36 228.35 kg at the targets (the shipped

@@ -1,16 +1,17 @@
 // The qα limit where the χp program turns the body through the reverse of the relative
-// velocity. The §9.5 sample at the second point that random nominals reached (README
-// "Random nominals": TAUT(5) 385.87 s, CPTBL(3) 21.07°, CPOTBL 52.10°/99.90°) has a
-// first-stage χp quadratic that, extrapolated to staging at 139.87 s, pitches the body
-// far past the velocity: the program's α grows through 180° late in stage 1, where the
-// qα limit (3000 lb deg/ft², 143 640.777 Pa deg) holds α at limit/q. Measured before
-// α was taken continuously in χp (dynamics.cpp, continuous_alpha): the principal value
-// of α jumped from +180° to −180° there, the limit flipped the body from α = +23.5° to
-// the mirror attitude α = −23.5°, and once that moment fell before staging (CPTBL(2)
-// above ≈ 15.777°) the injection state had a crease in CPTBL(2) — injection velocity
-// 234 → 447 m/s per degree — and a jump with the fixed-step RK4 integrator (+4.7 m/s
-// in 0.01°). §2.3 of the manual reduces α to hold the limit: the program's side is
-// kept and the injection state is smooth in CPTBL(2).
+// velocity. At the §9.5 sample's parameters below (TAUT(5) 385.87 s, CPTBL(3) 21.07°,
+// CPOTBL 52.10°/99.90°, CPTBL(2) about 15.7–15.8°: where random nominals of the README's
+// "Random nominals" were caught) the first-stage χp quadratic, extrapolated to staging
+// at 139.87 s, pitches the body far past the velocity: the program's α grows through
+// 180° late in stage 1, where the qα limit (3000 lb deg/ft², 143 640.777 Pa deg) holds α
+// at limit/q. With α taken as its principal value (atan2, in (−180°, 180°]) the limit
+// flipped the body there from α = +23.5° to the mirror attitude α = −23.5°, and once that
+// moment fell before staging (CPTBL(2) above ≈ 15.777°) the injection state had a crease
+// in CPTBL(2) — injection velocity 234 → 447 m/s per degree — and a jump with the
+// fixed-step RK4 integrator (+4.7 m/s in 0.01°): measured, and each test below failed
+// so. §2.3 of the manual reduces α to hold the limit: with α continuous in χp
+// (dynamics.cpp, continuous_alpha) the program's side is kept and the injection state
+// is smooth in CPTBL(2).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -11,8 +11,8 @@
 //  - §9.5 sample (6 seeds: each run takes seconds): measured, 5 of the 6 nominals
 //    crash (before the feasibility phase every one of them ended `trajectory_failed`
 //    after one trajectory) and those 5 converge to 36 228.35–36 228.43 kg at the
-//    targets; seed 2 ends at NMAX near 36 011.8 kg (the second point of the README's
-//    "Random nominals"). Asserted: at least 5 converge, every converged answer within
+//    targets; seed 2 ends at NMAX near 36 017.4 kg (the second local optimum of the
+//    README's "Random nominals", stage 1 held at the qα limit to staging). Asserted: at least 5 converge, every converged answer within
 //    0.01 % of the best, and the best is the shipped sample's optimum (36 228.35 kg at
 //    the targets) within 0.01 %.
 #include <gtest/gtest.h>
