@@ -30,9 +30,13 @@ void fly_case(benchmark::State& state, const std::string& file) {
 
 void BM_SampleNominal(benchmark::State& s) { fly_case(s, "shuttle-1972-sample.json"); }
 void BM_TwoStageDemo(benchmark::State& s) { fly_case(s, "two-stage-demo.json"); }
+void BM_TwoStageDemoMaxQ(benchmark::State& s) { fly_case(s, "two-stage-demo-max-q.json"); }
+void BM_ThreeStageExample(benchmark::State& s) { fly_case(s, "three-stage-example.json"); }
 
 }  // namespace
 
 BENCHMARK(BM_SampleNominal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoStageDemo)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoStageDemoMaxQ)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThreeStageExample)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

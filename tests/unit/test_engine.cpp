@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "ragmop/core/units.hpp"
 #include "ragmop/evaluation/functions.hpp"
+#include "ragmop/io/case_json.hpp"
 #include "ragmop/io/run_outputs.hpp"
 #include "ragmop/models/earth.hpp"
 #include "ragmop/problem/case_problem.hpp"
@@ -789,4 +791,50 @@ TEST(Engine, CancelFlagStopsTheFlightBetweenSteps) {
     stop = true;
     t.join();
     EXPECT_EQ(mid.status, FlightStatus::Cancelled) << mid.message;
+}
+
+// An optimisation flies without print or event points (FlightOptions{false, false}): the
+// final point is then built once at the end instead of at every print, and it, the path
+// maxima and the event-boundary states must be the bits of the flight that keeps every
+// point, for each mix of the two options, for a completed flight (the shipped §9.5 sample
+// and the two-stage demo) and for flights that end early (a crash, the time limit).
+TEST(Engine, FlightsWithoutPointsEndOnTheFullFlightsFinalPoint) {
+    const auto same = [](const TrajectoryPoint& a, const TrajectoryPoint& b) {
+        // The record is an enum, an int and doubles (no padding): equal bytes, equal bits
+        // (NaN impact points included).
+        return std::memcmp(&a, &b, sizeof(TrajectoryPoint)) == 0;
+    };
+    std::vector<CaseSettings> cases;
+    for (const char* file : {"shuttle-1972-sample.json", "two-stage-demo.json"})
+        cases.push_back(load_case_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + file));
+    {
+        CaseSettings crash = single_stage(1.5e6, 300.0, 1.0e5, 5.0);  // burns 5 s, then coasts down
+        ThrustEventSettings coast = crash.events[0];
+        coast.liquid_engines = 0;
+        coast.duration_s = 600.0;
+        crash.events.push_back(coast);
+        cases.push_back(crash);
+        CaseSettings limited = single_stage(3e6, 900.0, 2e5, 150.0);
+        limited.integrator.max_flight_time_s = 60.0;
+        cases.push_back(limited);
+    }
+    for (const CaseSettings& cs : cases) {
+        Vehicle v(cs);
+        const FlightResult full = fly(v, v.nominal_parameters());
+        ASSERT_FALSE(full.points.empty());
+        ASSERT_NE(full.final_point.time_s, 0.0);
+        for (const FlightOptions options : {FlightOptions{false, false}, FlightOptions{false, true}, FlightOptions{true, false}}) {
+            const FlightResult r = fly(v, v.nominal_parameters(), options);
+            EXPECT_EQ(r.status, full.status) << cs.name;
+            EXPECT_EQ(r.message, full.message) << cs.name;
+            EXPECT_TRUE(same(r.final_point, full.final_point)) << cs.name << " t " << r.final_point.time_s;
+            EXPECT_EQ(r.max_dynamic_pressure_Pa, full.max_dynamic_pressure_Pa);
+            EXPECT_EQ(r.max_q_alpha_Pa_rad, full.max_q_alpha_Pa_rad);
+            EXPECT_EQ(r.max_axial_acceleration_g, full.max_axial_acceleration_g);
+            ASSERT_EQ(r.event_end_points.size(), full.event_end_points.size());
+            for (std::size_t k = 0; k < r.event_end_points.size(); ++k)
+                EXPECT_TRUE(same(r.event_end_points[k], full.event_end_points[k]));
+            EXPECT_EQ(r.counters.rhs_evaluations, full.counters.rhs_evaluations);
+        }
+    }
 }

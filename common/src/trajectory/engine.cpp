@@ -102,6 +102,7 @@ private:
             if (e == EventEndResult::Failed) return;
             if (e == EventEndResult::Injection) break;
         }
+        f_.settle_final_point();
         if (!res_.points.empty() || res_.status == FlightStatus::Completed) {
             res_.status = FlightStatus::Completed;
             res_.message = "injection at t = " + std::to_string(res_.final_point.time_s) + " s";
@@ -186,7 +187,7 @@ private:
                          "the vehicle does not lift off: thrust " + std::to_string(d.thrust) + " N against weight " +
                              std::to_string(d.mass * cs_.earth.g0_m_s2) + " N (thrust-to-weight " +
                              std::to_string(d.thrust / (d.mass * cs_.earth.g0_m_s2)) + ")");
-                    res_.final_point = make_point(f_.dyn, d, y_, seg_, start_caption);
+                    res_.final_point = make_point(f_.dyn, d, y_, seg_.event, start_caption);
                     return false;
                 }
             }
@@ -271,7 +272,7 @@ private:
                                            *step_start_extremes, end_values, sample);
                     }
                     f_.note_extremes(d);
-                    if (f_.options.record_steps) res_.step_points.push_back(make_point(f_.dyn, d, y_, seg_, EventKind::None));
+                    if (f_.options.record_steps) res_.step_points.push_back(make_point(f_.dyn, d, y_, seg_.event, EventKind::None));
                     previous_step_start = step_start_extremes;
                     step_start_extremes = end_values;
                 } else {
@@ -457,6 +458,7 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         f.result.status = FlightStatus::IntegratorFailure;
         f.result.message = e.what();
     }
+    f.settle_final_point();
     return std::move(f.result);
 }
 

@@ -39,16 +39,29 @@ bool Flight::eval(double t, const State& y, Derived& d) {
 void Flight::record(double t, const State& y, EventKind kind) {
     Derived d;
     if (!eval(t, y, d)) return;
-    TrajectoryPoint p = make_point(dyn, d, y, seg, kind);
     note_extremes(d);
-    if (kind == EventKind::None ? options.record_prints : options.record_events) result.points.push_back(p);
-    result.final_point = p;
+    if (!(kind == EventKind::None ? options.record_prints : options.record_events)) {
+        // Not kept: only the last one is ever read (as the final point), so its record is
+        // built once, from what make_point reads, when the flight asks for it.
+        unbuilt_final_ = UnbuiltPoint{d, y, seg.event, kind};
+        return;
+    }
+    unbuilt_final_.reset();
+    result.points.push_back(make_point(dyn, d, y, seg.event, kind));
+    result.final_point = result.points.back();
+}
+
+void Flight::settle_final_point() {
+    if (!unbuilt_final_) return;
+    const UnbuiltPoint& u = *unbuilt_final_;
+    result.final_point = make_point(dyn, u.d, u.y, u.event, u.kind);
+    unbuilt_final_.reset();
 }
 
 void Flight::boundary(double t, const State& y, std::vector<TrajectoryPoint>& into) {
     Derived d;
     if (!eval(t, y, d)) return;
-    into.push_back(make_point(dyn, d, y, seg, EventKind::None));
+    into.push_back(make_point(dyn, d, y, seg.event, EventKind::None));
 }
 
 bool Flight::extremes_at(double t, const State& y, ExtremeValues& v) {

@@ -5,6 +5,8 @@
 // the engine.
 #pragma once
 
+#include <optional>
+
 #include "attitude_program.hpp"
 #include "detectors.hpp"
 #include "guided_stage.hpp"
@@ -31,6 +33,10 @@ public:
     bool eval(double t, const State& y, Derived& d);
     // A point of the trajectory at (t, y) with its caption (None: a periodic print).
     void record(double t, const State& y, EventKind kind);
+    // result.final_point from the last record() when that point was not kept (a flight
+    // that keeps no prints builds one record, not one per print): called before the
+    // final point is read and when the flight ends.
+    void settle_final_point();
     // The state at an event boundary, kept whatever the print options.
     void boundary(double t, const State& y, std::vector<TrajectoryPoint>& into);
 
@@ -67,6 +73,16 @@ public:
     PropellantLedger ledger{result.propellant};
     FlightDetectors detectors;
     GuidedStage guided;
+
+private:
+    // What make_point reads for a point recorded but not kept.
+    struct UnbuiltPoint {
+        Derived d;
+        State y;
+        int event = 0;
+        EventKind kind = EventKind::None;
+    };
+    std::optional<UnbuiltPoint> unbuilt_final_;
 };
 
 }  // namespace ragmop::detail

@@ -29,8 +29,7 @@ Vec3 earth_fixed(const LaunchFrame& f, double omega, double t, const Vec3& r_P) 
 
 }  // namespace
 
-TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y, const Segment& seg,
-                           EventKind kind) {
+TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y, int event, EventKind kind) {
     const Vehicle& veh = dyn.vehicle();
     const LaunchFrame& f = dyn.frame();
     const Earth& earth = veh.earth();
@@ -40,7 +39,7 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
 
     TrajectoryPoint p;
     p.event = kind;
-    p.thrust_event = seg.event + 1;
+    p.thrust_event = event + 1;
     p.time_s = d.t;
     p.thrust_N = d.thrust;
     p.mass_kg = d.mass;

@@ -6,7 +6,7 @@
 
 namespace ragmop::detail {
 
-TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y, const Segment& seg,
-                           EventKind kind);
+// event: the 0-based thrust event the point is in.
+TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y, int event, EventKind kind);
 
 }  // namespace ragmop::detail
