@@ -30,6 +30,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // ATILT are applied after the segment's integrator counters are read and the flight is
 // checked for a model failure.
 
+// The state at the start of an integrator step (the step's interpolation needs it).
+struct StepStart {
+    double t = 0.0;
+    State y{};
+};
+
 // What an event asks the flight loop to do next (a Fail has set the status and message).
 using EventAction = DetectorAction;
 
@@ -226,8 +232,7 @@ private:
         std::optional<ExtremeSample> step_start_extremes, previous_step_start;
         while (true) {
             if (t_ >= t_stop) return on_stop_time(stops);  // a zero-length segment
-            const double t_step_start = t_;
-            const State y_step_start = y_;
+            const StepStart step_start{t_, y_};
             if (!step_start_extremes) {
                 ExtremeSample v{t_, {}};
                 if (f_.extremes_at(t_, y_, v.f)) step_start_extremes = v;
@@ -263,9 +268,10 @@ private:
                 if (f_.eval(t_, y_, d)) {
                     const ExtremeSample end_values{t_, Flight::extreme_values(d)};
                     if (step_start_extremes) {
-                        const ExtremeSampler sample = [&](double ts, ExtremeValues& v) {
-                            State ys = y_step_start;
-                            return integ_.state_in_step(ts, t_step_start, y_step_start, ys) &&
+                        // Two pointers: held by the std::function without an allocation.
+                        const ExtremeSampler sample = [this, &step_start](double ts, ExtremeValues& v) {
+                            State ys = step_start.y;
+                            return integ_.state_in_step(ts, step_start.t, step_start.y, ys) &&
                                    f_.extremes_at(ts, ys, v);
                         };
                         f_.locate_extremes(previous_step_start ? &*previous_step_start : nullptr,
