@@ -230,6 +230,12 @@ private:
         // The extreme quantities at the start of the current step (after a restart the
         // state may have jumped: they are evaluated afresh).
         std::optional<ExtremeSample> step_start_extremes, previous_step_start;
+        // Reuse ends with the segment's integration (any return) and before a root's
+        // reaction, which may change the Segment.
+        struct EndReuse {
+            Flight& f;
+            ~EndReuse() { f.reuse_evaluations(false); }
+        } end_reuse{f_};
         while (true) {
             if (t_ >= t_stop) return on_stop_time(stops);  // a zero-length segment
             const StepStart step_start{t_, y_};
@@ -237,6 +243,7 @@ private:
                 ExtremeSample v{t_, {}};
                 if (f_.extremes_at(t_, y_, v.f)) step_start_extremes = v;
             }
+            f_.reuse_evaluations(true);
             StepOutcome out = integ_.step(next_print_);
             if (f_.model_failure) {
                 fail(FlightStatus::InvalidState, "a model evaluation failed near t = " + std::to_string(out.t) +
@@ -287,6 +294,7 @@ private:
                 }
             }
             if (out.kind == StepKind::Root) {
+                f_.reuse_evaluations(false);
                 const EventResponse r = on_root(out.roots);
                 if (r.action != EventAction::Continue) return r;
             } else if (out.kind == StepKind::StopTime) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "point.hpp"
 
@@ -23,12 +24,27 @@ bool Flight::rhs(double t, const State& y, State& ydot) {
 bool Flight::roots(double t, const State& y, double* g) {
     Derived d;
     if (!eval(t, y, d)) return false;
+    if (reuse_) {
+        root_eval_ = RootEvaluation{t, y, d};
+    }
     const std::vector<EventDetector*>& list = detectors.list();
     for (std::size_t i = 0; i < list.size(); ++i) g[i] = list[i]->g(d, y);
     return true;
 }
 
+void Flight::reuse_evaluations(bool on) {
+    reuse_ = on;
+    if (!on) root_eval_.reset();
+}
+
 bool Flight::eval(double t, const State& y, Derived& d) {
+    // The same bits of (t, y) under the same Segment: the same Derived (the dynamics are a
+    // function of them), so the root functions' evaluation is reused as is.
+    if (root_eval_ && std::memcmp(&root_eval_->t, &t, sizeof t) == 0 &&
+        std::memcmp(root_eval_->y.data(), y.data(), sizeof(double) * y.size()) == 0) {
+        d = root_eval_->d;
+        return true;
+    }
     if (!dyn.evaluate(t, y, seg, d)) {
         model_failure = true;
         return false;

@@ -31,6 +31,12 @@ public:
 
     // The dynamics at (t, y) into d; a failure is the flight's model failure.
     bool eval(double t, const State& y, Derived& d);
+    // While on, the last root-function evaluation is kept and eval at the same (t, y)
+    // returns it: at a step's end the root functions, the step-end record and (RK4) the
+    // next step's root functions and first stage all evaluate the same point. Only for
+    // as long as the Segment cannot change (inside the integration of one segment, up to
+    // an event's reaction); off forgets it.
+    void reuse_evaluations(bool on);
     // A point of the trajectory at (t, y) with its caption (None: a periodic print).
     void record(double t, const State& y, EventKind kind);
     // result.final_point from the last record() when that point was not kept (a flight
@@ -83,6 +89,13 @@ private:
         EventKind kind = EventKind::None;
     };
     std::optional<UnbuiltPoint> unbuilt_final_;
+    struct RootEvaluation {
+        double t = 0.0;
+        State y{};
+        Derived d;
+    };
+    bool reuse_ = false;
+    std::optional<RootEvaluation> root_eval_;
 };
 
 }  // namespace ragmop::detail
