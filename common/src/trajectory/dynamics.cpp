@@ -11,14 +11,17 @@ namespace ragmop::detail {
 namespace {
 
 // A_x'x of §3.2.2.6: columns are the body x', y', z' axes in the plumbline frame.
-Mat3 body_to_plumbline(double chi_p, double chi_y) {
-    const double sp = std::sin(chi_p), cp = std::cos(chi_p);
-    const double sy = std::sin(chi_y), cy = std::cos(chi_y);
+// From the sines and cosines: the attitude iterations below hold one angle fixed.
+Mat3 body_to_plumbline(double sp, double cp, double sy, double cy) {
     Mat3 m;
     m << cp, sp * cy, -sp * sy,
          -sp, cp * cy, -cp * sy,
          0.0, sy, cy;
     return m;
+}
+
+Mat3 body_to_plumbline(double chi_p, double chi_y) {
+    return body_to_plumbline(std::sin(chi_p), std::cos(chi_p), std::sin(chi_y), std::cos(chi_y));
 }
 
 constexpr int kAttitudeIterations = 4;  // fixed, so the RHS stays a smooth function
@@ -128,17 +131,20 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
     if (d.q * std::abs(a_now) > q_alpha_limit) alpha_target = std::copysign(q_alpha_limit / d.q, a_now);
     if (alpha_target) {
         // α decreases one for one with χp (exactly so when χy = 0): fixed-point steps.
+        const double sy = std::sin(d.chi_y), cy = std::cos(d.chi_y);
         for (int i = 0; i < kAttitudeIterations; ++i) {
-            d.chi_p += alpha_of(body_to_plumbline(d.chi_p, d.chi_y), d.v_rel) - *alpha_target;
+            const Mat3 m = body_to_plumbline(std::sin(d.chi_p), std::cos(d.chi_p), sy, cy);
+            d.chi_p += alpha_of(m, d.v_rel) - *alpha_target;
         }
         d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
         angles(d.dcm_PB, d.alpha, d.beta);
     }
     if (d.q * std::abs(d.beta) > q_beta_limit) {
         const double b_target = std::copysign(q_beta_limit / d.q, d.beta);
+        const double sp = std::sin(d.chi_p), cp = std::cos(d.chi_p);
         for (int i = 0; i < kAttitudeIterations; ++i) {
             double a, b;
-            angles(body_to_plumbline(d.chi_p, d.chi_y), a, b);
+            angles(body_to_plumbline(sp, cp, std::sin(d.chi_y), std::cos(d.chi_y)), a, b);
             d.chi_y += b - b_target;
         }
         d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
