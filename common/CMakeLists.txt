@@ -38,6 +38,7 @@ set(RAGMOP_TRAJECTORY_SOURCES
   src/trajectory/propulsion_model.cpp
   src/trajectory/record.cpp
   src/trajectory/rk4_integrator.cpp
+  src/trajectory/state_vector_ops.cpp
   src/trajectory/step_maxima.cpp
   src/trajectory/target_cutoff.cpp)
 set(RAGMOP_EVALUATION_SOURCES

@@ -10,6 +10,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "integrator.hpp"
+#include "state_vector_ops.hpp"
 #include "sundials_handles.hpp"
 
 namespace ragmop::detail {
@@ -33,9 +34,11 @@ private:
     // Declaration order is construction order; destruction runs backwards (CVODE memory
     // first, the context last), whatever step of the constructor threw.
     sundials::Context ctx_{new_context()};
-    sundials::Vector y_{N_VNew_Serial(kStateSize, ctx_)};
-    sundials::Vector abstol_{N_VNew_Serial(kStateSize, ctx_)};
-    sundials::Vector dky_{N_VNew_Serial(kStateSize, ctx_)};
+    // These vectors and every vector CVODE and its solver clone from them: the
+    // state-length operations of state_vector_ops.hpp.
+    sundials::Vector y_{with_state_vector_ops(N_VNew_Serial(kStateSize, ctx_))};
+    sundials::Vector abstol_{with_state_vector_ops(N_VNew_Serial(kStateSize, ctx_))};
+    sundials::Vector dky_{with_state_vector_ops(N_VNew_Serial(kStateSize, ctx_))};
     sundials::NonlinearSolver nls_{y_ ? SUNNonlinSol_FixedPoint(y_, 0, ctx_) : nullptr};
     sundials::Cvode cvode_{CVodeCreate(CV_ADAMS, ctx_)};
     bool initialised_ = false;  // CVodeInit done (once per engine)
