@@ -12,7 +12,10 @@
 # then the 36-case study bench/studies/demo-36.json (4 lift-off masses x 9 azimuths) with
 # 1 and 2 slots: wall, CPU, trajectories and the gnuplot processes it started (a
 # counting wrapper first on PATH), and the speed-up of 2 slots over 1;
-# finally the instructions of one trajectory of each case (callgrind: independent of the load).
+# finally the instructions of one trajectory of each case (callgrind: independent of the
+# load): the nominal as `simulate` flies it (every print and integrator step recorded) and
+# the mean over an optimisation's trajectories (`run --workers 1`, inside
+# CaseProblem::evaluate: what the optimizer pays per trajectory).
 # Each figure is the best (least wall) of REPEATS runs (default 3). Timed, so a bench, not
 # a test: run it on an otherwise idle machine. Needs GNU time (/usr/bin/time), python3
 # and gnuplot. Targets (issue: performance): study 2 slots >= 1.8x faster than 1; a single
@@ -31,6 +34,21 @@
 #                      three-stage 12.18 -> 12.04 M
 #   trajectories       unchanged (sample 95 / 106 at 1e-7, demo 54 / 63, max-q 57 / 72,
 #                      three-stage 63 / 129): the iterates are bit-identical
+#
+# 2026-12-22, trajectory cost (issue: cheaper trajectories), main at cea5d13 -> branch
+# s30c, callgrind instructions per trajectory (independent of the load):
+#   in an optimisation  sample 72.97 M -> 38.98 M (0.53x), demo 5.84 -> 4.39 M (0.75x),
+#                       max-q 5.89 -> 4.44 M (0.75x), three-stage 11.13 -> 9.09 M (0.82x)
+#   simulate nominal    sample 61.13 M -> 37.91 M, demo 8.49 -> 7.50 M, max-q 8.49 ->
+#                       7.50 M, three-stage 12.62 -> 11.19 M (the dense step records
+#                       of simulate are output, unchanged)
+#   trajectories and iterates unchanged except the two §9.5-sample cases (closed-form
+#   moment balance: same iterations and trajectories, payoff within 3e-9 relative).
+# Load average 8-9 during the timed runs (this process got about half a core: wall and
+# cpu/wall say nothing about scaling), REPEATS=1, before -> after:
+#   sample run, CPU s   1 slot 0.89 -> 0.59, 2 slots 0.91 -> 0.60 (95 trajectories)
+#   study demo-36, CPU  1 slot 3.75 -> 3.23 s, 2 slots 3.60 -> 3.48 s (2241
+#                       trajectories; most of its CPU is outside the trajectories)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
@@ -125,10 +143,15 @@ echo "study speed-up, 2 slots over 1: $(python3 -c "print(f'{$(cat "$work/study-
 # points recorded), counted by callgrind. Skipped without valgrind.
 if command -v valgrind >/dev/null; then
     echo
-    printf '%-32s %14s\n' case instructions
+    printf '%-32s %14s %14s\n' case simulate per-opt-traj
     for name in shuttle-1972-sample two-stage-demo two-stage-demo-max-q three-stage-example; do
         valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "--toggle-collect=ragmop::TrajectoryEngine::fly*" \
             "$ragmop" simulate "$src/configs/cases/$name.json" --out "$work/sim-$name" >/dev/null 2>"$work/cg.log"
-        printf '%-32s %14s\n' "$name" "$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$work/cg.log")"
+        sim=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$work/cg.log")
+        valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "--toggle-collect=ragmop::CaseProblem::evaluate*" \
+            "$ragmop" run "$src/configs/cases/$name.json" --workers 1 --quiet --out "$work/cg-run-$name" >/dev/null 2>"$work/cg.log"
+        total=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$work/cg.log")
+        traj=$(field "$work/cg-run-$name/summary.json" trajectories)
+        printf '%-32s %14s %14s\n' "$name" "$sim" "$((total / traj))"
     done
 fi
