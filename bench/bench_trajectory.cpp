@@ -4,8 +4,8 @@
 // flown as an optimisation flies them (no print or event points kept).
 // Run: build/bin/ragmop_bench --benchmark_filter='BM_(Sample|Two|Three)'
 //
-// The cost independent of the machine's load: instructions of one trajectory,
-//   valgrind --tool=callgrind --toggle-collect='ragmop::TrajectoryEngine::fly*' \
+// The cost independent of the machine's load: instructions of one trajectory (one command):
+//   valgrind --tool=callgrind --toggle-collect='ragmop::TrajectoryEngine::fly*'
 //       build/bin/ragmop_bench --benchmark_filter='BM_SampleNominal$' --benchmark_min_time=0
 // (one iteration; "Collected" is the count). 2026-12-22, main at cea5d13 -> branch s30c:
 //   sample       49.87 M -> 25.49 M (0.51x)   Adams, 935 -> 955 steps, 1826 -> 1870 RHS
