@@ -62,44 +62,6 @@ TEST(MomentBalance, TotalThrustPreserved) {
     EXPECT_GT(all.thrust_body.norm(), kThrust * std::cos(5.0 * units::deg));
 }
 
-// The closed-form small-angle solve is the 3×3 system of Appendix C (C-14..C-16) solved:
-// the matrix built column by column from its definition (engine i at (X, Y, ∓|Z|),
-// F_i ≈ T/2 (−t_i gx + gy + t_y gz)) times the solution gives −M to rounding (1e-12 of
-// the moment's scale), and equals Eigen's pivoted LU solution to 1e-12 relative, over
-// pair geometries from a wide splay to engines 1 mm apart, above and below the axis,
-// fore and aft of the c.g.; coincident engines (|Z| = 0, a singular system) get the
-// least-squares solution with equal pitch deflections.
-TEST(MomentBalance, ClosedFormSolvesTheSmallAngleSystem) {
-    const auto system = [](const Vector3d& p, double thrust) {
-        const Vector3d gy = through_cg_direction(p), gz(0, 0, 1), gx = gy.cross(gz);
-        const Vector3d p1(p.x(), p.y(), -std::abs(p.z())), p2(p.x(), p.y(), std::abs(p.z()));
-        Eigen::Matrix3d a;
-        a.col(0) = -0.5 * thrust * p1.cross(gx);
-        a.col(1) = -0.5 * thrust * p2.cross(gx);
-        a.col(2) = 0.5 * thrust * (p1 + p2).cross(gz);
-        return a;
-    };
-    const Vector3d pairs[] = {kPair, Vector3d(3.0, -25.0, 4.0), Vector3d(-0.5, -40.0, 0.001), Vector3d(1.0, 30.0, -2.0),
-                              Vector3d(-8.0, -8.0, 6.0)};
-    const Vector3d moments[] = {Vector3d(0, 0, 3e6), Vector3d(1e6, -5e5, 3e6), Vector3d(-2e5, 4e5, -1e6), Vector3d(7e4, 0, 0)};
-    for (const Vector3d& p : pairs) {
-        for (const Vector3d& m : moments) {
-            const Eigen::Matrix3d a = system(p, kThrust);
-            const Vector3d t = small_angle_deflections(p, kThrust, m);
-            const Vector3d lu = a.fullPivLu().solve(-m);
-            EXPECT_LT((a * t + m).norm(), 1e-12 * (a.norm() * t.norm() + m.norm())) << p.transpose();
-            EXPECT_LT((t - lu).norm(), 1e-12 * lu.norm()) << p.transpose() << " / " << m.transpose();
-        }
-    }
-    const Vector3d coincident(-2.0, -30.0, 0.0);
-    const Vector3d m(1e5, 2e5, 3e6);
-    const Vector3d t = small_angle_deflections(coincident, kThrust, m);
-    EXPECT_DOUBLE_EQ(t[0], t[1]);
-    const Eigen::Matrix3d a = system(coincident, kThrust);
-    const Vector3d ls = a.completeOrthogonalDecomposition().solve(-m);
-    EXPECT_LT((t - ls).norm(), 1e-12 * ls.norm());
-}
-
 // The coordinated-turn balance of Figure 3-9 is exact in the pitch plane.
 TEST(MomentBalance, PitchPlaneBalanceIsExact) {
     const MomentBalance mb = balance_pitch_plane(kPair, kThrust, 4e6);

@@ -17,41 +17,8 @@ Vector3d through_cg_direction(const Vector3d& p) {
 }
 
 namespace {
-
 double pitch_angle(const Vector3d& u) { return -std::atan2(u.x(), u.y()); }
-
-// Pair separations |Z| at or below this fraction of the pair's distance r from the c.g.
-// axis make the 3×3 system (numerically) singular: its least-squares solution is then the
-// general solver's.
-constexpr double kSingularSeparation = 1e-12;
-
 }  // namespace
-
-Vector3d small_angle_deflections(const Vector3d& p, double thrust_N, const Vector3d& moment_Nm) {
-    const double half = 0.5 * thrust_N;
-    const double r = std::hypot(p.x(), p.y());
-    const double a = std::abs(p.z());
-    if (r >= 1e-9 && a > kSingularSeparation * r && half > 0.0) {
-        // With e1 = (X, Y, 0)/r, e2 = (Y, −X, 0)/r and z the columns are
-        // T/2 (−a e1 − r z), T/2 (a e1 − r z) and T r e2, so the system splits into
-        // t1 − t2 = M·e1/(a T/2), t1 + t2 = M_z/(r T/2) and t_y = −M·e2/(r T).
-        const double m1 = (moment_Nm.x() * p.x() + moment_Nm.y() * p.y()) / r;
-        const double m2 = (moment_Nm.x() * p.y() - moment_Nm.y() * p.x()) / r;
-        const double sum = moment_Nm.z() / (r * half), diff = m1 / (a * half);
-        return Vector3d(0.5 * (sum + diff), 0.5 * (sum - diff), -m2 / (2.0 * r * half));
-    }
-    // Engines on the c.g. axis, coincident, or no thrust: the minimum-norm least-squares
-    // solution of the same system.
-    const Vector3d u0 = through_cg_direction(p);
-    const Vector3d gy = u0, gz(0.0, 0.0, 1.0);
-    const Vector3d gx = gy.cross(gz);
-    const Vector3d p1(p.x(), p.y(), -a), p2(p.x(), p.y(), a);
-    Eigen::Matrix3d A;
-    A.col(0) = -half * p1.cross(gx);
-    A.col(1) = -half * p2.cross(gx);
-    A.col(2) = half * (p1 + p2).cross(gz);
-    return A.completeOrthogonalDecomposition().solve(-moment_Nm);
-}
 
 MomentBalance balance_two_engines(const Vector3d& p, double thrust_N, const Vector3d& moment_Nm) {
     MomentBalance out;
@@ -62,7 +29,12 @@ MomentBalance balance_two_engines(const Vector3d& p, double thrust_N, const Vect
     const Vector3d gx = gy.cross(gz);
     const Vector3d p1(p.x(), p.y(), -std::abs(p.z())), p2(p.x(), p.y(), std::abs(p.z()));
     const double half = 0.5 * thrust_N;
-    Vector3d t = small_angle_deflections(p, thrust_N, moment_Nm);
+    // Small-angle moments (C-14..C-16): F_i ≈ T/2 (−t_i gx + gy + t_y gz).
+    Eigen::Matrix3d A;
+    A.col(0) = -half * p1.cross(gx);
+    A.col(1) = -half * p2.cross(gx);
+    A.col(2) = half * (p1 + p2).cross(gz);
+    Vector3d t = A.completeOrthogonalDecomposition().solve(-moment_Nm);
     for (int i = 0; i < 3; ++i) {
         if (!std::isfinite(t[i])) t[i] = 0.0;
         if (std::abs(t[i]) > 1.0) {

@@ -39,14 +39,6 @@ MomentBalance balance_two_engines(const Eigen::Vector3d& engines_rel_cg, double 
 // equivalent engine at (X, Y) relative to the c.g.; δ = acos(dy/√(dx²+dy²)) + asin(−M_z/(T√...)).
 MomentBalance balance_pitch_plane(const Eigen::Vector3d& engines_rel_cg, double thrust_N, double pitch_moment_Nm);
 
-// The small-angle deflections (t1, t2, t_y) = (tan a1, tan a2, tan b) of Appendix C
-// (C-14..C-16): with the G axes gy = the through-c.g. direction, gz = z', gx = gy × gz
-// and engine i at p_i = (X, Y, ∓|Z|) carrying F_i ≈ T/2 (−t_i gx + gy + t_y gz), the
-// solution of Σ p_i × F_i = −moment (in closed form: the system is block diagonal in the
-// axes along and across (X, Y)), before any clamping.
-Eigen::Vector3d small_angle_deflections(const Eigen::Vector3d& engines_rel_cg, double thrust_N,
-                                        const Eigen::Vector3d& moment_Nm);
-
 // The thrust direction through the c.g. from an engine at engines_rel_cg (unit, body).
 Eigen::Vector3d through_cg_direction(const Eigen::Vector3d& engines_rel_cg);
 
