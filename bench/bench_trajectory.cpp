@@ -7,21 +7,28 @@
 // The cost independent of the machine's load: instructions of one trajectory (one command):
 //   valgrind --tool=callgrind --toggle-collect='ragmop::TrajectoryEngine::fly*'
 //       build/bin/ragmop_bench --benchmark_filter='BM_SampleNominal$' --benchmark_min_time=0
-// (one iteration; "Collected" is the count). 2026-12-22, main at cea5d13 -> branch s30c:
-//   sample       49.87 M -> 25.49 M (0.51x)   Adams, 935 -> 955 steps, 1826 -> 1870 RHS
+// (one iteration; "Collected" is the count). 2026-12-22, main at cea5d13 -> branch s30c
+// (every result bit-identical):
+//   sample       49.87 M -> 32.30 M (0.65x)   Adams, 935 steps, 1826 RHS
 //   demo          6.20 M ->  4.83 M (0.78x)   RK4, 183 steps, 1600 RHS
 //   max-q demo    6.20 M ->  4.83 M (0.78x)
 //   three-stage   8.85 M ->  6.84 M (0.77x)   RK4, 282 steps, 2300 RHS
-// Where it went (sample): the moment balance's 3x3 decomposition (26 %, now closed form),
-// CVODE's serial N_Vector operations on 13 elements (25 %, now state_vector_ops.hpp, same
-// bits), the root functions' evaluation repeated by the step-end record (and by RK4's
-// next step: reused), a final-point record built at every print (now once). The RK4 cases
-// are their right-hand side: 4 evaluations per step plus each root search's secant
-// iterations (28 % of the demo) and the step maxima's samples (24 %), at ~2 300
-// instructions per evaluation (attitude iterations 23 %, atmosphere 11 %, aero splines 9 %).
-// CPU per trajectory (bench cpu column, load average 8.5, so to ~10 %):
-//   sample 5.96 -> 2.82 ms, demo 0.655 -> 0.480 ms, max-q 0.763 -> 0.476 ms,
-//   three-stage 1.09 -> 0.673 ms.
+// Where it went (sample): CVODE's serial N_Vector operations on 13 elements (25 %, now
+// state_vector_ops.hpp, same bits), the root functions' evaluation repeated by the
+// step-end record (and by RK4's next step: reused), a final-point record built at every
+// print (now once). What is left in the sample: CVODE's own bookkeeping (~40 %), the
+// right-hand side (~35 %, of which the moment balance's 3x3 complete orthogonal
+// decomposition is ~a quarter) and the root functions (~12 %). A closed-form solve of the
+// balance (its system splits along and across the pair's offset) takes the sample to
+// 25.5 M (0.51x), but it changes the last bits, and that moves CVODE's steps (935 -> 955)
+// and gradient projection on the sample from converged (313 trajectories) to stalled at
+// optimality 1.9e-5 > 1e-5 (SqpCases, DefaultTolerance): not taken here.
+// The RK4 cases are their right-hand side: 4 evaluations per step plus each root
+// search's secant iterations (28 % of the demo) and the step maxima's samples (24 %), at
+// ~2 300 instructions per evaluation (attitude iterations 23 %, atmosphere 11 %, aero
+// splines 9 %).
+// CPU per trajectory (bench cpu column, load average 8-60, so to ~10-30 %): sample 5.6-6.0
+// -> 3.9 ms, demo 0.655 -> 0.480 ms, max-q 0.763 -> 0.476 ms, three-stage 1.09 -> 0.673 ms.
 #include <benchmark/benchmark.h>
 
 #include <string>

@@ -36,19 +36,19 @@
 #                      three-stage 63 / 129): the iterates are bit-identical
 #
 # 2026-12-22, trajectory cost (issue: cheaper trajectories), main at cea5d13 -> branch
-# s30c, callgrind instructions per trajectory (independent of the load):
-#   in an optimisation  sample 72.97 M -> 38.98 M (0.53x), demo 5.84 -> 4.39 M (0.75x),
+# s30c, callgrind instructions per trajectory (independent of the load), every result
+# bit-identical (same trajectories and iterates):
+#   in an optimisation  sample 72.97 M -> 51.04 M (0.70x), demo 5.84 -> 4.39 M (0.75x),
 #                       max-q 5.89 -> 4.44 M (0.75x), three-stage 11.13 -> 9.09 M (0.82x)
-#   simulate nominal    sample 61.13 M -> 37.91 M, demo 8.49 -> 7.50 M, max-q 8.49 ->
+#   simulate nominal    sample 61.13 M -> 44.39 M, demo 8.49 -> 7.50 M, max-q 8.49 ->
 #                       7.50 M, three-stage 12.62 -> 11.19 M (the dense step records
 #                       of simulate are output, unchanged)
-#   trajectories and iterates unchanged except the two §9.5-sample cases (closed-form
-#   moment balance: same iterations and trajectories, payoff within 3e-9 relative).
 # Load average 8-9 during the timed runs (this process got about half a core: wall and
-# cpu/wall say nothing about scaling), REPEATS=1, before -> after:
+# cpu/wall say nothing about scaling), REPEATS=1, before -> after (with a closed-form
+# moment balance then, which bench_trajectory.cpp explains was not kept; the CPU of the
+# study is mostly outside the trajectories):
 #   sample run, CPU s   1 slot 0.89 -> 0.59, 2 slots 0.91 -> 0.60 (95 trajectories)
-#   study demo-36, CPU  1 slot 3.75 -> 3.23 s, 2 slots 3.60 -> 3.48 s (2241
-#                       trajectories; most of its CPU is outside the trajectories)
+#   study demo-36, CPU  1 slot 3.75 -> 3.23 s, 2 slots 3.60 -> 3.48 s (2241 trajectories)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
