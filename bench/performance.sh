@@ -43,12 +43,12 @@
 #   simulate nominal    sample 61.13 M -> 44.39 M, demo 8.49 -> 7.50 M, max-q 8.49 ->
 #                       7.50 M, three-stage 12.62 -> 11.19 M (the dense step records
 #                       of simulate are output, unchanged)
-# Load average 8-9 during the timed runs (this process got about half a core: wall and
-# cpu/wall say nothing about scaling), REPEATS=1, before -> after (with a closed-form
-# moment balance then, which bench_trajectory.cpp explains was not kept; the CPU of the
-# study is mostly outside the trajectories):
-#   sample run, CPU s   1 slot 0.89 -> 0.59, 2 slots 0.91 -> 0.60 (95 trajectories)
-#   study demo-36, CPU  1 slot 3.75 -> 3.23 s, 2 slots 3.60 -> 3.48 s (2241 trajectories)
+# Timed runs at load average 80 (this process got about a third of a core: wall and
+# cpu/wall say nothing about scaling, and CPU times are inflated by the contention),
+# REPEATS=1, before -> after:
+#   sample run, CPU s   1 slot 1.12 -> 0.94, 2 slots 1.12 -> 0.80 (95 trajectories)
+#   study demo-36, CPU  1 slot 4.14 -> 4.06 s, 2 slots 4.44 -> 4.35 s (2241
+#                       trajectories of ~0.5 ms: the study's CPU is mostly elsewhere)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
