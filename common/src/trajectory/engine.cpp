@@ -30,12 +30,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // ATILT are applied after the segment's integrator counters are read and the flight is
 // checked for a model failure.
 
-// The state at the start of an integrator step (the step's interpolation needs it).
-struct StepStart {
-    double t = 0.0;
-    State y{};
-};
-
 // What an event asks the flight loop to do next (a Fail has set the status and message).
 using EventAction = DetectorAction;
 
@@ -230,12 +224,7 @@ private:
         // The extreme quantities at the start of the current step (after a restart the
         // state may have jumped: they are evaluated afresh).
         std::optional<ExtremeSample> step_start_extremes, previous_step_start;
-        // Reuse ends with the segment's integration (any return) and before a root's
-        // reaction, which may change the Segment.
-        struct EndReuse {
-            Flight& f;
-            ~EndReuse() { f.reuse_evaluations(false); }
-        } end_reuse{f_};
+        const EvaluationReuse reuse(f_);  // off at any return and before a root's reaction
         while (true) {
             if (t_ >= t_stop) return on_stop_time(stops);  // a zero-length segment
             const StepStart step_start{t_, y_};

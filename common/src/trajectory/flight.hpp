@@ -98,4 +98,23 @@ private:
     std::optional<RootEvaluation> root_eval_;
 };
 
+// Ends a Flight's evaluation reuse when the scope ends (every return of a segment's
+// integration: the Segment may change after it).
+class EvaluationReuse {
+public:
+    explicit EvaluationReuse(Flight& f) : f_(f) {}
+    ~EvaluationReuse() { f_.reuse_evaluations(false); }
+    EvaluationReuse(const EvaluationReuse&) = delete;
+    EvaluationReuse& operator=(const EvaluationReuse&) = delete;
+
+private:
+    Flight& f_;
+};
+
+// The state at the start of an integrator step (the step maxima's interpolation needs it).
+struct StepStart {
+    double t = 0.0;
+    State y{};
+};
+
 }  // namespace ragmop::detail
