@@ -1,6 +1,34 @@
 // Trajectory throughput (issue: trajectory engine benchmark): trajectories per second and
-// right-hand-side evaluations per trajectory at the default tolerances, for the §9.5
-// sample nominal and the two-stage demo. Run: build/bin/ragmop_bench
+// right-hand-side evaluations per trajectory at the default tolerances, for the nominal of
+// the §9.5 sample, the two-stage demo, its max-q variant and the three-stage example,
+// flown as an optimisation flies them (no print or event points kept).
+// Run: build/bin/ragmop_bench --benchmark_filter='BM_(Sample|Two|Three)'
+//
+// The cost independent of the machine's load: instructions of one trajectory (one command):
+//   valgrind --tool=callgrind --toggle-collect='ragmop::TrajectoryEngine::fly*'
+//       build/bin/ragmop_bench --benchmark_filter='BM_SampleNominal$' --benchmark_min_time=0
+// (one iteration; "Collected" is the count). 2026-12-22, main at cea5d13 -> branch s30c
+// (every result bit-identical):
+//   sample       49.87 M -> 32.30 M (0.65x)   Adams, 935 steps, 1826 RHS
+//   demo          6.20 M ->  4.83 M (0.78x)   RK4, 183 steps, 1600 RHS
+//   max-q demo    6.20 M ->  4.83 M (0.78x)
+//   three-stage   8.85 M ->  6.84 M (0.77x)   RK4, 282 steps, 2300 RHS
+// Where it went (sample): CVODE's serial N_Vector operations on 13 elements (25 %, now
+// state_vector_ops.hpp, same bits), the root functions' evaluation repeated by the
+// step-end record (and by RK4's next step: reused), a final-point record built at every
+// print (now once). What is left in the sample: CVODE's own bookkeeping (~40 %), the
+// right-hand side (~35 %, of which the moment balance's 3x3 complete orthogonal
+// decomposition is ~a quarter) and the root functions (~12 %). A closed-form solve of the
+// balance (its system splits along and across the pair's offset) takes the sample to
+// 25.5 M (0.51x), but it changes the last bits, and that moves CVODE's steps (935 -> 955)
+// and gradient projection on the sample from converged (313 trajectories) to stalled at
+// optimality 1.9e-5 > 1e-5 (SqpCases, DefaultTolerance): not taken here.
+// The RK4 cases are their right-hand side: 4 evaluations per step plus each root
+// search's secant iterations (28 % of the demo) and the step maxima's samples (24 %), at
+// ~2 300 instructions per evaluation (attitude iterations 23 %, atmosphere 11 %, aero
+// splines 9 %).
+// CPU per trajectory (bench cpu column, load average 8-60, so to ~10-30 %): sample 5.6-6.0
+// -> 3.9 ms, demo 0.655 -> 0.480 ms, max-q 0.763 -> 0.476 ms, three-stage 1.09 -> 0.673 ms.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -30,9 +58,13 @@ void fly_case(benchmark::State& state, const std::string& file) {
 
 void BM_SampleNominal(benchmark::State& s) { fly_case(s, "shuttle-1972-sample.json"); }
 void BM_TwoStageDemo(benchmark::State& s) { fly_case(s, "two-stage-demo.json"); }
+void BM_TwoStageDemoMaxQ(benchmark::State& s) { fly_case(s, "two-stage-demo-max-q.json"); }
+void BM_ThreeStageExample(benchmark::State& s) { fly_case(s, "three-stage-example.json"); }
 
 }  // namespace
 
 BENCHMARK(BM_SampleNominal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoStageDemo)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoStageDemoMaxQ)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThreeStageExample)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

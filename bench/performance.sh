@@ -12,7 +12,10 @@
 # then the 36-case study bench/studies/demo-36.json (4 lift-off masses x 9 azimuths) with
 # 1 and 2 slots: wall, CPU, trajectories and the gnuplot processes it started (a
 # counting wrapper first on PATH), and the speed-up of 2 slots over 1;
-# finally the instructions of one trajectory of each case (callgrind: independent of the load).
+# finally the instructions of one trajectory of each case (callgrind: independent of the
+# load): the nominal as `simulate` flies it (every print and integrator step recorded) and
+# the mean over an optimisation's trajectories (`run --workers 1`, inside
+# CaseProblem::evaluate: what the optimizer pays per trajectory).
 # Each figure is the best (least wall) of REPEATS runs (default 3). Timed, so a bench, not
 # a test: run it on an otherwise idle machine. Needs GNU time (/usr/bin/time), python3
 # and gnuplot. Targets (issue: performance): study 2 slots >= 1.8x faster than 1; a single
@@ -31,6 +34,21 @@
 #                      three-stage 12.18 -> 12.04 M
 #   trajectories       unchanged (sample 95 / 106 at 1e-7, demo 54 / 63, max-q 57 / 72,
 #                      three-stage 63 / 129): the iterates are bit-identical
+#
+# 2026-12-22, trajectory cost (issue: cheaper trajectories), main at cea5d13 -> branch
+# s30c, callgrind instructions per trajectory (independent of the load), every result
+# bit-identical (same trajectories and iterates):
+#   in an optimisation  sample 72.97 M -> 51.04 M (0.70x), demo 5.84 -> 4.39 M (0.75x),
+#                       max-q 5.89 -> 4.44 M (0.75x), three-stage 11.13 -> 9.09 M (0.82x)
+#   simulate nominal    sample 61.13 M -> 44.39 M, demo 8.49 -> 7.50 M, max-q 8.49 ->
+#                       7.50 M, three-stage 12.62 -> 11.19 M (the dense step records
+#                       of simulate are output, unchanged)
+# Timed runs at load average 80 (this process got about a third of a core: wall and
+# cpu/wall say nothing about scaling, and CPU times are inflated by the contention),
+# REPEATS=1, before -> after:
+#   sample run, CPU s   1 slot 1.12 -> 0.94, 2 slots 1.12 -> 0.80 (95 trajectories)
+#   study demo-36, CPU  1 slot 4.14 -> 4.06 s, 2 slots 4.44 -> 4.35 s (2241
+#                       trajectories of ~0.5 ms: the study's CPU is mostly elsewhere)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
@@ -125,10 +143,15 @@ echo "study speed-up, 2 slots over 1: $(python3 -c "print(f'{$(cat "$work/study-
 # points recorded), counted by callgrind. Skipped without valgrind.
 if command -v valgrind >/dev/null; then
     echo
-    printf '%-32s %14s\n' case instructions
+    printf '%-32s %14s %14s\n' case simulate per-opt-traj
     for name in shuttle-1972-sample two-stage-demo two-stage-demo-max-q three-stage-example; do
         valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "--toggle-collect=ragmop::TrajectoryEngine::fly*" \
             "$ragmop" simulate "$src/configs/cases/$name.json" --out "$work/sim-$name" >/dev/null 2>"$work/cg.log"
-        printf '%-32s %14s\n' "$name" "$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$work/cg.log")"
+        sim=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$work/cg.log")
+        valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "--toggle-collect=ragmop::CaseProblem::evaluate*" \
+            "$ragmop" run "$src/configs/cases/$name.json" --workers 1 --quiet --out "$work/cg-run-$name" >/dev/null 2>"$work/cg.log"
+        total=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$work/cg.log")
+        traj=$(field "$work/cg-run-$name/summary.json" trajectories)
+        printf '%-32s %14s %14s\n' "$name" "$sim" "$((total / traj))"
     done
 fi

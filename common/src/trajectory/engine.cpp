@@ -102,6 +102,7 @@ private:
             if (e == EventEndResult::Failed) return;
             if (e == EventEndResult::Injection) break;
         }
+        f_.settle_final_point();
         if (!res_.points.empty() || res_.status == FlightStatus::Completed) {
             res_.status = FlightStatus::Completed;
             res_.message = "injection at t = " + std::to_string(res_.final_point.time_s) + " s";
@@ -186,7 +187,7 @@ private:
                          "the vehicle does not lift off: thrust " + std::to_string(d.thrust) + " N against weight " +
                              std::to_string(d.mass * cs_.earth.g0_m_s2) + " N (thrust-to-weight " +
                              std::to_string(d.thrust / (d.mass * cs_.earth.g0_m_s2)) + ")");
-                    res_.final_point = make_point(f_.dyn, d, y_, seg_, start_caption);
+                    res_.final_point = make_point(f_.dyn, d, y_, seg_.event, start_caption);
                     return false;
                 }
             }
@@ -223,14 +224,15 @@ private:
         // The extreme quantities at the start of the current step (after a restart the
         // state may have jumped: they are evaluated afresh).
         std::optional<ExtremeSample> step_start_extremes, previous_step_start;
+        const EvaluationReuse reuse(f_);  // off at any return and before a root's reaction
         while (true) {
             if (t_ >= t_stop) return on_stop_time(stops);  // a zero-length segment
-            const double t_step_start = t_;
-            const State y_step_start = y_;
+            const StepStart step_start{t_, y_};
             if (!step_start_extremes) {
                 ExtremeSample v{t_, {}};
                 if (f_.extremes_at(t_, y_, v.f)) step_start_extremes = v;
             }
+            f_.reuse_evaluations(true);
             StepOutcome out = integ_.step(next_print_);
             if (f_.model_failure) {
                 fail(FlightStatus::InvalidState, "a model evaluation failed near t = " + std::to_string(out.t) +
@@ -262,16 +264,17 @@ private:
                 if (f_.eval(t_, y_, d)) {
                     const ExtremeSample end_values{t_, Flight::extreme_values(d)};
                     if (step_start_extremes) {
-                        const ExtremeSampler sample = [&](double ts, ExtremeValues& v) {
-                            State ys = y_step_start;
-                            return integ_.state_in_step(ts, t_step_start, y_step_start, ys) &&
+                        // Two pointers: held by the std::function without an allocation.
+                        const ExtremeSampler sample = [this, &step_start](double ts, ExtremeValues& v) {
+                            State ys = step_start.y;
+                            return integ_.state_in_step(ts, step_start.t, step_start.y, ys) &&
                                    f_.extremes_at(ts, ys, v);
                         };
                         f_.locate_extremes(previous_step_start ? &*previous_step_start : nullptr,
                                            *step_start_extremes, end_values, sample);
                     }
                     f_.note_extremes(d);
-                    if (f_.options.record_steps) res_.step_points.push_back(make_point(f_.dyn, d, y_, seg_, EventKind::None));
+                    if (f_.options.record_steps) res_.step_points.push_back(make_point(f_.dyn, d, y_, seg_.event, EventKind::None));
                     previous_step_start = step_start_extremes;
                     step_start_extremes = end_values;
                 } else {
@@ -280,6 +283,7 @@ private:
                 }
             }
             if (out.kind == StepKind::Root) {
+                f_.reuse_evaluations(false);
                 const EventResponse r = on_root(out.roots);
                 if (r.action != EventAction::Continue) return r;
             } else if (out.kind == StepKind::StopTime) {
@@ -457,6 +461,7 @@ FlightResult TrajectoryEngine::fly(const Vehicle& vehicle, const FlightParameter
         f.result.status = FlightStatus::IntegratorFailure;
         f.result.message = e.what();
     }
+    f.settle_final_point();
     return std::move(f.result);
 }
 

@@ -5,6 +5,8 @@
 // the engine.
 #pragma once
 
+#include <optional>
+
 #include "attitude_program.hpp"
 #include "detectors.hpp"
 #include "guided_stage.hpp"
@@ -29,8 +31,18 @@ public:
 
     // The dynamics at (t, y) into d; a failure is the flight's model failure.
     bool eval(double t, const State& y, Derived& d);
+    // While on, the last root-function evaluation is kept and eval at the same (t, y)
+    // returns it: at a step's end the root functions, the step-end record and (RK4) the
+    // next step's root functions and first stage all evaluate the same point. Only for
+    // as long as the Segment cannot change (inside the integration of one segment, up to
+    // an event's reaction); off forgets it.
+    void reuse_evaluations(bool on);
     // A point of the trajectory at (t, y) with its caption (None: a periodic print).
     void record(double t, const State& y, EventKind kind);
+    // result.final_point from the last record() when that point was not kept (a flight
+    // that keeps no prints builds one record, not one per print): called before the
+    // final point is read and when the flight ends.
+    void settle_final_point();
     // The state at an event boundary, kept whatever the print options.
     void boundary(double t, const State& y, std::vector<TrajectoryPoint>& into);
 
@@ -67,6 +79,42 @@ public:
     PropellantLedger ledger{result.propellant};
     FlightDetectors detectors;
     GuidedStage guided;
+
+private:
+    // What make_point reads for a point recorded but not kept.
+    struct UnbuiltPoint {
+        Derived d;
+        State y;
+        int event = 0;
+        EventKind kind = EventKind::None;
+    };
+    std::optional<UnbuiltPoint> unbuilt_final_;
+    struct RootEvaluation {
+        double t = 0.0;
+        State y{};
+        Derived d;
+    };
+    bool reuse_ = false;
+    std::optional<RootEvaluation> root_eval_;
+};
+
+// Ends a Flight's evaluation reuse when the scope ends (every return of a segment's
+// integration: the Segment may change after it).
+class EvaluationReuse {
+public:
+    explicit EvaluationReuse(Flight& f) : f_(f) {}
+    ~EvaluationReuse() { f_.reuse_evaluations(false); }
+    EvaluationReuse(const EvaluationReuse&) = delete;
+    EvaluationReuse& operator=(const EvaluationReuse&) = delete;
+
+private:
+    Flight& f_;
+};
+
+// The state at the start of an integrator step (the step maxima's interpolation needs it).
+struct StepStart {
+    double t = 0.0;
+    State y{};
 };
 
 }  // namespace ragmop::detail
