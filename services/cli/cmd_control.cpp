@@ -215,7 +215,7 @@ std::optional<ListFilter> list_filter(const ServiceCommandArgs& args, const std:
 }
 
 int run_cancel(const ServiceCommandArgs& args) {
-    tp::Domain domain({args.dds_config, args.secure_dir, tp::Role::Client});
+    tp::Domain domain({args.dds_config, args.secure_dir, tp::Role::Client, true});  // as dds_options()
     const auto reply = control_request(domain, "cancel", "cancel", args.case_id, args.control_timeout_s, args.dds_config);
     if (!reply) return 1;
     if (!reply->ok) {

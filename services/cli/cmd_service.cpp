@@ -36,9 +36,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// The DDS configuration of every client command: --dds-config and --secure (client role).
+// The DDS configuration of every client command: --dds-config and --secure (client role),
+// on an ephemeral port: clients are found by the services, never by each other.
 tp::DomainOptions dds_options(const ServiceCommandArgs& args) {
-    return {args.dds_config, args.secure_dir, tp::Role::Client};
+    return {args.dds_config, args.secure_dir, tp::Role::Client, true};
 }
 
 std::string client_id() {
@@ -105,17 +106,29 @@ struct Outcome {
 };
 
 // The readers follow() takes its lines and results from; created before a case is sent
-// (submit --wait), they hold every line from its first iteration on.
+// (submit --wait), they hold every line from its first iteration on. The study topics'
+// readers only when the id may be a study (watch) or is one (submit's reply says so):
+// every endpoint a client creates is one more for every service to discover.
 struct Followers {
-    explicit Followers(tp::Domain& domain)
-        : progress(domain), results(domain), study_statuses(domain), study_results(domain) {}
+    Followers(tp::Domain& domain, bool study) : progress(domain), results(domain) {
+        if (study) add_study_readers(domain);
+    }
+    void add_study_readers(tp::Domain& domain) {
+        if (!study_statuses) study_statuses.emplace(domain);
+        if (!study_results) study_results.emplace(domain);
+    }
     // Matched with a writer of each topic the coordinator announces progress and results on.
     bool matched() const { return progress.matched_writers() > 0 && results.matched_writers() > 0; }
     tp::Reader<tp::Progress> progress;
     tp::Reader<tp::CaseResult> results;
-    tp::Reader<tp::StudyStatus> study_statuses;
-    tp::Reader<tp::StudyResult> study_results;
+    std::optional<tp::Reader<tp::StudyStatus>> study_statuses;
+    std::optional<tp::Reader<tp::StudyResult>> study_results;
 };
+
+template <class M>
+std::vector<tp::Sample<M>> take_if(std::optional<tp::Reader<M>>& reader) {
+    return reader ? reader->take() : std::vector<tp::Sample<M>>();
+}
 
 // A dispersion run's line on CaseStatus: its iteration is its samples done, its payoff 0.
 bool is_dispersion_status(const tp::CaseStatus& c) { return c.message.find("dispersions (") != std::string::npos; }
@@ -129,17 +142,15 @@ bool is_dispersion_status(const tp::CaseStatus& c) { return c.message.find("disp
 std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::ostream& out,
                               const std::string& coordinator = "", Followers* early = nullptr) {
     std::optional<Followers> own;
-    if (!early) own.emplace(domain);
+    if (!early) own.emplace(domain, true);
     Followers& f = early ? *early : *own;
     tp::Reader<tp::Progress>& progress = f.progress;
     tp::Reader<tp::CaseResult>& results = f.results;
-    tp::Reader<tp::StudyStatus>& study_statuses = f.study_statuses;
-    tp::Reader<tp::StudyResult>& study_results = f.study_results;
     tp::Waiter waiter(domain);
     waiter.attach(progress.condition());
     waiter.attach(results.condition());
-    waiter.attach(study_statuses.condition());
-    waiter.attach(study_results.condition());
+    if (f.study_statuses) waiter.attach(f.study_statuses->condition());
+    if (f.study_results) waiter.attach(f.study_results->condition());
     // One case followed on a terminal: the live display of `ragmop run`; otherwise (all
     // cases, a study, or output to a pipe or file) one plain line per iteration.
     std::optional<report::ProgressDisplay> display;
@@ -174,7 +185,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
     while (!outcome) {
         waiter.wait(1000ms);
         // Study statuses first: they tell whether the id is a study before its lines arrive.
-        for (const auto& s : study_statuses.take()) {
+        for (const auto& s : take_if(f.study_statuses)) {
             if (!s.valid || s.data.study_id != id || !trusted(s.origin)) continue;
             is_study = true;
             if (display) display->finish(), display.reset();
@@ -214,7 +225,7 @@ std::optional<Outcome> follow(tp::Domain& domain, const std::string& id, std::os
             out << s.data.case_id << "  ended: " << s.data.status << " (exit code " << s.data.exit_code << ")"
                 << std::endl;
         }
-        for (const auto& s : study_results.take()) {
+        for (const auto& s : take_if(f.study_results)) {
             if (outcome || !s.valid || id.empty() || s.data.study_id != id) continue;
             if (trusted(s.origin)) outcome = Outcome{std::nullopt, s.data, s.origin};
             else held.emplace(s.origin, Outcome{std::nullopt, s.data, s.origin});
@@ -458,7 +469,7 @@ int run_submit(const ServiceCommandArgs& args) {
     // The follower's readers exist before the case is sent, so a case that starts at
     // once has every progress line to show (not only the last ones the topic keeps).
     std::optional<Followers> followers;
-    if (args.wait) followers.emplace(domain);
+    if (args.wait) followers.emplace(domain, false);  // the study readers once the reply says it is one
     const auto waiting_from = Clock::now();
     bool said_waiting = false;
     while (requests.matched_readers() == 0 || (followers && !followers->matched())) {
@@ -518,6 +529,7 @@ int run_submit(const ServiceCommandArgs& args) {
         std::cerr << "dispersions " << reply->case_id << ": `ragmop studies` lists its progress, `ragmop fetch "
                   << reply->case_id << "` returns samples.csv, statistics.json and report.html once it has ended\n";
     if (!args.wait) return 0;
+    if (reply->kind != "case") followers->add_study_readers(domain);
     const auto result = follow(domain, reply->case_id, std::cerr, coordinator, &*followers);
     if (!result) return 1;
     std::cerr << reply->case_id << ": " << result->status() << "\n";

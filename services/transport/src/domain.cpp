@@ -31,6 +31,13 @@ std::uint32_t domain_id_from_env() {
     return static_cast<std::uint32_t>(v);
 }
 
+// A client's participant on an ephemeral port (DomainOptions::ephemeral_port): it sends its
+// announcement (SPDP) to the peers' indexed ports as before, but listens on no indexed
+// port, so only the participants it announced itself to (the services) know it.
+constexpr const char* kEphemeralPortFragment =
+    "<CycloneDDS><Domain Id=\"any\"><Discovery><ParticipantIndex>none</ParticipantIndex></Discovery></Domain>"
+    "</CycloneDDS>";
+
 // The embedded file from its root element on (Cyclone takes an XML fragment).
 std::string embedded_config() {
     const std::string_view text = generated::dds_loopback_xml;
@@ -61,18 +68,20 @@ std::shared_ptr<detail::Entity> acquire_domain(std::uint32_t id, const DomainOpt
         config = "file://" + path.string();
     } else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
         // Cyclone reads CYCLONEDDS_URI itself for an implicitly created domain; the secure
-        // profile adds its section to the same list.
-        if (options.secure_dir.empty()) return nullptr;
+        // profile and the client's ephemeral port add their sections to the same list.
+        if (options.secure_dir.empty() && !options.ephemeral_port) return nullptr;
         config = uri;
     } else {
         config = embedded_config();
     }
-    // The Security section goes after the rest (a later fragment adds to the earlier
-    // ones), so --secure combines with --dds-config, CYCLONEDDS_URI or the loopback file.
-    if (!options.secure_dir.empty()) {
+    // Each added section goes after the rest (a later fragment adds to or overrides the
+    // earlier ones), so it combines with --dds-config, CYCLONEDDS_URI or the loopback file.
+    auto append = [&config](const std::string& fragment) {
         while (!config.empty() && std::isspace(static_cast<unsigned char>(config.back()))) config.pop_back();
-        config += "," + detail::security_config_fragment(options);
-    }
+        config += "," + fragment;
+    };
+    if (options.ephemeral_port) append(kEphemeralPortFragment);
+    if (!options.secure_dir.empty()) append(detail::security_config_fragment(options));
     auto entity = std::make_shared<detail::Entity>(
         detail::check(dds_create_domain(id, config.c_str()), "creating DDS domain " + std::to_string(id)));
     registry().domains[id] = entity;

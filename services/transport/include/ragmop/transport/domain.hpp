@@ -30,6 +30,13 @@ struct DomainOptions {
     std::string config_file;  // empty: CYCLONEDDS_URI, else the embedded loopback config
     std::string secure_dir;   // empty: the open profile (no DDS Security)
     Role role = Role::Client;
+    // A command-line client (submit, watch, cases, ...): its participant takes an
+    // ephemeral unicast port (Cyclone ParticipantIndex none) instead of an indexed one.
+    // It still announces itself to every indexed port of its peers, so it finds the
+    // coordinator and workers and they answer it, but no other such client ever hears
+    // of it: N clients at once cost N discoveries, not N x N (150 clients of the
+    // indexed kind spent the host's CPU on discovering each other).
+    bool ephemeral_port = false;
 };
 
 // The folder holding the role's identity (cert.pem, key.pem, identity_ca.pem,
