@@ -65,6 +65,7 @@ ProgressLine progress_line(const tp::Progress& p) {
     line.max_iterations = p.max_iterations;
     line.sqp = p.sqp;
     if (p.optimality >= 0.0) line.optimality = p.optimality;
+    if (p.start > 0) line.start = p.start - 1;
     return line;
 }
 
@@ -72,8 +73,11 @@ std::string format_progress(const tp::Progress& p) {
     char line[256];
     const std::string of = p.max_iterations > 0 ? " of " + std::to_string(p.max_iterations) : std::string();
     const std::string unit = p.payoff_unit.empty() ? std::string() : " " + p.payoff_unit;
-    std::snprintf(line, sizeof line, "%s  it %3d%s  %-18s  payoff %.6g%s  err/END %.3g  ", p.case_id.c_str(),
-                  p.iteration, of.c_str(), p.step_kind.c_str(), p.payoff, unit.c_str(), p.worst_error_in_end);
+    // A multi-start run's concurrent starts interleave: each line names its start.
+    const std::string start = p.start > 0 ? "  start " + std::to_string(p.start - 1) : std::string();
+    std::snprintf(line, sizeof line, "%s%s  it %3d%s  %-18s  payoff %.6g%s  err/END %.3g  ", p.case_id.c_str(),
+                  start.c_str(), p.iteration, of.c_str(), p.step_kind.c_str(), p.payoff, unit.c_str(),
+                  p.worst_error_in_end);
     return line + format_method_columns(progress_line(p)) + "  traj " + std::to_string(p.trajectories);
 }
 

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -88,11 +87,13 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
             if (options.on_warning)
                 for (const CaseWarning& w : early_warnings) options.on_warning(w);
         };
-    auto on_record = [&](const optimizer::ProgressRecord& r, const std::string& prefix) {
+    // start: the start's index in a multi-start run (its lines say "start S: ").
+    auto on_record = [&](const optimizer::ProgressRecord& r, std::optional<int> start) {
         ProgressLine line = progress_line(r, optimizer_settings.method);
         line.max_iterations = settings.optimization->max_iterations;
         line.payoff_unit = problem.payoff_unit;
-        if (options.print_progress) text << prefix << format_progress_line(line, problem.payoff_unit) << std::endl;
+        line.start = start;
+        if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
         return options.on_progress ? options.on_progress(line) : true;
     };
     // Multi-start (optimization.starts): the returned start's result is the run's.
@@ -101,14 +102,14 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         starts = optimizer::multi_start(problem, evaluator, optimizer_settings,
                                         multi_start_options(*settings.optimization->starts, problem),
                                         [&](int start, const optimizer::ProgressRecord& r) {
-                                            return on_record(r, fmt::format("start {}: ", start));
+                                            return on_record(r, start);
                                         });
         if (options.print_text) write_starts_text(text, *starts, problem);
     }
     const optimizer::OptimizationResult result =
         starts ? *starts->starts[static_cast<std::size_t>(starts->returned)].result
                : optimizer::optimize(problem, evaluator, optimizer_settings,
-                                     [&](const optimizer::ProgressRecord& r) { return on_record(r, ""); });
+                                     [&](const optimizer::ProgressRecord& r) { return on_record(r, std::nullopt); });
     std::vector<double> initial;  // the returned run's nominal
     if (starts)
         initial = starts->starts[static_cast<std::size_t>(starts->returned)].parameters;

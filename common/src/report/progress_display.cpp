@@ -32,8 +32,10 @@ std::string ProgressDisplay::status_locked() const {
     }
     if (!last_) return fmt::format("iter   -  {:<18s} {}", "starting", bar);
     const std::string of = last_->max_iterations > 0 ? fmt::format(" of {}", last_->max_iterations) : std::string();
-    return fmt::format("iter {:3d}{}  {:<18s} {}  payoff {:.6f} {}  worst |psi|/END {:.3e}", last_->iteration + 1, of,
-                       "next batch", bar, last_->payoff, unit_, last_->worst_error_in_end);
+    const std::string start = last_->start ? fmt::format("start {}: ", *last_->start) : std::string();
+    return start + fmt::format("iter {:3d}{}  {:<18s} {}  payoff {:.6f} {}  worst |psi|/END {:.3e}",
+                               last_->iteration + 1, of, "next batch", bar, last_->payoff, unit_,
+                               last_->worst_error_in_end);
 }
 
 std::string ProgressDisplay::status_line() const {

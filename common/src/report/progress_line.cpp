@@ -16,7 +16,8 @@ std::string format_method_columns(const ProgressLine& p) {
 
 std::string format_progress_line(const ProgressLine& p, const std::string& payoff_unit) {
     const std::string of = p.max_iterations > 0 ? fmt::format(" of {:<3d}", p.max_iterations) : std::string();
-    return fmt::format("iter {:3d}{}  {:<18s} payoff {:16.6f} {:<3s} worst |psi|/END {:11.4e}  {}  trajectories {:6d}",
+    const std::string start = p.start ? fmt::format("start {}: ", *p.start) : std::string();
+    return start + fmt::format("iter {:3d}{}  {:<18s} payoff {:16.6f} {:<3s} worst |psi|/END {:11.4e}  {}  trajectories {:6d}",
                        p.iteration, of, p.step_kind, p.payoff, payoff_unit, p.worst_error_in_end,
                        format_method_columns(p), p.trajectories);
 }

@@ -37,7 +37,8 @@ transport::Progress progress_message(const std::string& case_id, const ProgressL
             .max_iterations = p.max_iterations,
             .sqp = p.sqp,
             .optimality = p.optimality.value_or(-1.0),
-            .payoff_unit = p.payoff_unit};
+            .payoff_unit = p.payoff_unit,
+            .start = p.start ? *p.start + 1 : 0};
 }
 
 std::string bare_summary(const std::string& status, const std::string& message) {

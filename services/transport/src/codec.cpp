@@ -248,11 +248,12 @@ void Codec<Progress>::to_c(const Progress& m, C& c, Scratch&) {
     c.sqp = m.sqp;
     c.optimality = m.optimality;
     c.payoff_unit = borrow(m.payoff_unit);
+    c.start = m.start;
 }
 Progress Codec<Progress>::from_c(const C& c) {
     return {copy(c.case_id), c.iteration, copy(c.step_kind), c.payoff, c.worst_error_in_end,
             c.max_pcon, c.qy, c.e2, c.trajectories, c.max_iterations, c.sqp, c.optimality,
-            copy(c.payoff_unit)};
+            copy(c.payoff_unit), c.start};
 }
 
 void Codec<CaseStatus>::to_c(const CaseStatus& m, C& c, Scratch&) {

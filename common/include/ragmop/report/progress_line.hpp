@@ -21,10 +21,14 @@ struct ProgressLine {
     bool sqp = false;               // the SQP method (its columns are optimality and α)
     std::optional<double> optimality;  // SQP: first-order optimality measure at the iterate
     std::string payoff_unit;        // the payoff's unit ("kg", ...), for the live view
+    // Multi-start (optimization.starts): the index of the start this line is of (0: the
+    // case's own guess, as summary.json starts[]); none for a single run. Concurrent
+    // starts' lines interleave, so each says which start it is.
+    std::optional<int> start;
 };
 
 // The progress line printed per iteration (and shown by `ragmop watch`): "iter K of
-// NMAX ..." when the limit is known; then the method's own quantities: max Pcon, QY and
+// NMAX ..." when the limit is known, after "start S: " in a multi-start run; then the method's own quantities: max Pcon, QY and
 // E2 for gradient projection, the optimality measure and step length for SQP.
 std::string format_progress_line(const ProgressLine& line, const std::string& payoff_unit);
 

@@ -101,6 +101,9 @@ struct Progress {
     bool sqp = false;                 // SQP: qy is the step length α
     double optimality = -1.0;         // SQP: first-order optimality at the iterate; < 0: none
     std::string payoff_unit{};        // the payoff's unit ("kg", ...; "" not known)
+    // Multi-start (optimization.starts): 1 + the index of the start the record is of
+    // (1: the case's own guess); 0: not a multi-start run.
+    std::int32_t start = 0;
 };
 
 struct CaseStatus {
