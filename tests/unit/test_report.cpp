@@ -665,6 +665,25 @@ TEST(ProgressLine, ShowsTheMethodsOwnQuantities) {
     EXPECT_EQ(text.find("E2"), std::string::npos) << text;
 }
 
+// A multi-start run's concurrent starts interleave their lines: each begins with its
+// start's index (summary.json starts[K]); a single run's lines have no such prefix.
+TEST(ProgressLine, AMultiStartLineNamesItsStart) {
+    ProgressLine line;
+    line.iteration = 5;
+    line.step_kind = "optimization";
+    EXPECT_EQ(format_progress_line(line, "kg").rfind("iter   5", 0), 0u) << format_progress_line(line, "kg");
+    line.start = 2;
+    EXPECT_EQ(format_progress_line(line, "kg").rfind("start 2: iter   5", 0), 0u) << format_progress_line(line, "kg");
+    line.start = 0;
+    EXPECT_EQ(format_progress_line(line, "kg").rfind("start 0: iter   5", 0), 0u) << format_progress_line(line, "kg");
+    // The live display's status line says which start the next batch is of, too.
+    std::ostringstream out;
+    ProgressDisplay d(out, "kg", true);
+    d.update(line);
+    EXPECT_EQ(d.status_line().rfind("start 0: iter   6", 0), 0u) << d.status_line();
+    d.finish();
+}
+
 // `run` prints "iter K of NMAX" (how far the limit is), when NMAX is known.
 TEST(ProgressLine, SaysOfNmaxWhenTheLimitIsKnown) {
     ProgressLine line;
