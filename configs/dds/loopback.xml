@@ -4,8 +4,11 @@
      uses this unless a dds-config option or CYCLONEDDS_URI says otherwise (it is also
      compiled into the programs). Domain Id="any": the domain id is the program's
      (0, or RAGMOP_DDS_DOMAIN).
-     MaxAutoParticipantIndex 250: room for 200 concurrent clients plus the coordinator and
-     workers on one host (32 would allow only 33 processes). The highest
+     MaxAutoParticipantIndex 250: room for 251 indexed participants on one host (the
+     coordinator, workers, Python clients); the ragmop command-line clients add a
+     ParticipantIndex none section (transport DomainOptions::ephemeral_port): they take an
+     ephemeral port, still announce themselves to every indexed port, and so are found by
+     the services but never by each other. The highest
      index's ports (7400 + 250*230 + 10 + 2*250 + 1 = 65411) still fit for domain 230;
      an index above 119 shares ports with the next domain's low indices, which is safe:
      Cyclone ignores a participant announcing another domain id ("mismatching domain"). -->

@@ -3,19 +3,22 @@
 # eventually served (a case id of its own, then the case's final status), waiting its
 # turn within its --timeout instead of failing. With instant answers the optimizer sees
 # a flat problem and the demo ends "infeasible" (exit 1, as `ragmop run` would); what
-# counts here is that each client got its case through, not the answer. Before, under this load only 24 of 150
-# succeeded (107 "no coordinator answered within 120 s", 19 "did not reply"). The
-# workers answer instantly (--test-instant-answers: one real flight per case, then that
-# answer), so the load is the clients, the coordinator and DDS, not 150 optimisations.
+# counts here is that each client got its case through, not the answer. The workers
+# answer instantly (--test-instant-answers: one real flight per case, then that answer),
+# so the load is the clients, the coordinator and DDS, not 150 optimisations.
 # DDS domain 195 (+ RAGMOP_TEST_DOMAIN_OFFSET).
-# A load test: on the 2-core shared VM (load 378 with the 150 clients' own DDS
-# discovery) 31 of the 150 were served in the first 10 minutes, none refused, so it runs
-# only with RAGMOP_LOAD_TESTS=1 (skipped, exit 77, otherwise); RAGMOP_MANY_CLIENTS sets
-# the number of clients.
+# The clients' participants take ephemeral ports (they never discover each other), so
+# the cost is 150 discoveries, not 150 x 150: on the 2-core VM shared with other builds
+# all 150 were served in 173 to 243 s, 100 s of CPU in all (before: 31 in 10 minutes,
+# load 378). That is over the 3 minutes a default test may take in CI, where it would
+# also run alone (RUN_SERIAL), so it runs only with RAGMOP_LOAD_TESTS=1 (skipped, exit
+# 77, otherwise). The clients' own share is small (0.33 s of CPU each at 150); the rest
+# is the coordinator working through 150 x ~50 job round trips on the two 1-slot
+# workers of a loaded host. RAGMOP_MANY_CLIENTS sets the number of clients.
 # Usage: bash many_clients.sh BIN_DIR SOURCE_DIR
 set -u
 if [ "${RAGMOP_LOAD_TESTS:-0}" != 1 ]; then
-    echo "many_clients: skipped (a load test of 150 client processes: set RAGMOP_LOAD_TESTS=1 to run it)"
+    echo "many_clients: skipped (a load test of 150 client processes, about 4 minutes: set RAGMOP_LOAD_TESTS=1 to run it)"
     exit 77
 fi
 bin=${1:?usage: many_clients.sh BIN_DIR SOURCE_DIR}
