@@ -74,9 +74,12 @@ TEST(MultiStartCase, StallingSampleNominalReachesTheShippedOptimum) {
         if (s.at("optimized").get<bool>()) {
             ++optimized;
             EXPECT_TRUE(s.at("status").is_string()) << log;
+            const std::string why = s.at("chosen_for").get<std::string>();
+            EXPECT_TRUE(why == (k == 0 ? "nominal" : "distant") || (k != 0 && why == "rank")) << log;
             EXPECT_GT(s.at("trajectories").get<int>(), 0) << log;
         } else {
             EXPECT_TRUE(s.at("status").is_null()) << log;
+            EXPECT_TRUE(s.at("chosen_for").is_null()) << log;
         }
         if (s.at("returned").get<bool>()) {
             ++returned;

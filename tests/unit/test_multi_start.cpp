@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -183,4 +184,85 @@ TEST(MultiStart, CaseKeysLoadAndBadOnesNameTheirPointer) {
     expect_issue({{"count", 3}, {"spread", 1.5}}, p + "/spread", "");
     expect_issue({{"count", 3}}, p + "/spread", "missing required key 'spread'");
     expect_issue({{"count", 3}, {"spread", 0.1}, {"sead", 1}}, p + "/sead", "");
+}
+
+namespace {
+
+// Two basins in x: a broad hump exp(-(x + 1)² / 1.28) at x ≈ -1 (payoff ≈ 1.0) and a
+// narrow, higher one 1.2 exp(-(x - 1.5)² / 0.18) at x ≈ 1.5 (≈ 1.2, the global maximum),
+// the valley between them near x = 0.8; minus (y - 0.5)². From a nominal at x = -1 with
+// half-width 2.5 the starts ranked best by payoff lie on the broad hump, and only the
+// starts beyond the valley climb the narrow one.
+EvaluationResult basins(const std::vector<double>& v) {
+    EvaluationResult r;
+    r.ok = true;
+    const double x = v[0], y = v[1];
+    r.payoff = std::exp(-(x + 1.0) * (x + 1.0) / 1.28) + 1.2 * std::exp(-(x - 1.5) * (x - 1.5) / 0.18) -
+               (y - 0.5) * (y - 0.5);
+    return r;
+}
+
+// The narrow hump's maximum: the root of g'(x) near 1.5 by Newton's method on g' with a
+// central second difference (the broad hump's slope there moves it by ~1e-4).
+double narrow_hump_top() {
+    auto g1 = [](double x) {
+        return -2.0 * (x + 1.0) / 1.28 * std::exp(-(x + 1.0) * (x + 1.0) / 1.28) -
+               2.4 * (x - 1.5) / 0.18 * std::exp(-(x - 1.5) * (x - 1.5) / 0.18);
+    };
+    double x = 1.5;
+    for (int i = 0; i < 30; ++i) x -= g1(x) * 2e-6 / (g1(x + 1e-6) - g1(x - 1e-6));
+    return x;
+}
+
+}  // namespace
+
+// The top-ranked starts all lie in the worse basin: by rank alone the three optimised
+// starts end on the broad hump; the diverse choice (start 0, then the best-ranked start
+// a quarter of the box's diagonal from every chosen one) optimises one beyond the valley
+// and returns the global maximum. Tolerances as for the humps: 1e-3 on X and Y, 1e-6 on
+// the payoff.
+TEST(MultiStart, DiverseChoiceOptimisesAStartOutsideTheTopRankedBasin) {
+    OptimizationProblem p;
+    p.parameters.push_back({"X", "-", ParameterKind::Generic, -1.0, 1e-3});
+    p.parameters.push_back({"Y", "-", ParameterKind::Generic, 0.5, 1e-3});
+    p.payoff_name = "PHI";
+    p.maximize = true;
+    MultiStartOptions o;
+    o.count = 8;
+    o.seed = 3;
+    o.half_width = {2.5, 0.5};
+    o.optimised = 3;
+    OptimizerOptions options;
+    options.method = Method::Sqp;
+    ThreadPoolEvaluator pool([](const std::vector<double>& x, int) { return basins(x); }, 2);
+
+    MultiStartOptions by_rank = o;
+    by_rank.diversity_radius = 0.0;
+    const MultiStartResult ranked = multi_start(p, pool, options, by_rank);
+    for (const auto& s : ranked.starts) {
+        std::cout << "start " << s.index << ": x " << s.parameters[0] << ", y " << s.parameters[1] << ", rank "
+                  << s.rank << ", payoff " << s.flight.payoff << "\n";
+        if (s.result) {
+            EXPECT_LT(s.parameters[0], 0.8) << "start " << s.index << " is not in the broad hump's basin";
+            EXPECT_NE(s.chosen_for, StartChoice::Distant);
+            EXPECT_LT(s.result->parameters[0], 0.0) << "start " << s.index;  // each ends on the broad hump
+        }
+    }
+    const MultiStartResult diverse = multi_start(p, pool, options, o);
+    int optimised = 0, distant = 0;
+    for (const auto& s : diverse.starts) {
+        EXPECT_EQ(s.rank, ranked.starts[static_cast<std::size_t>(s.index)].rank);  // the same ranking
+        optimised += s.result.has_value();
+        distant += s.chosen_for == StartChoice::Distant;
+        EXPECT_EQ(s.result.has_value(), s.chosen_for != StartChoice::NotOptimised);
+    }
+    EXPECT_EQ(optimised, 3);
+    EXPECT_GE(distant, 1);
+    EXPECT_EQ(diverse.starts[0].chosen_for, StartChoice::Nominal);
+    const OptimizationResult& best = *diverse.starts[static_cast<std::size_t>(diverse.returned)].result;
+    EXPECT_EQ(best.status, OptimizationStatus::Converged) << best.message;
+    const double xs = narrow_hump_top();
+    EXPECT_NEAR(best.parameters[0], xs, 1e-3);
+    EXPECT_NEAR(best.parameters[1], 0.5, 1e-3);
+    EXPECT_NEAR(best.payoff, basins({xs, 0.5}).payoff, 1e-6);
 }

@@ -42,6 +42,7 @@ nlohmann::json starts_json(const optimizer::MultiStartResult& result, const opti
                          {"worst_error_in_end", finite_or_null(s.worst_error)},
                          {"rank", s.rank},
                          {"optimized", s.result.has_value()},
+                         {"chosen_for", s.result ? nlohmann::json(optimizer::to_string(s.chosen_for)) : nlohmann::json(nullptr)},
                          {"status", nullptr},
                          {"payoff", nullptr},
                          {"at_targets", nullptr},
@@ -67,8 +68,8 @@ void write_starts_text(std::ostream& out, const optimizer::MultiStartResult& res
                                                 : "failed: " + s.flight.failure.substr(0, 40);
         std::string outcome = "not optimised";
         if (s.result)
-            outcome = fmt::format("{} {:.10g} {} ({:.10g} at the targets), {} trajectories",
-                                  optimizer::to_string(s.result->status), s.result->payoff, problem.payoff_unit,
+            outcome = fmt::format("({}) {} {:.10g} {} ({:.10g} at the targets), {} trajectories",
+                                  optimizer::to_string(s.chosen_for), optimizer::to_string(s.result->status), s.result->payoff, problem.payoff_unit,
                                   s.result->payoff_at_targets.value_or(NAN), s.result->counters.trajectories);
         out << fmt::format("{:>6} {:>4}  {:<32} {}{}\n", s.index, s.rank, nominal, outcome,
                            s.index == result.returned ? "  <- returned" : "");

@@ -27,6 +27,19 @@ void check(const OptimizationProblem& problem, const MultiStartOptions& o) {
         throw std::invalid_argument("multi-start: one half-width per parameter is needed");
     for (double w : o.half_width)
         if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("multi-start: half-widths must be >= 0");
+    if (!(o.diversity_radius >= 0.0) || !std::isfinite(o.diversity_radius))
+        throw std::invalid_argument("multi-start: the diversity radius must be >= 0");
+}
+
+// Step 3's distance: Euclidean in box units over the parameters that vary.
+double box_distance(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& half_width) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < half_width.size(); ++j)
+        if (half_width[j] > 0.0) {
+            const double d = (a[j] - b[j]) / (2.0 * half_width[j]);
+            sum += d * d;
+        }
+    return std::sqrt(sum);
 }
 
 double worst_error(const OptimizationProblem& problem, const EvaluationResult& r) {
@@ -74,6 +87,43 @@ int choose(const OptimizationProblem& problem, const std::vector<StartOutcome>& 
 }
 
 }  // namespace
+
+const char* to_string(StartChoice choice) {
+    switch (choice) {
+        case StartChoice::Nominal: return "nominal";
+        case StartChoice::Distant: return "distant";
+        case StartChoice::Rank: return "rank";
+        case StartChoice::NotOptimised: break;
+    }
+    return "not_optimised";
+}
+
+std::vector<int> choose_optimised(std::vector<StartOutcome>& starts, const MultiStartOptions& options) {
+    std::vector<int> order(starts.size());
+    for (const StartOutcome& s : starts) order[static_cast<std::size_t>(s.rank)] = s.index;
+    const double varying = static_cast<double>(
+        std::count_if(options.half_width.begin(), options.half_width.end(), [](double w) { return w > 0.0; }));
+    const double radius = options.diversity_radius * std::sqrt(varying);
+    auto& nominal = starts.at(0);
+    nominal.chosen_for = StartChoice::Nominal;
+    std::vector<int> chosen{0};
+    auto full = [&] { return static_cast<int>(chosen.size()) >= options.optimised; };
+    for (int k : order) {  // distant ones first, in rank order
+        if (full()) break;
+        StartOutcome& s = starts[static_cast<std::size_t>(k)];
+        if (s.chosen_for != StartChoice::NotOptimised) continue;
+        const bool distant = radius > 0.0 && std::all_of(chosen.begin(), chosen.end(), [&](int c) {
+            return box_distance(s.parameters, starts[static_cast<std::size_t>(c)].parameters, options.half_width) >= radius;
+        });
+        if (distant) s.chosen_for = StartChoice::Distant, chosen.push_back(k);
+    }
+    for (int k : order) {  // then the best-ranked of the rest
+        if (full()) break;
+        StartOutcome& s = starts[static_cast<std::size_t>(k)];
+        if (s.chosen_for == StartChoice::NotOptimised) s.chosen_for = StartChoice::Rank, chosen.push_back(k);
+    }
+    return chosen;
+}
 
 std::vector<std::vector<double>> start_points(const OptimizationProblem& problem, const MultiStartOptions& options) {
     check(problem, options);
@@ -123,11 +173,8 @@ MultiStartResult multi_start(const OptimizationProblem& problem, Evaluator& eval
         return ranks_before(out.starts[static_cast<std::size_t>(a)], out.starts[static_cast<std::size_t>(b)],
                             problem.maximize);
     });
-    std::vector<int> chosen{0};
-    for (std::size_t r = 0; r < order.size(); ++r) {
-        out.starts[static_cast<std::size_t>(order[r])].rank = static_cast<int>(r);
-        if (order[r] != 0 && static_cast<int>(chosen.size()) < options.optimised) chosen.push_back(order[r]);
-    }
+    for (std::size_t r = 0; r < order.size(); ++r) out.starts[static_cast<std::size_t>(order[r])].rank = static_cast<int>(r);
+    const std::vector<int> chosen = choose_optimised(out.starts, options);
 
     BatchMerger merger(evaluator);
     std::atomic<bool> aborted{false};
