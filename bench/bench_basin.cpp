@@ -92,11 +92,13 @@ BENCHMARK(BM_Basin)->Apply(configurations)->Unit(benchmark::kSecond)->UseRealTim
 //                   optimisation's trajectories (what the slots flew)
 //   spread_pct, best_at_targets, wall_s — as BM_Basin
 // Run: build/bin/ragmop_bench --benchmark_filter=BM_BasinMultiStart/0 (the sample).
+// BM_BasinMultiStartWide: the same with 12 starts in a box as wide as the random-nominal
+// box (half-widths half its width), 3 optimised.
 constexpr int kMultiStartRuns = 8;
 
-void BM_BasinMultiStart(benchmark::State& state) {
+void basin_multi_start(benchmark::State& state, int count, double width_fraction) {
     const auto& box = ragmop::basin::boxes().at(static_cast<std::size_t>(state.range(0)));
-    state.SetLabel(box.case_file + " sqp, 6 starts, 3 optimised");
+    state.SetLabel(box.case_file + " sqp, " + std::to_string(count) + " starts, 3 optimised");
     const nlohmann::json doc =
         ragmop::read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + box.case_file);
     int converged = 0;
@@ -112,12 +114,12 @@ void BM_BasinMultiStart(benchmark::State& state) {
             ragmop::optimizer::OptimizerOptions options;
             options.method = ragmop::optimizer::Method::Sqp;
             ragmop::optimizer::MultiStartOptions starts;
-            starts.count = 6;
+            starts.count = count;
             starts.optimised = 3;
             for (const auto& p : cp.problem().parameters) {
                 double w = 0.0;
                 for (const auto& r : box.ranges)
-                    if (r.parameter == p.name) w = 0.25 * (r.upper - r.lower);
+                    if (r.parameter == p.name) w = width_fraction * (r.upper - r.lower);
                 starts.half_width.push_back(w);
             }
             const auto m = ragmop::optimizer::multi_start(cp.problem(), *evaluator, options, starts);
@@ -135,4 +137,8 @@ void BM_BasinMultiStart(benchmark::State& state) {
     report_basin(state, converged, kMultiStartRuns, trajectories, at_targets, wall_s);
 }
 
+void BM_BasinMultiStart(benchmark::State& state) { basin_multi_start(state, 6, 0.25); }
+void BM_BasinMultiStartWide(benchmark::State& state) { basin_multi_start(state, 12, 0.5); }
+
+BENCHMARK(BM_BasinMultiStartWide)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BasinMultiStart)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
