@@ -5,7 +5,9 @@
 // random-nominal box around it, three optimised, the
 // run is to reach the shipped nominal's optimum, 36 228.35 kg at the targets (the shipped
 // sample converged, summary.json payoff.at_targets), within 0.01 %; and the answer is to
-// be the same bits on one and on two slots.
+// be the same bits on one and on two slots. And seed 7, whose every start in such a box
+// ends at the second optimum, from twelve starts in a box as wide as the random-nominal
+// box.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,4 +104,39 @@ TEST(MultiStartCase, StallingSampleNominalReachesTheShippedOptimum) {
     EXPECT_EQ(one.at("parameters"), two.at("parameters"));
     EXPECT_EQ(one.at("injection"), two.at("injection"));
     EXPECT_EQ(one.at("constraints"), two.at("constraints"));
+}
+
+// Seed 7 of the sample's box: its nominal (CPTBL(2) 13.4°, CPTBL(3) 12.1°) and every
+// start in a box half as wide, and in one as wide, as the random-nominal box end at the
+// second local optimum (36 017.3 kg at the targets, 0.58 % below; README "Random
+// nominals"). Twelve starts in the wider box, three optimised: the covering choice
+// optimises the nominal, the best-ranked start (it flies, at CPTBL(2) ≈ 7.8°) and one
+// distant from both, and the run returns the shipped optimum within 0.01 % at the
+// targets while the nominal's own optimisation ends at the second point.
+TEST(MultiStartCase, SeedSevenReachesTheOptimumFromTwelveStartsInAWiderBox) {
+    const basin::Box& box = basin::boxes().at(0);
+    const nlohmann::json doc = read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + box.case_file);
+    nlohmann::json c = basin::random_nominal(doc, box, 7);
+    c["optimization"]["starts"] = {
+        {"count", 12},
+        {"seed", 1},
+        {"optimize", 3},
+        {"spread", {{"TAUT(5)", 15.0}, {"CPTBL(2)", 6.0}, {"CPTBL(3)", 9.0}, {"CPOTBL(1)", 12.5}, {"CPOTBL(2)", 12.5}}}};
+    const nlohmann::json summary = run_on(c, 2);
+    const nlohmann::json& starts = summary.at("starts");
+    const std::string log = starts.dump(1);
+    EXPECT_EQ(summary.at("status"), "converged") << log;
+    const double at_targets = summary.at("payoff").at("at_targets").get<double>();
+    EXPECT_LE(std::abs(at_targets - kShippedAtTargets), 1e-4 * kShippedAtTargets) << log;
+    int optimized = 0;
+    for (const nlohmann::json& s : starts) optimized += s.at("optimized").get<bool>();
+    EXPECT_EQ(optimized, 3) << log;
+    ASSERT_EQ(starts.size(), 12u);
+    EXPECT_EQ(starts[0].at("chosen_for"), "nominal") << log;
+    EXPECT_LT(starts[0].at("at_targets").get<double>(), 0.995 * kShippedAtTargets) << log;  // the second point
+    for (const nlohmann::json& s : starts)
+        if (s.at("returned").get<bool>()) {
+            EXPECT_EQ(s.at("rank"), 0) << log;
+            EXPECT_EQ(s.at("chosen_for"), "distant") << log;
+        }
 }
