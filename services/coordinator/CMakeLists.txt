@@ -7,6 +7,10 @@ ragmop_embed(${CMAKE_CURRENT_SOURCE_DIR}/assets/live_view.js live_view_js RAGMOP
 
 add_library(ragmop_coordinator_lib STATIC
   src/broker.cpp
+  src/broker_dispatch.cpp
+  src/broker_results.cpp
+  src/broker_timeouts.cpp
+  src/broker_workers.cpp
   src/case_job.cpp
   src/control.cpp
   src/coordinator.cpp
