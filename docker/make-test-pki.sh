@@ -27,10 +27,10 @@
 # discovery, liveliness and every ragmop_* topic (cases, jobs, results, progress, status)
 # encrypted and authenticated (AES-GCM). Permissions:
 #   coordinator  publishes and subscribes every ragmop_* topic;
-#   worker       publishes only ragmop_JobResult, ragmop_SampleResult (dispersion
-#                samples) and ragmop_WorkerStatus, reads the
-#                jobs and case definitions sent to it (so it cannot publish case
-#                results, case status, progress or jobs);
+#   worker       publishes only its answers (ragmop_ResultBatch, and the single-message
+#                ragmop_JobResult, ragmop_SampleResult) and ragmop_WorkerStatus, reads
+#                the jobs (ragmop_JobBatch, ragmop_Job) and case definitions sent to it
+#                (so it cannot publish case results, case status, progress or jobs);
 #   client       publishes only requests (ragmop_*Request), reads replies, status,
 #                progress and case/study results (so it cannot publish jobs or results,
 #                nor read jobs and job results).
@@ -142,7 +142,7 @@ role() {
 }
 
 role coordinator "ragmop_*" "ragmop_*"
-role worker "ragmop_JobResult ragmop_SampleResult ragmop_WorkerStatus" "ragmop_Job ragmop_CaseDefinition"
+role worker "ragmop_ResultBatch ragmop_JobResult ragmop_SampleResult ragmop_WorkerStatus" "ragmop_JobBatch ragmop_Job ragmop_CaseDefinition"
 role client "ragmop_*Request" \
   "ragmop_CaseReply ragmop_ControlReply ragmop_CaseStatus ragmop_CaseResult ragmop_Progress ragmop_StudyStatus ragmop_StudyResult ragmop_WorkerStatus"
 

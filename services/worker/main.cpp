@@ -27,6 +27,12 @@ int main(int argc, char** argv) {
                    "(README \"Security\")")
         ->check(CLI::ExistingDirectory);
     app.add_option("--id", id, "worker id (default: HOST-PID-RANDOM)");
+    int prefetch = -1;
+    app.add_option("--prefetch", prefetch,
+                   "jobs it holds queued beyond its slots, so the next job is here when a slot frees and the "
+                   "coordinator sends and collects jobs in batches; the coordinator queues at most ~50 ms of work "
+                   "(default: 16 per slot; 0: one job per slot)")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--test-evaluator-delay-ms", test_delay_ms,
                    "testing only: answer jobs with an analytic function after this delay instead of flying");
     app.add_option("--test-slow-ms", test_slow_ms, "testing only: sleep this long before each job (and log it)");
@@ -44,6 +50,7 @@ int main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
     if (slots <= 0) slots = ragmop::optimizer::ThreadPoolEvaluator::default_slots();
+    if (prefetch < 0) prefetch = ragmop::worker::kDefaultPrefetchPerSlot * slots;
     const ragmop::transport::DomainOptions dds{config, secure, ragmop::transport::Role::Worker};
     if (!secure.empty()) {
         try {
@@ -66,13 +73,13 @@ int main(int argc, char** argv) {
             std::cerr << "ragmop-worker: testing: forging results (first constraint + " << test_forge_add << ")"
                       << std::endl;
         }
-        ragmop::worker::Worker worker(domain, {slots, id, &std::cerr, test_slow_ms}, std::move(evaluator));
+        ragmop::worker::Worker worker(domain, {slots, id, &std::cerr, test_slow_ms, prefetch}, std::move(evaluator));
         static std::atomic<ragmop::worker::Worker*> running{nullptr};
         running = &worker;
         signals.start([](int) {
             if (auto* w = running.load()) w->stop();
         });
-        std::cerr << "ragmop-worker " << worker.id() << ": " << worker.slots() << " slots, DDS domain "
+        std::cerr << "ragmop-worker " << worker.id() << ": " << worker.slots() << " slots, prefetch " << prefetch << ", DDS domain "
                   << domain.domain_id() << ", configuration " << ragmop::transport::describe_config(dds)
                   << std::endl;
         worker.run();

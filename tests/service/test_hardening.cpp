@@ -112,7 +112,7 @@ TEST(Hardening, BusyWorkerHonoursSigterm) {
     ASSERT_TRUE(wait_until(
         [&] {
             for (const auto& info : broker.workers())
-                if (info.status.worker_id == "busy" && info.status.free_slots == 0 && info.status.jobs_received > 0)
+                if (info.status.worker_id == "busy" && info.status.jobs_received > 0 && info.status.jobs_done == 0)
                     return true;
             return false;
         },

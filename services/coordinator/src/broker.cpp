@@ -18,10 +18,9 @@ std::uint64_t splitmix64(std::uint64_t x) {
 }  // namespace
 
 JobBroker::Impl::Impl(transport::Domain& d, BrokerOptions o)
-    : domain(d), options(o), status_reader(d), result_reader(d), sample_reader(d), waiter(d) {
+    : domain(d), options(o), status_reader(d), result_reader(d), waiter(d) {
     waiter.attach(status_reader.condition());
     waiter.attach(result_reader.condition());
-    waiter.attach(sample_reader.condition());
     std::random_device rd;
     session = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
 }

@@ -2,7 +2,9 @@
 // (two-level round-robin over groups and cases; verification and avoid rules).
 #include "broker_impl.hpp"
 
+#include <algorithm>
 #include <exception>
+#include <queue>
 
 namespace ragmop::coordinator {
 
@@ -38,63 +40,100 @@ bool JobBroker::Impl::may_take(const std::string& id, const WorkerEntry& w, cons
     return true;
 }
 
+namespace {
+
+// A worker that may take jobs in this round, ordered for the pick: the most credit
+// first, then the smallest id (the registry's order), so the same state always picks
+// the same worker. A heap of them finds the next worker in O(log n) per job.
+struct Candidate {
+    int credit = 0;
+    const std::string* id = nullptr;
+    WorkerEntry* worker = nullptr;
+};
+bool operator<(const Candidate& a, const Candidate& b) {
+    return a.credit != b.credit ? a.credit < b.credit : *a.id > *b.id;
+}
+
+// Queued work per slot the coordinator lets a worker hold beyond its slots.
+constexpr double kQueuedWorkSeconds = 0.05;
+
+}  // namespace
+
+int JobBroker::Impl::queue_allowance() const {
+    if (recent_walls.empty()) return 0;
+    double sum = 0.0;
+    for (double s : recent_walls) sum += s;
+    const double mean = sum / static_cast<double>(recent_walls.size());
+    return mean * 1e6 < kQueuedWorkSeconds ? 1000000 : static_cast<int>(kQueuedWorkSeconds / mean);
+}
+
+int JobBroker::Impl::dispatch_credit(const WorkerEntry& w, int allowance) const {
+    const long long cap = static_cast<long long>(std::max(1, w.status.slots)) * (1LL + allowance) -
+                          static_cast<long long>(w.in_flight.size());
+    return static_cast<int>(std::clamp<long long>(cap, 0, w.credit()));
+}
+
+// Next group in rotation with a job this worker may take, then its next case in
+// rotation, then that case's first such job (may_take: a second flight on a verifier, a
+// job lost or timed out elsewhere than where it was lost); 0 when there is none.
+std::uint64_t JobBroker::Impl::next_job_for(const std::string& id, const WorkerEntry& w) {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        const std::string group = groups.front();
+        groups.splice(groups.end(), groups, groups.begin());
+        for (auto it = rotation.begin(); it != rotation.end(); ++it) {
+            if ((*it)->group != group) continue;
+            auto& pending = (*it)->pending;
+            for (std::size_t k = 0; k < pending.size(); ++k)
+                if (may_take(id, w, jobs.at(pending[k]))) {
+                    const std::uint64_t job_id = pending[k];
+                    pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(k));
+                    rotation.splice(rotation.end(), rotation, it);
+                    return job_id;
+                }
+        }
+    }
+    return 0;
+}
+
+// One round: every job a worker may take now goes to the worker with the most credit
+// (one job per turn, so a round spreads jobs as widely as the credits allow), and each
+// worker's jobs of the round leave in one JobBatch.
 void JobBroker::Impl::dispatch() {
-    for (auto& [id, w] : workers)
+    const int allowance = queue_allowance();
+    std::priority_queue<Candidate> ready;
+    for (auto& [id, w] : workers) {
         if (!w.matched && w.writer->matched_readers() > 0 && w.status.job_writers > 0 &&
             w.status.result_readers > 0)
             w.matched = true;
-    std::set<std::string> nothing_for;  // workers no pending job may go to (verification)
-    for (;;) {
-        WorkerEntry* best = nullptr;
-        std::string best_id;
-        for (auto& [id, w] : workers) {
-            if (!usable(w) || nothing_for.count(id)) continue;
-            if (w.answered == 0 && !w.in_flight.empty()) continue;  // probation: one job at a time
-            if (w.credit() > 0 && (!best || w.credit() > best->credit())) {
-                best = &w;
-                best_id = id;
-            }
-        }
-        if (!best) return;
-        // Next group in rotation with a job this worker may take, then its next case
-        // in rotation, then that case's first such job (may_take: a second flight on
-        // a verifier, a job lost or timed out elsewhere than where it was lost).
-        CaseQueue* q = nullptr;
-        std::size_t pick = 0;
-        for (std::size_t g = 0; g < groups.size() && !q; ++g) {
-            const std::string group = groups.front();
-            groups.splice(groups.end(), groups, groups.begin());
-            for (auto it = rotation.begin(); it != rotation.end() && !q; ++it) {
-                if ((*it)->group != group) continue;
-                for (std::size_t k = 0; k < (*it)->pending.size(); ++k)
-                    if (may_take(best_id, *best, jobs.at((*it)->pending[k]))) {
-                        q = *it;
-                        pick = k;
-                        rotation.splice(rotation.end(), rotation, it);
-                        break;
-                    }
-            }
-        }
-        if (!q) {
-            nothing_for.insert(best_id);
-            continue;
-        }
-        const std::uint64_t job_id = q->pending[pick];
-        q->pending.erase(q->pending.begin() + static_cast<std::ptrdiff_t>(pick));
+        if (!usable(w) || (w.answered == 0 && !w.in_flight.empty())) continue;  // probation: one job at a time
+        if (const int c = dispatch_credit(w, allowance); c > 0) ready.push({c, &id, &w});
+    }
+    std::map<std::string, transport::JobBatch> round;
+    while (!ready.empty()) {
+        Candidate best = ready.top();
+        ready.pop();
+        const std::uint64_t job_id = next_job_for(*best.id, *best.worker);
+        if (job_id == 0) continue;  // nothing it may take (verification, avoid rules)
         JobRecord& rec = jobs.at(job_id);
-        try {
-            best->writer->write(rec.job);
-        } catch (const std::exception& e) {
-            q->pending.push_front(job_id);
-            log(std::string("sending a job to worker ") + best_id + " failed: " + e.what());
-            lose_worker(best_id, "unreachable");
-            continue;
-        }
-        rec.worker = best_id;
-        rec.deadline = Clock::now() + (best->answered == 0 ? probation_timeout() : options.job_timeout);
-        best->in_flight.insert(job_id);
-        ++best->sent;
+        WorkerEntry& w = *best.worker;
+        rec.worker = *best.id;
+        rec.deadline = Clock::now() + (w.answered == 0 ? probation_timeout() : options.job_timeout);
+        w.in_flight.insert(job_id);
+        ++w.sent;
         ++counters.dispatched;
+        round[*best.id].jobs.push_back(rec.job);
+        if (w.answered == 0) continue;
+        if ((best.credit = dispatch_credit(w, allowance)) > 0) ready.push(best);
+    }
+    for (auto& [id, batch] : round) {
+        auto w = workers.find(id);
+        try {
+            w->second.writer->write(batch);
+            ++counters.batches;
+        } catch (const std::exception& e) {
+            log("sending " + std::to_string(batch.jobs.size()) + " jobs to worker " + id + " failed: " + e.what());
+            lose_worker(id, "unreachable");
+        }
     }
 }
 

@@ -88,7 +88,7 @@ struct WorkerEntry {
     std::uint64_t baseline_received = 0;
     std::uint64_t sent = 0;
     std::set<std::uint64_t> in_flight;
-    std::unique_ptr<transport::Writer<Job>> writer;
+    std::unique_ptr<transport::Writer<transport::JobBatch>> writer;
     bool matched = false;
     std::string origin;      // the DDS participant that announced it
     int timeouts = 0;        // jobs timed out since its last accepted result
@@ -112,8 +112,7 @@ struct JobBroker::Impl {
     transport::Domain& domain;
     BrokerOptions options;
     transport::Reader<WorkerStatus> status_reader;
-    transport::Reader<JobResult> result_reader;
-    transport::Reader<SampleResult> sample_reader;
+    transport::Reader<transport::ResultBatch> result_reader;
     transport::Waiter waiter;
 
     mutable std::mutex mutex;
@@ -146,6 +145,7 @@ struct JobBroker::Impl {
 
     // broker_workers.cpp
     void on_status();
+    void note_credit(const transport::ResultBatch& batch, const std::string& origin);
     bool admit(const std::string& id, const std::string& origin);
     void drop_departed();
     void lose_worker(const std::string& id, const std::string& why);
@@ -153,6 +153,9 @@ struct JobBroker::Impl {
 
     // broker_dispatch.cpp
     void dispatch();
+    std::uint64_t next_job_for(const std::string& id, const WorkerEntry& w);
+    int queue_allowance() const;
+    int dispatch_credit(const WorkerEntry& w, int allowance) const;
     static bool usable(const WorkerEntry& w);
     static bool verifies(const std::string& id, const WorkerEntry& w, const JobRecord& rec);
     bool verifier_exists(const JobRecord& rec) const;

@@ -55,10 +55,12 @@ void JobBroker::Impl::deliver(std::map<std::uint64_t, JobRecord>::iterator it, A
 }
 
 void JobBroker::Impl::on_results() {
-    for (auto& s : result_reader.take())
-        if (s.valid) on_reply(Reply{s.data, std::nullopt}, s.origin);
-    for (auto& s : sample_reader.take())
-        if (s.valid) on_reply(reply_of(s.data), s.origin);
+    for (auto& s : result_reader.take()) {
+        if (!s.valid) continue;
+        note_credit(s.data, s.origin);
+        for (auto& r : s.data.results) on_reply(Reply{std::move(r), std::nullopt}, s.origin);
+        for (const auto& r : s.data.samples) on_reply(reply_of(r), s.origin);
+    }
 }
 
 void JobBroker::Impl::on_reply(const Reply& reply, const std::string& origin) {

@@ -6,6 +6,23 @@
 
 namespace ragmop::coordinator {
 
+namespace {
+
+// A worker's credit state comes with its status and with each of its result batches,
+// on two topics, so an older one may arrive after a newer one. Its counters only grow,
+// so the newer is the one with more jobs done (then more received); an older one would
+// only understate the credit (broker.hpp "Credits"), but the newer is kept.
+bool newer_credit(std::uint64_t done_a, std::uint64_t received_a, std::uint64_t done_b, std::uint64_t received_b) {
+    return done_a != done_b ? done_a > done_b : received_a > received_b;
+}
+void copy_credit(std::int32_t free_slots, std::uint64_t received, std::uint64_t done, WorkerStatus& to) {
+    to.free_slots = free_slots;
+    to.jobs_received = received;
+    to.jobs_done = done;
+}
+
+}  // namespace
+
 // Caller holds mutex.
 void JobBroker::Impl::quarantine(const std::string& id, const std::string& why) {
     auto it = workers.find(id);
@@ -65,12 +82,16 @@ void JobBroker::Impl::on_status() {
             w.joined = Clock::now();
             w.status = s.data;
             w.baseline_received = s.data.jobs_received;
-            w.writer = std::make_unique<transport::Writer<Job>>(domain, transport::worker_partition(id));
+            w.writer = std::make_unique<transport::Writer<transport::JobBatch>>(domain, transport::worker_partition(id));
             w.origin = s.origin;
             it = workers.emplace(id, std::move(w)).first;
             log("worker " + id + " joined with " + std::to_string(s.data.slots) + " slots");
         } else {
-            it->second.status = s.data;
+            WorkerStatus& now = it->second.status;
+            const WorkerStatus before = now;
+            now = s.data;
+            if (newer_credit(before.jobs_done, before.jobs_received, now.jobs_done, now.jobs_received))
+                copy_credit(before.free_slots, before.jobs_received, before.jobs_done, now);
             if (it->second.origin.empty()) it->second.origin = s.origin;
         }
     }
@@ -112,6 +133,16 @@ void JobBroker::Impl::drop_departed() {
     for (const auto& [id, w] : workers)
         if (!w.origin.empty() && !alive.count(w.origin)) gone.push_back(id);
     for (const auto& id : gone) lose_worker(id, "lost (its participant left the domain)");
+}
+
+// The credit state a result batch carries, for the worker that sent it (from its own
+// participant; a batch claiming another's id changes nothing).
+void JobBroker::Impl::note_credit(const transport::ResultBatch& batch, const std::string& origin) {
+    auto it = workers.find(batch.worker_id);
+    if (it == workers.end() || (!it->second.origin.empty() && it->second.origin != origin)) return;
+    WorkerStatus& now = it->second.status;
+    if (!newer_credit(now.jobs_done, now.jobs_received, batch.jobs_done, batch.jobs_received))
+        copy_credit(batch.free_slots, batch.jobs_received, batch.jobs_done, now);
 }
 
 }  // namespace ragmop::coordinator

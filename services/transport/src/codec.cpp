@@ -58,6 +58,8 @@ TopicQos Codec<Job>::qos() { return {false, 0, 0, false}; }
 TopicQos Codec<JobResult>::qos() { return {false, 0, 0, false}; }
 TopicQos Codec<SampleResult>::qos() { return Codec<JobResult>::qos(); }
 TopicQos Codec<WorkerStatus>::qos() { return {true, 1, 1, true}; }
+TopicQos Codec<JobBatch>::qos() { return Codec<Job>::qos(); }
+TopicQos Codec<ResultBatch>::qos() { return Codec<JobResult>::qos(); }
 TopicQos Codec<Progress>::qos() { return {true, 8, 64, false}; }
 TopicQos Codec<CaseStatus>::qos() { return {true, 1, 1, false}; }
 TopicQos Codec<CaseResult>::qos() { return {true, 1, 1, false}; }
@@ -232,6 +234,48 @@ void Codec<WorkerStatus>::to_c(const WorkerStatus& m, C& c, Scratch&) {
 WorkerStatus Codec<WorkerStatus>::from_c(const C& c) {
     return {copy(c.worker_id), copy(c.host),   c.pid,         c.slots,         c.free_slots,
             c.jobs_received,   c.jobs_done,    c.job_writers, c.result_readers};
+}
+
+// A batch's elements: each converted by its own codec into C samples the batch's
+// sequence borrows (kept in the Scratch with whatever they borrow in turn).
+template <class M, class Seq>
+Seq borrow_elements(const std::vector<M>& v, Scratch& s) {
+    using C = typename Codec<M>::C;
+    auto storage = std::make_shared<std::vector<C>>(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) Codec<M>::to_c(v[i], (*storage)[i], s);
+    s.elements.push_back(storage);
+    return sequence_over<Seq>(storage->data(), storage->size());
+}
+template <class M, class Seq>
+std::vector<M> copy_elements(const Seq& seq) {
+    std::vector<M> out;
+    out.reserve(seq._length);
+    for (uint32_t i = 0; i < seq._length; ++i) out.push_back(Codec<M>::from_c(seq._buffer[i]));
+    return out;
+}
+
+void Codec<JobBatch>::to_c(const JobBatch& m, C& c, Scratch& s) {
+    c.jobs = borrow_elements<Job, decltype(c.jobs)>(m.jobs, s);
+}
+JobBatch Codec<JobBatch>::from_c(const C& c) { return {copy_elements<Job>(c.jobs)}; }
+
+void Codec<ResultBatch>::to_c(const ResultBatch& m, C& c, Scratch& s) {
+    c.worker_id = borrow(m.worker_id);
+    c.free_slots = m.free_slots;
+    c.jobs_received = m.jobs_received;
+    c.jobs_done = m.jobs_done;
+    c.results = borrow_elements<JobResult, decltype(c.results)>(m.results, s);
+    c.samples = borrow_elements<SampleResult, decltype(c.samples)>(m.samples, s);
+}
+ResultBatch Codec<ResultBatch>::from_c(const C& c) {
+    ResultBatch m;
+    m.worker_id = copy(c.worker_id);
+    m.free_slots = c.free_slots;
+    m.jobs_received = c.jobs_received;
+    m.jobs_done = c.jobs_done;
+    m.results = copy_elements<JobResult>(c.results);
+    m.samples = copy_elements<SampleResult>(c.samples);
+    return m;
 }
 
 void Codec<Progress>::to_c(const Progress& m, C& c, Scratch&) {

@@ -2,6 +2,7 @@
 // conversions. to_c borrows the C++ message's storage (valid while both live).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ void apply_qos(const TopicQos& row, bool writer, dds_qos_t* q);
 struct Scratch {
     std::vector<char*> strings;
     std::vector<char*> more_strings;
+    std::vector<std::shared_ptr<void>> elements;  // a batch's C elements (JobBatch, ResultBatch)
 };
 
 template <class M>
@@ -48,6 +50,8 @@ RAGMOP_CODEC(Job)
 RAGMOP_CODEC(JobResult)
 RAGMOP_CODEC(SampleResult)
 RAGMOP_CODEC(WorkerStatus)
+RAGMOP_CODEC(JobBatch)
+RAGMOP_CODEC(ResultBatch)
 RAGMOP_CODEC(Progress)
 RAGMOP_CODEC(CaseStatus)
 RAGMOP_CODEC(CaseResult)

@@ -15,13 +15,16 @@
 #include <thread>
 
 #include "ragmop/transport/topics.hpp"
+#include "result_batcher.hpp"
 
 namespace ragmop::worker {
 
 using namespace std::chrono_literals;
 using transport::CaseDefinition;
 using transport::Job;
+using transport::JobBatch;
 using transport::JobResult;
+using transport::ResultBatch;
 using transport::WorkerStatus;
 
 JobEvaluator::~JobEvaluator() = default;
@@ -45,12 +48,8 @@ struct Worker::Impl {
     std::string host;
 
     transport::Reader<CaseDefinition> definitions;
-    transport::Reader<Job> jobs;
-    transport::Writer<JobResult> results;
-    // Dispersion samples. Null when the DDS permissions do not grant the topic
-    // (a secure profile's worker permissions made before it existed): the worker still
-    // serves trajectories and answers sample jobs with a failure saying why.
-    std::unique_ptr<transport::Writer<transport::SampleResult>> sample_results;
+    transport::Reader<JobBatch> jobs;
+    transport::Writer<ResultBatch> results;
     transport::Writer<WorkerStatus> status;
     transport::Waiter waiter;
 
@@ -62,19 +61,15 @@ struct Worker::Impl {
     int busy = 0;
     std::size_t waiting_count = 0;
     std::uint64_t received = 0, done = 0;
+    ResultBatch pending;     // finished, not yet sent (result_batcher.hpp says when)
+    std::mutex send_mutex;   // one batch on the wire at a time, so batches leave in order
     std::atomic<bool> stopping{false};
     std::vector<std::thread> slots;
 
     Impl(transport::Domain& d, WorkerOptions o, std::unique_ptr<JobEvaluator> e)
         : domain(d), options(std::move(o)), evaluator(std::move(e)), definitions(d),
           jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d) {
-        try {
-            sample_results = std::make_unique<transport::Writer<transport::SampleResult>>(d);
-        } catch (const std::exception& e) {
-            if (options.log)
-                *options.log << "worker: no dispersion samples on this worker: ragmop_SampleResult cannot be published ("
-                             << e.what() << "); regenerate the permissions with docker/make-test-pki.sh" << std::endl;
-        }
+        pending.worker_id = options.worker_id;
         waiter.attach(definitions.condition());
         waiter.attach(jobs.condition());
         char h[256] = {};
@@ -89,7 +84,7 @@ struct Worker::Impl {
         s.host = host;
         s.pid = static_cast<std::int32_t>(getpid());
         s.slots = options.slots;
-        s.free_slots = std::max(0, options.slots - busy - static_cast<int>(ready.size() + waiting_count));
+        s.free_slots = free_slots();
         s.jobs_received = received;
         s.jobs_done = done;
         s.job_writers = jobs.matched_writers();
@@ -97,10 +92,13 @@ struct Worker::Impl {
         return s;
     }
 
-    // Both result topics must be matched before the coordinator may send a job.
-    int result_readers() const {
-        return sample_results ? std::min(results.matched_readers(), sample_results->matched_readers())
-                              : results.matched_readers();
+    int result_readers() const { return results.matched_readers(); }
+
+    // Caller holds mutex. What it can take now: its slots and its prefetch queue, less
+    // what it is flying and holding.
+    int capacity() const { return options.slots + std::max(0, options.prefetch); }
+    int free_slots() const {
+        return std::max(0, capacity() - busy - static_cast<int>(ready.size() + waiting_count));
     }
 
     void announce() {
@@ -130,23 +128,15 @@ struct Worker::Impl {
                 std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
             }
             const auto t0 = std::chrono::steady_clock::now();
-            std::optional<transport::SampleResult> sample;
-            if (sample_results) {
-                sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot);
-            }
-            if (sample) {
+            auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+            if (auto sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot)) {
                 if (stopping) return;
                 sample->session = job.session;
                 sample->job_id = job.job_id;
                 sample->attempt = job.attempt;
                 sample->worker_id = options.worker_id;
-                sample->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                try {
-                    sample_results->write(*sample);
-                } catch (const std::exception& e) {
-                    if (options.log) *options.log << "worker: " << e.what() << std::endl;
-                }
-                finished_job();
+                sample->wall_time_s = seconds();
+                finished_job(nullptr, &*sample);
                 continue;
             }
             const optimizer::EvaluationResult r =
@@ -162,26 +152,37 @@ struct Worker::Impl {
             out.payoff = r.payoff;
             out.constraints = r.constraints;
             out.last_burn_partials = r.last_burn_partials;
-            out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            try {
-                results.write(out);
-            } catch (const std::exception& e) {
-                if (options.log) *options.log << "worker: " << e.what() << std::endl;
-            }
-            finished_job();
+            out.wall_time_s = seconds();
+            finished_job(&out, nullptr);
         }
     }
 
-    void finished_job() {
-        WorkerStatus s;
+    // A finished job's answer joins the pending batch; the batch leaves, with the
+    // credit state after it, when nothing is ready to fly next or it holds half the
+    // capacity (result_batcher.hpp), so a busy worker answers in batches and an idle one
+    // at once.
+    void finished_job(JobResult* result, transport::SampleResult* sample) {
+        std::lock_guard<std::mutex> send_lock(send_mutex);
+        ResultBatch batch;
         {
             std::lock_guard<std::mutex> lock(mutex);
             --busy;
             ++done;
-            s = snapshot();
+            if (result) pending.results.push_back(std::move(*result));
+            if (sample) pending.samples.push_back(std::move(*sample));
+            const std::size_t n = pending.results.size() + pending.samples.size();
+            if (!batch_due(ready.empty(), n, capacity())) return;
+            batch.worker_id = options.worker_id;
+            batch.results = std::move(pending.results);
+            batch.samples = std::move(pending.samples);
+            pending.results.clear();
+            pending.samples.clear();
+            batch.free_slots = free_slots();
+            batch.jobs_received = received;
+            batch.jobs_done = done;
         }
         try {
-            status.write(s);
+            results.write(batch);
         } catch (const std::exception& e) {
             if (options.log) *options.log << "worker: " << e.what() << std::endl;
         }
@@ -211,26 +212,27 @@ struct Worker::Impl {
         }
     }
 
-    bool on_jobs() {
-        bool any = false;
+    // Jobs arrive in batches; taking them changes no credit (free slots and jobs
+    // received move together), so no status is announced for them.
+    void on_jobs() {
         for (auto& s : jobs.take()) {
             if (!s.valid) continue;
-            any = true;
             std::lock_guard<std::mutex> lock(mutex);
-            ++received;
-            const auto key = std::make_pair(s.data.case_id, s.data.content_hash);
-            if (busy + static_cast<int>(ready.size() + waiting_count) >= options.slots && options.log)
-                *options.log << "worker " << options.worker_id << ": credit exceeded (job " << s.data.job_id
-                             << " arrived with every slot taken)" << std::endl;
-            if (known.count(key)) {
-                ready.push_back(std::move(s.data));
-                ready_cv.notify_one();
-            } else {
-                waiting[key].push_back(std::move(s.data));
-                ++waiting_count;
+            for (auto& job : s.data.jobs) {
+                ++received;
+                const auto key = std::make_pair(job.case_id, job.content_hash);
+                if (busy + static_cast<int>(ready.size() + waiting_count) >= capacity() && options.log)
+                    *options.log << "worker " << options.worker_id << ": credit exceeded (job " << job.job_id
+                                 << " arrived with every slot and queue place taken)" << std::endl;
+                if (known.count(key)) {
+                    ready.push_back(std::move(job));
+                    ready_cv.notify_one();
+                } else {
+                    waiting[key].push_back(std::move(job));
+                    ++waiting_count;
+                }
             }
         }
-        return any;
     }
 };
 
@@ -257,7 +259,8 @@ void Worker::run() {
         impl_->waiter.wait(job_writers > 0 && result_readers > 0 ? 1000ms : 50ms);
         if (impl_->stopping) break;
         impl_->on_definitions();
-        bool changed = impl_->on_jobs();
+        impl_->on_jobs();
+        bool changed = false;
         const int jw = impl_->jobs.matched_writers(), rr = impl_->result_readers();
         if (jw != job_writers || rr != result_readers) changed = true;
         job_writers = jw;

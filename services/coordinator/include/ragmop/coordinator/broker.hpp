@@ -92,6 +92,7 @@ struct BrokerCounters {
     std::uint64_t verified = 0;          // jobs whose second flight was compared
     std::uint64_t mismatches = 0;        // ... and differed
     std::uint64_t quarantined = 0;       // workers quarantined
+    std::uint64_t batches = 0;           // JobBatch messages sent (dispatched / batches: jobs per message)
 };
 
 class BrokerStopped : public std::runtime_error {

@@ -73,6 +73,22 @@ struct SampleResult {
     std::vector<double> history_q_alpha_Pa_deg, history_acceleration_g;
 };
 
+// The jobs of one dispatch round for one worker (idl/ragmop.idl JobBatch).
+struct JobBatch {
+    std::vector<Job> jobs;
+};
+
+// Results a worker finished since its last batch, with its credit state after them
+// (idl/ragmop.idl ResultBatch).
+struct ResultBatch {
+    std::string worker_id;
+    std::int32_t free_slots = 0;
+    std::uint64_t jobs_received = 0;
+    std::uint64_t jobs_done = 0;
+    std::vector<JobResult> results;
+    std::vector<SampleResult> samples;
+};
+
 struct WorkerStatus {
     std::string worker_id;  // key
     std::string host;

@@ -10,6 +10,8 @@
 // | ragmop_Job             | VOLATILE        | KEEP_ALL / KEEP_ALL       | PARTITION "ragmop.worker.<id>": one writer per worker |
 // | ragmop_JobResult       | VOLATILE        | KEEP_ALL / KEEP_ALL       |                                |
 // | ragmop_SampleResult    | VOLATILE        | KEEP_ALL / KEEP_ALL       | open-loop dispersion samples |
+// | ragmop_JobBatch        | VOLATILE        | KEEP_ALL / KEEP_ALL       | what the service sends: the jobs of one dispatch round, partition as ragmop_Job |
+// | ragmop_ResultBatch     | VOLATILE        | KEEP_ALL / KEEP_ALL       | what workers answer: results and samples, with the credit state |
 // | ragmop_WorkerStatus    | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | LIVELINESS AUTOMATIC, lease 3 s (dead worker -> NOT_ALIVE) |
 // | ragmop_Progress        | TRANSIENT_LOCAL | KEEP_LAST 8 / KEEP_LAST 64| a late watcher sees the last lines |
 // | ragmop_CaseStatus      | TRANSIENT_LOCAL | KEEP_LAST 1 / KEEP_LAST 1 | `ragmop cases`                 |

@@ -1,8 +1,10 @@
 // ragmop-worker's logic (architecture.md §5): receive case definitions once
-// (transient-local) and jobs addressed to this worker's partition, fly them on N slots,
-// return each result and announce credits (free slots) after every change and every
-// second. Credits are honest: free = slots - busy - queued, so a coordinator that never
-// sends more than the announced credit never makes a job wait here.
+// (transient-local) and batches of jobs addressed to this worker's partition, fly them
+// on N slots, return the answers in batches (ResultBatch, with the credit state after
+// them) and announce credits (WorkerStatus) when its matches change and every second.
+// Credits are honest: free = slots + prefetch - busy - queued, so a coordinator that
+// never sends more than the announced credit never makes more than `prefetch` jobs wait
+// here.
 #pragma once
 
 #include <atomic>
@@ -66,7 +68,13 @@ struct WorkerOptions {
     // Testing only: log "testing: job J attempt A started" and sleep this long before
     // each job, so that a test can kill a worker while it holds jobs.
     int test_slow_ms = 0;
+    // Jobs held queued beyond the slots (ragmop-worker --prefetch; 0: one per slot).
+    int prefetch = 0;
 };
+
+// ragmop-worker's default prefetch per slot: with the coordinator's cap of ~50 ms of
+// queued work, enough for batches of 8 and more down to 3 ms flights.
+inline constexpr int kDefaultPrefetchPerSlot = 16;
 
 class Worker {
 public:
