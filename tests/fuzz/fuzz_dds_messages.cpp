@@ -115,6 +115,15 @@ void write_seeds(const std::string& dir) {
     sample.history_q_alpha_Pa_deg = {0.0, -40000.0, 143640.0};
     sample.history_acceleration_g = {1.4, 2.2, 3.0};
     seed(dir, 12, sample);
+    seed(dir, 13, JobBatch{{job, Job{7, 44, 0, "two-stage-demo-1", content_hash(demo), {121.0, -3.0, 2e-3, 0.5}}}});
+    ResultBatch batch;
+    batch.worker_id = "w1";
+    batch.free_slots = 3;
+    batch.jobs_received = 12;
+    batch.jobs_done = 10;
+    batch.results = {JobResult{7, 42, 1, "w1", true, "", 5594.6, {1.0, -2.0}, std::nullopt, 0.8}};
+    batch.samples = {sample, sample};
+    seed(dir, 14, batch);
 }
 
 }  // namespace
@@ -150,6 +159,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 10: run<StudyResult>(data, size, bswap, xcdr); break;
         case 11: run<AddressedJob>(data, size, bswap, xcdr); break;
         case 12: run<SampleResult>(data, size, bswap, xcdr); break;
+        case 13: run<JobBatch>(data, size, bswap, xcdr); break;
+        case 14: run<ResultBatch>(data, size, bswap, xcdr); break;
         default: break;
     }
     return 0;
