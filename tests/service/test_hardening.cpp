@@ -195,21 +195,29 @@ TEST(Hardening, DuplicateWorkerIdIsRefusedAndTheCaseFinishesIdentically) {
 }
 
 // A worker that announces slots and never answers is quarantined after
-// kQuarantineTimeouts timed-out jobs; the case then finishes on the honest worker.
+// kQuarantineTimeouts timed-out jobs; every case finishes on the honest worker. The
+// broker sends each job to the worker with the most credit, and after a timeout the
+// sink's credit is what its slots free, so the honest worker runs without a prefetch
+// queue (one job per slot, as before queues) or it would take every job first. The
+// sink's timeouts count across cases (only an accepted answer resets them) and one case
+// may end before three deadlines have passed, so the case is submitted again until the
+// sink is quarantined, at most six times.
 TEST(Hardening, AWorkerThatKeepsTimingOutIsQuarantined) {
     use_domain(186);
     const auto& want = embedded_summary();
     Services s{scratch("hardening-timeouts")};
     s.start_coordinator({"--job-timeout", "2"});
-    s.start_worker(2);
+    s.start_worker(2, 0, {}, {"--prefetch", "0"});
     // Answers after ten minutes: every job it takes times out.
     Process sink({bin("ragmop-worker"), "--slots", "4", "--id", "sink", "--test-evaluator-delay-ms", "600000"},
                  (s.dir / "sink.log").string());
     ASSERT_TRUE(wait_for_text(*s.coordinator, "worker sink joined", 30s)) << s.coordinator->log();
-    const auto out = s.dir / "out";
-    EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit"),
-              want.at("status") == "converged" ? 0 : 1);
-    expect_identical(read_json(out / "summary.json"), want, "with a worker that never answers");
+    for (int k = 0; k < 6 && s.coordinator->log().find("worker sink quarantined: ") == std::string::npos; ++k) {
+        const auto out = s.dir / ("out-" + std::to_string(k));
+        EXPECT_EQ(s.ragmop({"submit", kCase, "--wait", "--out", out.string()}, "submit-" + std::to_string(k)),
+                  want.at("status") == "converged" ? 0 : 1);
+        expect_identical(read_json(out / "summary.json"), want, "with a worker that never answers");
+    }
     EXPECT_NE(s.coordinator->log().find("worker sink quarantined: "), std::string::npos) << s.coordinator->log();
     sink.kill(SIGTERM);
     EXPECT_TRUE(sink.wait_for(10s));

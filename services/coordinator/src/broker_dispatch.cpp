@@ -67,9 +67,12 @@ int JobBroker::Impl::queue_allowance() const {
     return mean * 1e6 < kQueuedWorkSeconds ? 1000000 : static_cast<int>(kQueuedWorkSeconds / mean);
 }
 
+// What it may be sent now: its credit, and no more than `allowance` jobs per slot
+// beyond its slots (none while jobs have timed out on it since its last answer: a
+// worker that hung gets what its slots free, as it would without a queue).
 int JobBroker::Impl::dispatch_credit(const WorkerEntry& w, int allowance) const {
-    const long long cap = static_cast<long long>(std::max(1, w.status.slots)) * (1LL + allowance) -
-                          static_cast<long long>(w.in_flight.size());
+    const long long per_slot = w.timeouts > 0 ? 0 : allowance;
+    const long long cap = static_cast<long long>(std::max(1, w.status.slots)) * (1 + per_slot) - w.outstanding();
     return static_cast<int>(std::clamp<long long>(cap, 0, w.credit()));
 }
 

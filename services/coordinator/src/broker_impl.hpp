@@ -86,12 +86,13 @@ struct CaseQueue {
 struct WorkerEntry {
     WorkerStatus status;
     std::uint64_t baseline_received = 0;
+    std::uint64_t baseline_done = 0;  // its jobs_done when it joined
     std::uint64_t sent = 0;
     std::set<std::uint64_t> in_flight;
     std::unique_ptr<transport::Writer<transport::JobBatch>> writer;
     bool matched = false;
     std::string origin;      // the DDS participant that announced it
-    int timeouts = 0;        // jobs timed out since its last accepted result
+    int timeouts = 0;        // deadline passes that took jobs back from it since its last accepted result
     bool quarantined = false;
     std::uint64_t answered = 0;  // results accepted (or late); 0: on probation
     Clock::time_point joined{};
@@ -100,6 +101,12 @@ struct WorkerEntry {
         const std::uint64_t received = status.jobs_received >= baseline_received ? status.jobs_received - baseline_received : 0;
         const long long on_wire = static_cast<long long>(sent) - static_cast<long long>(received);
         return static_cast<int>(std::max<long long>(0, status.free_slots - std::max<long long>(0, on_wire)));
+    }
+    // Jobs sent to it that it has not finished (by its own count: a job taken back on a
+    // deadline is still on a hung worker).
+    long long outstanding() const {
+        const std::uint64_t done = status.jobs_done >= baseline_done ? status.jobs_done - baseline_done : 0;
+        return std::max<long long>(0, static_cast<long long>(sent) - static_cast<long long>(done));
     }
 };
 

@@ -50,8 +50,12 @@ void JobBroker::Impl::note_wall_time(double s) {
     if (recent_walls.size() > 64) recent_walls.pop_front();
 }
 
+// Caller holds mutex. Jobs a worker holds together (its queue) time out together: one
+// pass counts one timeout per worker, so a worker that hung once is not quarantined for
+// the length of its queue.
 void JobBroker::Impl::check_deadlines() {
     const auto now = Clock::now();
+    std::set<std::string> counted;
     for (auto& [id, rec] : jobs) {
         if (rec.worker.empty() || now < rec.deadline) continue;
         const std::string late = rec.worker;
@@ -59,8 +63,9 @@ void JobBroker::Impl::check_deadlines() {
         if (w != workers.end()) w->second.in_flight.erase(id);
         avoid(id, late);
         requeue(id, "no result from worker " + late + " within the job timeout");
-        if (w != workers.end() && ++w->second.timeouts >= kQuarantineTimeouts)
-            quarantine(late, std::to_string(w->second.timeouts) + " jobs timed out without a result in between");
+        if (w != workers.end() && counted.insert(late).second && ++w->second.timeouts >= kQuarantineTimeouts)
+            quarantine(late, "its jobs timed out at " + std::to_string(w->second.timeouts) +
+                                 " deadlines without a result in between");
     }
 }
 

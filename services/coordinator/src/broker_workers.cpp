@@ -82,6 +82,7 @@ void JobBroker::Impl::on_status() {
             w.joined = Clock::now();
             w.status = s.data;
             w.baseline_received = s.data.jobs_received;
+        w.baseline_done = s.data.jobs_done;
             w.writer = std::make_unique<transport::Writer<transport::JobBatch>>(domain, transport::worker_partition(id));
             w.origin = s.origin;
             it = workers.emplace(id, std::move(w)).first;

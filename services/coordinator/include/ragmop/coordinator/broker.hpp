@@ -3,8 +3,14 @@
 //  - Credits: a worker announces slots, free slots and how many jobs it has received.
 //    Its credit is free - (jobs sent to it - jobs it has received since we first saw
 //    it), i.e. what it offered minus what is still on the wire; a worker is never sent
-//    more than that.
-//  - Addressing: each worker gets its own Job writer in the partition
+//    more than that. Its credit covers its slots and its prefetch queue (ragmop-worker
+//    --prefetch); the broker fills the queue only to about 50 ms of work per slot at the
+//    recent mean flight time (none before any answer was accepted, none for flights
+//    over 50 ms, none while a job has timed out on it since its last answer).
+//  - Batches: one dispatch round (every job a worker may take, one per turn to the
+//    worker with the most credit, then the smallest id) sends each worker its jobs in
+//    one JobBatch; workers answer in ResultBatches that carry their credit state.
+//  - Addressing: each worker gets its own JobBatch writer in the partition
 //    "ragmop.worker.<id>" (topics.hpp); credits are used only once that writer has
 //    matched the worker's reader AND the worker's status says its side is matched too
 //    (job writers and result readers > 0). A volatile reader that matches a writer
@@ -31,8 +37,9 @@
 //  - A worker is its id AND the DDS participant that announced it. A second
 //    participant announcing a known id is refused ("duplicate worker id"); a result is
 //    accepted only from the participant of the worker the job was sent to.
-//  - A worker with kQuarantineTimeouts jobs timed out without an accepted result in
-//    between is quarantined: it gets no more jobs (log line "worker W quarantined").
+//  - A worker whose jobs timed out at kQuarantineTimeouts deadline checks without an
+//    accepted result in between is quarantined: it gets no more jobs (log line "worker
+//    W quarantined"). Jobs it held together count once.
 //  - verify_fraction F: that fraction of jobs (chosen by job id, so the choice depends
 //    on nothing else) is flown a second time on a different worker; results are
 //    bit-identical by construction, so any difference means a faulty or forging worker.
