@@ -19,12 +19,13 @@
 # Environment: WORKERS (default "1 2 4 8 16 32 64"), MODES (default "disk memory verify"),
 # SMALL (default 200), LARGE (default 1200).
 #
-# Figures, 2026-12-22, 2-core shared VM under a load of 30 to 110, SMALL=100 LARGE=1100
+# Figures, 2026-12-22, 2-core shared VM under a load of 50 to 100, SMALL=100 LARGE=1100,
+# jobs and answers in batches (JobBatch / ResultBatch, workers' default --prefetch)
 # (mode,workers,jobs_per_s,cpu_us_job,ceiling_jobs_per_s):
-#   disk,1,486,240.0,4167      disk,4,592,160.0,6250      disk,16,1010,280.0,3571
-#   memory,16,904,210.0,4762
-# 64 workers finish, but there their own DDS traffic and first flights make a run's fixed
-# cost vary by more than the 1000 marginal jobs (the difference came out negative).
+#   disk,1,1803,110.0,9091     disk,4,2418,100.0,10000    disk,16,1475,80.0,12500
+#   disk,64,191,180.0,5556     memory,16,1047,100.0,10000 verify,16,944,290.0,3448
+# Before the batches (one Job, one result and two statuses per job): disk 240 / 160 /
+# 280 us at 1 / 4 / 16 workers, memory 210 us at 16; 64 not measurable.
 # CPU is counted in 10 ms ticks: with 1000 marginal jobs a figure is good to about 20 us.
 set -euo pipefail
 BIN=$(cd "${1:?usage: $0 BIN_DIR SOURCE_DIR}" && pwd)
