@@ -43,7 +43,7 @@ inline fs::path scratch(const std::string& name) {
 // test_coordinator_jobs (in-process, no workers), 194 test_admission, 195 many_clients.sh,
 // 179-189 test_hardening (and 188 full_disk.sh, 190),
 // 146, 147, 149 and 158 test_trust, 187 test_secure (the self-signed permissions),
-// 196 test_multi_start_service, 199 docker/test-containers.sh (its host-network containers);
+// 196 test_multi_start_service, 197-198 test_broker (batches), 199 docker/test-containers.sh (its host-network containers);
 // the benchmarks use 201 (bench_dds), 202 (bench_routing), 203 (bench/load_clients.sh) and
 // 204 (bench/coordinator_ceiling.sh).
 // RAGMOP_TEST_DOMAIN_OFFSET shifts every test domain id, so the suites of two checkouts

@@ -229,3 +229,66 @@ TEST(Broker, SharesTheSlotsFairlyBetweenAStudyAndALoneCase) {
     EXPECT_LE(study_before, 14) << "the lone case waited for " << study_before << " study jobs";
     EXPECT_GE(study_before, 6) << "the study was starved";
 }
+
+// Short flights travel in batches: two one-slot workers with the default prefetch queue
+// and 2 ms flights. Once a flight is answered the broker lets each worker hold about
+// 50 ms of work (here up to its 17 places), sends each worker its jobs of a dispatch
+// round in one JobBatch and gets them back in ResultBatches, so 400 jobs take fewer
+// than half as many job messages. Results are each job's own, in batch order, and no
+// worker is ever sent more than it offered.
+TEST(Broker, ShortFlightsTravelInBatchesWithinTheCredits) {
+    use_domain(197);
+    const auto dir = scratch("broker-batches");
+    auto w1 = start_worker(dir, "b1", 1, 2);
+    auto w2 = start_worker(dir, "b2", 1, 2);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    publish_definition(domain, defs);
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_for_slots(broker, 2, 20s));
+    const auto batch = make_batch(400);
+    const auto results = broker.run_batch("case-a", "hash-a", batch);
+    check_results(batch, results);
+    const auto c = broker.counters();
+    EXPECT_EQ(c.redispatched, 0u);
+    EXPECT_EQ(c.dispatched, 400u);
+    EXPECT_GT(c.batches, 0u);
+    EXPECT_LE(2 * c.batches, c.dispatched) << c.batches << " JobBatch messages for " << c.dispatched << " jobs";
+    for (auto* w : {w1.get(), w2.get()}) {
+        w->kill(SIGTERM);
+        EXPECT_TRUE(w->wait_for(10s));
+        EXPECT_EQ(w->log().find("credit exceeded"), std::string::npos) << w->log();
+    }
+}
+
+// Long flights get no queue: a worker of two slots whose flights take 150 ms (over the
+// broker's 50 ms of queued work per slot) is never sent more jobs than it has slots,
+// though it offers 32 more places, so the end of a batch is not stuck behind one
+// worker's queue.
+TEST(Broker, LongFlightsGoOnePerFreeSlot) {
+    use_domain(198);
+    const auto dir = scratch("broker-long-flights");
+    auto w = start_worker(dir, "l1", 2, 150);
+    tp::Domain domain;
+    tp::Writer<tp::CaseDefinition> defs(domain);
+    publish_definition(domain, defs);
+    JobBroker broker(domain);
+    ASSERT_TRUE(wait_for_slots(broker, 2, 20s));
+    std::atomic<bool> done{false};
+    int most = 0;
+    std::thread watch([&] {
+        while (!done) {
+            for (const auto& info : broker.workers()) most = std::max(most, info.in_flight);
+            std::this_thread::sleep_for(5ms);
+        }
+    });
+    const auto batch = make_batch(16);
+    const auto results = broker.run_batch("case-a", "hash-a", batch);
+    done = true;
+    watch.join();
+    check_results(batch, results);
+    EXPECT_GE(most, 1);
+    EXPECT_LE(most, 2) << "a worker of 2 slots with 150 ms flights held " << most << " jobs";
+    w->kill(SIGTERM);
+    EXPECT_TRUE(w->wait_for(10s));
+}
