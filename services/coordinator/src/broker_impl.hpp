@@ -111,7 +111,7 @@ struct WorkerEntry {
 };
 
 // A sample's answer as a Reply (its header fields copied into `job`).
-Reply reply_of(const SampleResult& s);
+Reply reply_of(SampleResult s);
 // Whether two flights computed the same bits (not who flew them, when, or how long).
 bool same_bits(const Reply& a, const Reply& b);
 
@@ -171,7 +171,7 @@ struct JobBroker::Impl {
 
     // broker_results.cpp
     void on_results();
-    void on_reply(const Reply& reply, const std::string& origin);
+    void on_reply(Reply reply, const std::string& origin);
     void deliver(std::map<std::uint64_t, JobRecord>::iterator it, Arrival a);
     Reply settle(Arrival& a);  // on a case's thread, without the lock
 

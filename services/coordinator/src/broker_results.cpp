@@ -30,7 +30,7 @@ bool same_bits(const Reply& a, const Reply& b) {
     return same_bits(a.job, b.job);
 }
 
-Reply reply_of(const SampleResult& s) {
+Reply reply_of(SampleResult s) {
     Reply r;
     r.job.session = s.session;
     r.job.job_id = s.job_id;
@@ -39,7 +39,7 @@ Reply reply_of(const SampleResult& s) {
     r.job.ok = s.ok;
     r.job.failure = s.failure;
     r.job.wall_time_s = s.wall_time_s;
-    r.sample = s;
+    r.sample = std::move(s);
     return r;
 }
 
@@ -59,11 +59,11 @@ void JobBroker::Impl::on_results() {
         if (!s.valid) continue;
         note_credit(s.data, s.origin);
         for (auto& r : s.data.results) on_reply(Reply{std::move(r), std::nullopt}, s.origin);
-        for (const auto& r : s.data.samples) on_reply(reply_of(r), s.origin);
+        for (auto& r : s.data.samples) on_reply(reply_of(std::move(r)), s.origin);
     }
 }
 
-void JobBroker::Impl::on_reply(const Reply& reply, const std::string& origin) {
+void JobBroker::Impl::on_reply(Reply reply, const std::string& origin) {
     {
         const JobResult& r = reply.job;
         auto it = jobs.find(r.job_id);
@@ -121,7 +121,7 @@ void JobBroker::Impl::on_reply(const Reply& reply, const std::string& origin) {
                 return;
             }
             Arrival a;
-            a.result = reply;
+            a.result = std::move(reply);
             a.worker = rec.first_worker;
             a.check = true;
             deliver(it, std::move(a));
@@ -132,7 +132,6 @@ void JobBroker::Impl::on_reply(const Reply& reply, const std::string& origin) {
             ++counters.verified;
             a.result = *rec.first;
             a.worker = rec.first_worker;
-            a.second = reply;
             a.second_worker = rec.worker;
             a.check = !same_bits(*rec.first, reply);
             if (a.check) {
@@ -140,8 +139,9 @@ void JobBroker::Impl::on_reply(const Reply& reply, const std::string& origin) {
                 log("job " + std::to_string(r.job_id) + " of case " + rec.queue->case_id + ": worker " +
                     rec.first_worker + " and worker " + rec.worker + " disagree; the coordinator referees");
             }
+            a.second = std::move(reply);
         } else {
-            a.result = reply;
+            a.result = std::move(reply);  // the last use of r
             a.worker = rec.worker;
         }
         deliver(it, std::move(a));
