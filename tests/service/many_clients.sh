@@ -10,9 +10,9 @@
 # The clients' participants take ephemeral ports (they never discover each other), so
 # the cost is 150 discoveries, not 150 x 150: on the 2-core VM shared with other builds
 # all 150 were served in 173 to 243 s, 100 s of CPU in all (before: 31 in 10 minutes,
-# load 378). That is over the 3 minutes a default test may take in CI, where it would
-# also run alone (RUN_SERIAL), so it runs only with RAGMOP_LOAD_TESTS=1 (skipped, exit
-# 77, otherwise). The clients' own share is small (0.33 s of CPU each at 150); the rest
+# load 378). That is over the 3 minutes a default test may take, so it runs only with
+# RAGMOP_LOAD_TESTS=1 (skipped, exit 77, otherwise), which CI (.ci/run) sets; it runs
+# alone (RUN_SERIAL). The clients' own share is small (0.33 s of CPU each at 150); the rest
 # is the coordinator working through 150 x ~50 job round trips on the two 1-slot
 # workers of a loaded host. RAGMOP_MANY_CLIENTS sets the number of clients.
 # Usage: bash many_clients.sh BIN_DIR SOURCE_DIR
