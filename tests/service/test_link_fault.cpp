@@ -65,7 +65,10 @@ TEST(Service, WorkerLinkDownMidBatchAndBack) {
     submit_args.insert(submit_args.end(),
                        {bin("ragmop"), "submit", kCase, "--wait", "--out", out.string(), "--dds-config", c_cfg});
     Process submit(submit_args, (s.dir / "submit.log").string());
-    ASSERT_TRUE(wait_log(w2, [](const std::string& l) { return l.find("testing: job") != std::string::npos; }, 60s))
+    // The second job: w2 has answered its first, so it is past probation (one job at a
+    // time, a deadline of a few flights) and holds its jobs on the full job timeout; the
+    // jobs it holds when its link goes down come back through its loss, not a deadline.
+    ASSERT_TRUE(wait_log(w2, [](const std::string& l) { return count(l, "testing: job") >= 2; }, 60s))
         << w2.log();
     ASSERT_EQ(ThreeHostNet::sh("ip -n " + net.name(0) + " link set " + ThreeHostNet::link(2) + " down"), 0);
     const bool lost = wait_log(*s.coordinator,
@@ -87,7 +90,7 @@ TEST(Service, WorkerLinkDownMidBatchAndBack) {
     const std::string line = clog.substr(at, clog.find('\n', at) - at);
     const auto semi = line.rfind("; ");
     ASSERT_NE(semi, std::string::npos) << line;
-    EXPECT_GT(std::atoi(line.c_str() + semi + 2), 0) << line;
+    EXPECT_GT(std::atoi(line.c_str() + semi + 2), 0) << line << "\n" << clog;
 
     // Both workers serve the next case: w2 starts jobs again after its rejoin.
     const std::size_t w2_before = w2.log().size();
