@@ -8,19 +8,14 @@
 # so the load is the clients, the coordinator and DDS, not 150 optimisations.
 # DDS domain 195 (+ RAGMOP_TEST_DOMAIN_OFFSET).
 # The clients' participants take ephemeral ports (they never discover each other), so
-# the cost is 150 discoveries, not 150 x 150: on the 2-core VM shared with other builds
-# all 150 were served in 173 to 243 s, 100 s of CPU in all (before: 31 in 10 minutes,
-# load 378). That is over the 3 minutes a default test may take, so it runs only with
-# RAGMOP_LOAD_TESTS=1 (skipped, exit 77, otherwise), which CI (.ci/run) sets; it runs
-# alone (RUN_SERIAL). The clients' own share is small (0.33 s of CPU each at 150); the rest
-# is the coordinator working through 150 x ~50 job round trips on the two 1-slot
-# workers of a loaded host. RAGMOP_MANY_CLIENTS sets the number of clients.
+# the cost is 150 discoveries, not 150 x 150: on the 2-core VM, quiet, all 150 are served
+# in about 27 s (load up to 23); shared with other builds, 173 to 243 s (before: 31 in 10
+# minutes, load 378). It runs alone (RUN_SERIAL, tests/service/CMakeLists.txt). The
+# clients' own share is small (0.33 s of CPU each at 150); the rest is the coordinator
+# working through 150 x ~50 job round trips on the two 1-slot workers.
+# RAGMOP_MANY_CLIENTS sets the number of clients.
 # Usage: bash many_clients.sh BIN_DIR SOURCE_DIR
 set -u
-if [ "${RAGMOP_LOAD_TESTS:-0}" != 1 ]; then
-    echo "many_clients: skipped (a load test of 150 client processes, about 4 minutes: set RAGMOP_LOAD_TESTS=1 to run it)"
-    exit 77
-fi
 bin=${1:?usage: many_clients.sh BIN_DIR SOURCE_DIR}
 src=${2:?usage: many_clients.sh BIN_DIR SOURCE_DIR}
 n=${RAGMOP_MANY_CLIENTS:-150}
