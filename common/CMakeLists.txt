@@ -10,6 +10,7 @@
 #   base <- optimizer (sees only the Evaluator interface) <--------------+- problem
 #   problem <- io <- report <- app <- study <- dispersions   ragmop_core = all of them
 
+set(RAGMOP_CORE_SOURCES src/core/number_text.cpp)
 set(RAGMOP_MATH_SOURCES src/math/interpolation.cpp src/math/mach_alpha_table.cpp)
 set(RAGMOP_MODELS_SOURCES
   src/models/aerodynamics.cpp
@@ -163,7 +164,7 @@ function(ragmop_layer name)
   add_dependencies(${name} ragmop_layering)
 endfunction()
 
-ragmop_layer(ragmop_base SOURCES ${RAGMOP_MATH_SOURCES}
+ragmop_layer(ragmop_base SOURCES ${RAGMOP_CORE_SOURCES} ${RAGMOP_MATH_SOURCES}
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 target_include_directories(ragmop_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 ragmop_layer(ragmop_models SOURCES ${RAGMOP_MODELS_SOURCES} PUBLIC ragmop_base)
