@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "ragmop/app/run_case.hpp"
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/core/units.hpp"
 #include "flight_limits.hpp"
 #include "ragmop/dispersions/dispersion_report.hpp"
@@ -176,8 +177,6 @@ json converged_document(json doc, const json& summary) {
     return doc;
 }
 
-std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); }
-
 std::string csv_field(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string out = "\"";
@@ -322,13 +321,13 @@ std::string samples_csv(const Dispersions& d, const DispersionReport& report) {
     for (std::size_t k = 0; k < report.outcomes.size(); ++k) {
         const SampleOutcome& o = report.outcomes[k];
         csv += std::to_string(k);
-        for (double x : report.deltas[k]) csv += "," + number(x);
+        for (double x : report.deltas[k]) csv += "," + exact_cell(x);
         csv += "," + csv_field(o.status) + "," + csv_field(o.reason) + "," + (o.reached_orbit ? "1" : "0");
-        for (const auto& c : outcome_columns()) csv += "," + (o.flown ? number(c.get(o)) : std::string());
+        for (const auto& c : outcome_columns()) csv += "," + (o.flown ? exact_cell(c.get(o)) : std::string());
         for (std::size_t i = 0; i < report.terminal.size(); ++i)
-            csv += "," + (o.flown && i < o.terminal_errors.size() ? number(o.terminal_errors[i]) : std::string());
-        csv += "," + (o.flown ? number(o.velocity_shortfall_m_s) : std::string());
-        csv += "," + (o.flown ? number(o.propellant_margin_kg) : std::string());
+            csv += "," + (o.flown && i < o.terminal_errors.size() ? exact_cell(o.terminal_errors[i]) : std::string());
+        csv += "," + (o.flown ? exact_cell(o.velocity_shortfall_m_s) : std::string());
+        csv += "," + (o.flown ? exact_cell(o.propellant_margin_kg) : std::string());
         csv += fmt::format(",{},{}\n", o.iterations, o.trajectories);
     }
     return csv;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/io/pointer_parameters.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
@@ -26,8 +27,6 @@ const json* member(const json& node, const char* key) {
 }
 
 double number_or(const json* node, double fallback) { return node && node->is_number() ? node->get<double>() : fallback; }
-
-std::string num(double v) { return fmt::format("{:.6g}", v); }
 
 // The pressure at the lowest altitude of the case's atmosphere.
 double sea_level_pressure_Pa(const json& doc) {
@@ -53,8 +52,9 @@ void liftoff_thrust(const json& doc, std::vector<CaseWarning>& out) {
     const double sea_level = vacuum - p0 * area;
     if (sea_level > 0.0) return;
     out.push_back({"/thrust_events/0/exit_area_per_engine_m2",
-                   "the sea-level thrust per engine is " + num(sea_level) + " N (vacuum " + num(vacuum) + " N minus " +
-                       num(p0) + " Pa times the exit area " + num(area) +
+                   "the sea-level thrust per engine is " + message_number(sea_level) + " N (vacuum " +
+                       message_number(vacuum) + " N minus " + message_number(p0) + " Pa times the exit area " +
+                       message_number(area) +
                        " m2): the vehicle cannot lift off; the exit area is in m2 (1 ft2 = 0.09290304 m2)"});
 }
 
@@ -70,8 +70,9 @@ void unused_durations(const json& doc, std::vector<CaseWarning>& out) {
         out.push_back({fmt::format("/thrust_events/{}/duration_s", k),
                        "is not used: thrust event " + std::to_string(k + 1) + " ends on \"fuel\"" +
                            (end_on ? "" : " (the preset end_on)") + ", at depletion, whatever its duration (" +
-                           num(duration) + " s); drop duration_s, or set end_on to \"time\" to end it after " +
-                           num(duration) + " s"});
+                           message_number(duration) +
+                           " s); drop duration_s, or set end_on to \"time\" to end it after " +
+                           message_number(duration) + " s"});
     }
 }
 
@@ -124,7 +125,8 @@ void implausible_targets(const json& doc, std::vector<CaseWarning>& out) {
                 if (x >= range->lower && x <= range->upper) continue;
                 out.push_back({fmt::format("/optimization/{}/{}/{}", list, i, key),
                                fmt::format("{} {} of {} is outside {} .. {} {}, where such a value usually lies: {}",
-                                           key, num(x), function_name(*code), num(range->lower), num(range->upper),
+                                           key, message_number(x), function_name(*code),
+                                           message_number(range->lower), message_number(range->upper),
                                            function_display_unit(*code), range->hint)});
             }
         }
@@ -188,7 +190,7 @@ std::vector<CaseWarning> inert_parameter_warnings(const json& doc, const optimiz
             for (std::size_t i = 0; i < listed->size(); ++i)
                 if (parameter_entry_name((*listed)[i]) == name) pointer += "/" + std::to_string(i);
         const double step = j < influence.perturbations.size() ? influence.perturbations[j] : 0.0;
-        out.push_back({pointer, "'" + name + "' has no effect: perturbed by " + num(step) + " " +
+        out.push_back({pointer, "'" + name + "' has no effect: perturbed by " + message_number(step) + " " +
                                     problem.parameters[j].unit +
                                     " it moved neither the payoff nor any constraint in the gradient; the optimum "
                                     "does not depend on it, so remove it from the design variables"});

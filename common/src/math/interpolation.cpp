@@ -1,8 +1,9 @@
 #include "ragmop/math/interpolation.hpp"
 
+#include "ragmop/core/number_text.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -12,13 +13,6 @@ namespace {
 
 [[noreturn]] void fail(const std::string& table, const std::string& what) {
     throw std::invalid_argument(table + ": " + what);
-}
-
-std::string number(double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
 }
 
 void check_abscissae(const std::vector<double>& x, std::size_t min_points, const std::string& table) {
@@ -31,7 +25,7 @@ void check_abscissae(const std::vector<double>& x, std::size_t min_points, const
         if (!std::isfinite(x[i])) fail(table, "x[" + std::to_string(i) + "] is not finite");
         if (i > 0 && !(x[i] > x[i - 1])) {
             fail(table, "x must be strictly increasing, but x[" + std::to_string(i - 1) + "] = " +
-                            number(x[i - 1]) + " and x[" + std::to_string(i) + "] = " + number(x[i]));
+                            exact_number(x[i - 1]) + " and x[" + std::to_string(i) + "] = " + exact_number(x[i]));
         }
     }
 }

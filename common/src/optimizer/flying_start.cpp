@@ -1,10 +1,12 @@
 #include "flying_start.hpp"
 
+#include "ragmop/core/number_text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
-#include <sstream>
+#include <string>
 
 namespace ragmop::optimizer::detail {
 
@@ -66,19 +68,16 @@ FlyingStart find_flying_start(const OptimizationProblem& problem, const std::vec
             out.ok = true;
             out.beta = batch[static_cast<std::size_t>(best)];
             out.result = results[static_cast<std::size_t>(best)];
-            std::ostringstream s;
-            s.precision(6);
-            s << "the nominal did not fly (" << failure << "); the search started from the best flying probe of "
-              << out.consumed << " around it (within " << factor << " perturbations of each parameter, worst error "
-              << best_worst << " END)";
-            out.note = s.str();
+            out.note = "the nominal did not fly (" + failure + "); the search started from the best flying probe of " +
+                       std::to_string(out.consumed) + " around it (within " + message_number(factor) +
+                       " perturbations of each parameter, worst error " + message_number(best_worst) + " END)";
             return out;
         }
     }
-    std::ostringstream s;
-    s << "the nominal trajectory failed: " << failure << "; none of " << out.consumed
-      << " probes around it (within " << factor / 2.0 << " perturbations of each parameter) flew either";
-    out.note = s.str();
+    const std::string s = "the nominal trajectory failed: " + failure + "; none of " + std::to_string(out.consumed) +
+                          " probes around it (within " + message_number(factor / 2.0) +
+                          " perturbations of each parameter) flew either";
+    out.note = s;
     return out;
 }
 

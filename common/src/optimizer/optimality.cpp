@@ -1,9 +1,10 @@
 #include "ragmop/optimizer/optimality.hpp"
 
+#include "ragmop/core/number_text.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace ragmop::optimizer {
@@ -210,17 +211,14 @@ bool first_order_converged(const Optimality& o, double payoff) {
 
 std::string describe_first_order(const Optimality& o, double payoff) {
     const double size = std::max(std::abs(payoff), 1.0);
-    std::ostringstream s;
-    s.precision(6);
-    s << "first-order optimality " << o.measure << (o.measure <= o.tolerance ? " <= " : " above ") << o.tolerance
-      << ", predicted gain ";
+    std::string s = "first-order optimality " + message_number(o.measure) +
+                    (o.measure <= o.tolerance ? " <= " : " above ") + message_number(o.tolerance) + ", predicted gain ";
     if (o.predicted_gain_known)
-        s << o.predicted_gain / size << (o.predicted_gain <= o.gain_tolerance * size ? " <= " : " above ")
-          << o.gain_tolerance;
+        s += message_number(o.predicted_gain / size) +
+             (o.predicted_gain <= o.gain_tolerance * size ? " <= " : " above ") + message_number(o.gain_tolerance);
     else
-        s << "unknown (no curvature estimate)";
-    s << " of the payoff";
-    return s.str();
+        s += "unknown (no curvature estimate)";
+    return s + " of the payoff";
 }
 
 double payoff_at_targets(double payoff, const std::vector<double>& errors, const std::vector<double>& multipliers) {
@@ -245,12 +243,9 @@ ConvergedIterate make_converged_iterate(int iteration, const std::vector<double>
 
 std::string describe(const ConvergedIterate& c) {
     const std::vector<std::string> v = distinct_digits({c.payoff, c.payoff_at_targets, c.returned_payoff_at_targets});
-    std::ostringstream s;
-    s.precision(6);
-    s << "; the converged iterate (iteration " << c.iteration << ", first-order measure " << c.optimality.measure
-      << ") has payoff " << v[0] << ", " << v[1] << " at the targets against the result's " << v[2]
-      << " (the difference is END slack)";
-    return s.str();
+    return "; the converged iterate (iteration " + std::to_string(c.iteration) + ", first-order measure " +
+           message_number(c.optimality.measure) + ") has payoff " + v[0] + ", " + v[1] +
+           " at the targets against the result's " + v[2] + " (the difference is END slack)";
 }
 
 int best_at_targets(const std::vector<double>& payoffs, const std::vector<std::vector<double>>& errors,
@@ -279,12 +274,7 @@ std::vector<std::string> distinct_digits(const std::vector<double>& values) {
     std::vector<std::string> out;
     for (int digits = 6; digits <= 15; ++digits) {
         out.clear();
-        for (double v : values) {
-            std::ostringstream s;
-            s.precision(digits);
-            s << v;
-            out.push_back(s.str());
-        }
+        for (double v : values) out.push_back(significant_number(v, digits));
         bool apart = true;
         for (std::size_t a = 0; a < values.size() && apart; ++a)
             for (std::size_t b = a + 1; b < values.size() && apart; ++b)

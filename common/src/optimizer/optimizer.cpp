@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <sstream>
 #include <utility>
 
 #include "ragmop/optimizer/curvature_model.hpp"
 #include "internal.hpp"
+#include "ragmop/core/number_text.hpp"
 #include "run_base.hpp"
 #include "ragmop/optimizer/optimality.hpp"
 #include "ragmop/optimizer/step_fits.hpp"
@@ -58,13 +58,6 @@ const char* to_string(WeightingSource source) {
 namespace {
 
 using detail::UpdateEquations;
-
-std::string number(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
 
 double max_abs(const std::vector<double>& v) {
     double r = 0.0;
@@ -308,7 +301,7 @@ private:
         if (counters_.iterations >= p_.max_iterations)
             return finish(OptimizationStatus::MaxIterations,
                           "no convergence within NMAX = " + std::to_string(p_.max_iterations) + " iterations; worst error " +
-                              number(worst(errors_)) + " END");
+                              message_number(worst(errors_)) + " END");
         const bool feasible = within_end(errors_);
 
         if (!cached_influence_) {
@@ -438,7 +431,7 @@ private:
             return r.ok && (!limit || worst(detail::constraint_errors(p_, r)) <= *limit);
         };
         auto why_not = [&](const EvaluationResult& r) {
-            return r.ok ? "the constraint errors exceed " + number(*limit) + " END" : r.failure;
+            return r.ok ? "the constraint errors exceed " + message_number(*limit) + " END" : r.failure;
         };
         double e2 = 1.0;
         std::optional<EvaluationResult> reuse;
@@ -472,7 +465,8 @@ private:
             }
             if (!tr.ok)
                 return finish(OptimizationStatus::Infeasible,
-                              "every restoration trial down to E2 = " + number(trial) + " failed: " + tr.failure);
+                              "every restoration trial down to E2 = " + message_number(trial) +
+                                  " failed: " + tr.failure);
             const RestorationFit fit = restoration_scale_factor(p0, index(detail::constraint_errors(p_, tr)), trial,
                                                                 o_.e2_min, o_.e2_max);
             e2 = fit.e2;
@@ -492,7 +486,7 @@ private:
         }
         if (!usable(r))
             return finish(r.ok ? OptimizationStatus::Stalled : OptimizationStatus::Infeasible,
-                          "every restoration step down to E2 = " + number(e2) + " failed: " + why_not(r));
+                          "every restoration step down to E2 = " + message_number(e2) + " failed: " + why_not(r));
 
         const std::vector<double> new_beta = beta_at(e2);
         const std::vector<double> dpar = difference(new_beta, start_beta);
@@ -523,7 +517,7 @@ private:
             stall_count_ = 0;
         } else if (++stall_count_ >= o_.restoration_stall_limit) {
             return finish(OptimizationStatus::Infeasible,
-                          "restoration did not reduce the worst constraint error (" + number(w) + " END) in " +
+                          "restoration did not reduce the worst constraint error (" + message_number(w) + " END) in " +
                               std::to_string(stall_count_) + " consecutive steps");
         }
         return false;
@@ -583,8 +577,8 @@ private:
                 return finish(OptimizationStatus::Stalled,
                               s.report.outcome + "; " + describe_first_order(opt, base_.payoff));
             return finish(OptimizationStatus::Stalled,
-                          s.report.outcome + "; max |Pcon| = " + number(max_abs(eq.pcon)) + " is not below " +
-                              number(o_.pcon_tolerance));
+                          s.report.outcome + "; max |Pcon| = " + message_number(max_abs(eq.pcon)) + " is not below " +
+                              message_number(o_.pcon_tolerance));
         }
 
         const bool betcon = !first_order() && pcon_small(eq) && trivial(report.dpar);

@@ -7,10 +7,10 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include "internal.hpp"
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/optimizer/step_fits.hpp"
 
 namespace ragmop::optimizer::detail {
@@ -26,13 +26,6 @@ struct Point {
     std::vector<double> beta;
     EvaluationResult result;
 };
-
-std::string number(double v) {
-    std::ostringstream s;
-    s.precision(8);
-    s << v;
-    return s.str();
-}
 
 class Search {
 public:
@@ -191,18 +184,20 @@ private:
                     return true;
                 }
                 const std::string why = over_guard ? "its constraint errors exceed the guard of " +
-                                                          number(*c_.error_guard) + " END"
+                                                          message_number(*c_.error_guard) + " END"
                                                     : p.result.failure;
-                choose(points_.size() - 2, "trial at QY = " + number(p.qy) + " failed (" + why + "); previous QY used");
+                choose(points_.size() - 2,
+                       "trial at QY = " + message_number(p.qy) + " failed (" + why + "); previous QY used");
                 return true;
             }
             if (out_.report.steps.back().excessive) {
                 // §3.3.2: "the current value of QY is then used" — the trial flew, so the
                 // restoration that follows starts from its (known, bounded) errors.
                 if (p.index < prev.index || first)
-                    choose(points_.size() - 1, "constraint errors excessive at QY = " + number(p.qy) + "; this QY used");
+                    choose(points_.size() - 1,
+                           "constraint errors excessive at QY = " + message_number(p.qy) + "; this QY used");
                 else
-                    choose(points_.size() - 2, "constraint errors excessive at QY = " + number(p.qy) +
+                    choose(points_.size() - 2, "constraint errors excessive at QY = " + message_number(p.qy) +
                                                    " and the index rose; previous QY used");
                 return true;
             }
@@ -239,7 +234,8 @@ private:
             return;
         }
         const std::string why =
-            "no trial improved the composite payoff index, down to QY = " + number(qys.empty() ? q_first : qys.back());
+            "no trial improved the composite payoff index, down to QY = " +
+            message_number(qys.empty() ? q_first : qys.back());
         if (!c_.fit_below_start || !slope_fit()) finish_no_descent(why);
     }
 
@@ -261,7 +257,7 @@ private:
         const double predicted = 0.5 * c_.totslp * x;
         const Point& p = record(x, runner_.run_one(beta_at(x)), SearchStepKind::Quadratic, predicted);
         if (!(p.usable && p.index < 0.0)) return false;
-        choose(points_.size() - 1, "no trial improved the index down to QY = " + number(q) +
+        choose(points_.size() - 1, "no trial improved the index down to QY = " + message_number(q) +
                                        "; quadratic fit with the slope TOTSLP at QY = 0; fitted point taken");
         out_.line_minimum = true;
         return true;

@@ -8,9 +8,9 @@
 #include <functional>
 #include <limits>
 #include <optional>
-#include <sstream>
 
 #include "internal.hpp"
+#include "ragmop/core/number_text.hpp"
 #include "run_base.hpp"
 #include "ragmop/optimizer/dense_qp.hpp"
 #include "ragmop/optimizer/optimality.hpp"
@@ -23,13 +23,6 @@ namespace {
 using detail::BatchRunner;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-std::string number(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
 
 // One constraint bound as a row in END units: c = sign (value - offset) / END.
 struct Row {
@@ -421,7 +414,7 @@ private:
             finish(OptimizationStatus::MaxIterations,
                    "no convergence within " + std::to_string(p_.max_iterations) + " SQP iterations; " +
                        describe_first_order(*current_optimality_, current_.result.payoff) + ", worst error " +
-                       number(current_.worst) + " END");
+                       message_number(current_.worst) + " END");
             return;
         }
         const Derivatives& d = *derivatives_;
@@ -656,15 +649,15 @@ private:
             trust_ = std::max(q.min_trust, std::min(trust_, step_norm) / q.trust_reset_shrink);
             return;
         }
-        const std::string why = step_norm > 0.0
-                                    ? "no acceptable step down to alpha = " + number(std::ldexp(1.0, -q.max_backtracks))
-                                    : "the QP step is zero";
+        const std::string why =
+            step_norm > 0.0 ? "no acceptable step down to alpha = " + message_number(std::ldexp(1.0, -q.max_backtracks))
+                            : "the QP step is zero";
         if (current_.feasible)
             finish(OptimizationStatus::Stalled,
                    why + " with " + describe_first_order(*current_optimality_, current_.result.payoff));
         else
             finish(OptimizationStatus::Infeasible,
-                   why + " from a point " + number(current_.worst) + " END outside the constraints");
+                   why + " from a point " + message_number(current_.worst) + " END outside the constraints");
     }
 
     // Feasibility correction: an accepted step that left constraints outside END is
