@@ -149,6 +149,19 @@ private:
     ojson build_events(int n_events, const std::vector<int>& stage_of);
     void build_optimization(ojson& doc, int n_events);
     void warn_ignored();
+    void build_identity(ojson& doc);
+    void build_earth(ojson& doc);
+    void build_launch(ojson& doc);
+    void build_wind(ojson& doc);
+    bool read_structure(int& n_stages, int& n_events, std::vector<int>& stage_of);
+    void build_stages(ojson& doc, int n_stages);
+    void build_srm(ojson& doc, int n_events);
+    void build_parallel_burn(ojson& doc);
+    void build_control(ojson& doc, int n_stages);
+    void check_jump();
+    void build_payload(ojson& doc);
+    void build_flyback(ojson& doc);
+    void build_integrator(ojson& doc);
 
     std::map<std::string, Variable>& st_;
     std::vector<Diagnostic>& diags_;
@@ -576,10 +589,7 @@ void Builder::warn_ignored() {
     }
 }
 
-ojson Builder::build() {
-    ojson doc = ojson::object();
-    doc["schema_version"] = 1;
-
+void Builder::build_identity(ojson& doc) {
     // HEAD (the page identification field) names the case; else the deck's file name.
     const Variable& head = V("HEAD");
     std::string name;
@@ -605,7 +615,9 @@ ojson Builder::build() {
     if (cas.is_given(1)) desc << " (CASE = " << fmt(cas.at(1)) << ")";
     desc << ".";
     doc["description"] = desc.str();
+}
 
+void Builder::build_earth(ojson& doc) {
     // Earth model constants (Table 9-9): written only when not at the presets.
     ojson earth = ojson::object();
     const Variable& jorb = V("JORB");
@@ -623,7 +635,9 @@ ojson Builder::build() {
     put_if_changed(earth, "/earth", "rotation_rate_rad_s", "OMEGA");
     put_if_changed(earth, "/earth", "g0_m_s2", "GZERO");
     if (!earth.empty()) doc["earth"] = earth;
+}
 
+void Builder::build_launch(ojson& doc) {
     // Launch: always written (a required block).
     ojson launch = ojson::object();
     launch["geodetic_latitude_deg"] = V("ALAT").at(1);
@@ -639,7 +653,9 @@ ojson Builder::build() {
     launch["time_s"] = V("TZERO").at(1);
     note("/launch/time_s", V("TZERO"), 1);
     doc["launch"] = launch;
+}
 
+void Builder::build_wind(ojson& doc) {
     // Wind: the first NWIND entries.
     const Variable& nwind = V("NWIND");
     const auto nw = integral(nwind, 1).value_or(0);
@@ -666,11 +682,11 @@ ojson Builder::build() {
                 break;
             }
     }
+}
 
+bool Builder::read_structure(int& n_stages, int& n_events, std::vector<int>& stage_of) {
     // Stages and events from NOEVNT (events per stage, §9.2).
     const Variable& noevnt = V("NOEVNT");
-    int n_stages = 0, n_events = 0;
-    std::vector<int> stage_of;
     bool structure_ok = true;
     for (int k = 1; k <= noevnt.spec->dim1; ++k) {
         const auto n = integral(noevnt, k);
@@ -703,8 +719,11 @@ ojson Builder::build() {
         error(noevnt.first, "NOEVNT totals " + std::to_string(n_events) + " thrust events; at most 15 (the (15) arrays)");
         structure_ok = false;
     }
-    if (!structure_ok) return doc;
+    return structure_ok;
+}
 
+void Builder::build_stages(ojson& doc, int n_stages) {
+    const Variable& noevnt = V("NOEVNT");
     ojson stages = ojson::array();
     for (int s = 0; s < n_stages; ++s) stages.push_back(build_stage(s, n_stages));
     doc["stages"] = stages;
@@ -714,7 +733,9 @@ ojson Builder::build() {
         if (n_stages < 2 && v.is_given(2) && v.at(2) != 0.0)
             warn(v.pos(2), elem_label(v, 2) + " ignored: NOEVNT defines one stage");
     }
+}
 
+void Builder::build_srm(ojson& doc, int n_events) {
     // SRM: written when an event uses it or its tables are given.
     const Variable& jthr = V("JTHR");
     bool any_srm = false;
@@ -766,17 +787,18 @@ ojson Builder::build() {
         doc["srm"] = srm;
     }
     prov_["/srm"] = {"JTHR", jthr.first};
+}
 
-    doc["thrust_events"] = build_events(n_events, stage_of);
-    prov_["/thrust_events"] = {"NOEVNT", noevnt.first};
-
+void Builder::build_parallel_burn(ojson& doc) {
     const Variable& nparbn = V("NPARBN");
     if (const auto pb = integral(nparbn, 1); pb && *pb != 0) {
         if (*pb != 1) error(nparbn.pos(1), "NPARBN must be 0 or 1 (got " + std::to_string(*pb) + ")");
         doc["parallel_burn"] = true;
         note("/parallel_burn", nparbn, 1);
     }
+}
 
+void Builder::build_control(ojson& doc, int n_stages) {
     // Control (Table 9-11).
     ojson control = ojson::object();
     put_if_changed(control, "/control", "vertical_rise_end_s", "TLIFT");
@@ -809,13 +831,17 @@ ojson Builder::build() {
     }
     put_if_changed(control, "/control", "relative_velocity_cutoff_m_s", "VRCUT");
     if (!control.empty()) doc["control"] = control;
+}
 
+void Builder::check_jump() {
     const Variable& jump = V("JUMP");
     if (jump.at(1) != 1.0)
         error(jump.pos(1), "JUMP = " + fmt(jump.at(1)) +
                                ": jump starts are not imported (VIV's components W,U,V,X,Y,Z and units depend on VIV(7)); "
                                "import with JUMP = 1 and write jump_start in the case JSON");
+}
 
+void Builder::build_payload(ojson& doc) {
     ojson payload = ojson::object();
     put_if_changed(payload, "/payload", "fpr_fraction", "FPRFAC");
     put_if_changed(payload, "/payload", "tank_scale", "SCALE");
@@ -828,7 +854,9 @@ ojson Builder::build() {
     put_if_changed(payload, "/payload", "booster_isp_s", "VISPB");
     put_if_changed(payload, "/payload", "orbiter_isp_s", "VISPO");
     if (!payload.empty()) doc["payload"] = payload;
+}
 
+void Builder::build_flyback(ojson& doc) {
     ojson flyback = ojson::object();
     const Variable& kback = V("KBACK");
     if (const auto kb = integral(kback, 1); kb && *kb != 0) {
@@ -846,9 +874,9 @@ ojson Builder::build() {
     put_if_changed(flyback, "/flyback", "go_around_fraction", "GAFFCT");
     put_if_changed(flyback, "/flyback", "landed_mass_kg", "WTLAND");
     if (!flyback.empty()) doc["flyback"] = flyback;
+}
 
-    build_optimization(doc, n_events);
-
+void Builder::build_integrator(ojson& doc) {
     const Variable& kind = V("KIND");
     if (const auto k = integral(kind, 1); k && *k != 1) {
         if (*k == 2 || *k == 3) {
@@ -860,6 +888,33 @@ ojson Builder::build() {
             error(kind.pos(1), "KIND must be 1, 2 or 3 (got " + std::to_string(*k) + ")");
         }
     }
+}
+
+ojson Builder::build() {
+    ojson doc = ojson::object();
+    doc["schema_version"] = 1;
+    build_identity(doc);
+    build_earth(doc);
+    build_launch(doc);
+    build_wind(doc);
+
+    int n_stages = 0, n_events = 0;
+    std::vector<int> stage_of;
+    if (!read_structure(n_stages, n_events, stage_of)) return doc;
+    build_stages(doc, n_stages);
+    build_srm(doc, n_events);
+
+    const Variable& noevnt = V("NOEVNT");
+    doc["thrust_events"] = build_events(n_events, stage_of);
+    prov_["/thrust_events"] = {"NOEVNT", noevnt.first};
+
+    build_parallel_burn(doc);
+    build_control(doc, n_stages);
+    check_jump();
+    build_payload(doc);
+    build_flyback(doc);
+    build_optimization(doc, n_events);
+    build_integrator(doc);
 
     const Variable& last = V("LAST");
     (void)last;
