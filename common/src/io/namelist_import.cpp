@@ -146,6 +146,12 @@ private:
     }
 
     ojson build_stage(int s, int n_stages);
+    void build_stage_aero(ojson& st, int j, const std::string& base);
+    void build_stage_reference(ojson& st, int j, const std::string& base);
+    void build_stage_base_force(ojson& st, int j, const std::string& base);
+    void build_stage_cg(ojson& st, int j, const std::string& base);
+    void build_stage_engines(ojson& st, int j, const std::string& base);
+    void build_stage_attitude(ojson& st, int s, int j, const std::string& base);
     ojson build_events(int n_events, const std::vector<int>& stage_of);
     void build_optimization(ojson& doc, int n_events);
     void warn_ignored();
@@ -170,11 +176,7 @@ private:
     std::map<std::string, Prov> prov_;
 };
 
-ojson Builder::build_stage(int s, int n_stages) {
-    const int j = s + 1;
-    const std::string base = "/stages/" + std::to_string(s);
-    ojson st = ojson::object();
-
+void Builder::build_stage_aero(ojson& st, int j, const std::string& base) {
     // Aerodynamics against PNM(.,j); absent when every coefficient is zero (vacuum stage).
     const Variable& pnm = V("PNM");
     const int nm = increasing_prefix(pnm, j);
@@ -205,7 +207,9 @@ ojson Builder::build_stage(int s, int n_stages) {
         }
         st["aero"] = aero;
     }
+}
 
+void Builder::build_stage_reference(ojson& st, int j, const std::string& base) {
     const Variable& xlen = V("XLEN");
     if (xlen.at(j) != 0.0) {
         st["reference_length_m"] = xlen.at(j);
@@ -219,7 +223,9 @@ ojson Builder::build_stage(int s, int n_stages) {
         note(base + "/aero_reference_point_m/z", zref, j);
         prov_[base + "/aero_reference_point_m"] = {"XREF/ZREF(" + std::to_string(j) + ")", xref.pos(j)};
     }
+}
 
+void Builder::build_stage_base_force(ojson& st, int j, const std::string& base) {
     // Base force against ALTBAS(.,j).
     const Variable& altbas = V("ALTBAS");
     const Variable& baxial = V("BAXIAL");
@@ -236,7 +242,9 @@ ojson Builder::build_stage(int s, int n_stages) {
         note_all(base + "/base_force/altitude_m", altbas, j, nb, "(.," + std::to_string(j) + ")");
         note_all(base + "/base_force/force_N", baxial, j, nb, "(.," + std::to_string(j) + ")");
     }
+}
 
+void Builder::build_stage_cg(ojson& st, int j, const std::string& base) {
     // Centre of gravity against TBDWT(.,j).
     const Variable& tbdwt = V("TBDWT");
     const Variable& txcg = V("TXCG");
@@ -257,7 +265,9 @@ ojson Builder::build_stage(int s, int n_stages) {
         note_all(base + "/cg/x_m", txcg, j, nc, "(.," + std::to_string(j) + ")");
         note_all(base + "/cg/z_m", tzcg, j, nc, "(.," + std::to_string(j) + ")");
     }
+}
 
+void Builder::build_stage_engines(ojson& st, int j, const std::string& base) {
     // Liquid-engine thrust points: up to the last non-zero point of the column.
     const Variable& xgp = V("XGP");
     const Variable& ygp = V("YGP");
@@ -274,7 +284,9 @@ ojson Builder::build_stage(int s, int n_stages) {
         st["engines"] = eng;
     }
     prov_[base + "/engines"] = {"XGP/YGP/ZGP(.," + std::to_string(j) + ")", xgp.first};
+}
 
+void Builder::build_stage_attitude(ojson& st, int s, int j, const std::string& base) {
     // Attitude polynomials: order + 1 fitting points. Stage 1 uses TTBL/CPTBL/CYTBL,
     // stage 2 TOBL/CPOTBL/CYOTBL; yaw times are TTBL(11..) / TOBL(11..) (§9.2).
     const Variable& times = V(s == 0 ? "TTBL" : "TOBL");
@@ -322,6 +334,19 @@ ojson Builder::build_stage(int s, int n_stages) {
     };
     polynomial("pitch", kp, pitch, 0);
     polynomial("yaw", ky, yaw, 10);
+}
+
+ojson Builder::build_stage(int s, int n_stages) {
+    const int j = s + 1;
+    const std::string base = "/stages/" + std::to_string(s);
+    ojson st = ojson::object();
+
+    build_stage_aero(st, j, base);
+    build_stage_reference(st, j, base);
+    build_stage_base_force(st, j, base);
+    build_stage_cg(st, j, base);
+    build_stage_engines(st, j, base);
+    build_stage_attitude(st, s, j, base);
     (void)n_stages;
     return st;
 }
