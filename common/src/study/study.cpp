@@ -205,31 +205,73 @@ json load_base(const json& doc, const std::filesystem::path& base_dir, std::stri
     return base;
 }
 
-Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out) {
-    Study s;
-    if (!doc.is_object()) {
-        out.push_back({"", "a study must be a JSON object (configs/schema/study.schema.json)"});
-        return s;
+// One axis of a variation (the variation itself, or one entry of its grid): its
+// pointer, values and linked pointers, appended to v.axes when it names a pointer.
+void read_axis(const json& base, const json& node, const std::string& ap, StudyVariation& v,
+               std::set<std::string>& axis_names, Issues& out) {
+    if (!node.is_object()) return;
+    StudyAxis axis;
+    axis.study_pointer = ap;
+    axis.name = v.grid ? node.value("name", std::string()) : v.name;
+    if (!node.contains("pointer") || !node["pointer"].is_string()) return;
+    axis.pointer = node["pointer"];
+    if (!axis.name.empty() && !axis_names.insert(axis.name).second)
+        out.push_back({ap + "/name", "swept variable name '" + axis.name +
+                                         "' is used twice; it names a CSV column and a plot, so it must be "
+                                         "unique in the study"});
+    check_pointer(base, axis.pointer, ap + "/pointer", out);
+    axis.values = axis_values(node, ap, out);
+    for (const auto& other : v.axes) {
+        if (other.pointer == axis.pointer)
+            out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already swept by axis '" +
+                                                other.name + "' of this grid"});
+        for (const auto& l : other.linked)
+            if (l.pointer == axis.pointer)
+                out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already set by " +
+                                                    l.study_pointer});
     }
-    schema_issues(doc, out);
-    all_unknown_keys(doc, out);
-    s.name = doc.value("name", std::string());
-    if (doc.contains("description") && doc["description"].is_string()) s.description = doc["description"];
-    if (doc.contains("warm_start") && doc["warm_start"].is_boolean()) s.warm_start = doc["warm_start"];
-    const std::size_t base_issue_count = out.size();
-    s.base = load_base(doc, base_dir, s.base_source, out);
-    const bool base_ok = out.size() == base_issue_count && s.base.is_object();
-    if (s.base.is_object() && !s.base.contains("optimization"))
-        out.push_back({"/base", "the base case has no optimization block (parameters, payoff, constraints); a study "
-                                "optimises every case"});
+    linked_pointers(base, node, ap, axis, v.axes, out);
+    v.axes.push_back(std::move(axis));
+}
 
-    // Variations and their axes.
+// The JSON nodes holding a variation's axes with their study pointers: the entries
+// of its 'grid', or the variation itself.
+std::vector<std::pair<const json*, std::string>> axis_nodes_of(const json& var, const std::string& vp,
+                                                               StudyVariation& v, Issues& out) {
+    std::vector<std::pair<const json*, std::string>> axis_nodes;
+    if (var.contains("grid")) {
+        v.grid = true;
+        if (var.contains("pointer") || var.contains("values") || var.contains("range") || var.contains("linked"))
+            out.push_back({vp, "a grid variation takes its pointers and values in 'grid' (and 'linked' on a grid "
+                               "axis); remove 'pointer', 'values', 'range' and 'linked' here"});
+        if (var["grid"].is_array())
+            for (std::size_t a = 0; a < var["grid"].size(); ++a)
+                axis_nodes.emplace_back(&var["grid"][a], vp + "/grid/" + std::to_string(a));
+    } else {
+        if (!var.contains("pointer")) out.push_back({vp + "/pointer", "missing required key 'pointer' (or a 'grid')"});
+        axis_nodes.emplace_back(&var, vp);
+    }
+    return axis_nodes;
+}
+
+// A variation is expandable when it has axes, each with a name and values, every
+// linked pointer matches its axis's length, and no issue was reported under vp.
+bool well_formed(const StudyVariation& v, const std::string& vp, const Issues& out, std::size_t issues_before) {
+    bool ok = !v.axes.empty();
+    for (const auto& a : v.axes) {
+        ok = ok && !a.values.empty() && !a.name.empty();
+        for (const auto& l : a.linked) ok = ok && l.values.size() == a.values.size();
+    }
+    for (std::size_t k = issues_before; k < out.size(); ++k)
+        if (out[k].pointer.rfind(vp, 0) == 0) ok = false;
+    return ok;
+}
+
+// Variations and their axes into s.variations; expandable gets one flag per variation.
+void read_variations(const json& vars, Study& s, std::vector<bool>& expandable, Issues& out) {
     std::set<std::string> variation_names, axis_names;
-    std::vector<bool> expandable;  // per variation: its axes are sound enough to generate cases
-    const auto vars = doc.find("variations");
-    if (vars == doc.end() || !vars->is_array()) return s;
-    for (std::size_t i = 0; i < vars->size(); ++i) {
-        const json& var = (*vars)[i];
+    for (std::size_t i = 0; i < vars.size(); ++i) {
+        const json& var = vars[i];
         const std::string vp = "/variations/" + std::to_string(i);
         const std::size_t issues_before = out.size();
         if (!var.is_object() || !var.contains("name") || !var["name"].is_string()) continue;
@@ -237,57 +279,14 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
         v.name = var["name"];
         if (!variation_names.insert(v.name).second)
             out.push_back({vp + "/name", "variation name '" + v.name + "' is used twice; names must be unique"});
-        std::vector<std::pair<const json*, std::string>> axis_nodes;
-        if (var.contains("grid")) {
-            v.grid = true;
-            if (var.contains("pointer") || var.contains("values") || var.contains("range") || var.contains("linked"))
-                out.push_back({vp, "a grid variation takes its pointers and values in 'grid' (and 'linked' on a grid "
-                                   "axis); remove 'pointer', 'values', 'range' and 'linked' here"});
-            if (var["grid"].is_array())
-                for (std::size_t a = 0; a < var["grid"].size(); ++a)
-                    axis_nodes.emplace_back(&var["grid"][a], vp + "/grid/" + std::to_string(a));
-        } else {
-            if (!var.contains("pointer")) out.push_back({vp + "/pointer", "missing required key 'pointer' (or a 'grid')"});
-            axis_nodes.emplace_back(&var, vp);
-        }
-        for (const auto& [node, ap] : axis_nodes) {
-            if (!node->is_object()) continue;
-            StudyAxis axis;
-            axis.study_pointer = ap;
-            axis.name = v.grid ? node->value("name", std::string()) : v.name;
-            if (!node->contains("pointer") || !(*node)["pointer"].is_string()) continue;
-            axis.pointer = (*node)["pointer"];
-            if (!axis.name.empty() && !axis_names.insert(axis.name).second)
-                out.push_back({ap + "/name", "swept variable name '" + axis.name +
-                                                 "' is used twice; it names a CSV column and a plot, so it must be "
-                                                 "unique in the study"});
-            check_pointer(s.base, axis.pointer, ap + "/pointer", out);
-            axis.values = axis_values(*node, ap, out);
-            for (const auto& other : v.axes) {
-                if (other.pointer == axis.pointer)
-                    out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already swept by axis '" +
-                                                        other.name + "' of this grid"});
-                for (const auto& l : other.linked)
-                    if (l.pointer == axis.pointer)
-                        out.push_back({ap + "/pointer", "pointer " + axis.pointer + " is already set by " +
-                                                            l.study_pointer});
-            }
-            linked_pointers(s.base, *node, ap, axis, v.axes, out);
-            v.axes.push_back(std::move(axis));
-        }
-        bool well_formed = !v.axes.empty();
-        for (const auto& a : v.axes) {
-            well_formed = well_formed && !a.values.empty() && !a.name.empty();
-            for (const auto& l : a.linked) well_formed = well_formed && l.values.size() == a.values.size();
-        }
-        for (std::size_t k = issues_before; k < out.size(); ++k)
-            if (out[k].pointer.rfind(vp, 0) == 0) well_formed = false;
-        expandable.push_back(well_formed);
+        for (const auto& [node, ap] : axis_nodes_of(var, vp, v, out)) read_axis(s.base, *node, ap, v, axis_names, out);
+        expandable.push_back(well_formed(v, vp, out, issues_before));
         s.variations.push_back(std::move(v));
     }
-    if (!base_ok) return s;  // generated cases would repeat the base's problems
+}
 
-    // Expansion.
+// False (with an issue) when the variations expand to more than kMaxCases cases.
+bool case_count_ok(const Study& s, Issues& out) {
     // Saturating at kMaxCases + 1 (eight axes of 256 values wrapped the
     // product to 0 cases, and the empty study "converged").
     std::size_t total = 0;
@@ -306,74 +305,93 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
         out.push_back({"/variations", "expands to " + std::string(exact ? std::to_string(total) : "more than " +
                                                                                               std::to_string(kMaxCases)) +
                                           " cases; at most " + std::to_string(kMaxCases)});
-        return s;
+        return false;
     }
+    return true;
+}
 
-    std::set<std::tuple<std::string, std::string, std::string>> seen;
-    for (std::size_t vi = 0; vi < s.variations.size(); ++vi) {
-        const StudyVariation& v = s.variations[vi];
-        if (!expandable[vi]) continue;  // its own problems are reported; its cases would only repeat them
-        std::size_t n = 1;
-        for (const auto& a : v.axes) n *= a.values.size();
-        std::map<std::vector<std::size_t>, int> last_of_chain;
-        for (std::size_t k = 0; k < n; ++k) {
-            StudyCase c;
-            c.variation = vi;
-            c.id = v.name + "-" + pad(k + 1, n);
-            c.value_index.assign(v.axes.size(), 0);
-            std::size_t rest = k;
-            for (std::size_t a = v.axes.size(); a-- > 0;) {  // last axis fastest
-                c.value_index[a] = rest % v.axes[a].values.size();
-                rest /= v.axes[a].values.size();
-            }
-            c.doc = s.base;
-            c.values = json::object();
-            for (std::size_t a = 0; a < v.axes.size(); ++a) {
-                const json& value = v.axes[a].values[c.value_index[a]];
-                c.doc[json::json_pointer(v.axes[a].pointer)] = value;
-                c.values[v.axes[a].name] = value;
-                for (const auto& l : v.axes[a].linked) {
-                    c.doc[json::json_pointer(l.pointer)] = l.values[c.value_index[a]];
-                    if (!l.name.empty()) c.values[l.name] = l.values[c.value_index[a]];
-                }
-            }
-            if (c.doc.contains("name") && c.doc["name"].is_string())
-                c.doc["name"] = c.doc["name"].get<std::string>() + " / " + s.name + " " + c.id;
-            for (const auto& issue : validate_case(c.doc)) {
-                std::string at = "/variations/" + std::to_string(vi);
-                auto under = [&](const std::string& p) { return issue.pointer == p || issue.pointer.rfind(p + "/", 0) == 0; };
-                for (std::size_t a = 0; a < v.axes.size(); ++a) {
-                    const json& node = doc["variations"][vi];
-                    const json& axis_node = v.grid ? node["grid"][a] : node;
-                    const std::string index = "/values/" + std::to_string(c.value_index[a]);
-                    if (under(v.axes[a].pointer)) {
-                        at = v.axes[a].study_pointer + (axis_node.contains("values") ? index : std::string("/range"));
-                        break;
-                    }
-                    bool found = false;
-                    for (std::size_t k = 0; k < v.axes[a].linked.size() && !found; ++k)
-                        if (under(v.axes[a].linked[k].pointer)) {
-                            found = true;
-                            at = v.axes[a].linked[k].study_pointer +
-                                 (axis_node["linked"][k].contains("values") ? index : std::string("/range"));
-                        }
-                    if (found) break;
-                }
-                if (!seen.emplace(at, issue.pointer, issue.message).second) continue;
-                out.push_back({at, "case " + c.id + " " + c.values.dump() + ": " + format_issue(issue)});
-            }
-            // Chains: everything but the last axis fixed; the predecessor is the case
-            // before this one along the last axis.
-            if (s.warm_start && !v.axes.empty()) {
-                const std::vector<std::size_t> key(c.value_index.begin(), c.value_index.end() - 1);
-                const int index = static_cast<int>(s.cases.size());
-                if (auto it = last_of_chain.find(key); it != last_of_chain.end()) c.previous = it->second;
-                last_of_chain[key] = index;
-            }
-            s.cases.push_back(std::move(c));
+// Case k of the n cases of variation vi: the base with each axis's (and linked) value set.
+StudyCase make_case(const Study& s, std::size_t vi, std::size_t k, std::size_t n) {
+    const StudyVariation& v = s.variations[vi];
+    StudyCase c;
+    c.variation = vi;
+    c.id = v.name + "-" + pad(k + 1, n);
+    c.value_index.assign(v.axes.size(), 0);
+    std::size_t rest = k;
+    for (std::size_t a = v.axes.size(); a-- > 0;) {  // last axis fastest
+        c.value_index[a] = rest % v.axes[a].values.size();
+        rest /= v.axes[a].values.size();
+    }
+    c.doc = s.base;
+    c.values = json::object();
+    for (std::size_t a = 0; a < v.axes.size(); ++a) {
+        const json& value = v.axes[a].values[c.value_index[a]];
+        c.doc[json::json_pointer(v.axes[a].pointer)] = value;
+        c.values[v.axes[a].name] = value;
+        for (const auto& l : v.axes[a].linked) {
+            c.doc[json::json_pointer(l.pointer)] = l.values[c.value_index[a]];
+            if (!l.name.empty()) c.values[l.name] = l.values[c.value_index[a]];
         }
     }
-    // Chain membership from the predecessor links, in case order.
+    if (c.doc.contains("name") && c.doc["name"].is_string())
+        c.doc["name"] = c.doc["name"].get<std::string>() + " / " + s.name + " " + c.id;
+    return c;
+}
+
+using SeenIssues = std::set<std::tuple<std::string, std::string, std::string>>;
+
+// A generated case's validation issues, each reported once at the study value that
+// caused it (the axis or linked pointer whose case pointer it falls under).
+void report_case_issues(const json& doc, const StudyVariation& v, std::size_t vi, const StudyCase& c,
+                        SeenIssues& seen, Issues& out) {
+    for (const auto& issue : validate_case(c.doc)) {
+        std::string at = "/variations/" + std::to_string(vi);
+        auto under = [&](const std::string& p) { return issue.pointer == p || issue.pointer.rfind(p + "/", 0) == 0; };
+        for (std::size_t a = 0; a < v.axes.size(); ++a) {
+            const json& node = doc["variations"][vi];
+            const json& axis_node = v.grid ? node["grid"][a] : node;
+            const std::string index = "/values/" + std::to_string(c.value_index[a]);
+            if (under(v.axes[a].pointer)) {
+                at = v.axes[a].study_pointer + (axis_node.contains("values") ? index : std::string("/range"));
+                break;
+            }
+            bool found = false;
+            for (std::size_t k = 0; k < v.axes[a].linked.size() && !found; ++k)
+                if (under(v.axes[a].linked[k].pointer)) {
+                    found = true;
+                    at = v.axes[a].linked[k].study_pointer +
+                         (axis_node["linked"][k].contains("values") ? index : std::string("/range"));
+                }
+            if (found) break;
+        }
+        if (!seen.emplace(at, issue.pointer, issue.message).second) continue;
+        out.push_back({at, "case " + c.id + " " + c.values.dump() + ": " + format_issue(issue)});
+    }
+}
+
+// Appends variation vi's cases to s.cases, linking warm-start predecessors.
+void expand_variation(const json& doc, Study& s, std::size_t vi, SeenIssues& seen, Issues& out) {
+    const StudyVariation& v = s.variations[vi];
+    std::size_t n = 1;
+    for (const auto& a : v.axes) n *= a.values.size();
+    std::map<std::vector<std::size_t>, int> last_of_chain;
+    for (std::size_t k = 0; k < n; ++k) {
+        StudyCase c = make_case(s, vi, k, n);
+        report_case_issues(doc, v, vi, c, seen, out);
+        // Chains: everything but the last axis fixed; the predecessor is the case
+        // before this one along the last axis.
+        if (s.warm_start && !v.axes.empty()) {
+            const std::vector<std::size_t> key(c.value_index.begin(), c.value_index.end() - 1);
+            const int index = static_cast<int>(s.cases.size());
+            if (auto it = last_of_chain.find(key); it != last_of_chain.end()) c.previous = it->second;
+            last_of_chain[key] = index;
+        }
+        s.cases.push_back(std::move(c));
+    }
+}
+
+// Chain membership from the predecessor links, in case order.
+void link_chains(Study& s) {
     s.chains.clear();
     std::vector<int> chain_of(s.cases.size(), -1);
     for (std::size_t i = 0; i < s.cases.size(); ++i) {
@@ -386,6 +404,39 @@ Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out
             s.chains[static_cast<std::size_t>(chain_of[i])].push_back(i);
         }
     }
+}
+
+Study expand(const json& doc, const std::filesystem::path& base_dir, Issues& out) {
+    Study s;
+    if (!doc.is_object()) {
+        out.push_back({"", "a study must be a JSON object (configs/schema/study.schema.json)"});
+        return s;
+    }
+    schema_issues(doc, out);
+    all_unknown_keys(doc, out);
+    s.name = doc.value("name", std::string());
+    if (doc.contains("description") && doc["description"].is_string()) s.description = doc["description"];
+    if (doc.contains("warm_start") && doc["warm_start"].is_boolean()) s.warm_start = doc["warm_start"];
+    const std::size_t base_issue_count = out.size();
+    s.base = load_base(doc, base_dir, s.base_source, out);
+    const bool base_ok = out.size() == base_issue_count && s.base.is_object();
+    if (s.base.is_object() && !s.base.contains("optimization"))
+        out.push_back({"/base", "the base case has no optimization block (parameters, payoff, constraints); a study "
+                                "optimises every case"});
+
+    std::vector<bool> expandable;  // per variation: its axes are sound enough to generate cases
+    const auto vars = doc.find("variations");
+    if (vars == doc.end() || !vars->is_array()) return s;
+    read_variations(*vars, s, expandable, out);
+    if (!base_ok) return s;  // generated cases would repeat the base's problems
+    if (!case_count_ok(s, out)) return s;
+
+    SeenIssues seen;
+    for (std::size_t vi = 0; vi < s.variations.size(); ++vi) {
+        if (!expandable[vi]) continue;  // its own problems are reported; its cases would only repeat them
+        expand_variation(doc, s, vi, seen, out);
+    }
+    link_chains(s);
     return s;
 }
 
