@@ -67,17 +67,10 @@ struct ConstraintColumn {
     bool operator==(const ConstraintColumn&) const = default;
 };
 
-}  // namespace
-
-StudyHtmlReport render_study_report_html(const json& table, const std::filesystem::path& dir) {
-    StudyHtmlReport report;
-    fmt::memory_buffer buf;
+// The page head, title, description and converged count.
+void write_head(fmt::memory_buffer& buf, const json& table, const std::string& name, const json& cases,
+                const json& counters) {
     auto it = std::back_inserter(buf);
-    const std::string name = text_of(table, "name").empty() ? "study" : text_of(table, "name");
-    const json cases = table.value("cases", json::array());
-    const json variations = table.value("variations", json::array());
-    const json counters = table.value("counters", json::object());
-
     fmt::format_to(it,
                    "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>RAGMOP study: {}</title>\n"
                    "<style>{}\nbody{{max-width:none}}figure,p{{max-width:1100px}}table#cases td{{white-space:nowrap}}"
@@ -93,8 +86,12 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
     const long n_converged = counters.value("converged", 0L);
     fmt::format_to(it, "<p class=\"status\">Converged: <b class=\"{}\">{} of {}</b> cases</p>\n",
                    n_converged == n_cases ? "ok" : "bad", n_converged, n_cases);
+}
 
-    // --- counters and the study's axes ----------------------------------------------------
+// The counters and the study's axes; returns the swept variables' names in order.
+std::vector<std::string> write_study_tables(fmt::memory_buffer& buf, const json& table, const json& variations,
+                                            const json& counters) {
+    auto it = std::back_inserter(buf);
     fmt::format_to(it, "<h2>Study</h2>\n<table id=\"counters\"><caption>Counters</caption>\n");
     fmt::format_to(it, "<tr><th>base case</th><td>{}</td></tr>\n", cell(table.value("base", json())));
     fmt::format_to(it, "<tr><th>warm start</th><td>{}</td></tr>\n", cell(table.value("warm_start", json())));
@@ -113,8 +110,13 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
                            html_escape(text_of(a, "name")), html_escape(text_of(a, "pointer")), values);
         }
     fmt::format_to(it, "</table>\n");
+    return axis_names;
+}
 
-    // --- the payoff plots ---------------------------------------------------------------------
+// One inlined payoff-vs-<axis>.svg per swept variable, or a warning where it is missing.
+void write_payoff_plots(fmt::memory_buffer& buf, const std::vector<std::string>& axis_names,
+                        const std::filesystem::path& dir, StudyHtmlReport& report) {
+    auto it = std::back_inserter(buf);
     fmt::format_to(it, "<h2>Payoff against each swept variable</h2>\n");
     int index = 0;
     for (const std::string& axis : axis_names) {
@@ -133,71 +135,99 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
                        html_escape(axis), inline_svg(svg, fmt::format("s{}-", index++)), html_escape(axis));
         ++report.plots;
     }
+}
 
-    // --- the case table -----------------------------------------------------------------------
+// The case table's columns beyond the swept variables: the payoff and each constraint
+// (first seen order), with each constraint's trade-factor unit (empty when none has one).
+struct CaseColumns {
     std::vector<ConstraintColumn> constraints;
     std::string payoff_name, payoff_unit;
+    std::vector<std::string> trade_units;
+};
+
+CaseColumns case_columns(const json& cases) {
+    CaseColumns cols;
+    auto& constraints = cols.constraints;
     for (const json& row : cases) {
-        if (row.contains("payoff") && row["payoff"].is_object() && payoff_name.empty()) {
-            payoff_name = text_of(row["payoff"], "name");
-            payoff_unit = text_of(row["payoff"], "unit");
+        if (row.contains("payoff") && row["payoff"].is_object() && cols.payoff_name.empty()) {
+            cols.payoff_name = text_of(row["payoff"], "name");
+            cols.payoff_unit = text_of(row["payoff"], "unit");
         }
         for (const json& c : row.value("constraints", json::array())) {
             const ConstraintColumn col{text_of(c, "name"), text_of(c, "unit")};
             if (std::find(constraints.begin(), constraints.end(), col) == constraints.end()) constraints.push_back(col);
         }
     }
-    // In a scrolling box (a wide table scrolls inside the page, the page keeps its width),
-    // headings abbreviated with the full name as tooltip.
-    fmt::format_to(it, "<h2>Cases</h2>\n<div class=\"table-scroll\"><table id=\"cases\" class=\"num\"><tr><th>case</th>");
-    for (const auto& a : axis_names) fmt::format_to(it, "{}", heading(abbreviation(a), a));
-    fmt::format_to(it, "<th>status</th><th>reason</th><th>{} [{}]</th>{}",
-                   html_escape(payoff_name.empty() ? "payoff" : payoff_name), html_escape(payoff_unit),
-                   heading("at targets [" + payoff_unit + "]", "payoff corrected to the exact targets by the trade factors"));
-    for (const auto& c : constraints)
-        fmt::format_to(it, "{}", heading("error " + abbreviation(c.name) + " [" + c.unit + "]",
-                                         "error " + c.name + " [" + c.unit + "]"));
     // Each constraint's trade factor (d optimal payoff / d target, study.json's SI unit).
-    std::vector<std::string> trade_units(constraints.size());
+    std::vector<std::string>& trade_units = cols.trade_units;
+    trade_units.assign(constraints.size(), std::string());
     for (const json& row : cases)
         for (const json& c : row.value("constraints", json::array()))
             for (std::size_t k = 0; k < constraints.size(); ++k)
                 if (trade_units[k].empty() && text_of(c, "name") == constraints[k].name && text_of(c, "unit") == constraints[k].unit &&
                     c.contains("trade_factor") && c["trade_factor"].is_object())
                     trade_units[k] = text_of(c["trade_factor"], "unit");
+    return cols;
+}
+
+// The case table's opening and heading row. In a scrolling box (a wide table scrolls
+// inside the page, the page keeps its width), headings abbreviated with the full name
+// as tooltip.
+void write_case_header(fmt::memory_buffer& buf, const std::vector<std::string>& axis_names, const CaseColumns& cols) {
+    auto it = std::back_inserter(buf);
+    const std::string& payoff_name = cols.payoff_name;
+    const std::string& payoff_unit = cols.payoff_unit;
+    fmt::format_to(it, "<h2>Cases</h2>\n<div class=\"table-scroll\"><table id=\"cases\" class=\"num\"><tr><th>case</th>");
+    for (const auto& a : axis_names) fmt::format_to(it, "{}", heading(abbreviation(a), a));
+    fmt::format_to(it, "<th>status</th><th>reason</th><th>{} [{}]</th>{}",
+                   html_escape(payoff_name.empty() ? "payoff" : payoff_name), html_escape(payoff_unit),
+                   heading("at targets [" + payoff_unit + "]", "payoff corrected to the exact targets by the trade factors"));
+    for (const auto& c : cols.constraints)
+        fmt::format_to(it, "{}", heading("error " + abbreviation(c.name) + " [" + c.unit + "]",
+                                         "error " + c.name + " [" + c.unit + "]"));
     fmt::format_to(it, "{}{}{}{}</tr>\n", heading("iter.", "iterations"), heading("traj.", "trajectories"),
                    heading("all traj.", "trajectories over all attempts"),
                    heading("nominal", "nominal"));
-    for (const json& row : cases) {
-        const std::string id = text_of(row, "case"), status = text_of(row, "status");
-        std::string link = html_escape(id);
-        std::error_code ec;
-        if (!id.empty() && id.find('/') == std::string::npos && id != "." && id != ".." &&
-            std::filesystem::is_regular_file(dir / id / "report.html", ec))
-            link = fmt::format("<a href=\"{}/report.html\">{}</a>", html_escape(id), html_escape(id));
-        fmt::format_to(it, "<tr class=\"case\"><td>{}</td>", link);
-        const json values = row.value("values", json::object());
-        for (const auto& a : axis_names) fmt::format_to(it, "<td>{}</td>", cell(values.value(a, json())));
-        fmt::format_to(it, "<td class=\"{}\">{}</td><td class=\"reason\">{}</td>",
-                       status == "converged" ? "ok" : "bad", html_escape(status), html_escape(text_of(row, "reason")));
-        const json pv = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("value", json()) : json();
-        fmt::format_to(it, "<td>{}</td>", pv.is_number() ? html_escape(format_quantity(pv.get<double>(), payoff_unit)) : cell(pv));
-        const json pt = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("at_targets", json()) : json();
-        fmt::format_to(it, "<td>{}</td>", pt.is_number() ? html_escape(format_quantity(pt.get<double>(), payoff_unit)) : cell(pt));
-        for (const auto& col : constraints) {
-            json err;
-            for (const json& c : row.value("constraints", json::array()))
-                if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit) err = c.value("error", json());
-            fmt::format_to(it, "<td>{}</td>", err.is_number() ? format_deviation(err.get<double>()) : cell(err));
-        }
+}
 
-        fmt::format_to(it, "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(row.value("iterations", json())),
-                       cell(row.value("trajectories", json())), cell(row.value("trajectories_total", json())),
-                       cell(row.value("nominal", json())));
-        ++report.rows;
+// One row of the case table, linking the case's own report.html when it exists.
+void write_case_row(fmt::memory_buffer& buf, const json& row, const std::vector<std::string>& axis_names,
+                    const CaseColumns& cols, const std::filesystem::path& dir) {
+    auto it = std::back_inserter(buf);
+    const std::string& payoff_unit = cols.payoff_unit;
+    const std::string id = text_of(row, "case"), status = text_of(row, "status");
+    std::string link = html_escape(id);
+    std::error_code ec;
+    if (!id.empty() && id.find('/') == std::string::npos && id != "." && id != ".." &&
+        std::filesystem::is_regular_file(dir / id / "report.html", ec))
+        link = fmt::format("<a href=\"{}/report.html\">{}</a>", html_escape(id), html_escape(id));
+    fmt::format_to(it, "<tr class=\"case\"><td>{}</td>", link);
+    const json values = row.value("values", json::object());
+    for (const auto& a : axis_names) fmt::format_to(it, "<td>{}</td>", cell(values.value(a, json())));
+    fmt::format_to(it, "<td class=\"{}\">{}</td><td class=\"reason\">{}</td>",
+                   status == "converged" ? "ok" : "bad", html_escape(status), html_escape(text_of(row, "reason")));
+    const json pv = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("value", json()) : json();
+    fmt::format_to(it, "<td>{}</td>", pv.is_number() ? html_escape(format_quantity(pv.get<double>(), payoff_unit)) : cell(pv));
+    const json pt = row.contains("payoff") && row["payoff"].is_object() ? row["payoff"].value("at_targets", json()) : json();
+    fmt::format_to(it, "<td>{}</td>", pt.is_number() ? html_escape(format_quantity(pt.get<double>(), payoff_unit)) : cell(pt));
+    for (const auto& col : cols.constraints) {
+        json err;
+        for (const json& c : row.value("constraints", json::array()))
+            if (text_of(c, "name") == col.name && text_of(c, "unit") == col.unit) err = c.value("error", json());
+        fmt::format_to(it, "<td>{}</td>", err.is_number() ? format_deviation(err.get<double>()) : cell(err));
     }
-    fmt::format_to(it, "</table></div>\n");
-    // Each case's trade factors, in a table of their own (the case table keeps its width).
+
+    fmt::format_to(it, "<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cell(row.value("iterations", json())),
+                   cell(row.value("trajectories", json())), cell(row.value("trajectories_total", json())),
+                   cell(row.value("nominal", json())));
+}
+
+// Each case's trade factors, in a table of their own (the case table keeps its width);
+// nothing when no constraint has one.
+void write_trade_factors(fmt::memory_buffer& buf, const json& cases, const CaseColumns& cols) {
+    auto it = std::back_inserter(buf);
+    const auto& constraints = cols.constraints;
+    const auto& trade_units = cols.trade_units;
     if (std::any_of(trade_units.begin(), trade_units.end(), [](const std::string& u) { return !u.empty(); })) {
         fmt::format_to(it, "<h2>Trade factors</h2>\n<div class=\"table-scroll\"><table id=\"trade-factors\" "
                            "class=\"num\"><tr><th>case</th>");
@@ -220,6 +250,31 @@ StudyHtmlReport render_study_report_html(const json& table, const std::filesyste
         }
         fmt::format_to(it, "</table></div>\n");
     }
+}
+
+}  // namespace
+
+StudyHtmlReport render_study_report_html(const json& table, const std::filesystem::path& dir) {
+    StudyHtmlReport report;
+    fmt::memory_buffer buf;
+    auto it = std::back_inserter(buf);
+    const std::string name = text_of(table, "name").empty() ? "study" : text_of(table, "name");
+    const json cases = table.value("cases", json::array());
+    const json variations = table.value("variations", json::array());
+    const json counters = table.value("counters", json::object());
+
+    write_head(buf, table, name, cases, counters);
+    const std::vector<std::string> axis_names = write_study_tables(buf, table, variations, counters);
+    write_payoff_plots(buf, axis_names, dir, report);
+
+    const CaseColumns cols = case_columns(cases);
+    write_case_header(buf, axis_names, cols);
+    for (const json& row : cases) {
+        write_case_row(buf, row, axis_names, cols, dir);
+        ++report.rows;
+    }
+    fmt::format_to(it, "</table></div>\n");
+    write_trade_factors(buf, cases, cols);
     fmt::format_to(it, "</body></html>\n");
     report.html = fmt::to_string(buf);
     return report;
