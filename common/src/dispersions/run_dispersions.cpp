@@ -515,24 +515,145 @@ json dispersion_statistics(const Dispersions& d, const DispersionReport& report)
     return stats;
 }
 
+namespace {
+
+using SampleSink = DispersionOptions::SampleSink;
+
+// The undispersed base: its flight (the reference for every sample) and its payload
+// weights (flight performance reserve and reserve delta-v).
+void fly_base(const Dispersions& d, const CaseSettings& base_settings, DispersionReport& report) {
+    TrajectoryEngine engine;
+    report.base = fly_doc(d.base, engine, report.terminal, d.min_perigee_altitude_m);
+    const Vehicle vehicle(base_settings);
+    const FlightResult flight = engine.fly(vehicle, vehicle.nominal_parameters(), FlightOptions{false, false});
+    if (flight.ok()) {
+        const PayloadResult weights = compute_payload(base_settings.payload,
+                                                      payload_flight_data(base_settings, flight),
+                                                      base_settings.earth.g0_m_s2);
+        report.base_fpr_kg = weights.flight_performance_reserve_kg;
+        report.base_reserve_delta_v_m_s = weights.reserve_delta_v_m_s;
+    }
+}
+
+// Open-loop samples flown on the pool's slots (one engine per slot); a sample whose
+// evaluation failed is settled as an error.
+void fly_open_loop_on_pool(const Dispersions& d, study::SharedPool& pool, const DispersionReport& report,
+                           const std::vector<std::size_t>& to_fly, const SampleSink& settle,
+                           const std::function<bool()>& interrupted) {
+    std::vector<std::unique_ptr<TrajectoryEngine>> engines;
+    for (int s = 0; s < pool.slots(); ++s) engines.push_back(std::make_unique<TrajectoryEngine>());
+    auto evaluator = pool.make_evaluator([&](const std::vector<double>& job, int slot) {
+        const std::size_t k = static_cast<std::size_t>(job.at(0));
+        optimizer::EvaluationResult r;
+        if (interrupted()) {
+            r.failure = "interrupted";
+            return r;
+        }
+        settle(k, fly_open_loop_sample(d, report.terminal, report.deltas[k], *engines[static_cast<std::size_t>(slot)]));
+        r.ok = true;
+        return r;
+    });
+    std::vector<std::vector<double>> batch;
+    for (std::size_t k : to_fly) batch.push_back({static_cast<double>(k)});
+    const auto results = evaluator->evaluate(batch);
+    for (std::size_t i = 0; i < to_fly.size(); ++i)
+        if (!results[i].ok && !interrupted()) {
+            SampleOutcome o;
+            o.status = "error";
+            o.reason = results[i].failure;
+            settle(to_fly[i], std::move(o));
+        }
+}
+
+// Sample k re-optimised as a case of its own, then flown from its converged document.
+SampleOutcome reoptimize_sample(const Dispersions& d, study::SharedPool& pool, const DispersionOptions& options,
+                                const DispersionReport& report, std::size_t k) {
+    const double base_payload = report.base.payload_kg;
+    SampleOutcome o;
+    const json doc = sample_case(d, report.deltas[k]);
+    try {
+        const CaseSettings settings = case_from_json(doc);
+        auto evaluator = options.evaluator_factory ? options.evaluator_factory(k, doc, settings)
+                                                   : pool.make_case_evaluator(settings);
+        if (!evaluator) throw std::runtime_error("the evaluator factory returned no evaluator");
+        std::ostringstream sink;
+        RunOptions run_options;
+        run_options.print_text = false;
+        run_options.print_progress = false;
+        run_options.text = &sink;
+        const RunReport r = run_case(doc, *evaluator, run_options);
+        const json& s = r.summary;
+        const long trajectories = s.contains("counters") ? s["counters"].value("trajectories", 0L) : 0L;
+        const int iterations = s.contains("counters") ? s["counters"].value("iterations", 0) : 0;
+        if (r.exit_code == 0) {
+            TrajectoryEngine engine;
+            o = fly_doc(converged_document(doc, s), engine, report.terminal, d.min_perigee_altitude_m);
+            o.reached_orbit = o.flown;
+            o.status = s.value("status", std::string("converged"));
+            if (o.flown) {
+                o.reason.clear();
+                o.propellant_margin_kg = base_payload - o.payload_kg;
+                o.velocity_shortfall_m_s = NAN;
+            }
+        } else {
+            o.status = s.value("status", std::string("not_converged"));
+            o.reason = s.value("message", std::string());
+        }
+        o.iterations = iterations;
+        o.trajectories = trajectories + (r.exit_code == 0 ? 1 : 0);
+    } catch (const CaseError& e) {
+        o.status = "invalid_case";
+        o.reason = "the dispersed case is invalid: " +
+                   (e.issues().empty() ? std::string(e.what()) : format_issue(e.issues().front()));
+    } catch (const std::exception& e) {
+        o.status = "error";
+        o.reason = e.what();
+    }
+    return o;
+}
+
+// Re-optimised samples, max_concurrent_cases (default twice the slots) at a time,
+// each thread taking the next unflown sample until none is left or the run is interrupted.
+void reoptimize_samples(const Dispersions& d, study::SharedPool& pool, const DispersionOptions& options,
+                        const DispersionReport& report, const std::vector<std::size_t>& to_fly,
+                        const SampleSink& settle, const std::function<bool()>& interrupted) {
+    std::atomic<std::size_t> next{0};
+    auto run_one = [&](std::size_t k) { settle(k, reoptimize_sample(d, pool, options, report, k)); };
+    const int concurrent = options.max_concurrent_cases > 0 ? options.max_concurrent_cases
+                                                             : std::max(2, 2 * pool.slots());
+    const std::size_t m = to_fly.size();
+    const std::size_t threads = std::min<std::size_t>(m, static_cast<std::size_t>(concurrent));
+    std::vector<std::thread> runners;
+    for (std::size_t t = 0; t < threads; ++t)
+        runners.emplace_back([&] {
+            for (std::size_t i = next.fetch_add(1); i < m && !interrupted(); i = next.fetch_add(1)) run_one(to_fly[i]);
+        });
+    for (auto& t : runners) t.join();
+}
+
+// samples.csv, statistics.json and (when asked) report.html in options.out_dir.
+void write_outputs(const Dispersions& d, const DispersionOptions& options, DispersionReport& report) {
+    std::filesystem::create_directories(*options.out_dir);
+    write_text_file(*options.out_dir / "samples.csv", samples_csv(d, report));
+    write_text_file(*options.out_dir / "statistics.json", report.statistics.dump(2) + "\n");
+    if (options.report_html) {
+        try {
+            const auto html = write_dispersion_report_html(*options.out_dir, d, report);
+            for (const auto& w : html.warnings) report.warnings.push_back("report.html: " + w);
+        } catch (const std::exception& e) {
+            report.warnings.push_back(std::string("report.html not written: ") + e.what());
+        }
+    }
+}
+
+}  // namespace
+
 DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, const DispersionOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     DispersionReport report;
     const CaseSettings base_settings = case_from_json(d.base);  // validated with the file
     report.terminal = terminal_errors(base_settings);
-    {
-        TrajectoryEngine engine;
-        report.base = fly_doc(d.base, engine, report.terminal, d.min_perigee_altitude_m);
-        const Vehicle vehicle(base_settings);
-        const FlightResult flight = engine.fly(vehicle, vehicle.nominal_parameters(), FlightOptions{false, false});
-        if (flight.ok()) {
-            const PayloadResult weights = compute_payload(base_settings.payload,
-                                                          payload_flight_data(base_settings, flight),
-                                                          base_settings.earth.g0_m_s2);
-            report.base_fpr_kg = weights.flight_performance_reserve_kg;
-            report.base_reserve_delta_v_m_s = weights.reserve_delta_v_m_s;
-        }
-    }
+    fly_base(d, base_settings, report);
     const std::size_t n = static_cast<std::size_t>(d.samples);
     report.deltas.resize(n);
     for (std::size_t k = 0; k < n; ++k) report.deltas[k] = sample_deltas(d, k);
@@ -540,9 +661,9 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
 
     std::mutex progress_mutex;
     int done = 0;
-    auto interrupted = [&] { return options.interrupted && options.interrupted(); };
+    const std::function<bool()> interrupted = [&] { return options.interrupted && options.interrupted(); };
     // Sample k settled: kept at its index, handed to on_outcome, counted.
-    auto settle = [&](std::size_t k, SampleOutcome o) {
+    const SampleSink settle = [&](std::size_t k, SampleOutcome o) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         report.outcomes[k] = std::move(o);
         if (interrupted()) return;
@@ -567,104 +688,16 @@ DispersionReport run_dispersions(const Dispersions& d, study::SharedPool& pool, 
     } else if (d.mode != Mode::Reoptimized && options.open_loop_flyer) {
         options.open_loop_flyer(to_fly, settle);
     } else if (d.mode != Mode::Reoptimized) {
-        std::vector<std::unique_ptr<TrajectoryEngine>> engines;
-        for (int s = 0; s < pool.slots(); ++s) engines.push_back(std::make_unique<TrajectoryEngine>());
-        auto evaluator = pool.make_evaluator([&](const std::vector<double>& job, int slot) {
-            const std::size_t k = static_cast<std::size_t>(job.at(0));
-            optimizer::EvaluationResult r;
-            if (interrupted()) {
-                r.failure = "interrupted";
-                return r;
-            }
-            settle(k, fly_open_loop_sample(d, report.terminal, report.deltas[k], *engines[static_cast<std::size_t>(slot)]));
-            r.ok = true;
-            return r;
-        });
-        std::vector<std::vector<double>> batch;
-        for (std::size_t k : to_fly) batch.push_back({static_cast<double>(k)});
-        const auto results = evaluator->evaluate(batch);
-        for (std::size_t i = 0; i < to_fly.size(); ++i)
-            if (!results[i].ok && !interrupted()) {
-                SampleOutcome o;
-                o.status = "error";
-                o.reason = results[i].failure;
-                settle(to_fly[i], std::move(o));
-            }
+        fly_open_loop_on_pool(d, pool, report, to_fly, settle, interrupted);
     } else {
-        const double base_payload = report.base.payload_kg;
-        std::atomic<std::size_t> next{0};
-        auto run_one = [&](std::size_t k) {
-            SampleOutcome o;
-            const json doc = sample_case(d, report.deltas[k]);
-            try {
-                const CaseSettings settings = case_from_json(doc);
-                auto evaluator = options.evaluator_factory ? options.evaluator_factory(k, doc, settings)
-                                                           : pool.make_case_evaluator(settings);
-                if (!evaluator) throw std::runtime_error("the evaluator factory returned no evaluator");
-                std::ostringstream sink;
-                RunOptions run_options;
-                run_options.print_text = false;
-                run_options.print_progress = false;
-                run_options.text = &sink;
-                const RunReport r = run_case(doc, *evaluator, run_options);
-                const json& s = r.summary;
-                const long trajectories = s.contains("counters") ? s["counters"].value("trajectories", 0L) : 0L;
-                const int iterations = s.contains("counters") ? s["counters"].value("iterations", 0) : 0;
-                if (r.exit_code == 0) {
-                    TrajectoryEngine engine;
-                    o = fly_doc(converged_document(doc, s), engine, report.terminal, d.min_perigee_altitude_m);
-                    o.reached_orbit = o.flown;
-                    o.status = s.value("status", std::string("converged"));
-                    if (o.flown) {
-                        o.reason.clear();
-                        o.propellant_margin_kg = base_payload - o.payload_kg;
-                        o.velocity_shortfall_m_s = NAN;
-                    }
-                } else {
-                    o.status = s.value("status", std::string("not_converged"));
-                    o.reason = s.value("message", std::string());
-                }
-                o.iterations = iterations;
-                o.trajectories = trajectories + (r.exit_code == 0 ? 1 : 0);
-            } catch (const CaseError& e) {
-                o.status = "invalid_case";
-                o.reason = "the dispersed case is invalid: " +
-                           (e.issues().empty() ? std::string(e.what()) : format_issue(e.issues().front()));
-            } catch (const std::exception& e) {
-                o.status = "error";
-                o.reason = e.what();
-            }
-            settle(k, std::move(o));
-        };
-        const int concurrent = options.max_concurrent_cases > 0 ? options.max_concurrent_cases
-                                                                 : std::max(2, 2 * pool.slots());
-        const std::size_t m = to_fly.size();
-        const std::size_t threads = std::min<std::size_t>(m, static_cast<std::size_t>(concurrent));
-        std::vector<std::thread> runners;
-        for (std::size_t t = 0; t < threads; ++t)
-            runners.emplace_back([&] {
-                for (std::size_t i = next.fetch_add(1); i < m && !interrupted(); i = next.fetch_add(1)) run_one(to_fly[i]);
-            });
-        for (auto& t : runners) t.join();
+        reoptimize_samples(d, pool, options, report, to_fly, settle, interrupted);
     }
     report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (interrupted()) return report;
 
     report.statistics = dispersion_statistics(d, report);
 
-    if (options.out_dir) {
-        std::filesystem::create_directories(*options.out_dir);
-        write_text_file(*options.out_dir / "samples.csv", samples_csv(d, report));
-        write_text_file(*options.out_dir / "statistics.json", report.statistics.dump(2) + "\n");
-        if (options.report_html) {
-            try {
-                const auto html = write_dispersion_report_html(*options.out_dir, d, report);
-                for (const auto& w : html.warnings) report.warnings.push_back("report.html: " + w);
-            } catch (const std::exception& e) {
-                report.warnings.push_back(std::string("report.html not written: ") + e.what());
-            }
-        }
-    }
+    if (options.out_dir) write_outputs(d, options, report);
     return report;
 }
 
