@@ -56,9 +56,20 @@ DomainRegistry& registry() {
     return r;
 }
 
+bool uri_set() {
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    return uri != nullptr && *uri != '\0';
+}
+
 std::shared_ptr<detail::Entity> acquire_domain(std::uint32_t id, const DomainOptions& options) {
     std::lock_guard<std::mutex> lock(registry().mutex);
     if (auto existing = registry().domains[id].lock()) return existing;
+    // The ephemeral port only with the built-in loopback configuration: there the client's
+    // announcement reaches every indexed port on 127.0.0.1, so every service hears of it.
+    // A configuration of the user's may list only some peers (compose.xml names just the
+    // coordinator): a client there keeps an indexed port, so that the workers'
+    // announcements to that address reach it too (`ragmop workers`).
+    const bool ephemeral = options.ephemeral_port && options.config_file.empty() && !uri_set();
     std::string config;
     if (!options.config_file.empty()) {
         std::error_code ec;
@@ -68,8 +79,8 @@ std::shared_ptr<detail::Entity> acquire_domain(std::uint32_t id, const DomainOpt
         config = "file://" + path.string();
     } else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
         // Cyclone reads CYCLONEDDS_URI itself for an implicitly created domain; the secure
-        // profile and the client's ephemeral port add their sections to the same list.
-        if (options.secure_dir.empty() && !options.ephemeral_port) return nullptr;
+        // profile adds its section to the same list.
+        if (options.secure_dir.empty()) return nullptr;
         config = uri;
     } else {
         config = embedded_config();
@@ -80,7 +91,7 @@ std::shared_ptr<detail::Entity> acquire_domain(std::uint32_t id, const DomainOpt
         while (!config.empty() && std::isspace(static_cast<unsigned char>(config.back()))) config.pop_back();
         config += "," + fragment;
     };
-    if (options.ephemeral_port) append(kEphemeralPortFragment);
+    if (ephemeral) append(kEphemeralPortFragment);
     if (!options.secure_dir.empty()) append(detail::security_config_fragment(options));
     auto entity = std::make_shared<detail::Entity>(
         detail::check(dds_create_domain(id, config.c_str()), "creating DDS domain " + std::to_string(id)));

@@ -35,7 +35,10 @@ struct DomainOptions {
     // It still announces itself to every indexed port of its peers, so it finds the
     // coordinator and workers and they answer it, but no other such client ever hears
     // of it: N clients at once cost N discoveries, not N x N (150 clients of the
-    // indexed kind spent the host's CPU on discovering each other).
+    // indexed kind spent the host's CPU on discovering each other). Only with the
+    // built-in loopback configuration; with a --dds-config file or CYCLONEDDS_URI (whose
+    // peers may be only the coordinator, as compose.xml) the participant keeps an indexed
+    // port.
     bool ephemeral_port = false;
 };
 
