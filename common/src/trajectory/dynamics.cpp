@@ -37,11 +37,14 @@ constexpr int kAttitudeIterations = 4;  // fixed, so the RHS stays a smooth func
 // program is on instead of flipping the body to the mirror attitude (§2.3: α is reduced
 // to hold the limit). The remaining branch cut, V_R pointing straight down the
 // plumbline vertical, is not met by an ascent.
-double continuous_alpha(const Mat3& dcm, const Vec3& v_rel, double reference) {
-    const Vec3 vb = dcm.transpose() * v_rel;
-    const double principal = std::atan2(vb.x(), vb.y());
+double nearest_branch(double principal, double reference) {
     constexpr double kTwoPi = 2.0 * std::numbers::pi;
     return principal + kTwoPi * std::round((reference - principal) / kTwoPi);
+}
+
+double continuous_alpha(const Mat3& dcm, const Vec3& v_rel, double reference) {
+    const Vec3 vb = dcm.transpose() * v_rel;
+    return nearest_branch(std::atan2(vb.x(), vb.y()), reference);
 }
 
 }  // namespace
@@ -130,7 +133,8 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
     angles(d.dcm_PB, d.alpha, d.beta);
     if (!moving) return;
     const double theta = std::atan2(d.v_rel.x(), d.v_rel.y());
-    const double program_alpha = continuous_alpha(d.dcm_PB, d.v_rel, theta - d.chi_p);
+    // d.alpha is the principal value of the program attitude's α, just computed.
+    const double program_alpha = nearest_branch(d.alpha, theta - d.chi_p);
 
     // α target: FACT control after the programmed tilt, then the qα limit.
     std::optional<double> alpha_target;
