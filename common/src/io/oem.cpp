@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/core/units.hpp"
 
 namespace ragmop {
@@ -54,8 +55,10 @@ void write_metadata(std::ostream& out, const CaseSettings& settings, const std::
 }
 
 void write_state(std::ostream& out, const OemState& s) {
-    out << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", s.epoch, s.r_km[0], s.r_km[1], s.r_km[2],
-                       s.v_km_s[0], s.v_km_s[1], s.v_km_s[2]);
+    out << s.epoch;
+    for (double x : s.r_km) out << ' ' << exact_number(x);
+    for (double x : s.v_km_s) out << ' ' << exact_number(x);
+    out << '\n';
 }
 
 }  // namespace

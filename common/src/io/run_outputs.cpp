@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/core/units.hpp"
 #include "ragmop/evaluation/functions.hpp"
 #include "ragmop/evaluation/orbit_summary.hpp"
@@ -245,12 +246,13 @@ std::string iterations_csv(const CaseProblem& cp, const optimizer::OptimizationR
     for (const auto& c : problem.constraints) csv += ",error_" + function_name(c.code) + "_" + c.unit;
     csv += "\n";
     for (const auto& r : result.history) {
-        csv += fmt::format("{},{},{:.17g},{:.17g},{},{:.17g},{:.17g},{},{}", r.iteration, optimizer::to_string(r.kind),
-                           r.payoff, r.worst_constraint_error,
-                           r.max_abs_pcon ? fmt::format("{:.17g}", *r.max_abs_pcon) : std::string(), r.qy, r.e2,
-                           r.optimality ? fmt::format("{:.17g}", *r.optimality) : std::string(), r.trajectories);
-        for (double v : r.parameters) csv += fmt::format(",{:.17g}", v);
-        for (double v : r.constraint_errors) csv += fmt::format(",{:.17g}", v);
+        csv += fmt::format("{},{},{},{},{},{},{},{},{}", r.iteration, optimizer::to_string(r.kind),
+                           exact_number(r.payoff), exact_number(r.worst_constraint_error),
+                           r.max_abs_pcon ? exact_number(*r.max_abs_pcon) : std::string(), exact_number(r.qy),
+                           exact_number(r.e2), r.optimality ? exact_number(*r.optimality) : std::string(),
+                           r.trajectories);
+        for (double v : r.parameters) csv += "," + exact_number(v);
+        for (double v : r.constraint_errors) csv += "," + exact_number(v);
         csv += "\n";
     }
     return csv;

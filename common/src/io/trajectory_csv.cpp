@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/core/units.hpp"
 #include "ragmop/io/text_file.hpp"
 
@@ -169,13 +170,12 @@ void write_trajectory_csv(std::ostream& out, const std::vector<TrajectoryPoint>&
         if (repeats_event_row(points, i)) continue;
         const TrajectoryPoint& p = points[i];
         // Event names contain no comma or quote, so no quoting is needed.
-        fmt::format_to(it, "{:.17g},{},{}", p.time_s, event_json_name(p.event), p.thrust_event);
+        fmt::format_to(it, "{},{},{}", exact_number(p.time_s), event_json_name(p.event), p.thrust_event);
         // A quantity that does not exist at a point (the impact point of an orbit that
         // does not come down) is an empty field, never "nan".
         for (const Column& col : numeric_columns) {
             const double v = col.value(p);
-            if (std::isfinite(v)) fmt::format_to(it, ",{:.17g}", v);
-            else buf.push_back(',');
+            fmt::format_to(it, ",{}", exact_cell(v));
         }
         buf.push_back('\n');
     }

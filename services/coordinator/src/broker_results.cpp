@@ -4,8 +4,8 @@
 #include "broker_impl.hpp"
 
 #include <cstring>
-#include <fmt/format.h>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/dispersion_wire/sample_wire.hpp"
 
 namespace ragmop::coordinator {
@@ -181,9 +181,10 @@ Reply JobBroker::Impl::settle(Arrival& a) {
     auto judge = [&](const std::string& worker, const Reply& r) {
         if (same_bits(r, *ref)) return;
         if (!a.second) ++counters.mismatches;
-        const std::string what = r.sample ? fmt::format("payload {:.17g} kg vs {:.17g} kg", r.sample->payload_kg,
-                                                        ref->sample ? ref->sample->payload_kg : 0.0)
-                                          : fmt::format("payoff {:.17g} vs {:.17g}", r.job.payoff, ref->job.payoff);
+        const std::string what =
+            r.sample ? "payload " + exact_number(r.sample->payload_kg) + " kg vs " +
+                           exact_number(ref->sample ? ref->sample->payload_kg : 0.0) + " kg"
+                     : "payoff " + exact_number(r.job.payoff) + " vs " + exact_number(ref->job.payoff);
         quarantine(worker, "its result for job " + std::to_string(a.job.job_id) + " of case " + a.job.case_id +
                                " differs from the coordinator's own flight (" + what + ")");
     };
