@@ -89,6 +89,8 @@ set(RAGMOP_IO_SOURCES
   src/io/pointer_parameters.cpp
   src/io/printout.cpp
   src/io/run_outputs.cpp
+  src/io/run_summary.cpp
+  src/io/run_summary_full.cpp
   src/io/summary_json.cpp
   src/io/text_file.cpp
   src/io/trajectory_csv.cpp

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "ragmop/io/run_summary.hpp"
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/html_report.hpp"
 #include "ragmop/report/plot.hpp"
@@ -47,6 +48,21 @@ int run_report(const std::string& dir, bool pdf) {
         return html.warnings.empty() ? 0 : 1;
     } catch (const std::exception& e) {
         std::cerr << "ragmop report: " << e.what() << "\n";
+        return 2;
+    }
+}
+
+int run_full_report(const std::string& dir) {
+    const std::filesystem::path file = std::filesystem::path(dir) / "summary.json";
+    if (!std::filesystem::is_regular_file(file)) {
+        std::cerr << "ragmop report: --full: " << dir << " holds no summary.json; pass the --out folder of `ragmop run`\n";
+        return 2;
+    }
+    try {
+        std::cout << RunSummary::read(file).full_report();
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "ragmop report: --full: " << e.what() << "\n";
         return 2;
     }
 }

@@ -1,4 +1,4 @@
-// `ragmop report DIR` and `ragmop plot DIR --x VAR --y VAR[,VAR...]` (interfaces.md):
+// `ragmop report DIR [--full]` and `ragmop plot DIR --x VAR --y VAR[,VAR...]` (interfaces.md):
 // the BØPTBL tables, the HTML report and any-against-any plots of a finished
 // run's folder. See ragmop/report/*.hpp for the content.
 #pragma once
@@ -12,6 +12,11 @@ namespace ragmop::cli {
 // written, with a note), 2 when DIR is not a readable run folder.
 // pdf: also DIR/report.pdf through Chromium (report_pdf.hpp).
 int run_report(const std::string& dir, bool pdf = false);
+
+// `ragmop report DIR --full`: prints the full report of DIR/summary.json (RunSummary,
+// ragmop/io/run_summary.hpp; the text `run` writes as DIR/summary.txt) on stdout. 0 when
+// printed, 2 when DIR holds no readable summary.json of an optimisation.
+int run_full_report(const std::string& dir);
 
 // y_list: comma-separated trajectory.csv column names. format "svg" or "png"; out_file
 // default DIR/plot-Y1[-Y2...]-vs-X.FORMAT. Exit 2 for an unknown column (listing the

@@ -25,6 +25,7 @@
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/printout.hpp"
 #include "ragmop/io/run_outputs.hpp"
+#include "ragmop/io/run_summary.hpp"
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
@@ -202,7 +203,7 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
         }
         std::cerr << "ragmop run: " << s.value("status", std::string("?")) << ": " << s.value("message", std::string())
                   << "\n";
-        std::cerr << result_line(s) << "\n";
+        std::cerr << RunSummary(s).brief_report() << "\n";
         if (tables) {
             // BOPTBL (manual §9.3.2) of the final trajectory, as `ragmop report` writes them.
             report::write_boptbl_files(out_dir);

@@ -72,7 +72,12 @@ int main(int argc, char** argv) {
     auto* report = app.add_subcommand("report", "BOPTBL tables (tables.txt, table-NN.csv) and report.html of a run folder");
     report->add_option("DIR", run_dir, "a run's --out folder")->required();
     bool report_pdf = false;
-    report->add_flag("--pdf", report_pdf, "also DIR/report.pdf, printed by headless Chromium (Debian's chromium)");
+    auto* pdf_flag =
+        report->add_flag("--pdf", report_pdf, "also DIR/report.pdf, printed by headless Chromium (Debian's chromium)");
+    bool report_full = false;
+    report->add_flag("--full", report_full,
+                     "print the full summary of DIR/summary.json (as run's DIR/summary.txt); writes no file")
+        ->excludes(pdf_flag);
     auto* plot = app.add_subcommand("plot", "plot trajectory.csv variables against another (gnuplot)");
     plot->add_option("DIR", run_dir, "a run's --out folder")->required();
     plot->add_option("--x", plot_x, "x variable (a trajectory.csv column, e.g. time_s)")->required();
@@ -96,7 +101,7 @@ int main(int argc, char** argv) {
     if (*validate) return ragmop::cli::run_validate(case_path);
     if (*simulate) return ragmop::cli::run_simulate(case_path, out_dir, quiet);
     if (*import) return ragmop::cli::run_import(deck_path, import_case);
-    if (*report) return ragmop::cli::run_report(run_dir, report_pdf);
+    if (*report) return report_full ? ragmop::cli::run_full_report(run_dir) : ragmop::cli::run_report(run_dir, report_pdf);
     if (*plot) return ragmop::cli::run_plot(run_dir, plot_x, plot_y, plot_format, plot_out);
     if (*run) return ragmop::cli::run_optimize(case_path, out_dir, workers, quiet, tables);
     if (*study) return ragmop::cli::run_study_command(study_path, out_dir, workers, force);

@@ -12,6 +12,7 @@
 #include "ragmop/app/local_evaluator.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/io/run_outputs.hpp"
+#include "ragmop/io/run_summary.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 #include "ragmop/problem/case_problem.hpp"
 #include "run_quietly.hpp"
@@ -39,7 +40,7 @@ TEST(CrashingNominal, ConvergesToTheShippedSamplesPayload) {
     const double at_b = b.summary["payoff"]["at_targets"].get<double>();
     EXPECT_LE(std::abs(at_a - at_b), 1e-4 * at_b) << at_a << " against " << at_b;
     // The final line names the returned point's iteration and both payoffs.
-    const std::string line = result_line(a.summary);
+    const std::string line = RunSummary(a.summary).brief_report();
     EXPECT_NE(line.find("at the targets) from iteration " + std::to_string(a.summary["payoff"]["iteration"].get<int>())),
               std::string::npos)
         << line;

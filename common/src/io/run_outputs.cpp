@@ -19,6 +19,7 @@
 #include "ragmop/evaluation/payload.hpp"
 #include "ragmop/io/optimality_json.hpp"
 #include "ragmop/io/printout.hpp"
+#include "ragmop/io/run_summary.hpp"
 #include "ragmop/io/summary_json.hpp"
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
@@ -229,6 +230,7 @@ void write_run_files(const std::filesystem::path& dir, const nlohmann::json& cas
                      const nlohmann::json& summary) {
     ensure_writable_dir(dir);
     write_file(dir / "summary.json", summary.dump(2) + "\n");
+    write_file(dir / "summary.txt", RunSummary(summary).full_report());
     write_trajectory_csv_file(dir / "trajectory.csv", flight);
     write_file(dir / "iterations.csv", iterations_csv(cp, result));
     nlohmann::json next = case_with_parameters(case_doc, cp, result.parameters);
@@ -256,21 +258,6 @@ std::string iterations_csv(const CaseProblem& cp, const optimizer::OptimizationR
         csv += "\n";
     }
     return csv;
-}
-
-std::string result_line(const nlohmann::json& summary) {
-    const nlohmann::json p = summary.value("payoff", nlohmann::json::object());
-    if (!p.is_object() || !p.contains("value") || !p["value"].is_number()) return "ragmop run: result: no payoff";
-    const bool at = p.contains("at_targets") && p["at_targets"].is_number();
-    std::vector<double> values{p["value"].get<double>()};
-    if (at) values.push_back(p["at_targets"].get<double>());
-    const std::vector<std::string> text = optimizer::distinct_digits(values);
-    const std::string unit = p.value("unit", std::string());
-    std::string line = "ragmop run: result: " + p.value("name", std::string("payoff")) + " " + text[0] + " " + unit;
-    if (at) line += " (" + text[1] + " " + unit + " at the targets)";
-    if (p.contains("iteration") && p["iteration"].is_number_integer())
-        line += " from iteration " + std::to_string(p["iteration"].get<int>());
-    return line;
 }
 
 std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc) {

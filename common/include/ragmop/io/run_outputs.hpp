@@ -1,4 +1,4 @@
-// Outputs of an optimisation run (interfaces.md): summary.json, trajectory.csv,
+// Outputs of an optimisation run (interfaces.md): summary.json, summary.txt, trajectory.csv,
 // iterations.csv, converged-case.json, and the text printouts that end a RAGMOP run —
 // the trajectory constraint summary (Figure 9-5), the weight summary (Figure 9-4), the
 // orbital element summary (Figure 9-13) and the parameter summary (Figure 9-14).
@@ -27,18 +27,14 @@ nlohmann::json case_with_parameters(const nlohmann::json& case_doc, const CasePr
 // converged-case.json's "description": what its parameters are (the optimum of a
 // converged run, or where a run that did not converge stopped: not an optimum), then
 // the input case's own description.
-// The last line `ragmop run` prints (to stderr, with --quiet too): the returned point's
-// payoff and its payoff at the targets, to the digits that tell them apart, and the
-// iteration that produced it, from summary.json.
-std::string result_line(const nlohmann::json& summary);
-
 std::string converged_case_description(const nlohmann::json& summary, const nlohmann::json& case_doc);
 
 // The iterations.csv text: one row per optimizer iteration (history of result).
 std::string iterations_csv(const CaseProblem& problem, const optimizer::OptimizationResult& result);
 
-// Writes summary.json, trajectory.csv, iterations.csv, converged-case.json and the
-// exchange files (trajectory.oem, ground-track.kml: io/exchange_files.hpp) into dir.
+// Writes summary.json, summary.txt (its full report: RunSummary, run_summary.hpp),
+// trajectory.csv, iterations.csv, converged-case.json and the exchange files
+// (trajectory.oem, ground-track.kml: io/exchange_files.hpp) into dir.
 void write_run_files(const std::filesystem::path& dir, const nlohmann::json& case_doc, const CaseProblem& problem,
                      const optimizer::OptimizationResult& result, const FlightResult& flight,
                      const nlohmann::json& summary);
