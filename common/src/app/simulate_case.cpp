@@ -20,16 +20,7 @@ std::vector<SummaryParameter> summary_parameter_list(const CaseSettings& cs, con
         out.push_back({"TAUT(" + std::to_string(i + 1) + ")", p.duration_s[i], "s", false});
     out.push_back({"W01", p.liftoff_mass_kg, "kg", false});
     out.push_back({"AZ", units::to_deg(p.azimuth_rad), "deg", false});
-    const char* pitch_names[] = {"CPTBL", "CPOTBL"};
-    const char* yaw_names[] = {"CYTBL", "CYOTBL"};
-    for (std::size_t s = 0; s < cs.stages.size() && s < 2; ++s) {
-        for (std::size_t i = 0; i < p.pitch_rad[s].size(); ++i)
-            out.push_back({std::string(pitch_names[s]) + "(" + std::to_string(i + 1) + ")",
-                           units::to_deg(p.pitch_rad[s][i]), "deg", false});
-        for (std::size_t i = 0; i < p.yaw_rad[s].size(); ++i)
-            out.push_back({std::string(yaw_names[s]) + "(" + std::to_string(i + 1) + ")",
-                           units::to_deg(p.yaw_rad[s][i]), "deg", false});
-    }
+    append_attitude_parameters(out, p.pitch_rad, p.yaw_rad, cs.stages.size());
     return out;
 }
 

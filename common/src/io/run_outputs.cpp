@@ -67,16 +67,7 @@ nlohmann::json run_summary(const CaseProblem& cp, const optimizer::OptimizationR
                  else v = units::to_deg(fp.azimuth_rad);
                  out.push_back({k.name, v, k.unit, false});
              }
-             const char* pitch_names[] = {"CPTBL", "CPOTBL"};
-             const char* yaw_names[] = {"CYTBL", "CYOTBL"};
-             for (std::size_t s = 0; s < fp.pitch_rad.size() && s < 2; ++s) {
-                 for (std::size_t i = 0; i < fp.pitch_rad[s].size(); ++i)
-                     out.push_back({std::string(pitch_names[s]) + "(" + std::to_string(i + 1) + ")",
-                                    units::to_deg(fp.pitch_rad[s][i]), "deg", false});
-                 for (std::size_t i = 0; i < fp.yaw_rad[s].size(); ++i)
-                     out.push_back({std::string(yaw_names[s]) + "(" + std::to_string(i + 1) + ")",
-                                    units::to_deg(fp.yaw_rad[s][i]), "deg", false});
-             }
+             append_attitude_parameters(out, fp.pitch_rad, fp.yaw_rad, fp.pitch_rad.size());
              for (auto& p : out)
                  for (const auto& q : problem.parameters)
                      if (q.name == p.name) p.optimized = true;

@@ -85,6 +85,20 @@ std::string summary_message(const FlightResult& result, const SummaryContext& co
 
 }  // namespace
 
+void append_attitude_parameters(std::vector<SummaryParameter>& out, const std::vector<std::vector<double>>& pitch_rad,
+                                const std::vector<std::vector<double>>& yaw_rad, std::size_t stages) {
+    const char* pitch_names[] = {"CPTBL", "CPOTBL"};
+    const char* yaw_names[] = {"CYTBL", "CYOTBL"};
+    for (std::size_t s = 0; s < stages && s < 2; ++s) {
+        for (std::size_t i = 0; i < pitch_rad[s].size(); ++i)
+            out.push_back({std::string(pitch_names[s]) + "(" + std::to_string(i + 1) + ")",
+                           units::to_deg(pitch_rad[s][i]), "deg", false});
+        for (std::size_t i = 0; i < yaw_rad[s].size(); ++i)
+            out.push_back({std::string(yaw_names[s]) + "(" + std::to_string(i + 1) + ")",
+                           units::to_deg(yaw_rad[s][i]), "deg", false});
+    }
+}
+
 json weights_json(const PayloadResult& w, const FlightResult& flight) {
     return {{"orbiter_propellant_burned_kg", finite_or_null(w.propellant_burned_kg)},
             {"flight_performance_reserve_kg", finite_or_null(w.flight_performance_reserve_kg)},

@@ -23,6 +23,12 @@ struct SummaryParameter {
     bool optimized = false;
 };
 
+// Appends the attitude tables of the first `stages` stages (at most two) to a
+// "parameters" list: CPTBL(i) and CYTBL(i) of stage 1, CPOTBL(i) and CYOTBL(i) of stage 2,
+// in degrees, not optimised (the caller marks the design variables).
+void append_attitude_parameters(std::vector<SummaryParameter>& out, const std::vector<std::vector<double>>& pitch_rad,
+                                const std::vector<std::vector<double>>& yaw_rad, std::size_t stages);
+
 // The payoff entry of summary.json (Table 9-1 code, value in its display unit).
 struct SummaryPayoff {
     int code = 1;
