@@ -74,7 +74,8 @@ std::string usable_text(const RunSummary& s) {
     if (!s.is_solution_usable())
         return "no (" + (status == "converged" ? std::string("no payoff") : "status " + status) +
                (s.is_feasible() || status == "converged" ? "" : ", a constraint outside its tolerance END") + ")";
-    return status == "converged" ? "yes (converged)" : "yes (within every tolerance END; not shown optimal)";
+    return status == "converged" ? "yes (converged)"
+                                 : "yes (every constraint within its END; the optimality test not passed)";
 }
 
 std::string outcome(const RunSummary& s) {
@@ -110,12 +111,14 @@ std::string payoff_section(const json& j) {
     const bool has_value = at(p, "value").is_number();
     const std::string value = has_value ? text[0] + " " + unit : "-";
     const std::string targets =
-        at(p, "at_targets").is_number() ? text[has_value ? 1 : 0] + " " + unit + " (payoff - sum of trade factor x residual)"
-                                        : "-";
+        at(p, "at_targets").is_number()
+            ? text[has_value ? 1 : 0] + " " + unit + " (payoff - sum of trade factor x residual)"
+            : "-";
     std::string out = "\n";
     out += line("Payoff", str(at(p, "name")) + " (code " + str(at(p, "code")) + "), " +
                               (flag_or(p, "maximize", true) ? "maximised" : "minimised"));
-    out += line("  returned point", value + (at(p, "iteration").is_number() ? ", from iteration " + str(at(p, "iteration")) : ""));
+    const json& iteration = at(p, "iteration");
+    out += line("  returned point", value + (iteration.is_number() ? ", from iteration " + str(iteration) : ""));
     out += line("  at the targets", targets);
     return out;
 }
@@ -124,10 +127,10 @@ std::string payoff_section(const json& j) {
 std::vector<std::string> measure_row(const std::string& name, const json& value, double tolerance,
                                      const std::string& unit, const std::string& tolerance_note) {
     const std::string u = unit.empty() ? "" : " " + unit;
-    if (!value.is_number()) return {name, "-", "", significant_number(tolerance, kSmallDigits) + u + tolerance_note, "unknown"};
+    const std::string limit = significant_number(tolerance, kSmallDigits) + u + tolerance_note;
+    if (!value.is_number()) return {name, "-", "", limit, "unknown"};
     const bool met = value.get<double>() <= tolerance;
-    return {name, num(value, kSmallDigits) + u, met ? "<=" : ">",
-            significant_number(tolerance, kSmallDigits) + u + tolerance_note, met ? "met" : "not met"};
+    return {name, num(value, kSmallDigits) + u, met ? "<=" : ">", limit, met ? "met" : "not met"};
 }
 
 std::string optimality_section(const json& j) {
@@ -197,7 +200,8 @@ std::string bounds_section(const json& j) {
         for (const json& p : at(j, "parameters").is_array() ? at(j, "parameters") : json::array())
             if (at(p, "name") == at(b, "name")) value = num(at(p, "value")) + " " + str(at(p, "unit"));
         rows.push_back({str(at(b, "name")), side.get<std::string>() + " bound", value,
-                        at(b, "value").is_number() ? num(at(b, "value"), kSmallDigits) + " " + str(at(b, "unit")) : "-"});
+                        at(b, "value").is_number() ? num(at(b, "value"), kSmallDigits) + " " + str(at(b, "unit"))
+                                                   : "-"});
     }
     if (rows.size() == 1)
         return "\n" + line("Active bounds", "none (bounded parameters: " + std::to_string(bounded) + ")");
