@@ -75,4 +75,21 @@ TEST(NumberText, AgreesWithPrintfG) {
     }
 }
 
+// The writers of many numbers append significant_chars to their own buffer: the same
+// text as significant_number (and printf), with room to spare in kNumberTextMax.
+TEST(NumberText, SignificantCharsIsTheSameText) {
+    std::vector<double> values = samples;
+    for (double v : {-1.7976931348623157e308, -4.9e-324, -1.0 / 3.0, inf, -inf, nan, -nan}) values.push_back(v);
+    for (double v : values)
+        for (int digits : {1, 6, 10, 15, 17}) {
+            char text[ragmop::kNumberTextMax];
+            char* end = ragmop::significant_chars(text, v, digits);
+            ASSERT_LE(static_cast<std::size_t>(end - text), ragmop::kNumberTextMax);
+            EXPECT_EQ(std::string(text, end), significant_number(v, digits)) << v << " at " << digits;
+            EXPECT_EQ(std::string(text, end), printf_g(v, digits)) << v << " at " << digits;
+        }
+    // Beyond 17 digits significant_number still prints them all.
+    EXPECT_EQ(significant_number(0.1, 20), printf_g(0.1, 20));
+}
+
 }  // namespace

@@ -7,10 +7,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -86,6 +88,32 @@ TEST(ReportCsv, ParsesAndRejectsRaggedRows) {
     EXPECT_EQ(t.text(0, 2), "x");
     EXPECT_THROW(parse_csv("a,b\n1\n"), std::invalid_argument);
     EXPECT_THROW(t.index("d"), std::out_of_range);
+}
+
+// A cell reads as strtod reads it, whatever the text: the exact %.17g the writers
+// write, and the forms strtod takes that std::from_chars does not (a '+', leading blanks,
+// hex, out of range), a number followed by text, and text.
+TEST(ReportCsv, NumbersReadAsStrtodReadsThem) {
+    const std::vector<std::string> cells = {"0.30000000000000004", "-7529.5001", "4.9406564584124654e-324", "1e400",
+                                            "-1e400", "+1.5", " 2.25", "0x1p3", "12abc", "nan", "inf", "-0", "LIFT-OFF",
+                                            "6578165.1234567891", "1.7976931348623157e+308", "2.2250738585072014e-308"};
+    std::string text = "a\n";
+    for (const auto& c : cells) text += c + "\n";
+    const CsvTable t = parse_csv(text);
+    ASSERT_EQ(t.rows.size(), cells.size());
+    for (std::size_t r = 0; r < cells.size(); ++r) {
+        char* end = nullptr;
+        const double want = std::strtod(cells[r].c_str(), &end);
+        const double got = t.number(r, 0);
+        if (end == cells[r].c_str()) EXPECT_TRUE(std::isnan(got)) << cells[r];
+        else if (std::isnan(want)) EXPECT_TRUE(std::isnan(got)) << cells[r];
+        else EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << cells[r] << ": " << got << " != " << want;
+    }
+    // Line ends: CRLF and a last line without one.
+    const CsvTable crlf = parse_csv("a,b\r\n1,2\r\n\r\n3,4");
+    ASSERT_EQ(crlf.rows.size(), 2u);
+    EXPECT_EQ(crlf.text(0, 1), "2");
+    EXPECT_EQ(crlf.number(1, 1), 4.0);
 }
 
 TEST(Boptbl, FourteenTablesWithTheFiguresColumns) {
@@ -214,6 +242,22 @@ TEST(Plot, RendersSvgAndPngWithGnuplot) {
     EXPECT_EQ(inl.find("id='gp"), std::string::npos);
     const std::string png = render_plot(p, PlotFormat::Png);
     EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+// Several plots share one page: each one's ids get its prefix, the text before <svg>
+// (gnuplot's XML prolog) goes, and everything else is kept as it was.
+TEST(Plot, InlineSvgPrefixesEveryIdOnce) {
+    const std::string svg =
+        "<?xml version=\"1.0\"?>\n<svg width='9'>\n<g id=\"gnuplot_canvas\">\n"
+        "<path id='gpPt0' d='M0'/><use xlink:href='#gpPt0'/><use href='#gpPt1'/>\n<circle id='gpDot'/>"
+        "<text>id='gx' href='#g'</text></g>\n</svg>\n";
+    EXPECT_EQ(inline_svg(svg, "p7-"),
+              "<svg width='9'>\n<g id=\"p7-canvas\">\n"
+              "<path id='p7-gpPt0' d='M0'/><use xlink:href='#p7-gpPt0'/><use href='#p7-gpPt1'/>\n<circle id='p7-gpDot'/>"
+              "<text>id='gx' href='#g'</text></g>\n</svg>\n");
+    // Without an <svg element nothing is cut; ids are still prefixed.
+    EXPECT_EQ(inline_svg("<g id='gpA'/>", "q-"), "<g id='q-gpA'/>");
+    EXPECT_EQ(inline_svg("", "q-"), "");
 }
 
 // A report's plots in ONE gnuplot process (one script, one output per plot).

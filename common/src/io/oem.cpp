@@ -6,16 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/core/units.hpp"
 
 namespace ragmop {
 
 namespace {
-
-// The launch meridian's right ascension (TEME) at lift-off.
-double launch_meridian_rad(const CaseSettings& settings) {
-    return gmst_rad(parse_utc(settings.launch.epoch_utc)) + settings.launch.longitude_east_rad;
-}
 
 // E components → TEME: E's Z (launch meridian) to (cos α, sin α, 0), E's X (east there)
 // to (−sin α, cos α, 0), E's Y (the pole) to z.
@@ -54,21 +50,44 @@ void write_metadata(std::ostream& out, const CaseSettings& settings, const std::
 }
 
 void write_state(std::ostream& out, const OemState& s) {
-    out << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", s.epoch, s.r_km[0], s.r_km[1], s.r_km[2],
-                       s.v_km_s[0], s.v_km_s[1], s.v_km_s[2]);
+    std::string line = s.epoch;
+    char number[kNumberTextMax];
+    for (const auto* v : {&s.r_km, &s.v_km_s})
+        for (const double x : *v) {
+            line += ' ';
+            line.append(number, significant_chars(number, x, 17));
+        }
+    line += '\n';
+    out << line;
 }
 
 }  // namespace
 
-OemState oem_state(const CaseSettings& settings, const FlightResult& flight, const TrajectoryPoint& point) {
-    const double alpha = launch_meridian_rad(settings);
+namespace {
+
+// The launch epoch and the launch meridian's right ascension there: parsed once per file,
+// not once per state.
+struct LaunchClock {
+    UtcTime epoch;
+    double meridian_rad = 0;
+};
+
+LaunchClock launch_clock(const CaseSettings& settings) {
+    LaunchClock c;
+    c.epoch = parse_utc(settings.launch.epoch_utc);
+    c.meridian_rad = gmst_rad(c.epoch) + settings.launch.longitude_east_rad;
+    return c;
+}
+
+OemState state_at(const LaunchClock& clock, const CaseSettings& settings, const FlightResult& flight,
+                  const TrajectoryPoint& point) {
     double r_e[3], v_e[3];
     p_to_e(flight.dcm_PE, point.position_m, r_e);
     p_to_e(flight.dcm_PE, point.velocity_m_s, v_e);
     OemState s;
-    s.time = add_seconds(parse_utc(settings.launch.epoch_utc), point.time_s - settings.launch.time_s);
+    s.time = add_seconds(clock.epoch, point.time_s - settings.launch.time_s);
     s.epoch = format_utc(s.time);
-    const auto r = e_to_teme(r_e, alpha), v = e_to_teme(v_e, alpha);
+    const auto r = e_to_teme(r_e, clock.meridian_rad), v = e_to_teme(v_e, clock.meridian_rad);
     for (int i = 0; i < 3; ++i) {
         s.r_km[i] = r[i] / 1000.0;
         s.v_km_s[i] = v[i] / 1000.0;
@@ -76,17 +95,25 @@ OemState oem_state(const CaseSettings& settings, const FlightResult& flight, con
     return s;
 }
 
+}  // namespace
+
+OemState oem_state(const CaseSettings& settings, const FlightResult& flight, const TrajectoryPoint& point) {
+    return state_at(launch_clock(settings), settings, flight, point);
+}
+
 void write_oem(std::ostream& out, const CaseSettings& settings, const FlightResult& flight,
                const std::vector<TrajectoryPoint>& points) {
+    const LaunchClock clock = launch_clock(settings);
     std::vector<OemState> powered;
+    powered.reserve(points.size());
     for (const auto& p : points) {
-        OemState s = oem_state(settings, flight, p);
+        OemState s = state_at(clock, settings, flight, p);
         // Events share their epoch with a print or a step (staging: two rows, one state):
         // an ephemeris has one state per epoch.
         if (!powered.empty() && s.epoch <= powered.back().epoch) continue;
         powered.push_back(std::move(s));
     }
-    const std::string creation = format_utc(parse_utc(settings.launch.epoch_utc));
+    const std::string creation = format_utc(clock.epoch);
     out << "CCSDS_OEM_VERS = 2.0\n";
     out << "COMMENT RAGMOP ascent of case '" << settings.name << "', launch epoch " << settings.launch.epoch_utc
         << " (launch.epoch_utc)\n";
@@ -101,7 +128,7 @@ void write_oem(std::ostream& out, const CaseSettings& settings, const FlightResu
         out << "\n";
     }
     if (flight.ok()) {
-        const OemState ins = oem_state(settings, flight, flight.final_point);
+        const OemState ins = state_at(clock, settings, flight, flight.final_point);
         write_metadata(out, settings, ins.epoch, ins.epoch, false);
         out << "COMMENT insertion state (injection): the initial state of the coast\n";
         write_state(out, ins);

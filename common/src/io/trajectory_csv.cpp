@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/core/units.hpp"
 #include "ragmop/io/text_file.hpp"
 
@@ -158,28 +159,45 @@ const std::vector<std::string>& trajectory_csv_columns() {
     return columns;
 }
 
-void write_trajectory_csv(std::ostream& out, const std::vector<TrajectoryPoint>& points) {
-    fmt::memory_buffer buf;
-    auto it = std::back_inserter(buf);
+namespace {
+
+std::string trajectory_csv_text(const std::vector<TrajectoryPoint>& points) {
     const auto& header = trajectory_csv_columns();
-    for (std::size_t i = 0; i < header.size(); ++i)
-        fmt::format_to(it, "{}{}", i == 0 ? "" : ",", header[i]);
-    buf.push_back('\n');
+    std::string text;
+    // About 20 characters a number: one allocation for the whole table.
+    text.reserve((points.size() + 1) * header.size() * 20);
+    for (std::size_t i = 0; i < header.size(); ++i) {
+        if (i > 0) text += ',';
+        text += header[i];
+    }
+    text += '\n';
+    char number[kNumberTextMax];
     for (std::size_t i = 0; i < points.size(); ++i) {
         if (repeats_event_row(points, i)) continue;
         const TrajectoryPoint& p = points[i];
         // Event names contain no comma or quote, so no quoting is needed.
-        fmt::format_to(it, "{:.17g},{},{}", p.time_s, event_json_name(p.event), p.thrust_event);
+        text.append(number, significant_chars(number, p.time_s, 17));
+        text += ',';
+        text += event_json_name(p.event);
+        text += ',';
+        text += std::to_string(p.thrust_event);
         // A quantity that does not exist at a point (the impact point of an orbit that
         // does not come down) is an empty field, never "nan".
         for (const Column& col : numeric_columns) {
+            text += ',';
             const double v = col.value(p);
-            if (std::isfinite(v)) fmt::format_to(it, ",{:.17g}", v);
-            else buf.push_back(',');
+            if (std::isfinite(v)) text.append(number, significant_chars(number, v, 17));
         }
-        buf.push_back('\n');
+        text += '\n';
     }
-    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+    return text;
+}
+
+}  // namespace
+
+void write_trajectory_csv(std::ostream& out, const std::vector<TrajectoryPoint>& points) {
+    const std::string text = trajectory_csv_text(points);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 void write_trajectory_csv(std::ostream& out, const FlightResult& result) {
@@ -187,9 +205,7 @@ void write_trajectory_csv(std::ostream& out, const FlightResult& result) {
 }
 
 void write_trajectory_csv_file(const std::filesystem::path& path, const FlightResult& result) {
-    std::ostringstream text;
-    write_trajectory_csv(text, result);
-    write_text_file(path, text.str());  // temporary, then rename
+    write_text_file(path, trajectory_csv_text(result.points));  // temporary, then rename
 }
 
 }  // namespace ragmop

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <fmt/format.h>
-#include <regex>
 #include <stdexcept>
 
 #include "ragmop/core/units.hpp"
@@ -37,18 +36,51 @@ void civil_from_days(std::int64_t z, std::int64_t& y, unsigned& m, unsigned& d) 
 
 bool leap(std::int64_t y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
+// Digits text[at, at + n) as a number; false when one of them is not a digit.
+bool digits_at(const std::string& text, std::size_t at, std::size_t n, std::int64_t& value) {
+    value = 0;
+    for (std::size_t i = at; i < at + n; ++i) {
+        if (i >= text.size() || text[i] < '0' || text[i] > '9') return false;
+        value = value * 10 + (text[i] - '0');
+    }
+    return true;
+}
+
+// YYYY-MM-DDThh:mm:ss[.fff][Z]: the fields at fixed places (the OEM writer parses the
+// launch epoch for every state, so no regular expression is built and matched).
+bool split_utc(const std::string& text, std::int64_t field[5], double& second) {
+    static constexpr std::size_t at[] = {0, 5, 8, 11, 14}, width[] = {4, 2, 2, 2, 2};
+    static constexpr char separator[] = {'-', '-', 'T', ':', ':'};
+    for (int i = 0; i < 5; ++i) {
+        if (!digits_at(text, at[i], width[i], field[i])) return false;
+        if (text.size() <= at[i] + width[i] || text[at[i] + width[i]] != separator[i]) return false;
+    }
+    std::int64_t whole = 0;
+    if (!digits_at(text, 17, 2, whole)) return false;
+    std::size_t end = 19;
+    if (end < text.size() && text[end] == '.') {
+        ++end;
+        const std::size_t first = end;
+        while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
+        if (end == first) return false;
+    }
+    if (end < text.size() && text[end] == 'Z') ++end;
+    if (end != text.size()) return false;
+    second = std::stod(text.substr(17, (text[end - 1] == 'Z' ? end - 1 : end) - 17));
+    return true;
+}
+
 }  // namespace
 
 UtcTime parse_utc(const std::string& text) {
-    static const std::regex form(R"(^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2}(\.\d+)?)Z?$)");
-    std::smatch m;
-    if (!std::regex_match(text, m, form))
+    std::int64_t field[5];
+    double second = 0;
+    if (!split_utc(text, field, second))
         throw std::invalid_argument("'" + text + "' is not a UTC epoch YYYY-MM-DDThh:mm:ss[.fff][Z]");
-    const std::int64_t year = std::stoll(m[1]);
-    const unsigned month = static_cast<unsigned>(std::stoul(m[2]));
-    const unsigned day = static_cast<unsigned>(std::stoul(m[3]));
-    const int hour = std::stoi(m[4]), minute = std::stoi(m[5]);
-    const double second = std::stod(m[6]);
+    const std::int64_t year = field[0];
+    const unsigned month = static_cast<unsigned>(field[1]);
+    const unsigned day = static_cast<unsigned>(field[2]);
+    const int hour = static_cast<int>(field[3]), minute = static_cast<int>(field[4]);
     static const unsigned month_days[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
     if (month < 1 || month > 12) throw std::invalid_argument("'" + text + "': month must be 01..12");
     const unsigned last = month_days[month - 1] + (month == 2 && leap(year) ? 1 : 0);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -83,6 +85,19 @@ Coastlines read_coastlines(const std::filesystem::path& file) {
     }
     c.loaded = !c.lon_deg.empty();
     return c;
+}
+
+const Coastlines& shared_coastlines(const std::filesystem::path& file) {
+    static std::mutex mutex;
+    // Never erased, so a reference stays valid; std::map nodes do not move.
+    static std::map<std::string, Coastlines> read;
+    static const Coastlines none;
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = read.find(file.string());
+    if (it != read.end()) return it->second;
+    Coastlines c = read_coastlines(file);
+    if (!c.loaded) return none;
+    return read.emplace(file.string(), std::move(c)).first->second;
 }
 
 MapBox map_box(const std::vector<double>& lon, const std::vector<double>& lat) {

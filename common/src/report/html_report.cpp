@@ -237,7 +237,7 @@ std::vector<Plot> standard_plots(const RunFolder& run) {
     add({"pitch_gimbal_deg", "yaw_gimbal_deg"}, "Gimbal angles")->y_label = "gimbal angle [deg]";
     add({"altitude_m"}, "Altitude against downrange", "range_m");
     // Track, impact-point trace and coastlines at equal scale (ground_track.hpp).
-    plots.push_back(ground_track_plot(t, dense, read_coastlines(coastline_file())));
+    plots.push_back(ground_track_plot(t, dense, shared_coastlines(coastline_file())));
 
     // Constraint bounds and terminal targets (summary.json) as lines on their plots.
     const std::vector<double> radius = t.numbers("radius_m"), altitude = t.numbers("altitude_m");

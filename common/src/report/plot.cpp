@@ -1,6 +1,8 @@
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/report/plot.hpp"
 
+#include "ragmop/core/number_text.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -15,6 +17,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -366,8 +369,15 @@ std::string gnuplot_data(const Plot& plot) {
         fmt::format_to(it, "# {}\n", plot.series[i].title);
         const auto& s = plot.series[i];
         for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
-            if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) fmt::format_to(it, "{:.10g} {:.10g}\n", s.x[k], s.y[k]);
-            else fmt::format_to(it, "\n");  // a blank line breaks the line in gnuplot
+            if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) {
+                char number[kNumberTextMax];
+                buf.append(number, significant_chars(number, s.x[k], 10));
+                buf.push_back(' ');
+                buf.append(number, significant_chars(number, s.y[k], 10));
+                buf.push_back('\n');
+            } else {
+                buf.push_back('\n');  // a blank line breaks the line in gnuplot
+            }
         }
         if (s.x.empty()) fmt::format_to(it, "NaN NaN\n");  // keep the block (index) present
     }
@@ -643,12 +653,27 @@ std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotForma
 }
 
 std::string inline_svg(const std::string& svg, const std::string& id_prefix) {
-    std::string s = svg;
-    if (const std::size_t start = s.find("<svg"); start != std::string::npos) s.erase(0, start);
-    replace_all(s, "id='gp", "id='" + id_prefix + "gp");
-    replace_all(s, "href='#gp", "href='#" + id_prefix + "gp");
-    replace_all(s, "id=\"gnuplot_canvas\"", "id=\"" + id_prefix + "canvas\"");
-    return s;
+    // One pass over the text, copying it once, rather than a replace per id (each of
+    // which moved the rest of a 30-70 kB plot).
+    const std::string_view all(svg);
+    const std::size_t svg_at = all.find("<svg");
+    const std::string_view from[] = {"id='gp", "href='#gp", "id=\"gnuplot_canvas\""};
+    const std::string to[] = {"id='" + id_prefix + "gp", "href='#" + id_prefix + "gp", "id=\"" + id_prefix + "canvas\""};
+    std::size_t at = svg_at == std::string_view::npos ? 0 : svg_at;
+    std::size_t next[std::size(from)];  // where each pattern occurs next (none overlap)
+    for (std::size_t k = 0; k < std::size(from); ++k) next[k] = all.find(from[k], at);
+    std::string out;
+    out.reserve(all.size() - at + 1024);
+    for (;;) {
+        const std::size_t k = static_cast<std::size_t>(std::min_element(std::begin(next), std::end(next)) - next);
+        if (next[k] == std::string_view::npos) break;
+        out.append(all.substr(at, next[k] - at));
+        out += to[k];
+        at = next[k] + from[k].size();
+        next[k] = all.find(from[k], at);
+    }
+    out.append(all.substr(at));
+    return out;
 }
 
 }  // namespace ragmop::report

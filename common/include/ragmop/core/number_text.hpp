@@ -2,6 +2,7 @@
 // one fixed precision, printf's %g conventions ("1e-05", "inf", "-inf", "nan").
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace ragmop {
@@ -19,5 +20,13 @@ std::string exact_cell(double v);
 
 // `digits` significant digits; the functions above are this with their precision.
 std::string significant_number(double v, int digits);
+
+// The longest significant_number text (17 digits, sign, point, "e-308"), rounded up.
+inline constexpr std::size_t kNumberTextMax = 32;
+
+// significant_number written at `out`, which has room for kNumberTextMax characters, for
+// 1 <= digits <= 17; returns the end. For writers of many numbers (trajectory tables, plot data), which
+// append it to their own buffer instead of building a string per number.
+char* significant_chars(char* out, double v, int digits);
 
 }  // namespace ragmop

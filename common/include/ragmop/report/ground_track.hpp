@@ -28,6 +28,9 @@ struct Coastlines {
     bool loaded = false;
 };
 Coastlines read_coastlines(const std::filesystem::path& file);
+// read_coastlines of a file read once per process (a study's reports share it); a file
+// that could not be read is tried again next time.
+const Coastlines& shared_coastlines(const std::filesystem::path& file);
 
 // The box a ground track is drawn in: the track and IIP points with a margin, widened
 // in latitude or longitude so that at equal scale the graph's height over its width
