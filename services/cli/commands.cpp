@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "ragmop/app/local_evaluator.hpp"
@@ -186,10 +187,11 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
             said.push_back(format_warning(w));
             std::cerr << said.back() << std::endl;
         };
-        // The report's gnuplot process starts now and gets ready while the case flies.
+        // The report's gnuplot processes start now and get ready while the case flies; one
+        // per core up to 4, each drawing a share of the report's plots (render_plots).
         std::optional<report::GnuplotPoolScope> gnuplot;
         if (!out_dir.empty()) {
-            gnuplot.emplace(1);
+            gnuplot.emplace(static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u)));
             report::active_gnuplot_pool()->prestart();
         }
         const RunReport report = run_case(doc, *evaluator, options);

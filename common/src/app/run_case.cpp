@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <utility>
@@ -13,6 +14,7 @@
 #include "ragmop/io/printout.hpp"
 #include "ragmop/io/run_outputs.hpp"
 #include "ragmop/io/summary_json.hpp"
+#include "ragmop/io/text_file.hpp"
 #include "ragmop/io/warnings.hpp"
 #include "ragmop/io/trajectory_csv.hpp"
 #include "ragmop/problem/case_problem.hpp"
@@ -96,6 +98,26 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         if (options.print_progress) text << format_progress_line(line, problem.payoff_unit) << std::endl;
         return options.on_progress ? options.on_progress(line) : true;
     };
+    // The final trajectory and the nominal's are flown with every integrator step
+    // recorded when there is a folder to write them to. record_steps only reads the
+    // state: the print points are the same bits without it.
+    FlightOptions dense;
+    dense.record_steps = options.out_dir.has_value();
+    // The nominal's flight for the report's comparison does not depend on the
+    // optimisation: with one start it flies on a thread of its own from now on, beside
+    // the optimisation, instead of alone after it (a multi-start run's nominal is the
+    // returned start's, known at the end: it flies beside the final trajectory then).
+    std::future<FlightResult> nominal_flight;
+    auto fly_nominal = [&](std::vector<double> parameters) {
+        nominal_flight = std::async(std::launch::async, [&cp, dense, parameters = std::move(parameters)] {
+            return cp.fly_full(parameters, dense);
+        });
+    };
+    if (options.out_dir && !settings.optimization->starts) {
+        std::vector<double> initial;
+        for (const auto& p : problem.parameters) initial.push_back(p.initial);
+        fly_nominal(std::move(initial));
+    }
     // Multi-start (optimization.starts): the returned start's result is the run's.
     std::optional<optimizer::MultiStartResult> starts;
     if (settings.optimization->starts) {
@@ -110,16 +132,9 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         starts ? *starts->starts[static_cast<std::size_t>(starts->returned)].result
                : optimizer::optimize(problem, evaluator, optimizer_settings,
                                      [&](const optimizer::ProgressRecord& r) { return on_record(r, std::nullopt); });
-    std::vector<double> initial;  // the returned run's nominal
-    if (starts)
-        initial = starts->starts[static_cast<std::size_t>(starts->returned)].parameters;
-    else
-        for (const auto& p : problem.parameters) initial.push_back(p.initial);
+    if (options.out_dir && starts) fly_nominal(starts->starts[static_cast<std::size_t>(starts->returned)].parameters);
 
     // The final trajectory of the best known point, with every print point.
-    // record_steps only reads the state: the print points are the same bits without it.
-    FlightOptions dense;
-    dense.record_steps = options.out_dir.has_value();
     const FlightResult flight = cp.fly_full(result.parameters, dense);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -146,13 +161,17 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     report.converged_case = case_with_parameters(case_doc, cp, result.parameters);
     report.converged_case["description"] = converged_case_description(report.summary, case_doc);
     if (options.out_dir) {
-        write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
-        {
-            // Plot-only trajectories: the final flight's steps, and the nominal's flight
-            // (the initial parameters) for the report's comparison.
-            const FlightResult nominal = cp.fly_full(initial, dense);
+        // Plot-only trajectories: the final flight's steps, and the nominal's flight (the
+        // initial parameters) for the report's comparison; written on a thread of their
+        // own beside the other files (different files, the largest of the folder), once
+        // the folder is there.
+        ensure_writable_dir(*options.out_dir);
+        std::future<void> plot_files = std::async(std::launch::async, [&] {
+            const FlightResult nominal = nominal_flight.get();
             write_plot_trajectories(*options.out_dir, flight, &nominal);
-        }
+        });
+        write_run_files(*options.out_dir, case_doc, cp, result, flight, report.summary);
+        plot_files.get();
         // The self-contained HTML report, converged or not (a user needs the
         // report most when the run failed; it says why at the top). Plots need gnuplot; a
         // missing plot is a warning, the report is written regardless.

@@ -189,6 +189,11 @@ int GnuplotPool::started() const {
     return impl_->started;
 }
 
+int GnuplotPool::size() const {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    return static_cast<int>(impl_->processes.size());
+}
+
 std::shared_ptr<GnuplotPool> active_gnuplot_pool() {
     std::lock_guard<std::mutex> lock(g_scope_mutex);
     return g_active;

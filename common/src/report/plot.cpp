@@ -1,8 +1,6 @@
 #include "ragmop/io/text_file.hpp"
 #include "ragmop/report/plot.hpp"
 
-#include "ragmop/core/number_text.hpp"
-
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -15,12 +13,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iterator>
 #include <sstream>
 #include <string_view>
 
 #include <fmt/format.h>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/gnuplot_pool.hpp"
 
@@ -614,6 +614,24 @@ std::string gnuplot_batch_script(const std::vector<Plot>& plots, PlotFormat form
     return script;
 }
 
+namespace {
+
+// Plots [first, last) of a report written to their data files and one script, drawn by
+// one gnuplot process.
+void draw_part(const std::vector<Plot>& plots, PlotFormat format, const std::vector<std::string>& data,
+               const std::vector<std::string>& outputs, std::size_t first, std::size_t last,
+               const std::filesystem::path& script) {
+    std::string text;
+    for (std::size_t i = first; i < last; ++i) {
+        write_input(data[i], gnuplot_data(plots[i]));
+        text += "reset\n" + gnuplot_script(plots[i], format, data[i], outputs[i]);  // as gnuplot_batch_script
+    }
+    write_input(script, text);
+    run_gnuplot(script);
+}
+
+}  // namespace
+
 std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotFormat format) {
     std::vector<RenderedPlot> out(plots.size());
     if (plots.empty()) return out;
@@ -623,11 +641,32 @@ std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotForma
         for (std::size_t i = 0; i < plots.size(); ++i) {
             data.push_back((tmp.path / fmt::format("data-{}.dat", i)).string());
             outputs.push_back((tmp.path / fmt::format("plot-{}.{}", i, format == PlotFormat::Svg ? "svg" : "png")).string());
-            write_input(data.back(), gnuplot_data(plots[i]));
         }
-        const auto script = tmp.path / "plots.gp";
-        write_input(script, gnuplot_batch_script(plots, format, data, outputs));
-        run_gnuplot(script);
+        // With a pool of several gnuplot processes the plots are split into that many
+        // scripts drawn side by side (each plot starts with reset: the same file whichever
+        // process draws it); without one, one script and one process.
+        const auto pool = active_gnuplot_pool();
+        const std::size_t parts = std::clamp<std::size_t>(pool ? static_cast<std::size_t>(pool->size()) : 1, 1, plots.size());
+        auto part = [&](std::size_t k) {
+            draw_part(plots, format, data, outputs, plots.size() * k / parts, plots.size() * (k + 1) / parts,
+                      tmp.path / fmt::format("plots-{}.gp", k));
+        };
+        std::vector<std::future<void>> others;
+        for (std::size_t k = 1; k < parts; ++k) others.push_back(std::async(std::launch::async, part, k));
+        std::exception_ptr failed;
+        try {
+            part(0);
+        } catch (...) {
+            failed = std::current_exception();
+        }
+        for (auto& f : others) {  // every part has finished before the folder goes
+            try {
+                f.get();
+            } catch (...) {
+                if (!failed) failed = std::current_exception();
+            }
+        }
+        if (failed) std::rethrow_exception(failed);
         bool all = true;
         for (std::size_t i = 0; i < plots.size(); ++i) {
             std::error_code ec;

@@ -240,10 +240,11 @@ void write_plots(const Study& study, const StudyReport& report, const std::files
             const std::string command =
                 "cd " + shell_quote(dir.string()) + " && gnuplot " + shell_quote(base + ".gp") + " 2>" +
                 shell_quote(base + ".gnuplot.log");
-            // The study's long-lived gnuplot process when there is one; else (or when it
-            // fails there) a gnuplot of its own, whose messages go to the log.
-            const auto pool = ragmop::report::active_gnuplot_pool();
-            const bool drawn = (pool && pool->run(base + ".gp", dir)) || std::system(command.c_str()) == 0;
+            // A gnuplot of its own, whose messages go to the log: not one of the study's
+            // long-lived processes, which keep the terminal options (background, font) and
+            // settings of the case reports they drew last, so the plot would depend on
+            // which process drew it and after what (this script does not start with reset).
+            const bool drawn = std::system(command.c_str()) == 0;
             if (!drawn) {
                 warnings.push_back("gnuplot failed on " + (dir / (base + ".gp")).string() + "; see " +
                                    (dir / (base + ".gnuplot.log")).string());

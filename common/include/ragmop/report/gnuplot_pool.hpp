@@ -42,6 +42,10 @@ public:
     // Processes started so far (a measure for tests and benchmarks).
     int started() const;
 
+    // How many scripts it draws at once (its `processes`): render_plots splits a report's
+    // plots into that many scripts drawn side by side.
+    int size() const;
+
     struct Impl;
 
 private:
