@@ -194,6 +194,7 @@ int run_optimize(const std::string& case_path, const std::string& out_dir, int w
             gnuplot.emplace(static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u)));
             report::active_gnuplot_pool()->prestart();
         }
+        options.overlap_outputs = true;  // the only run in this process
         const RunReport report = run_case(doc, *evaluator, options);
         const auto& s = report.summary;
         const nlohmann::json listed = s.value("warnings", nlohmann::json::array());

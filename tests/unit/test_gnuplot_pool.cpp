@@ -80,23 +80,25 @@ TEST(GnuplotPool, DrawsTheSameFilesAsAFreshProcessAndReusesIt) {
     EXPECT_EQ(pooled_png[0].output, fresh_png[0].output);
 }
 
-// A pool of several processes: one report's plots are split into that many scripts
-// drawn side by side; every plot is the same file as a single fresh process draws.
+// A pool of several idle processes: one report's plots are split into that many
+// scripts drawn side by side; every plot is the same file as a single fresh process draws.
 TEST(GnuplotPool, AReportsPlotsAreSplitOverThePoolsProcesses) {
     if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian: gnuplot-nox)";
     std::vector<Plot> plots;
     for (int i = 0; i < 5; ++i) plots.push_back(sample_plot("plot " + std::to_string(i), 1.0 + i));
     const auto fresh = render_plots(plots, PlotFormat::Svg);
     std::vector<RenderedPlot> pooled, pooled_again;
-    int started = 0, size = 0;
+    int started = 0, size = 0, idle = 0;
     {
         GnuplotPoolScope scope(2);
+        idle = active_gnuplot_pool()->idle();
         pooled = render_plots(plots, PlotFormat::Svg);
         pooled_again = render_plots(plots, PlotFormat::Svg);
         started = active_gnuplot_pool()->started();
         size = active_gnuplot_pool()->size();
     }
     EXPECT_EQ(size, 2);
+    EXPECT_EQ(idle, 2);
     EXPECT_EQ(started, 2);  // both processes drew a part, and were kept
     ASSERT_EQ(pooled.size(), plots.size());
     for (std::size_t i = 0; i < plots.size(); ++i) {

@@ -104,12 +104,14 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
     FlightOptions dense;
     dense.record_steps = options.out_dir.has_value();
     // The nominal's flight for the report's comparison does not depend on the
-    // optimisation: with one start it flies on a thread of its own from now on, beside
-    // the optimisation, instead of alone after it (a multi-start run's nominal is the
-    // returned start's, known at the end: it flies beside the final trajectory then).
+    // optimisation: with overlap_outputs and one start it flies on a thread of its own
+    // from now on, beside the optimisation, instead of alone after it (a multi-start
+    // run's nominal is the returned start's, known at the end: it flies beside the final
+    // trajectory then). Without, it flies when its file is written.
     std::future<FlightResult> nominal_flight;
     auto fly_nominal = [&](std::vector<double> parameters) {
-        nominal_flight = std::async(std::launch::async, [&cp, dense, parameters = std::move(parameters)] {
+        const auto policy = options.overlap_outputs ? std::launch::async : std::launch::deferred;
+        nominal_flight = std::async(policy, [&cp, dense, parameters = std::move(parameters)] {
             return cp.fly_full(parameters, dense);
         });
     };
@@ -166,7 +168,7 @@ RunReport run_case(const nlohmann::json& case_doc, optimizer::Evaluator& evaluat
         // own beside the other files (different files, the largest of the folder), once
         // the folder is there.
         ensure_writable_dir(*options.out_dir);
-        std::future<void> plot_files = std::async(std::launch::async, [&] {
+        std::future<void> plot_files = std::async(options.overlap_outputs ? std::launch::async : std::launch::deferred, [&] {
             const FlightResult nominal = nominal_flight.get();
             write_plot_trajectories(*options.out_dir, flight, &nominal);
         });

@@ -194,6 +194,13 @@ int GnuplotPool::size() const {
     return static_cast<int>(impl_->processes.size());
 }
 
+int GnuplotPool::idle() const {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    int n = 0;
+    for (const auto& p : impl_->processes) n += p.busy ? 0 : 1;
+    return n;
+}
+
 std::shared_ptr<GnuplotPool> active_gnuplot_pool() {
     std::lock_guard<std::mutex> lock(g_scope_mutex);
     return g_active;

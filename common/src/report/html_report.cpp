@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <future>
 #include <iterator>
 #include <limits>
 #include <map>
@@ -155,13 +154,6 @@ RunFolder load_run_folder(const std::filesystem::path& dir) {
     if (!std::filesystem::is_directory(dir)) throw std::runtime_error(dir.string() + " is not a folder");
     RunFolder run;
     run.dir = dir;
-    // The plot-only trajectories (run_outputs.hpp write_plot_trajectories; older folders
-    // lack them) are the largest files: each is read on a thread of its own beside the rest.
-    std::vector<std::pair<std::future<CsvTable>, std::optional<CsvTable>*>> dense;
-    for (auto [file, into] : {std::pair{"trajectory-dense.csv", &run.dense},
-                              std::pair{"nominal-trajectory-dense.csv", &run.nominal_dense}})
-        if (std::filesystem::exists(dir / file))
-            dense.emplace_back(std::async(std::launch::async, [path = dir / file] { return read_csv_file(path); }), into);
     run.trajectory = read_csv_file(dir / "trajectory.csv");
     for (const char* col : {"time_s", "event", "thrust_event"})
         if (!run.trajectory.find(col))
@@ -169,10 +161,13 @@ RunFolder load_run_folder(const std::filesystem::path& dir) {
     run.summary = read_json(dir / "summary.json", false);
     run.case_doc = read_json(dir / "converged-case.json", false);
     if (std::filesystem::exists(dir / "iterations.csv")) run.iterations = read_csv_file(dir / "iterations.csv");
-    for (auto& [table, into] : dense) {
-        *into = table.get();
-        if (!(*into)->find("time_s") || !(*into)->find("thrust_event")) into->reset();
-    }
+    // Plot-only trajectories (run_outputs.hpp write_plot_trajectories); older folders lack them.
+    for (auto [file, into] : {std::pair{"trajectory-dense.csv", &run.dense},
+                              std::pair{"nominal-trajectory-dense.csv", &run.nominal_dense}})
+        if (std::filesystem::exists(dir / file)) {
+            *into = read_csv_file(dir / file);
+            if (!(*into)->find("time_s") || !(*into)->find("thrust_event")) into->reset();
+        }
     return run;
 }
 

@@ -642,11 +642,11 @@ std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotForma
             data.push_back((tmp.path / fmt::format("data-{}.dat", i)).string());
             outputs.push_back((tmp.path / fmt::format("plot-{}.{}", i, format == PlotFormat::Svg ? "svg" : "png")).string());
         }
-        // With a pool of several gnuplot processes the plots are split into that many
-        // scripts drawn side by side (each plot starts with reset: the same file whichever
-        // process draws it); without one, one script and one process.
+        // With idle processes in the pool the plots are split into that many scripts drawn
+        // side by side (each plot starts with reset: the same file whichever process draws
+        // it); else one script, one process.
         const auto pool = active_gnuplot_pool();
-        const std::size_t parts = std::clamp<std::size_t>(pool ? static_cast<std::size_t>(pool->size()) : 1, 1, plots.size());
+        const std::size_t parts = std::clamp<std::size_t>(pool ? static_cast<std::size_t>(pool->idle()) : 1, 1, plots.size());
         auto part = [&](std::size_t k) {
             draw_part(plots, format, data, outputs, plots.size() * k / parts, plots.size() * (k + 1) / parts,
                       tmp.path / fmt::format("plots-{}.gp", k));

@@ -28,6 +28,11 @@ struct RunOptions {
     // Called with each warning the run finds while it runs, when it finds it (a design
     // variable the first gradient batch shows inert); summary.json lists them too.
     std::function<void(const CaseWarning&)> on_warning;
+    // With out_dir: fly the nominal's flight for the report beside the optimisation and
+    // write the plot-only trajectories beside the other files, on threads of their own.
+    // For a run alone on the machine (`ragmop run`); a study's cases leave it off, other
+    // cases keep the cores busy and the threads would only cost.
+    bool overlap_outputs = false;
 };
 
 struct RunReport {

@@ -42,9 +42,13 @@ public:
     // Processes started so far (a measure for tests and benchmarks).
     int started() const;
 
-    // How many scripts it draws at once (its `processes`): render_plots splits a report's
-    // plots into that many scripts drawn side by side.
+    // How many scripts it draws at once (its `processes`).
     int size() const;
+
+    // How many of them draw nothing now: render_plots splits a report's plots into that
+    // many scripts drawn side by side (a run's report: every process; a study's, while
+    // other cases' reports keep the others busy, mostly one).
+    int idle() const;
 
     struct Impl;
 
