@@ -49,6 +49,26 @@
 #   sample run, CPU s   1 slot 1.12 -> 0.94, 2 slots 1.12 -> 0.80 (95 trajectories)
 #   study demo-36, CPU  1 slot 4.14 -> 4.06 s, 2 slots 4.44 -> 4.35 s (2241
 #                       trajectories of ~0.5 ms: the study's CPU is mostly elsewhere)
+# 2026-12-22, every slot busy: the CPU that is not trajectories (issue: performance, item
+# 1), main at d7bb15a -> branch s31d, every output file byte-identical (the run folders
+# of the demo and the sample, a 4-case study, the goldens) but the wall-time figures.
+# callgrind instructions (independent of the load):
+#   run two-stage-demo --workers 1   486.7 M -> 427.5 M (the optimisation's trajectories
+#                                    300.3 M both); its report 84.1 M -> 47.6 M, the
+#                                    three trajectory CSVs 43.4 M -> 19.0 M
+#   study bench/studies/demo-4.json  1918.5 M -> 1665.8 M (ragmop, 2 slots, gnuplot not
+#                                    counted); trajectories 1242.4 M both, the rest
+#                                    676 M -> 423 M: run_case's outputs and reports
+#                                    626 M -> 355 M (report.html 337 M -> 170 M, the dense
+#                                    trajectories 160 M -> 78 M)
+#   (valgrind --tool=callgrind ragmop study bench/studies/demo-4.json --workers 2 --out D)
+# perf stat task-clock, children included, of the 36-case study with 2 slots at load
+# average ~10 (this process got well under a core: wall and cpu/wall say nothing about
+# scaling), 3 alternating pairs: 3.46 / 3.60 / 3.64 s -> 3.23 / 3.35 / 3.58 s. Left: the
+# trajectories (~1.1 s) and gnuplot (~1 s: every number and string of a plot script is an
+# expression gnuplot evaluates between two sigaction and one sigprocmask system calls,
+# ~3 500 per case report, ~375 000 system calls in the study).
+#
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
