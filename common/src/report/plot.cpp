@@ -13,11 +13,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iterator>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
+#include "ragmop/core/number_text.hpp"
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/gnuplot_pool.hpp"
 
@@ -366,8 +369,15 @@ std::string gnuplot_data(const Plot& plot) {
         fmt::format_to(it, "# {}\n", plot.series[i].title);
         const auto& s = plot.series[i];
         for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
-            if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) fmt::format_to(it, "{:.10g} {:.10g}\n", s.x[k], s.y[k]);
-            else fmt::format_to(it, "\n");  // a blank line breaks the line in gnuplot
+            if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) {
+                char number[kNumberTextMax];
+                buf.append(number, significant_chars(number, s.x[k], 10));
+                buf.push_back(' ');
+                buf.append(number, significant_chars(number, s.y[k], 10));
+                buf.push_back('\n');
+            } else {
+                buf.push_back('\n');  // a blank line breaks the line in gnuplot
+            }
         }
         if (s.x.empty()) fmt::format_to(it, "NaN NaN\n");  // keep the block (index) present
     }
@@ -604,6 +614,24 @@ std::string gnuplot_batch_script(const std::vector<Plot>& plots, PlotFormat form
     return script;
 }
 
+namespace {
+
+// Plots [first, last) of a report written to their data files and one script, drawn by
+// one gnuplot process.
+void draw_part(const std::vector<Plot>& plots, PlotFormat format, const std::vector<std::string>& data,
+               const std::vector<std::string>& outputs, std::size_t first, std::size_t last,
+               const std::filesystem::path& script) {
+    std::string text;
+    for (std::size_t i = first; i < last; ++i) {
+        write_input(data[i], gnuplot_data(plots[i]));
+        text += "reset\n" + gnuplot_script(plots[i], format, data[i], outputs[i]);  // as gnuplot_batch_script
+    }
+    write_input(script, text);
+    run_gnuplot(script);
+}
+
+}  // namespace
+
 std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotFormat format) {
     std::vector<RenderedPlot> out(plots.size());
     if (plots.empty()) return out;
@@ -613,11 +641,32 @@ std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotForma
         for (std::size_t i = 0; i < plots.size(); ++i) {
             data.push_back((tmp.path / fmt::format("data-{}.dat", i)).string());
             outputs.push_back((tmp.path / fmt::format("plot-{}.{}", i, format == PlotFormat::Svg ? "svg" : "png")).string());
-            write_input(data.back(), gnuplot_data(plots[i]));
         }
-        const auto script = tmp.path / "plots.gp";
-        write_input(script, gnuplot_batch_script(plots, format, data, outputs));
-        run_gnuplot(script);
+        // With idle processes in the pool the plots are split into that many scripts drawn
+        // side by side (each plot starts with reset: the same file whichever process draws
+        // it); else one script, one process.
+        const auto pool = active_gnuplot_pool();
+        const std::size_t parts = std::clamp<std::size_t>(pool ? static_cast<std::size_t>(pool->idle()) : 1, 1, plots.size());
+        auto part = [&](std::size_t k) {
+            draw_part(plots, format, data, outputs, plots.size() * k / parts, plots.size() * (k + 1) / parts,
+                      tmp.path / fmt::format("plots-{}.gp", k));
+        };
+        std::vector<std::future<void>> others;
+        for (std::size_t k = 1; k < parts; ++k) others.push_back(std::async(std::launch::async, part, k));
+        std::exception_ptr failed;
+        try {
+            part(0);
+        } catch (...) {
+            failed = std::current_exception();
+        }
+        for (auto& f : others) {  // every part has finished before the folder goes
+            try {
+                f.get();
+            } catch (...) {
+                if (!failed) failed = std::current_exception();
+            }
+        }
+        if (failed) std::rethrow_exception(failed);
         bool all = true;
         for (std::size_t i = 0; i < plots.size(); ++i) {
             std::error_code ec;
@@ -643,12 +692,27 @@ std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotForma
 }
 
 std::string inline_svg(const std::string& svg, const std::string& id_prefix) {
-    std::string s = svg;
-    if (const std::size_t start = s.find("<svg"); start != std::string::npos) s.erase(0, start);
-    replace_all(s, "id='gp", "id='" + id_prefix + "gp");
-    replace_all(s, "href='#gp", "href='#" + id_prefix + "gp");
-    replace_all(s, "id=\"gnuplot_canvas\"", "id=\"" + id_prefix + "canvas\"");
-    return s;
+    // One pass over the text, copying it once, rather than a replace per id (each of
+    // which moved the rest of a 30-70 kB plot).
+    const std::string_view all(svg);
+    const std::size_t svg_at = all.find("<svg");
+    const std::string_view from[] = {"id='gp", "href='#gp", "id=\"gnuplot_canvas\""};
+    const std::string to[] = {"id='" + id_prefix + "gp", "href='#" + id_prefix + "gp", "id=\"" + id_prefix + "canvas\""};
+    std::size_t at = svg_at == std::string_view::npos ? 0 : svg_at;
+    std::size_t next[std::size(from)];  // where each pattern occurs next (none overlap)
+    for (std::size_t k = 0; k < std::size(from); ++k) next[k] = all.find(from[k], at);
+    std::string out;
+    out.reserve(all.size() - at + 1024);
+    for (;;) {
+        const std::size_t k = static_cast<std::size_t>(std::min_element(std::begin(next), std::end(next)) - next);
+        if (next[k] == std::string_view::npos) break;
+        out.append(all.substr(at, next[k] - at));
+        out += to[k];
+        at = next[k] + from[k].size();
+        next[k] = all.find(from[k], at);
+    }
+    out.append(all.substr(at));
+    return out;
 }
 
 }  // namespace ragmop::report
