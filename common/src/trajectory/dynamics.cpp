@@ -257,15 +257,9 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
     const AerodynamicsModel& aero = *models_->aerodynamics[static_cast<std::size_t>(seg.stage)];
     const double g0 = cs.earth.g0_m_s2;
 
-    models_->conditions.update(t, y, d);
-    if (!models_->propulsion.update(t, y, seg, ev, d)) return false;
-
-    // Aerodynamic coefficients at this Mach number (attitude-independent part).
     double coef[kAeroColumns] = {0};
-    aero.coefficients(d.mach, coef);
+    if (!conditions_and_attitude(t, y, seg, true, true, coef, d)) return false;
     d.cg_body = cg_body(seg, d.mass);
-
-    attitude(t, seg, aero, coef, d);
     aero.forces(ev, coef, d);
     thrust_vector(seg, stage, ev, d);
     d.force_body = d.aero_body + d.thrust_body;
@@ -291,6 +285,27 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
 
     return std::isfinite(d.accel.x()) && std::isfinite(d.accel.y()) && std::isfinite(d.accel.z()) &&
            std::isfinite(d.mass) && std::isfinite(d.q);
+}
+
+bool Dynamics::conditions_and_attitude(double t, const State& y, const Segment& seg, bool with_attitude,
+                                       bool with_coefficients, double* coef, Derived& d) const {
+    const ThrustEventSettings& ev = vehicle_.settings().events[static_cast<std::size_t>(seg.event)];
+    const AerodynamicsModel& aero = *models_->aerodynamics[static_cast<std::size_t>(seg.stage)];
+    models_->conditions.update(t, y, d);
+    if (!models_->propulsion.update(t, y, seg, ev, d)) return false;
+    if (!with_attitude) return true;
+    // Aerodynamic coefficients at this Mach number (attitude-independent part); the
+    // attitude reads them only under α control.
+    if (with_coefficients || seg.alpha_control) aero.coefficients(d.mach, coef);
+    attitude(t, seg, aero, coef, d);
+    return true;
+}
+
+bool Dynamics::evaluate_attitude(double t, const State& y, const Segment& seg, bool with_attitude,
+                                 Derived& d) const {
+    double coef[kAeroColumns] = {0};
+    if (!conditions_and_attitude(t, y, seg, with_attitude, false, coef, d)) return false;
+    return std::isfinite(d.mass) && std::isfinite(d.q) && std::isfinite(d.alpha);
 }
 
 void Dynamics::derivatives(const Derived& d, State& ydot) const {

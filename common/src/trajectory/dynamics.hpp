@@ -101,6 +101,10 @@ public:
 
     // Fills d; returns false if a model produced a non-finite value or the mass is gone.
     bool evaluate(double t, const State& y, const Segment& seg, Derived& d) const;
+    // The part of evaluate that q and α need: the flight conditions, the thrust and mass
+    // and (with_attitude) the attitude, with α and β; the forces are left out. The same
+    // values evaluate gives for these; false where the mass is gone or q (α) is not finite.
+    bool evaluate_attitude(double t, const State& y, const Segment& seg, bool with_attitude, Derived& d) const;
     void derivatives(const Derived& d, State& ydot) const;
 
     const Vehicle& vehicle() const { return vehicle_; }
@@ -112,6 +116,11 @@ public:
     double vertical_rise_pitch_offset(double t, const State& y, Segment seg) const;
 
 private:
+    // The flight conditions, thrust and mass, and (with_attitude) the attitude at (t, y);
+    // coef: the stage's aerodynamic coefficients at the Mach number, filled when
+    // with_coefficients (the forces need them) or the attitude reads them.
+    bool conditions_and_attitude(double t, const State& y, const Segment& seg, bool with_attitude,
+                                 bool with_coefficients, double* coef, Derived& d) const;
     Vec3 cg_body(const Segment& seg, double mass) const;
     void attitude(double t, const Segment& seg, const AerodynamicsModel& aero, const double* coef, Derived& d) const;
     void thrust_vector(const Segment& seg, const StageModel& stage, const ThrustEventSettings& ev, Derived& d) const;

@@ -230,7 +230,7 @@ private:
             const StepStart step_start{t_, y_};
             if (!step_start_extremes) {
                 ExtremeSample v{t_, {}};
-                if (f_.extremes_at(t_, y_, v.f)) step_start_extremes = v;
+                if (f_.extremes_at(t_, y_, v.f, kAllExtremes)) step_start_extremes = v;
             }
             f_.reuse_evaluations(true);
             StepOutcome out = integ_.step(next_print_);
@@ -265,10 +265,10 @@ private:
                     const ExtremeSample end_values{t_, Flight::extreme_values(d)};
                     if (step_start_extremes) {
                         // Two pointers: held by the std::function without an allocation.
-                        const ExtremeSampler sample = [this, &step_start](double ts, ExtremeValues& v) {
+                        const ExtremeSampler sample = [this, &step_start](double ts, int which, ExtremeValues& v) {
                             State ys = step_start.y;
                             return integ_.state_in_step(ts, step_start.t, step_start.y, ys) &&
-                                   f_.extremes_at(ts, ys, v);
+                                   f_.extremes_at(ts, ys, v, which);
                         };
                         f_.locate_extremes(previous_step_start ? &*previous_step_start : nullptr,
                                            *step_start_extremes, end_values, sample);

@@ -80,9 +80,12 @@ void Flight::boundary(double t, const State& y, std::vector<TrajectoryPoint>& in
     into.push_back(make_point(dyn, d, y, seg.event, EventKind::None));
 }
 
-bool Flight::extremes_at(double t, const State& y, ExtremeValues& v) {
+bool Flight::extremes_at(double t, const State& y, ExtremeValues& v, int which) {
     Derived d;
-    if (!dyn.evaluate(t, y, seg, d)) return false;
+    // q needs the flight conditions only, |q α| the attitude as well; the axial
+    // acceleration needs every force. Each is computed as evaluate computes it.
+    const bool partial = which == 0 || which == 1;
+    if (!(partial ? dyn.evaluate_attitude(t, y, seg, which == 1, d) : dyn.evaluate(t, y, seg, d))) return false;
     v = extreme_values(d);
     return true;
 }

@@ -48,8 +48,9 @@ public:
 
     static ExtremeValues extreme_values(const Derived& d) { return {d.q, std::abs(d.q * d.alpha), d.axial_accel_g}; }
     // The extreme quantities at an interpolated state (a failed evaluation here is not a
-    // model failure of the flight: the step's end values stand).
-    bool extremes_at(double t, const State& y, ExtremeValues& v);
+    // model failure of the flight: the step's end values stand): all of them, or only
+    // v[which] (kAllExtremes: all), from only the models that quantity needs.
+    bool extremes_at(double t, const State& y, ExtremeValues& v, int which);
     // The interior maxima of a step (step_maxima.hpp).
     void locate_extremes(const ExtremeSample* before, const ExtremeSample& start, const ExtremeSample& end,
                          const ExtremeSampler& sample);

@@ -18,9 +18,9 @@ constexpr int kMaxGoldenIterations = 100;
 double golden_maximum(double a, double b, int i, const ExtremeSampler& sample, double best) {
     ExtremeValues v{};
     double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
-    if (!sample(c, v)) return best;
+    if (!sample(c, i, v)) return best;
     double fc = v[static_cast<std::size_t>(i)];
-    if (!sample(d, v)) return best;
+    if (!sample(d, i, v)) return best;
     double fd = v[static_cast<std::size_t>(i)];
     const double width = kRelativeWidth * (b - a);
     // 29 iterations shrink any interval to kRelativeWidth of itself; the cap ends the
@@ -32,14 +32,14 @@ double golden_maximum(double a, double b, int i, const ExtremeSampler& sample, d
             d = c;
             fd = fc;
             c = b - kGolden * (b - a);
-            if (!sample(c, v)) break;
+            if (!sample(c, i, v)) break;
             fc = v[static_cast<std::size_t>(i)];
         } else {
             a = c;
             c = d;
             fc = fd;
             d = a + kGolden * (b - a);
-            if (!sample(d, v)) break;
+            if (!sample(d, i, v)) break;
             fd = v[static_cast<std::size_t>(i)];
         }
     }
@@ -74,7 +74,7 @@ void locate_step_maxima(const ExtremeSample* before, const ExtremeSample& start,
     if (!any) return;
     const double tm = 0.5 * (t0 + t1);
     ExtremeValues fm{};
-    if (!sample(tm, fm)) return;
+    if (!sample(tm, kAllExtremes, fm)) return;
     for (std::size_t i = 0; i < f0.size(); ++i) {
         running[i] = std::max(running[i], fm[i]);
         if (!candidate[i]) continue;

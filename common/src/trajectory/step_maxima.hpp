@@ -28,9 +28,15 @@ namespace ragmop::detail {
 // q [Pa], |q α| [Pa rad], axial acceleration [g].
 using ExtremeValues = std::array<double, 3>;
 
-// sample(t, values): the quantities on the step's interpolant at t in [t0, t1]; false
-// when they cannot be evaluated there (the step is then left to its end values).
-using ExtremeSampler = std::function<bool(double, ExtremeValues&)>;
+// Which quantities a sample must give: every one (kAllExtremes), or only quantity i,
+// the one a golden-section search is locating (the others are not read, so the sampler
+// may skip the models only they need).
+constexpr int kAllExtremes = -1;
+
+// sample(t, which, values): the quantities on the step's interpolant at t in [t0, t1]
+// (all of them, or only values[which]); false when they cannot be evaluated there (the
+// step is then left to its end values).
+using ExtremeSampler = std::function<bool(double, int, ExtremeValues&)>;
 
 // The quantities at one time (a step end).
 struct ExtremeSample {
