@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace ragmop::detail {
 
@@ -10,6 +11,7 @@ void Rk4Integrator::restart(double t, const State& y, double t_stop, double max_
     y_ = y;
     t_stop_ = t_stop;
     h_max_ = max_step_s;
+    start_.valid = false;  // a restart follows a discontinuity: the system may have changed
 }
 
 bool Rk4Integrator::deriv(double t, const State& s, State& out) {
@@ -18,9 +20,20 @@ bool Rk4Integrator::deriv(double t, const State& s, State& out) {
     return true;
 }
 
+bool Rk4Integrator::start_slope(double t0, const State& y0, State& k1) {
+    if (start_.valid && std::memcmp(&start_.t, &t0, sizeof t0) == 0 &&
+        std::memcmp(start_.y.data(), y0.data(), sizeof(double) * y0.size()) == 0) {
+        k1 = start_.k1;
+        return true;
+    }
+    if (!deriv(t0, y0, k1)) return false;
+    start_ = StartSlope{true, t0, y0, k1};
+    return true;
+}
+
 bool Rk4Integrator::advance(double t0, const State& y0, double h, State& y1) {
     State k1, k2, k3, k4, tmp;
-    if (!deriv(t0, y0, k1)) return false;
+    if (!start_slope(t0, y0, k1)) return false;
     for (int i = 0; i < kStateSize; ++i) tmp[i] = y0[i] + 0.5 * h * k1[i];
     if (!deriv(t0 + 0.5 * h, tmp, k2)) return false;
     for (int i = 0; i < kStateSize; ++i) tmp[i] = y0[i] + 0.5 * h * k2[i];
@@ -31,25 +44,29 @@ bool Rk4Integrator::advance(double t0, const State& y0, double h, State& y1) {
     return true;
 }
 
-double Rk4Integrator::locate_root(int i, double h, double g_start, double g_end) {
-    double a = 0.0, b = h, ga = g_start, gb = g_end;
+Rk4Integrator::RootPoint Rk4Integrator::locate_root(int i, const RootPoint& end, double g_start) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    RootPoint at_b = end;
+    double a = 0.0, b = end.h, ga = g_start, gb = end.g[k];
+    RootPoint trial;
     for (int it = 0; it < 60 && b - a > 1e-10; ++it) {
         double c = b - gb * (b - a) / (gb - ga);
         if (!(c > a && c < b)) c = 0.5 * (a + b);
-        State yc;
-        double gc[kMaxRoots];
-        if (!advance(t_, y_, c, yc) || !system_->roots(t_ + c, yc, gc)) break;
-        if ((gc[i] > 0) == (gb > 0)) {
+        trial.h = c;
+        if (!advance(t_, y_, c, trial.y) || !system_->roots(t_ + c, trial.y, trial.g.data())) break;
+        const double gc = trial.g[k];
+        if ((gc > 0) == (gb > 0)) {
             b = c;
-            gb = gc[i];
+            gb = gc;
             ga *= 0.5;
+            at_b = trial;
         } else {
             a = c;
-            ga = gc[i];
+            ga = gc;
             gb *= 0.5;
         }
     }
-    return b;
+    return at_b;
 }
 
 void Rk4Integrator::found_roots(int hit, const double* g0, const double* gh, StepOutcome& out) const {
@@ -66,38 +83,38 @@ StepOutcome Rk4Integrator::step(double t_print) {
     StepOutcome out;
     double h = std::min({h_max_, t_stop_ - t_, t_print - t_});
     if (h <= 0) h = std::min(h_max_, t_stop_ - t_);
-    State y1;
-    double g0[kMaxRoots], g1[kMaxRoots];
+    RootPoint end;
+    end.h = h;
+    double g0[kMaxRoots];
     const int n_roots = system_->root_count();
-    if (!system_->roots(t_, y_, g0) || !advance(t_, y_, h, y1) || !system_->roots(t_ + h, y1, g1)) {
+    if (!system_->roots(t_, y_, g0) || !advance(t_, y_, h, end.y) || !system_->roots(t_ + h, end.y, end.g.data())) {
         out.kind = StepKind::Failure;
         out.error = "model evaluation failed";
         return out;
     }
     ++steps_;
     int hit = -1;
-    double h_hit = h;
+    RootPoint first;
+    first.h = h;
     for (int i = 0; i < n_roots; ++i) {
-        const bool crossed = system_->root_direction(i) > 0 ? (g0[i] < 0 && g1[i] >= 0) : (g0[i] > 0 && g1[i] <= 0);
+        const std::size_t k = static_cast<std::size_t>(i);
+        const bool crossed =
+            system_->root_direction(i) > 0 ? (g0[i] < 0 && end.g[k] >= 0) : (g0[i] > 0 && end.g[k] <= 0);
         if (!crossed) continue;
-        const double b = locate_root(i, h, g0[i], g1[i]);
-        if (b < h_hit || hit < 0) {
-            h_hit = b;
+        const RootPoint root = locate_root(i, end, g0[i]);
+        if (root.h < first.h || hit < 0) {
+            first = root;
             hit = i;
         }
     }
     if (hit >= 0) {
-        State yh;
-        advance(t_, y_, h_hit, yh);
-        double gh[kMaxRoots];
-        system_->roots(t_ + h_hit, yh, gh);
-        t_ += h_hit;
-        y_ = yh;
+        t_ += first.h;
+        y_ = first.y;
         out.kind = StepKind::Root;
-        found_roots(hit, g0, gh, out);
+        found_roots(hit, g0, first.g.data(), out);
     } else {
         t_ += h;
-        y_ = y1;
+        y_ = end.y;
         out.kind = (t_ >= t_stop_) ? StepKind::StopTime : StepKind::Success;
     }
     out.t = t_;

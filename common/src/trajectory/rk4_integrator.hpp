@@ -1,8 +1,11 @@
 // Classic fixed-step RK4 (KIND = 2) behind the Integrator interface, with the same event
 // functions as CVODE: a root inside a step is located by secant (Illinois) iteration on
-// the step length from the step's start. Private to the engine.
+// the step length from the step's start. Every partial step from the step's start (the
+// root iterations, the step maxima's samples) shares its first stage k1 = f(t0, y0),
+// evaluated once per step. Private to the engine.
 #pragma once
 
+#include <array>
 #include <limits>
 
 #include "integrator.hpp"
@@ -28,8 +31,17 @@ private:
     bool deriv(double t, const State& s, State& out);
     // One RK4 step of length h from (t0, y0).
     bool advance(double t0, const State& y0, double h, State& y1);
-    // The step length from the step's start at which root i lies in (0, h].
-    double locate_root(int i, double h, double g_start, double g_end);
+    // Where root i lies in (0, h] of the step from its start: the step length, the state
+    // there and every event function there (iterated on, so not evaluated again).
+    struct RootPoint {
+        double h = 0.0;
+        State y{};
+        std::array<double, kMaxRoots> g{};
+    };
+    RootPoint locate_root(int i, const RootPoint& end, double g_start);
+    // k1 = f(t0, y0): kept for the step that starts at (t0, y0) (same bits), so the
+    // partial steps from there do not evaluate it again.
+    bool start_slope(double t0, const State& y0, State& k1);
     // Every root found at the step's end (t + h_hit): the one located and any other that
     // crossed there too.
     void found_roots(int hit, const double* g0, const double* gh, StepOutcome& out) const;
@@ -38,6 +50,11 @@ private:
     double t_ = 0.0, t_stop_ = std::numeric_limits<double>::infinity(), h_max_ = 0.0;
     State y_{};
     long rhs_ = 0, steps_ = 0;
+    struct StartSlope {
+        bool valid = false;
+        double t = 0.0;
+        State y{}, k1{};
+    } start_;
 };
 
 }  // namespace ragmop::detail
