@@ -151,8 +151,15 @@ json parse_once(const std::string& text, const std::string& source, DuplicateKey
 }  // namespace
 
 std::optional<int> kdb_parameter_code(std::string_view name) {
-    for (int kdb = 1; kdb <= kLastKdbCode; ++kdb)
-        if (kdb_parameter_name(kdb) == name) return kdb;
+    // The names built once: a case rebuilt for a pointer design variable looks its
+    // parameters up on every trajectory.
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> v;
+        for (int kdb = 1; kdb <= kLastKdbCode; ++kdb) v.push_back(kdb_parameter_name(kdb));
+        return v;
+    }();
+    for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return static_cast<int>(i) + 1;
     return std::nullopt;
 }
 

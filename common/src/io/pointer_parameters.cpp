@@ -60,15 +60,18 @@ std::vector<ValidationIssue> check_pointer_parameters(const json& doc) {
         if (const auto code = kdb_parameter_code(name)) alias_at.emplace_back(kdb_parameter(*code).json_pointer, name);
     }
     const auto scales = opt->find("scales");
-    std::string names;
-    for (int code = 1; code <= kLastKdbCode; ++code) names += (code > 1 ? ", \"" : "\"") + kdb_parameter_name(code) + "\"";
+    auto names = [] {  // only for the message (a rebuilt case is validated on every trajectory)
+        std::string all;
+        for (int code = 1; code <= kLastKdbCode; ++code) all += (code > 1 ? ", \"" : "\"") + kdb_parameter_name(code) + "\"";
+        return all;
+    };
     for (std::size_t i = 0; i < params->size(); ++i) {
         const json& entry = (*params)[i];
         const std::string at = child("/optimization/parameters", i);
         // The entry's form (the schema says only "string or object").
         if (entry.is_string() && !kdb_parameter_code(entry.get<std::string>()) &&
             !is_pointer_parameter(entry.get<std::string>())) {
-            out.push_back({at, "must be one of " + names + ", or a JSON pointer into the case starting with '/' (got " +
+            out.push_back({at, "must be one of " + names() + ", or a JSON pointer into the case starting with '/' (got " +
                                    value_text(entry) + ")"});
             continue;
         }

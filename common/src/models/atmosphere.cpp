@@ -49,22 +49,30 @@ SplineTable build(const AtmosphereTable& t) {
     }
 }
 
+std::shared_ptr<const SplineTable> fitted(const AtmosphereTable& table) {
+    if (&table == &us_standard_atmosphere_1962()) {
+        static const std::shared_ptr<const SplineTable> built_in = std::make_shared<const SplineTable>(build(table));
+        return built_in;
+    }
+    return std::make_shared<const SplineTable>(build(table));
+}
+
 }  // namespace
 
-Atmosphere::Atmosphere(const AtmosphereTable& table) : table_(build(table)), top_altitude_m_(table.altitude_m.back()) {}
+Atmosphere::Atmosphere(const AtmosphereTable& table) : table_(fitted(table)), top_altitude_m_(table.altitude_m.back()) {}
 
 AtmosphereState Atmosphere::at(double altitude_m, Cursor& cursor) const {
     double v[3];
     double dv[3];
     if (altitude_m <= top_altitude_m_) {
-        table_.evaluate(altitude_m, cursor, v, dv);
+        table_->evaluate(altitude_m, cursor, v, dv);
     } else {
         // Exponential continuation with the top interval's scale heights (chord slopes).
-        const std::vector<double>& h = table_.x();
+        const std::vector<double>& h = table_->x();
         const std::size_t n = h.size();
         double below[3];
-        table_.evaluate(h[n - 2], cursor, below);
-        table_.evaluate(top_altitude_m_, cursor, v);
+        table_->evaluate(h[n - 2], cursor, below);
+        table_->evaluate(top_altitude_m_, cursor, v);
         const double dh = altitude_m - top_altitude_m_;
         for (std::size_t k : {kLnPressure, kLnDensity}) {
             dv[k] = (v[k] - below[k]) / (top_altitude_m_ - h[n - 2]);

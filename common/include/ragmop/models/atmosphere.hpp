@@ -9,6 +9,8 @@
 // so that no negative density can appear.
 #pragma once
 
+#include <memory>
+
 #include "ragmop/math/interpolation.hpp"
 #include "ragmop/models/environment_settings.hpp"
 
@@ -23,13 +25,15 @@ struct AtmosphereState {
 
 class Atmosphere {
 public:
+    // The built-in table (us_standard_atmosphere_1962()) is fitted once per process and
+    // shared: a vehicle is built for every trajectory of a pointer design variable.
     explicit Atmosphere(const AtmosphereTable& table);
     // Geometric altitude above the ellipsoid, metres.
     AtmosphereState at(double altitude_m, Cursor& cursor) const;
     double sea_level_pressure_Pa() const;
 
 private:
-    SplineTable table_;      // columns: ln p, ln rho, a
+    std::shared_ptr<const SplineTable> table_;  // columns: ln p, ln rho, a (immutable)
     double top_altitude_m_ = 0.0;
 };
 
