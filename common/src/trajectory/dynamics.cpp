@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
 
 #include "force_models.hpp"
 #include "ragmop/models/moment_balance.hpp"
@@ -42,9 +44,48 @@ double nearest_branch(double principal, double reference) {
     return principal + kTwoPi * std::round((reference - principal) / kTwoPi);
 }
 
-double continuous_alpha(const Mat3& dcm, const Vec3& v_rel, double reference) {
+// atan2(y, x) to 1.6e-3 rad (a quadratic correction of π/4·a on the octant, a = min/max;
+// Rajan et al., "Efficient approximations for the arctangent function", IEEE Signal
+// Processing Magazine 2006), signed zeros as atan2 has them; NaN at the origin or for a
+// non-finite argument.
+double approximate_atan2(double y, double x) {
+    const double ax = std::abs(x), ay = std::abs(y);
+    const double hi = std::max(ax, ay), lo = std::min(ax, ay);
+    if (!(hi > 0.0) || !std::isfinite(hi)) return std::numeric_limits<double>::quiet_NaN();
+    const double a = lo / hi;
+    double r = 0.25 * std::numbers::pi * a - a * (a - 1.0) * (0.2447 + 0.0663 * a);
+    if (ay > ax) r = 0.5 * std::numbers::pi - r;
+    if (x < 0.0) r = std::numbers::pi - r;
+    return std::signbit(y) ? -r : r;
+}
+
+// nearest_branch(principal, θ − χp) with θ = atan2(V_x, V_y) of the relative velocity.
+// Only the multiple of 2π depends on θ, so an approximate θ decides it wherever it is
+// not within 0.01 turn (0.06 rad, forty times the approximation's error) of a tie; there
+// the exact θ is computed (once) and used. The result has the bits of the exact form.
+class BranchReference {
+public:
+    explicit BranchReference(const Vec3& v_rel) : v_(v_rel), approximate_(approximate_atan2(v_rel.x(), v_rel.y())) {}
+
+    double alpha(double principal, double chi_p) {
+        constexpr double kTwoPi = 2.0 * std::numbers::pi;
+        const double turns = (approximate_ - chi_p - principal) / kTwoPi;
+        const double k = std::round(turns);
+        if (std::abs(turns - k) < 0.49) return principal + kTwoPi * k;
+        if (!have_exact_) exact_ = std::atan2(v_.x(), v_.y()), have_exact_ = true;
+        return nearest_branch(principal, exact_ - chi_p);
+    }
+
+private:
+    Vec3 v_;
+    double approximate_;
+    double exact_ = 0.0;
+    bool have_exact_ = false;
+};
+
+double continuous_alpha(const Mat3& dcm, const Vec3& v_rel, BranchReference& theta, double chi_p) {
     const Vec3 vb = dcm.transpose() * v_rel;
-    return nearest_branch(std::atan2(vb.x(), vb.y()), reference);
+    return theta.alpha(std::atan2(vb.x(), vb.y()), chi_p);
 }
 
 }  // namespace
@@ -132,9 +173,9 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
     };
     angles(d.dcm_PB, d.alpha, d.beta);
     if (!moving) return;
-    const double theta = std::atan2(d.v_rel.x(), d.v_rel.y());
+    BranchReference theta(d.v_rel);
     // d.alpha is the principal value of the program attitude's α, just computed.
-    const double program_alpha = nearest_branch(d.alpha, theta - d.chi_p);
+    const double program_alpha = theta.alpha(d.alpha, d.chi_p);
 
     // α target: FACT control after the programmed tilt, then the qα limit.
     std::optional<double> alpha_target;
@@ -153,9 +194,9 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
         const double sy = std::sin(d.chi_y), cy = std::cos(d.chi_y);
         for (int i = 0; i < kAttitudeIterations; ++i) {
             const Mat3 dcm = body_to_plumbline(std::sin(d.chi_p), std::cos(d.chi_p), sy, cy);
-            d.chi_p += continuous_alpha(dcm, d.v_rel, theta - d.chi_p) - *alpha_target;
+            d.chi_p += continuous_alpha(dcm, d.v_rel, theta, d.chi_p) - *alpha_target;
         }
-        d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
+        d.dcm_PB = body_to_plumbline(std::sin(d.chi_p), std::cos(d.chi_p), sy, cy);
         angles(d.dcm_PB, d.alpha, d.beta);
     }
     if (d.q * std::abs(d.beta) > q_beta_limit) {
@@ -166,7 +207,7 @@ void Dynamics::attitude(double t, const Segment& seg, const AerodynamicsModel& a
             angles(body_to_plumbline(sp, cp, std::sin(d.chi_y), std::cos(d.chi_y)), a, b);
             d.chi_y += b - b_target;
         }
-        d.dcm_PB = body_to_plumbline(d.chi_p, d.chi_y);
+        d.dcm_PB = body_to_plumbline(sp, cp, std::sin(d.chi_y), std::cos(d.chi_y));
         angles(d.dcm_PB, d.alpha, d.beta);
     }
 }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "point.hpp"
+#include "same_bits.hpp"
 
 namespace ragmop::detail {
 
@@ -40,8 +40,7 @@ void Flight::reuse_evaluations(bool on) {
 bool Flight::eval(double t, const State& y, Derived& d) {
     // The same bits of (t, y) under the same Segment: the same Derived (the dynamics are a
     // function of them), so the root functions' evaluation is reused as is.
-    if (root_eval_ && std::memcmp(&root_eval_->t, &t, sizeof t) == 0 &&
-        std::memcmp(root_eval_->y.data(), y.data(), sizeof(double) * y.size()) == 0) {
+    if (root_eval_ && same_bits(root_eval_->t, t) && same_bits(root_eval_->y, y)) {
         d = root_eval_->d;
         return true;
     }

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+
+#include "same_bits.hpp"
 
 namespace ragmop::detail {
 
@@ -21,8 +22,7 @@ bool Rk4Integrator::deriv(double t, const State& s, State& out) {
 }
 
 bool Rk4Integrator::start_slope(double t0, const State& y0, State& k1) {
-    if (start_.valid && std::memcmp(&start_.t, &t0, sizeof t0) == 0 &&
-        std::memcmp(start_.y.data(), y0.data(), sizeof(double) * y0.size()) == 0) {
+    if (start_.valid && same_bits(start_.t, t0) && same_bits(start_.y, y0)) {
         k1 = start_.k1;
         return true;
     }
