@@ -133,14 +133,17 @@ void SplineTable::evaluate(double x, Cursor& cursor, double* values, double* slo
     const std::size_t m = locate(x, cursor);
     const double dx = x - x_[m];
     const double r = dx / (x_[m + 1] - x_[m]);
-    const bool at_end = x == x_[m + 1];
-    const Node* lo = nodes_.data() + m * column_count_;
-    const Node* hi = lo + column_count_;
-    for (std::size_t k = 0; k < column_count_; ++k) {
-        const Node& c = lo[k];
-        values[k] = at_end ? hi[k].y : c.y + ((c.a * r + c.b) * r + c.c) * dx;
-        if (slopes != nullptr) slopes[k] = (3.0 * c.a * r + 2.0 * c.b) * r + c.c;
+    const std::size_t n = column_count_;
+    const Node* lo = nodes_.data() + m * n;
+    // The branches taken once per lookup, not per column (the loops then vectorise).
+    if (x == x_[m + 1]) {
+        const Node* hi = lo + n;
+        for (std::size_t k = 0; k < n; ++k) values[k] = hi[k].y;
+    } else {
+        for (std::size_t k = 0; k < n; ++k) values[k] = lo[k].y + ((lo[k].a * r + lo[k].b) * r + lo[k].c) * dx;
     }
+    if (slopes == nullptr) return;
+    for (std::size_t k = 0; k < n; ++k) slopes[k] = (3.0 * lo[k].a * r + 2.0 * lo[k].b) * r + lo[k].c;
 }
 
 double SplineTable::value_in(std::size_t m, double x, std::size_t column) const {
