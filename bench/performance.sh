@@ -49,6 +49,26 @@
 #   sample run, CPU s   1 slot 1.12 -> 0.94, 2 slots 1.12 -> 0.80 (95 trajectories)
 #   study demo-36, CPU  1 slot 4.14 -> 4.06 s, 2 slots 4.44 -> 4.35 s (2241
 #                       trajectories of ~0.5 ms: the study's CPU is mostly elsewhere)
+#
+# 2026-12-22, trajectory cost, branch s31f (from d7bb15a), callgrind instructions per
+# trajectory, every result bit-identical (cli.golden unchanged; same trajectories:
+# sample 95, demo 63, max-q 72, three-stage 116):
+#   in an optimisation  sample 51.95 M -> 43.55 M, demo 4.77 -> 4.15 M, max-q 4.82 ->
+#                       4.19 M, three-stage 9.56 -> 8.06 M; against cea5d13 (72.97,
+#                       5.84, 5.89, 11.13 M): 0.60x, 0.71x, 0.71x, 0.72x
+#   simulate nominal    sample 44.95 M -> 43.89 M, demo 7.90 -> 7.18 M, max-q 7.90 ->
+#                       7.18 M, three-stage 11.72 -> 10.77 M
+#   where it went       golden-section samples of the step maxima evaluate only the
+#                       quantity they locate (the sample's q-alpha plateau: 55 searches
+#                       a trajectory); RK4 partial steps share k1 and a located root
+#                       keeps its iterate; the three-stage example's per-trajectory case
+#                       rebuild fits the built-in atmosphere once and looks names up in a
+#                       table; alpha's branch from an approximate atan2
+#   what is left        sample: the 3x3 decomposition of the moment balance (~24 %,
+#                       not bit-identical to replace), CVODE itself (~25 %); RK4 cases:
+#                       root location (~28 %: ~28 Illinois iterations of 4 evaluations
+#                       each, to a 1e-10 s bracket), the atmosphere and aero splines;
+#                       three-stage: re-validating the rebuilt case JSON (~25 %)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
