@@ -39,6 +39,12 @@ public:
         g[2] = 1.0;
         return true;
     }
+    bool root(int i, double t, const State& y, double& g) override {
+        double all[3];
+        roots(t, y, all);
+        g = all[i];
+        return true;
+    }
     int root_count() const override { return 3; }
     int root_direction(int i) const override { return i == 1 ? +1 : -1; }
     long rhs_calls = 0;

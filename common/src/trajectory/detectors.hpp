@@ -55,6 +55,7 @@ private:
 class MaxQDetector final : public EventDetector {
 public:
     double g(const Derived& d, const State&) const override { return armed_ ? d.dq_dt : 1.0; }
+    bool needs_forces() const override { return true; }
     int direction() const override { return -1; }
     DetectorAction action() const override { return DetectorAction::Continue; }
     void occurred(FlightEvents& f) override;
@@ -109,6 +110,7 @@ class GLimitOnset final : public EventDetector {
 public:
     GLimitOnset(double limit_g, GLimitMode mode) : limit_g_(limit_g), mode_(mode) {}
     double g(const Derived& d, const State&) const override { return armed_ ? d.thrust_accel_g - limit_g_ : 1.0; }
+    bool needs_forces() const override { return true; }
     int direction() const override { return +1; }
     DetectorAction action() const override {
         return mode_ == GLimitMode::Discrete ? DetectorAction::EndThrustEvent : DetectorAction::Restart;

@@ -35,6 +35,10 @@ class EventDetector {
 public:
     virtual ~EventDetector() = default;
     virtual double g(const Derived& d, const State& y) const = 0;
+    // Whether g reads the forces (the full evaluation); otherwise it reads only the flight
+    // conditions, the thrust and mass (Dynamics::evaluate_attitude without the attitude)
+    // or the state, and a root iteration evaluates only those.
+    virtual bool needs_forces() const { return false; }
     virtual int direction() const = 0;  // +1: g rising through zero, -1: falling
     virtual DetectorAction action() const = 0;
     // Its reaction to a root found, before the action is taken.

@@ -32,6 +32,19 @@ bool Flight::roots(double t, const State& y, double* g) {
     return true;
 }
 
+bool Flight::root(int i, double t, const State& y, double& g) {
+    const EventDetector& detector = *detectors.list()[static_cast<std::size_t>(i)];
+    Derived d;
+    if (detector.needs_forces()) {
+        if (!eval(t, y, d)) return false;
+    } else if (!dyn.evaluate_attitude(t, y, seg, false, d)) {
+        model_failure = true;
+        return false;
+    }
+    g = detector.g(d, y);
+    return true;
+}
+
 void Flight::reuse_evaluations(bool on) {
     reuse_ = on;
     if (!on) root_eval_.reset();

@@ -23,6 +23,7 @@ public:
 
     bool rhs(double t, const State& y, State& ydot) override;
     bool roots(double t, const State& y, double* g) override;
+    bool root(int i, double t, const State& y, double& g) override;
     int root_count() const override { return static_cast<int>(detectors.list().size()); }
     int root_direction(int i) const override { return detectors.list()[static_cast<std::size_t>(i)]->direction(); }
 

@@ -25,6 +25,9 @@ public:
     virtual bool rhs(double t, const State& y, State& ydot) = 0;
     // Every event function at (t, y) into g[0 .. root_count()); false when a model failed.
     virtual bool roots(double t, const State& y, double* g) = 0;
+    // Event function i alone at (t, y), from only the models it reads (the same value
+    // roots gives it); false when a model failed.
+    virtual bool root(int i, double t, const State& y, double& g) = 0;
     virtual int root_count() const = 0;
     // +1: a root counts when g rises through zero; -1: when it falls.
     virtual int root_direction(int i) const = 0;

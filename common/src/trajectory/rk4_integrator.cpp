@@ -49,23 +49,29 @@ Rk4Integrator::RootPoint Rk4Integrator::locate_root(int i, const RootPoint& end,
     RootPoint at_b = end;
     double a = 0.0, b = end.h, ga = g_start, gb = end.g[k];
     RootPoint trial;
+    bool moved = false;  // b moved off the step's end: its other event functions are still to evaluate
     for (int it = 0; it < 60 && b - a > 1e-10; ++it) {
         double c = b - gb * (b - a) / (gb - ga);
         if (!(c > a && c < b)) c = 0.5 * (a + b);
         trial.h = c;
-        if (!advance(t_, y_, c, trial.y) || !system_->roots(t_ + c, trial.y, trial.g.data())) break;
-        const double gc = trial.g[k];
+        double gc = 0.0;
+        if (!advance(t_, y_, c, trial.y) || !system_->root(i, t_ + c, trial.y, gc)) break;
         if ((gc > 0) == (gb > 0)) {
             b = c;
             gb = gc;
             ga *= 0.5;
-            at_b = trial;
+            at_b.h = trial.h;
+            at_b.y = trial.y;
+            moved = true;
         } else {
             a = c;
             ga = gc;
             gb *= 0.5;
         }
     }
+    // Every event function at b (found_roots reads them); a failure here is the flight's
+    // model failure, which the sequencer reports.
+    if (moved) system_->roots(t_ + at_b.h, at_b.y, at_b.g.data());
     return at_b;
 }
 

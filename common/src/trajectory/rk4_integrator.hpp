@@ -32,7 +32,8 @@ private:
     // One RK4 step of length h from (t0, y0).
     bool advance(double t0, const State& y0, double h, State& y1);
     // Where root i lies in (0, h] of the step from its start: the step length, the state
-    // there and every event function there (iterated on, so not evaluated again).
+    // there and every event function there (the iterations evaluate root i alone, from
+    // only the models it reads; the others once, where it ends).
     struct RootPoint {
         double h = 0.0;
         State y{};
