@@ -53,21 +53,22 @@
 # 2026-12-22, trajectory cost, branch s31f (from d7bb15a), callgrind instructions per
 # trajectory, every result bit-identical (cli.golden unchanged; same trajectories:
 # sample 95, demo 63, max-q 72, three-stage 116):
-#   in an optimisation  sample 51.95 M -> 43.55 M, demo 4.77 -> 4.15 M, max-q 4.82 ->
-#                       4.19 M, three-stage 9.56 -> 8.06 M; against cea5d13 (72.97,
-#                       5.84, 5.89, 11.13 M): 0.60x, 0.71x, 0.71x, 0.72x
-#   simulate nominal    sample 44.95 M -> 43.89 M, demo 7.90 -> 7.18 M, max-q 7.90 ->
-#                       7.18 M, three-stage 11.72 -> 10.77 M
+#   in an optimisation  sample 51.95 M -> 43.55 M, demo 4.77 -> 4.00 M, max-q 4.82 ->
+#                       4.03 M, three-stage 9.56 -> 7.79 M; against cea5d13 (72.97,
+#                       5.84, 5.89, 11.13 M): 0.60x, 0.68x, 0.68x, 0.70x
+#   simulate nominal    sample 44.95 M -> 43.89 M, demo 7.90 -> 7.03 M, max-q 7.90 ->
+#                       7.03 M, three-stage 11.72 -> 10.50 M
 #   where it went       golden-section samples of the step maxima evaluate only the
 #                       quantity they locate (the sample's q-alpha plateau: 55 searches
-#                       a trajectory); RK4 partial steps share k1 and a located root
-#                       keeps its iterate; the three-stage example's per-trajectory case
+#                       a trajectory); RK4 partial steps share k1, a located root
+#                       keeps its iterate and its iterations evaluate only the event
+#                       function located (max q and the g-limit onset need the forces); the three-stage example's per-trajectory case
 #                       rebuild fits the built-in atmosphere once and looks names up in a
 #                       table; alpha's branch from an approximate atan2
 #   what is left        sample: the 3x3 decomposition of the moment balance (~24 %,
 #                       not bit-identical to replace), CVODE itself (~25 %); RK4 cases:
-#                       root location (~28 %: ~28 Illinois iterations of 4 evaluations
-#                       each, to a 1e-10 s bracket), the atmosphere and aero splines;
+#                       root location (~25 %: ~28 Illinois iterations of a partial RK4
+#                       step each, to a 1e-10 s bracket), the atmosphere and aero splines;
 #                       three-stage: re-validating the rebuilt case JSON (~25 %)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
