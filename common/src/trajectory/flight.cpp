@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "point.hpp"
+#include "same_bits.hpp"
 
 namespace ragmop::detail {
 
@@ -32,6 +32,19 @@ bool Flight::roots(double t, const State& y, double* g) {
     return true;
 }
 
+bool Flight::root(int i, double t, const State& y, double& g) {
+    const EventDetector& detector = *detectors.list()[static_cast<std::size_t>(i)];
+    Derived d;
+    if (detector.needs_forces()) {
+        if (!eval(t, y, d)) return false;
+    } else if (!dyn.evaluate_attitude(t, y, seg, false, d)) {
+        model_failure = true;
+        return false;
+    }
+    g = detector.g(d, y);
+    return true;
+}
+
 void Flight::reuse_evaluations(bool on) {
     reuse_ = on;
     if (!on) root_eval_.reset();
@@ -40,8 +53,7 @@ void Flight::reuse_evaluations(bool on) {
 bool Flight::eval(double t, const State& y, Derived& d) {
     // The same bits of (t, y) under the same Segment: the same Derived (the dynamics are a
     // function of them), so the root functions' evaluation is reused as is.
-    if (root_eval_ && std::memcmp(&root_eval_->t, &t, sizeof t) == 0 &&
-        std::memcmp(root_eval_->y.data(), y.data(), sizeof(double) * y.size()) == 0) {
+    if (root_eval_ && same_bits(root_eval_->t, t) && same_bits(root_eval_->y, y)) {
         d = root_eval_->d;
         return true;
     }
@@ -80,9 +92,12 @@ void Flight::boundary(double t, const State& y, std::vector<TrajectoryPoint>& in
     into.push_back(make_point(dyn, d, y, seg.event, EventKind::None));
 }
 
-bool Flight::extremes_at(double t, const State& y, ExtremeValues& v) {
+bool Flight::extremes_at(double t, const State& y, ExtremeValues& v, int which) {
     Derived d;
-    if (!dyn.evaluate(t, y, seg, d)) return false;
+    // q needs the flight conditions only, |q α| the attitude as well; the axial
+    // acceleration needs every force. Each is computed as evaluate computes it.
+    const bool partial = which == 0 || which == 1;
+    if (!(partial ? dyn.evaluate_attitude(t, y, seg, which == 1, d) : dyn.evaluate(t, y, seg, d))) return false;
     v = extreme_values(d);
     return true;
 }

@@ -23,6 +23,7 @@ public:
 
     bool rhs(double t, const State& y, State& ydot) override;
     bool roots(double t, const State& y, double* g) override;
+    bool root(int i, double t, const State& y, double& g) override;
     int root_count() const override { return static_cast<int>(detectors.list().size()); }
     int root_direction(int i) const override { return detectors.list()[static_cast<std::size_t>(i)]->direction(); }
 
@@ -48,8 +49,9 @@ public:
 
     static ExtremeValues extreme_values(const Derived& d) { return {d.q, std::abs(d.q * d.alpha), d.axial_accel_g}; }
     // The extreme quantities at an interpolated state (a failed evaluation here is not a
-    // model failure of the flight: the step's end values stand).
-    bool extremes_at(double t, const State& y, ExtremeValues& v);
+    // model failure of the flight: the step's end values stand): all of them, or only
+    // v[which] (kAllExtremes: all), from only the models that quantity needs.
+    bool extremes_at(double t, const State& y, ExtremeValues& v, int which);
     // The interior maxima of a step (step_maxima.hpp).
     void locate_extremes(const ExtremeSample* before, const ExtremeSample& start, const ExtremeSample& end,
                          const ExtremeSampler& sample);
