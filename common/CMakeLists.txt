@@ -10,7 +10,7 @@
 #   base <- optimizer (sees only the Evaluator interface) <--------------+- problem
 #   problem <- io <- report <- app <- study <- dispersions   ragmop_core = all of them
 
-set(RAGMOP_CORE_SOURCES src/core/number_text.cpp)
+set(RAGMOP_CORE_SOURCES src/core/number_text.cpp src/core/thread_pool.cpp)
 set(RAGMOP_MATH_SOURCES src/math/interpolation.cpp src/math/mach_alpha_table.cpp)
 set(RAGMOP_MODELS_SOURCES
   src/models/aerodynamics.cpp
