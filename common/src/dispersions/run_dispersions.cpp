@@ -1,7 +1,6 @@
 #include "ragmop/dispersions/run_dispersions.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -9,10 +8,10 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/core/number_text.hpp"
+#include "ragmop/core/thread_pool.hpp"
 #include "ragmop/core/units.hpp"
 #include "flight_limits.hpp"
 #include "ragmop/dispersions/dispersion_report.hpp"
@@ -611,23 +610,20 @@ SampleOutcome reoptimize_sample(const Dispersions& d, study::SharedPool& pool, c
     return o;
 }
 
-// Re-optimised samples, max_concurrent_cases (default twice the slots) at a time,
-// each thread taking the next unflown sample until none is left or the run is interrupted.
+// Re-optimised samples, max_concurrent_cases (default twice the slots) at a time on a
+// pool of their own (a sample's case waits on the slot pool), each taking the next
+// unflown sample; once the run is interrupted the samples not yet started are skipped.
 void reoptimize_samples(const Dispersions& d, study::SharedPool& pool, const DispersionOptions& options,
                         const DispersionReport& report, const std::vector<std::size_t>& to_fly,
                         const SampleSink& settle, const std::function<bool()>& interrupted) {
-    std::atomic<std::size_t> next{0};
-    auto run_one = [&](std::size_t k) { settle(k, reoptimize_sample(d, pool, options, report, k)); };
     const int concurrent = options.max_concurrent_cases > 0 ? options.max_concurrent_cases
                                                              : std::max(2, 2 * pool.slots());
-    const std::size_t m = to_fly.size();
-    const std::size_t threads = std::min<std::size_t>(m, static_cast<std::size_t>(concurrent));
-    std::vector<std::thread> runners;
-    for (std::size_t t = 0; t < threads; ++t)
-        runners.emplace_back([&] {
-            for (std::size_t i = next.fetch_add(1); i < m && !interrupted(); i = next.fetch_add(1)) run_one(to_fly[i]);
-        });
-    for (auto& t : runners) t.join();
+    core::ThreadPool samples(concurrent);
+    core::ThreadPool::rethrow_first(samples.run(to_fly.size(), [&](std::size_t i, int) {
+        if (interrupted()) return;
+        const std::size_t k = to_fly[i];
+        settle(k, reoptimize_sample(d, pool, options, report, k));
+    }));
 }
 
 // samples.csv, statistics.json and (when asked) report.html in options.out_dir.

@@ -9,8 +9,8 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
+#include "ragmop/core/thread_pool.hpp"
 #include "ragmop/optimizer/batch_merger.hpp"
 
 namespace ragmop::optimizer {
@@ -179,31 +179,29 @@ MultiStartResult multi_start(const OptimizationProblem& problem, Evaluator& eval
     BatchMerger merger(evaluator);
     std::atomic<bool> aborted{false};
     std::mutex progress_mutex;
-    std::vector<std::exception_ptr> errors(chosen.size());
-    std::vector<std::thread> threads;
     std::vector<std::unique_ptr<Evaluator>> callers;
     for (std::size_t c = 0; c < chosen.size(); ++c) callers.push_back(merger.make_caller());
-    for (std::size_t c = 0; c < chosen.size(); ++c)
-        threads.emplace_back([&, c] {
-            StartOutcome& s = out.starts[static_cast<std::size_t>(chosen[c])];
-            try {
-                OptimizationProblem p = problem;
-                for (std::size_t j = 0; j < p.parameters.size(); ++j) p.parameters[j].initial = s.parameters[j];
-                s.result = optimize(p, *callers[c], optimizer_options, [&](const ProgressRecord& r) {
-                    if (aborted.load()) return false;
-                    if (!progress) return true;
-                    const std::lock_guard<std::mutex> lock(progress_mutex);
-                    if (!progress(s.index, r)) aborted.store(true);
-                    return !aborted.load();
-                });
-            } catch (...) {
-                errors[c] = std::current_exception();
-                aborted.store(true);  // the others stop at their next record
-            }
-        });
-    for (std::thread& t : threads) t.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
+    // Every chosen start at once, so their batches merge; a pool of their own, since each
+    // waits on the evaluator.
+    core::ThreadPool starts(static_cast<int>(chosen.size()));
+    const auto errors = starts.run(chosen.size(), [&](std::size_t c, int) {
+        StartOutcome& s = out.starts[static_cast<std::size_t>(chosen[c])];
+        try {
+            OptimizationProblem p = problem;
+            for (std::size_t j = 0; j < p.parameters.size(); ++j) p.parameters[j].initial = s.parameters[j];
+            s.result = optimize(p, *callers[c], optimizer_options, [&](const ProgressRecord& r) {
+                if (aborted.load()) return false;
+                if (!progress) return true;
+                const std::lock_guard<std::mutex> lock(progress_mutex);
+                if (!progress(s.index, r)) aborted.store(true);
+                return !aborted.load();
+            });
+        } catch (...) {
+            aborted.store(true);  // the others stop at their next record
+            throw;
+        }
+    });
+    core::ThreadPool::rethrow_first(errors);
     out.returned = choose(problem, out.starts);
     return out;
 }

@@ -2,7 +2,6 @@
 #include "ragmop/study/run_study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -20,6 +19,7 @@
 #include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/optimizer/kdb.hpp"
+#include "ragmop/core/thread_pool.hpp"
 #include "ragmop/report/gnuplot_pool.hpp"
 #include "ragmop/report/study_report.hpp"
 #include "ragmop/io/json_number.hpp"
@@ -322,7 +322,6 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
     StudyReport report;
     report.rows.resize(study.cases.size());
     std::mutex log_mutex;
-    std::atomic<std::size_t> next_chain{0};
     std::size_t finished = 0;
 
     auto run_chain = [&](const std::vector<std::size_t>& chain) {
@@ -392,13 +391,10 @@ StudyReport run_study(const Study& study, const EvaluatorFactory& factory, const
     // one started per report (report/gnuplot_pool.hpp), while other cases fly.
     std::optional<report::GnuplotPoolScope> gnuplot;
     if (options.out_dir) gnuplot.emplace(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    std::vector<std::thread> runners;
-    for (std::size_t t = 0; t < threads; ++t)
-        runners.emplace_back([&] {
-            for (std::size_t k = next_chain.fetch_add(1); k < chain_count; k = next_chain.fetch_add(1))
-                run_chain(study.chains[k]);
-        });
-    for (auto& t : runners) t.join();
+    // A pool of their own: a chain waits on the evaluator's slots, never on its own threads.
+    core::ThreadPool chains(static_cast<int>(std::max<std::size_t>(1, threads)));
+    core::ThreadPool::rethrow_first(
+        chains.run(chain_count, [&](std::size_t k, int) { run_chain(study.chains[k]); }));
     report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     json cases = json::array();

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "ragmop/core/thread_pool.hpp"
+
 namespace ragmop::optimizer {
 
 struct EvaluationResult {
@@ -33,13 +35,37 @@ public:
     virtual int slots() const = 0;
 };
 
-// Local worker slots: `slots` persistent threads take jobs from a shared index and store
-// each result at its job's index. Slot k is always thread k, so a caller can keep one
-// trajectory engine per slot without locking. An exception thrown by the function
-// becomes a failed result (ok = false) for that job only.
-class ThreadPoolEvaluator final : public Evaluator {
+// The failed result of a job whose function threw `error` (ok = false, the message kept).
+EvaluationResult thrown_result(const std::exception_ptr& error);
+
+// An Evaluator on one seat of a core::ThreadPool: evaluate(batch) runs function(batch[k],
+// slot) for every k on the pool's threads and returns when all are done, its batches
+// taking turns with the other seats' (round-robin). An exception thrown by the function
+// becomes a failed result (ok = false) for that job only. The pool must outlive it.
+class PoolSeatEvaluator final : public Evaluator {
 public:
     using Function = std::function<EvaluationResult(const std::vector<double>& parameters, int slot)>;
+
+    PoolSeatEvaluator(core::ThreadPool& pool, Function function);
+    PoolSeatEvaluator(const PoolSeatEvaluator&) = delete;
+    PoolSeatEvaluator& operator=(const PoolSeatEvaluator&) = delete;
+
+    std::vector<EvaluationResult> evaluate(const std::vector<std::vector<double>>& batch) override;
+    int slots() const override;
+
+private:
+    Function function_;
+    int slots_;
+    core::ThreadPool::Submitter seat_;
+};
+
+// Local worker slots: a pool of `slots` threads of its own (core::ThreadPool) taking the
+// batch's jobs and storing each result at its job's index. Slot k is always thread k, so
+// a caller can keep one trajectory engine per slot without locking. An exception thrown
+// by the function becomes a failed result (ok = false) for that job only.
+class ThreadPoolEvaluator final : public Evaluator {
+public:
+    using Function = PoolSeatEvaluator::Function;
 
     // slots <= 0: default_slots().
     explicit ThreadPoolEvaluator(Function function, int slots = 0);
