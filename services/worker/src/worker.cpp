@@ -6,7 +6,6 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <condition_variable>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -14,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "ragmop/core/thread_pool.hpp"
 #include "ragmop/transport/topics.hpp"
 #include "result_batcher.hpp"
 
@@ -54,7 +54,6 @@ struct Worker::Impl {
     transport::Waiter waiter;
 
     std::mutex mutex;
-    std::condition_variable ready_cv;
     std::deque<Job> ready;                                   // defined, waiting for a slot
     std::map<std::pair<std::string, std::string>, std::vector<Job>> waiting;  // definition not yet here
     std::set<std::pair<std::string, std::string>> known;
@@ -64,11 +63,14 @@ struct Worker::Impl {
     ResultBatch pending;     // finished, not yet sent (result_batcher.hpp says when)
     std::mutex send_mutex;   // one batch on the wire at a time, so batches leave in order
     std::atomic<bool> stopping{false};
-    std::vector<std::thread> slots;
+    // Last, so it is closed before the state its tasks use: one posted task per job that
+    // enters `ready`, each flying the front job on its slot.
+    core::ThreadPool slots;
 
     Impl(transport::Domain& d, WorkerOptions o, std::unique_ptr<JobEvaluator> e)
         : domain(d), options(std::move(o)), evaluator(std::move(e)), definitions(d),
-          jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d) {
+          jobs(d, transport::worker_partition(options.worker_id)), results(d), status(d), waiter(d),
+          slots(options.slots) {
         pending.worker_id = options.worker_id;
         waiter.attach(definitions.condition());
         waiter.attach(jobs.condition());
@@ -110,51 +112,55 @@ struct Worker::Impl {
         status.write(s);
     }
 
-    void slot_loop(int slot) {
-        for (;;) {
-            Job job;
-            {
-                std::unique_lock<std::mutex> lock(mutex);
-                ready_cv.wait(lock, [&] { return stopping || !ready.empty(); });
-                if (stopping) return;
-                job = std::move(ready.front());
-                ready.pop_front();
-                ++busy;
-            }
-            if (options.test_slow_ms > 0) {
-                if (options.log)
-                    *options.log << "testing: job " << job.job_id << " attempt " << job.attempt << " started"
-                                 << std::endl;
-                std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
-            }
-            const auto t0 = std::chrono::steady_clock::now();
-            auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-            if (auto sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot)) {
-                if (stopping) return;
-                sample->session = job.session;
-                sample->job_id = job.job_id;
-                sample->attempt = job.attempt;
-                sample->worker_id = options.worker_id;
-                sample->wall_time_s = seconds();
-                finished_job(nullptr, &*sample);
-                continue;
-            }
-            const optimizer::EvaluationResult r =
-                evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
-            if (stopping) return;  // cancelled mid-flight: the coordinator re-sends the job
-            JobResult out;
-            out.session = job.session;
-            out.job_id = job.job_id;
-            out.attempt = job.attempt;
-            out.worker_id = options.worker_id;
-            out.ok = r.ok;
-            out.failure = r.failure;
-            out.payoff = r.payoff;
-            out.constraints = r.constraints;
-            out.last_burn_partials = r.last_burn_partials;
-            out.wall_time_s = seconds();
-            finished_job(&out, nullptr);
+    // Caller holds mutex.
+    void make_ready(Job job) {
+        ready.push_back(std::move(job));
+        slots.post([this](int slot) { fly_next(slot); });
+    }
+
+    // The front ready job on slot `slot`; its answer joins the pending batch.
+    void fly_next(int slot) {
+        Job job;
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (stopping || ready.empty()) return;
+            job = std::move(ready.front());
+            ready.pop_front();
+            ++busy;
         }
+        if (options.test_slow_ms > 0) {
+            if (options.log)
+                *options.log << "testing: job " << job.job_id << " attempt " << job.attempt << " started"
+                             << std::endl;
+            std::this_thread::sleep_for(std::chrono::milliseconds(options.test_slow_ms));
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+        if (auto sample = evaluator->evaluate_sample(job.case_id, job.content_hash, job.parameters, slot)) {
+            if (stopping) return;
+            sample->session = job.session;
+            sample->job_id = job.job_id;
+            sample->attempt = job.attempt;
+            sample->worker_id = options.worker_id;
+            sample->wall_time_s = seconds();
+            finished_job(nullptr, &*sample);
+            return;
+        }
+        const optimizer::EvaluationResult r =
+            evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
+        if (stopping) return;  // cancelled mid-flight: the coordinator re-sends the job
+        JobResult out;
+        out.session = job.session;
+        out.job_id = job.job_id;
+        out.attempt = job.attempt;
+        out.worker_id = options.worker_id;
+        out.ok = r.ok;
+        out.failure = r.failure;
+        out.payoff = r.payoff;
+        out.constraints = r.constraints;
+        out.last_burn_partials = r.last_burn_partials;
+        out.wall_time_s = seconds();
+        finished_job(&out, nullptr);
     }
 
     // A finished job's answer joins the pending batch; the batch leaves, with the
@@ -198,9 +204,8 @@ struct Worker::Impl {
                 auto it = waiting.find(key);
                 if (it != waiting.end()) {
                     waiting_count -= it->second.size();
-                    for (auto& j : it->second) ready.push_back(std::move(j));
+                    for (auto& j : it->second) make_ready(std::move(j));
                     waiting.erase(it);
-                    ready_cv.notify_all();
                 }
             } else if (s.state != transport::InstanceState::Alive) {
                 {
@@ -225,8 +230,7 @@ struct Worker::Impl {
                     *options.log << "worker " << options.worker_id << ": credit exceeded (job " << job.job_id
                                  << " arrived with every slot and queue place taken)" << std::endl;
                 if (known.count(key)) {
-                    ready.push_back(std::move(job));
-                    ready_cv.notify_one();
+                    make_ready(std::move(job));
                 } else {
                     waiting[key].push_back(std::move(job));
                     ++waiting_count;
@@ -244,12 +248,10 @@ Worker::Worker(transport::Domain& domain, WorkerOptions options, std::unique_ptr
 
 Worker::~Worker() {
     stop();
-    for (auto& t : impl_->slots)
-        if (t.joinable()) t.join();
+    impl_->slots.close();
 }
 
 void Worker::run() {
-    for (int k = 0; k < impl_->options.slots; ++k) impl_->slots.emplace_back([this, k] { impl_->slot_loop(k); });
     auto last = std::chrono::steady_clock::now();
     impl_->announce();
     int job_writers = 0, result_readers = 0;
@@ -271,19 +273,13 @@ void Worker::run() {
             last = now;
         }
     }
-    {
-        std::lock_guard<std::mutex> lock(impl_->mutex);
-        impl_->ready_cv.notify_all();
-    }
-    for (auto& t : impl_->slots)
-        if (t.joinable()) t.join();
+    impl_->slots.close();  // the jobs not yet flying are dropped; the coordinator re-sends them
 }
 
 void Worker::stop() {
     {
         std::lock_guard<std::mutex> lock(impl_->mutex);
         impl_->stopping = true;
-        impl_->ready_cv.notify_all();
     }
     impl_->evaluator->cancel();
     impl_->waiter.trigger();

@@ -1,20 +1,14 @@
-// The coordinator's case and study tasks on a bounded set of threads.
-//
-// Every accepted case or study used to get a thread of its own that was never joined:
-// 10^4 submitted cases meant 10^4 threads, and VSZ and memory maps grew by two maps per
-// finished case. Here at most max_threads tasks run at once; the others wait in FIFO
-// order (their status stays "queued"), and the threads are reused, so finished tasks
-// leave nothing behind. Which thread a task runs on, and when, never changes a result:
-// each case is deterministic on its own.
+// The coordinator's case and study tasks on a bounded set of threads: posted tasks of a
+// core::ThreadPool. At most max_threads tasks run at once; the others wait in FIFO order
+// (their status stays "queued"), and the threads are reused, so 10^4 submitted cases
+// neither start 10^4 threads nor leave anything behind when they finish. Which thread a
+// task runs on, and when, never changes a result: each case is deterministic on its own.
 #pragma once
 
-#include <condition_variable>
 #include <cstddef>
-#include <deque>
 #include <functional>
-#include <mutex>
-#include <thread>
-#include <vector>
+
+#include "ragmop/core/thread_pool.hpp"
 
 namespace ragmop::coordinator {
 
@@ -31,18 +25,11 @@ public:
     // Drops the queued tasks, waits for the running ones and joins every thread.
     void join();
 
-    std::size_t threads() const;  // started so far (never more than max_threads)
+    std::size_t threads() const;  // started and not yet joined (never more than max_threads)
     std::size_t queued() const;
 
 private:
-    void loop();
-    const std::size_t max_threads_;
-    mutable std::mutex mutex_;
-    std::condition_variable cv_;
-    std::deque<std::function<void()>> queue_;
-    std::vector<std::thread> threads_;
-    std::size_t idle_ = 0;
-    bool stopping_ = false;
+    core::ThreadPool pool_;
 };
 
 }  // namespace ragmop::coordinator
