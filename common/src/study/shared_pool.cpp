@@ -42,7 +42,7 @@ private:
 SharedPool::SharedPool(int slots)
     : impl_(std::make_shared<Impl>(slots > 0 ? slots : optimizer::ThreadPoolEvaluator::embedded_default_slots())) {}
 
-SharedPool::~SharedPool() { impl_->pool.close(); }
+SharedPool::~SharedPool() = default;  // the pool closes: its threads finish and are joined
 
 int SharedPool::slots() const { return impl_->pool.threads(); }
 

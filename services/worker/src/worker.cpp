@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <random>
@@ -146,8 +147,13 @@ struct Worker::Impl {
             finished_job(nullptr, &*sample);
             return;
         }
-        const optimizer::EvaluationResult r =
-            evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
+        optimizer::EvaluationResult r;
+        try {
+            r = evaluator->evaluate(job.case_id, job.content_hash, job.parameters, slot);
+        } catch (...) {
+            // Answered as a failed job: an escaped exception would leave the slot counted busy.
+            r = optimizer::thrown_result(std::current_exception());
+        }
         if (stopping) return;  // cancelled mid-flight: the coordinator re-sends the job
         JobResult out;
         out.session = job.session;
