@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,44 @@
 namespace {
 
 constexpr int kRuns = 24;
+
+// RAGMOP_BASIN_SEEDS="2,7,12": only those seeds (a quick look at a few runs; the
+// counters then describe those runs).
+bool selected(int seed) {
+    const char* list = std::getenv("RAGMOP_BASIN_SEEDS");
+    if (!list) return true;
+    const std::string s = "," + std::string(list) + ",";
+    return s.find("," + std::to_string(seed) + ",") != std::string::npos;
+}
+
+// With RAGMOP_BASIN_RUNS set, one line per run on stderr: the seed, the outcome, the
+// nominal's parameters (the feasibility phase's start when it did not fly), the first
+// feasible iterate's and the returned ones (which basin a run's restoration led it
+// into); with RAGMOP_BASIN_HISTORY also every iterate.
+void print_run(int seed, const ragmop::optimizer::OptimizationResult& r) {
+    if (!std::getenv("RAGMOP_BASIN_RUNS")) return;
+    const auto params = [](const std::vector<double>& p) {
+        std::string s;
+        for (double v : p) s += " " + std::to_string(v);
+        return s;
+    };
+    std::string first = " none";
+    for (const auto& rec : r.history)
+        if (rec.worst_constraint_error <= 1.0) {
+            first = " it " + std::to_string(rec.iteration) + " traj " + std::to_string(rec.trajectories) + ":" +
+                    params(rec.parameters);
+            break;
+        }
+    if (std::getenv("RAGMOP_BASIN_HISTORY"))
+        for (const auto& rec : r.history)
+            std::fprintf(stderr, "  it %2d %-12s traj %4d payoff %10.2f worst %9.3g alpha %8.3g |%s\n", rec.iteration,
+                         ragmop::optimizer::to_string(rec.kind), rec.trajectories, rec.payoff,
+                         rec.worst_constraint_error, rec.qy, params(rec.parameters).c_str());
+    std::fprintf(stderr, "seed %2d %-18s %4d traj %10.2f | nominal%s | first feasible%s | end%s\n", seed,
+                 ragmop::optimizer::to_string(r.status), r.counters.trajectories, r.payoff_at_targets.value_or(0.0),
+                 r.history.empty() ? "" : params(r.history.front().parameters).c_str(), first.c_str(),
+                 params(r.parameters).c_str());
+}
 
 // The counters both basin benchmarks report (listed at the top of this file).
 void report_basin(benchmark::State& state, int converged, int runs, std::vector<double> trajectories,
@@ -50,12 +90,14 @@ void BM_Basin(benchmark::State& state) {
     state.SetLabel(box.case_file + " " + ragmop::optimizer::to_string(method));
     const nlohmann::json doc =
         ragmop::read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + box.case_file);
-    int converged = 0, failed_start = 0;
+    int converged = 0, failed_start = 0, runs = 0;
     std::vector<double> trajectories, at_targets;
     double wall_s = 0.0;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         for (int seed = 1; seed <= kRuns; ++seed) {
+            if (!selected(seed)) continue;
+            ++runs;
             const ragmop::CaseSettings settings =
                 ragmop::case_from_json(ragmop::basin::random_nominal(doc, box, static_cast<std::uint64_t>(seed)));
             const ragmop::CaseProblem cp(settings);
@@ -63,6 +105,7 @@ void BM_Basin(benchmark::State& state) {
             ragmop::optimizer::OptimizerOptions options;
             options.method = method;
             const auto r = ragmop::optimizer::optimize(cp.problem(), *evaluator, options);
+            print_run(seed, r);
             if (r.status == ragmop::optimizer::OptimizationStatus::EvaluationFailed) ++failed_start;
             if (r.status != ragmop::optimizer::OptimizationStatus::Converged) continue;
             ++converged;
@@ -72,7 +115,7 @@ void BM_Basin(benchmark::State& state) {
         wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     state.counters["failed_start"] = failed_start;
-    report_basin(state, converged, kRuns, trajectories, at_targets, wall_s);
+    report_basin(state, converged, std::max(runs, 1), trajectories, at_targets, wall_s);
 }
 
 void configurations(benchmark::internal::Benchmark* b) {
