@@ -33,6 +33,16 @@ using namespace ragmop;
 
 namespace {
 
+optimizer::OptimizationResult optimize_seed(std::size_t box_index, std::uint64_t seed,
+                                           const optimizer::OptimizerOptions& options) {
+    const basin::Box& box = basin::boxes().at(box_index);
+    const nlohmann::json doc = read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + box.case_file);
+    const CaseSettings settings = case_from_json(basin::random_nominal(doc, box, seed));
+    const CaseProblem cp(settings);
+    auto evaluator = make_local_evaluator(settings, 2);
+    return optimizer::optimize(cp.problem(), *evaluator, options);
+}
+
 struct Basin {
     int converged = 0;
     std::vector<double> at_targets;
@@ -87,4 +97,26 @@ TEST(RandomNominals, ShuttleSampleReachesTheShippedOptimum) {
     for (double a : b.at_targets) EXPECT_LE(best_of(b) - a, 1e-4 * best_of(b)) << b.outcomes;
     constexpr double kShippedAtTargets = 36228.35;  // the shipped nominal's answer, kg
     EXPECT_LE(std::abs(best_of(b) - kShippedAtTargets), 1e-4 * kShippedAtTargets) << b.outcomes;
+}
+
+// The sample's random nominal seed 22 (CPTBL(2) 7.6°, CPTBL(3) 10.6°, 4 630 END off):
+// with the plain minimum-norm restoration its first feasible iterate is at CPTBL(2)
+// 13.8°, in the basin of the second local optimum (36 017.3 kg at the targets, 0.58 %
+// below the optimum: README "Random nominals"), and the run ends there at NMAX. With the
+// influence-scaled restoration (SqpOptions::influence_scaled_beyond, the default) the
+// early pitch moves less, the run is first feasible at CPTBL(2) 10.2° and converges to
+// the shipped sample's optimum (measured: 143 trajectories, 36 228.33 kg at the targets).
+TEST(RandomNominals, InfluenceScaledRestorationLeadsSampleSeed22ToTheOptimum) {
+    constexpr double kShippedAtTargets = 36228.35;  // the shipped nominal's answer, kg
+    optimizer::OptimizerOptions options;
+    options.method = optimizer::Method::Sqp;
+    const auto scaled = optimize_seed(0, 22, options);
+    EXPECT_EQ(scaled.status, optimizer::OptimizationStatus::Converged) << scaled.message;
+    ASSERT_TRUE(scaled.payoff_at_targets.has_value());
+    EXPECT_NEAR(*scaled.payoff_at_targets, kShippedAtTargets, 1e-4 * kShippedAtTargets);
+
+    options.sqp.influence_scaled_beyond = 0.0;  // the plain minimum-norm restoration
+    const auto plain = optimize_seed(0, 22, options);
+    ASSERT_TRUE(plain.payoff_at_targets.has_value());
+    EXPECT_LT(*plain.payoff_at_targets, (1.0 - 0.005) * kShippedAtTargets) << plain.message;
 }

@@ -82,6 +82,12 @@ TEST(OptimizerOptions, EachInvalidKnobIsNamedWithWhatItAccepts) {
     o.sqp.normal_fraction = 1.5;
     EXPECT_EQ(problem_of(o), "sqp.normal_fraction must be in (0, 1] (got 1.5)");
     o = {};
+    o.sqp.influence_power = -1.0;
+    EXPECT_EQ(problem_of(o), "sqp.influence_power must be >= 0 (got -1)");
+    o = {};
+    o.sqp.influence_scaled_beyond = -50.0;
+    EXPECT_EQ(problem_of(o), "sqp.influence_scaled_beyond must be >= 0 (got -50)");
+    o = {};
     o.feasibility_guard = -1.0;
     EXPECT_EQ(problem_of(o), "feasibility_guard must be >= 0 (0: no guard) (got -1)");
 }

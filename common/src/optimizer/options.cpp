@@ -56,6 +56,8 @@ void check_sqp(const SqpOptions& q, Check& c) {
            "in (0, 1]");
     c.real("sqp.penalty_factor", q.penalty_factor, q.penalty_factor >= 1.0, ">= 1");
     c.real("sqp.rank_threshold", q.rank_threshold, q.rank_threshold > 0.0 && q.rank_threshold < 1.0, "in (0, 1)");
+    c.real("sqp.influence_scaled_beyond", q.influence_scaled_beyond, q.influence_scaled_beyond >= 0.0, ">= 0");
+    c.real("sqp.influence_power", q.influence_power, q.influence_power >= 0.0, ">= 0");
 }
 
 }  // namespace

@@ -467,9 +467,14 @@ private:
         VectorXd dn = VectorXd::Zero(n_);
         if (target_rows.empty()) return dn;
         std::vector<bool> held(static_cast<std::size_t>(n_), false);
+        const VectorXd influence_weights = normal_step_weights(d, target_rows);
         VectorXd gn;
         for (;;) {
-            gn = min_norm_correction(d.jac, target_rows, current_.c, o_.sqp.rank_threshold, held);
+            gn = influence_weights.size() == 0
+                     ? min_norm_correction(d.jac, target_rows, current_.c, o_.sqp.rank_threshold, held)
+                     : VectorXd(influence_weights.asDiagonal() *
+                                min_norm_correction(d.jac * influence_weights.asDiagonal(), target_rows, current_.c,
+                                                    o_.sqp.rank_threshold, held));
             bool more = false;
             for (int j = 0; j < n_; ++j) {
                 if (held[static_cast<std::size_t>(j)]) {
@@ -491,6 +496,25 @@ private:
         }
         dn = std::max(cut, 0.0) * gn;
         return dn;
+    }
+
+    // Far outside the constraints (SqpOptions::influence_scaled_beyond), the weights w
+    // of the normal step's metric Σ (d_j / w_j)²: w_j = ‖A_j‖^-p on the restored rows,
+    // normalised to a largest weight of 1 (a parameter without influence keeps weight 1).
+    // The step is then w ⊙ (A diag(w))⁺(−c). Empty: the plain minimum-norm step.
+    VectorXd normal_step_weights(const Derivatives& d, const std::vector<Eigen::Index>& target_rows) const {
+        const double beyond = o_.sqp.influence_scaled_beyond;
+        if (!(beyond > 0.0) || !(current_.worst > beyond) || o_.sqp.influence_power == 0.0) return {};
+        VectorXd w(n_);
+        for (int j = 0; j < n_; ++j) {
+            double sq = 0.0;
+            for (const Eigen::Index r : target_rows) sq += d.jac(r, j) * d.jac(r, j);
+            w(j) = sq > 0.0 && std::isfinite(sq) ? std::pow(sq, -0.5 * o_.sqp.influence_power) : 0.0;
+        }
+        const double top = w.maxCoeff();
+        if (!(top > 0.0) || !std::isfinite(top)) return {};
+        for (int j = 0; j < n_; ++j) w(j) = w(j) > 0.0 ? w(j) / top : 1.0;
+        return w;
     }
 
     // The relaxed QP: min ∇fᵀd + ½dᵀBd with the linearised rows as far as the normal

@@ -185,6 +185,18 @@ struct SqpOptions {
     // Relative rank threshold of the minimum-norm least-squares solves (Gauss–Newton,
     // second-order and feasibility corrections).
     double rank_threshold = 1e-10;
+    // Far from the constraints (worst error above influence_scaled_beyond END; 0: never)
+    // the normal step is the minimum-norm Gauss–Newton step in the metric
+    // Σ_j (‖A_j‖^influence_power d_j)², ‖A_j‖ the norm of parameter j's column of the
+    // END-scaled Jacobian on the rows being restored: moving a parameter costs in
+    // proportion to its influence (power 1: Moré's column scaling). In the plain scaled
+    // metric the most influential parameter moves most, and from the §9.5 sample's
+    // random nominals that is CPTBL(2), the early pitch, which the restoration raised
+    // into the basin of the second local optimum (README "Random nominals"). 50 END is
+    // the manual's threshold for a scaled restoration (§3.3.1); the power 2 was chosen
+    // by measurement against 1 (the bench's 24 seeds of the sample).
+    double influence_scaled_beyond = 50.0;
+    double influence_power = 2.0;
 };
 
 struct OptimizerOptions {
