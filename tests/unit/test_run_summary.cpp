@@ -35,9 +35,9 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 TEST(RunSummary, BriefReportIsTheFinalLineOfRun) {
     // The line `ragmop run configs/cases/two-stage-demo.json` prints last (stderr; the
-    // same case as the golden summary): 6 significant digits tell 5594.7356 from 5594.6954.
+    // same case as the golden summary): 6 significant digits tell 5594.7092 from 5594.6954.
     EXPECT_EQ(RunSummary(demo_summary()).brief_report(),
-              "ragmop run: result: payload 5594.74 kg (5594.7 kg at the targets) from iteration 6");
+              "ragmop run: result: payload 5594.71 kg (5594.7 kg at the targets) from iteration 6");
     // Two payoffs alike to 6 digits get the digits that tell them apart.
     const nlohmann::json close = {
         {"payoff", {{"name", "payload"}, {"value", 7529.5123}, {"at_targets", 7529.5141}, {"unit", "kg"}, {"iteration", 4}}}};
@@ -57,18 +57,18 @@ TEST(RunSummary, FullReportNamesEveryField) {
     const std::string r = RunSummary(s).full_report();
     for (const char* want :
          {"Method                    sqp (convergence test first_order)", "Status                    converged",
-          "Reason                    first-order optimality 7.30541e-08 <= 1e-05",
+          "Reason                    first-order optimality 1.04454e-07 <= 1e-05",
           "Solution usable           yes (converged)", "Iterations                6",
           "Trajectories              63", "Evaluations               65", "Restoration steps         2",
           "Wall time                 1.25 s", "Payoff                    payload (code 1), maximised",
-          "returned point          5594.735577 kg, from iteration 6", "at the targets          5594.695387 kg",
+          "returned point          5594.709215 kg, from iteration 6", "at the targets          5594.695369 kg",
           // The optimality measures against their tolerances; the gain's is relative to
-          // max(|payoff|, 1): 1e-6 x 5594.7356 kg.
-          "first-order (reduced gradient)  7.30541e-08", "1e-05", "met", "predicted gain", "5.43043e-06 kg",
-          "0.00559474 kg (1e-06 x max(|payoff|, 1))",
+          // max(|payoff|, 1): 1e-6 x 5594.7092 kg.
+          "first-order (reduced gradient)  1.04454e-07", "1e-05", "met", "predicted gain", "2.30319e-05 kg",
+          "0.00559471 kg (1e-06 x max(|payoff|, 1))",
           // Every constraint: value, target, tolerance, residual (the golden's numbers).
-          "inertial_velocity", "7784.251853", "= 7784.27", "0.5", "-0.0181473", "inertial_flight_path_angle",
-          "= 0", "0.01", "radius", "6578162.614", "= 6578165", "100", "-2.38635",
+          "inertial_velocity", "7784.263792", "= 7784.27", "0.5", "-0.00620811", "inertial_flight_path_angle",
+          "= 0", "0.01", "radius", "6578164.162", "= 6578165", "100", "-0.838082",
           "Active bounds             none (bounded parameters: 1)", "Warnings (1)",
           "/optimization/parameters/3: TAUT(4) moves no function"})
         EXPECT_NE(r.find(want), std::string::npos) << "missing '" << want << "' in\n" << r;
