@@ -28,7 +28,13 @@ cmake --build "$build" -j"$jobs" --target "${targets[@]}"
 built=$(( $(date +%s) - start ))
 # detect_leaks: LeakSanitizer at exit (the default on x86-64 Linux; said so it stays on);
 # print_stacktrace: where an undefined-behaviour report came from.
-export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# alloc_dealloc_mismatch=0: valijson's CustomAllocator (Debian's valijson headers, used
+# by the case and study schema checks) allocates with nothrow operator new and frees
+# through a pointer to operator delete, which ASan in ragmop_tests sees as free() and
+# reports as a mismatch in every test that validates a case; ASan's suppression file
+# cannot silence that report, so the check is off (use-after-free, overflows and leaks
+# are still caught).
+export ASAN_OPTIONS="detect_leaks=1:alloc_dealloc_mismatch=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 start=$(date +%s)
 status=0
