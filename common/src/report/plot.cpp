@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <future>
 #include <iterator>
 #include <sstream>
 #include <string_view>
@@ -21,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "ragmop/core/number_text.hpp"
+#include "ragmop/core/thread_pool.hpp"
 #include "ragmop/report/boptbl.hpp"
 #include "ragmop/report/gnuplot_pool.hpp"
 
@@ -651,22 +651,9 @@ std::vector<RenderedPlot> render_plots(const std::vector<Plot>& plots, PlotForma
             draw_part(plots, format, data, outputs, plots.size() * k / parts, plots.size() * (k + 1) / parts,
                       tmp.path / fmt::format("plots-{}.gp", k));
         };
-        std::vector<std::future<void>> others;
-        for (std::size_t k = 1; k < parts; ++k) others.push_back(std::async(std::launch::async, part, k));
-        std::exception_ptr failed;
-        try {
-            part(0);
-        } catch (...) {
-            failed = std::current_exception();
-        }
-        for (auto& f : others) {  // every part has finished before the folder goes
-            try {
-                f.get();
-            } catch (...) {
-                if (!failed) failed = std::current_exception();
-            }
-        }
-        if (failed) std::rethrow_exception(failed);
+        // Every part has finished before run() returns, so before the folder goes.
+        core::ThreadPool drawers(static_cast<int>(parts));
+        core::ThreadPool::rethrow_first(drawers.run(parts, [&](std::size_t k, int) { part(k); }));
         bool all = true;
         for (std::size_t i = 0; i < plots.size(); ++i) {
             std::error_code ec;
