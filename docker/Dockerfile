@@ -25,22 +25,28 @@ COPY idl /src/idl
 COPY services /src/services
 COPY configs /src/configs
 WORKDIR /src
+# One step builds the three programs in a scratch tree, puts them (without debug
+# sections) and every shared library they load, by its soname in its real folder (/lib
+# is a link to /usr/lib), in /out for the runtime stage to copy as one tree, and removes
+# the scratch tree: the layer holds /out only (tens of MB), not the 4 GB build tree.
+# The flags are the host build's RelWithDebInfo -O2 without -g (same code, same
+# numbers as a host build, so host and container workers can share a pool).
 RUN --mount=type=cache,id=ragmop-ccache,target=/ccache \
     export CCACHE_DIR=/ccache CCACHE_BASEDIR=/src CCACHE_MAXSIZE=2G \
- && rm -rf /build \
- && cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRAGMOP_BUILD_TESTS=OFF -DRAGMOP_BUILD_BENCH=OFF \
+ && rm -rf /tmp/build /out \
+ && cmake -S . -B /tmp/build -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" \
+      -DRAGMOP_BUILD_TESTS=OFF -DRAGMOP_BUILD_BENCH=OFF \
       -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
- && cmake --build /build -j"$(nproc)" --target ragmop ragmop-coordinator ragmop-worker \
- && ccache --show-stats | grep -E 'Hits|Misses' || true
-# /out: the programs (without debug sections) and every shared library they load, by
-# its soname in its real folder (/lib is a link to /usr/lib), for the runtime stage to
-# copy as one tree.
-RUN mkdir -p /out/usr/local/bin \
+ && cmake --build /tmp/build -j"$(nproc)" --target ragmop ragmop-coordinator ragmop-worker \
+ && { ccache --show-stats | grep -E 'Hits|Misses' || true; } \
+ && mkdir -p /out/usr/local/bin \
  && for p in ragmop ragmop-coordinator ragmop-worker; do \
-      objcopy --strip-debug /build/bin/$p /out/usr/local/bin/$p; done \
+      objcopy --strip-debug /tmp/build/bin/$p /out/usr/local/bin/$p; done \
  && for lib in $(ldd /out/usr/local/bin/* | awk '/=> \// { print $3 }' | sort -u); do \
       dir=$(readlink -f "$(dirname "$lib")"); mkdir -p "/out$dir"; cp -L "$lib" "/out$dir/"; done \
- && mkdir -p /out/src && cp -r /src/configs /out/src/configs
+ && mkdir -p /out/src && cp -r /src/configs /out/src/configs \
+ && rm -rf /tmp/build
 
 FROM debian:bookworm AS runtime
 ENV DEBIAN_FRONTEND=noninteractive

@@ -3,7 +3,8 @@
 # would, with podman (runc, cgroupfs) and podman-compose 1.0.3:
 #   1. the debian:bookworm base image, made with debootstrap from apt's own Debian mirror
 #      and `podman import` when it is missing (no image registry is needed);
-#   2. docker/Dockerfile built (its layers and its ccache mount are the build cache: a
+#   2. docker/Dockerfile built, its build stage tagged too (its layers and its ccache mount
+#      are the build cache; untagged images of earlier builds are pruned after it: a
 #      rerun rebuilds nothing, a source change recompiles only what changed);
 #   3. docker/compose.yaml up with one coordinator and three workers on the compose
 #      file's own internal network (made here, removed at the end: no host interface);
@@ -84,10 +85,24 @@ say "base image $BASE: $(podman image inspect -f '{{.Size}}' "$BASE") bytes"
 # ---- 2. the image ----
 say "building $IMAGE from docker/Dockerfile (cached layers and ccache mount)"
 b0=$(date +%s)
-podman build -f "$SRC/docker/Dockerfile" --ignorefile "$SRC/docker/Dockerfile.dockerignore" \
-  --layers -t "$IMAGE" "$SRC" >"$WORK/build.log" 2>&1 || { tail -n 40 "$WORK/build.log"; fail "podman build failed"; }
+avail_mb=$(df -Pm /var/lib/containers 2>/dev/null | awk 'NR == 2 { print $4 }' || true)
+say "free space for podman's storage: ${avail_mb:-unknown} MB"
+# The build stage is tagged too ($IMAGE-build), so its layers (the compilers' install
+# above all) are an image's, not dangling: the prune below removes only what earlier
+# builds of other sources left, and the next build still finds its cache.
+podman_build() {
+  podman build -f "$SRC/docker/Dockerfile" --ignorefile "$SRC/docker/Dockerfile.dockerignore" \
+    --layers "$@" "$SRC" >>"$WORK/build.log" 2>&1 \
+    || { tail -n 40 "$WORK/build.log"; fail "podman build $* failed (free space before the build: ${avail_mb:-unknown} MB)"; }
+}
+podman_build --target build -t "$IMAGE-build"
+podman_build -t "$IMAGE"
 grep -E 'Hits|Misses' "$WORK/build.log" | sed 's/^/  ccache: /' || true
 say "image built in $(( $(date +%s) - b0 )) s: $(podman image inspect -f '{{.Size}}' "$IMAGE") bytes"
+# Untagged images are what builds of earlier sources left (each a build stage and a
+# runtime image): without this they pile up run after run until the disk is full.
+podman image prune -f >"$WORK/prune.log" 2>&1 || true
+say "stale images removed: $(grep -c . "$WORK/prune.log" || true)"
 for forbidden in cc1plus g++ chromium cmake; do
   if podman run --rm "$IMAGE" sh -c "command -v $forbidden || find / -xdev -name $forbidden -type f 2>/dev/null | head -n 1" \
       | grep -q .; then
