@@ -85,10 +85,15 @@ say "base image $BASE: $(podman image inspect -f '{{.Size}}' "$BASE") bytes"
 # ---- 2. the image ----
 say "building $IMAGE from docker/Dockerfile (cached layers and ccache mount)"
 b0=$(date +%s)
+# Untagged images are what builds of earlier sources left (each a build stage and a
+# runtime image): without pruning they pile up run after run until the disk is full.
+# Pruned before the build (so a full disk from earlier runs does not fail this one) and
+# after it (what this build replaced).
+podman image prune -f >"$WORK/prune.log" 2>&1 || true
 avail_mb=$(df -Pm /var/lib/containers 2>/dev/null | awk 'NR == 2 { print $4 }' || true)
 say "free space for podman's storage: ${avail_mb:-unknown} MB"
 # The build stage is tagged too ($IMAGE-build), so its layers (the compilers' install
-# above all) are an image's, not dangling: the prune below removes only what earlier
+# above all) are an image's, not dangling: the prunes remove only what earlier
 # builds of other sources left, and the next build still finds its cache.
 podman_build() {
   podman build -f "$SRC/docker/Dockerfile" --ignorefile "$SRC/docker/Dockerfile.dockerignore" \
@@ -99,9 +104,7 @@ podman_build --target build -t "$IMAGE-build"
 podman_build -t "$IMAGE"
 grep -E 'Hits|Misses' "$WORK/build.log" | sed 's/^/  ccache: /' || true
 say "image built in $(( $(date +%s) - b0 )) s: $(podman image inspect -f '{{.Size}}' "$IMAGE") bytes"
-# Untagged images are what builds of earlier sources left (each a build stage and a
-# runtime image): without this they pile up run after run until the disk is full.
-podman image prune -f >"$WORK/prune.log" 2>&1 || true
+podman image prune -f >>"$WORK/prune.log" 2>&1 || true
 say "stale images removed: $(grep -c . "$WORK/prune.log" || true)"
 for forbidden in cc1plus g++ chromium cmake; do
   if podman run --rm "$IMAGE" sh -c "command -v $forbidden || find / -xdev -name $forbidden -type f 2>/dev/null | head -n 1" \
