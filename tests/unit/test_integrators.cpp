@@ -7,8 +7,8 @@
 //
 // Tolerances: CVODE at relative 1e-11, absolute 1e-12 (set below) locates the root to
 // within its own error, ≲ 1e-8 over t ≤ 6; RK4 with h = 0.01 has global error
-// ≈ h⁴ t/180 ≈ 6e-13·t in x, and its secant search stops at 1e-10 in the step length,
-// so 1e-8 holds for both. Energy x² + v² = 1 to the same order.
+// ≈ h⁴ t/180 ≈ 6e-13·t in x, and its root search places the event at most 1e-10 after
+// the root, so 1e-8 holds for both. Energy x² + v² = 1 to the same order.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,6 +115,75 @@ TEST(Integrators, Rk4LocatesRootsAndStopsAtTheStopTime) {
     FlightCounters c;
     rk4.read_counters(c);
     EXPECT_GE(c.rhs_evaluations, 4 * c.steps);
+}
+
+// A vertical coast in uniform gravity, x'' = −g0 from x = 0, v = v0: RK4 is exact on it
+// (the solution is a quadratic in t, and every stage of a full or partial step
+// reproduces it; no truncation error), so the located event times are those of the RK4
+// root search alone, against closed forms: the level L is reached rising at
+// (v0 − √(v0² − 2 g0 L))/g0, the apogee (v falling through 0) at v0/g0. The contract
+// (rk4_integrator.hpp): the event at most 1e-10 s after the root, never before it; the
+// closed forms and t + h carry ~1e-14 s of rounding (kRounding). And the search is
+// cheap: each of its evaluations is a partial step of 3 right-hand sides (k1 shared),
+// 6 for the two roots here with 1 s steps, bound 8 (the Illinois iteration it replaced
+// took 31).
+class VerticalCoast final : public OdeSystem {
+public:
+    static constexpr double kG0 = 9.80665, kV0 = 300.0, kLevel = 1000.0;
+    bool rhs(double, const State& y, State& ydot) override {
+        ydot.fill(0.0);
+        ydot[kRx] = y[kVx];
+        ydot[kVx] = -kG0;
+        return true;
+    }
+    bool roots(double, const State& y, double* g) override {
+        g[0] = y[kRx] - kLevel;
+        g[1] = y[kVx];
+        return true;
+    }
+    bool root(int i, double t, const State& y, double& g) override {
+        double all[2];
+        roots(t, y, all);
+        g = all[i];
+        return true;
+    }
+    int root_count() const override { return 2; }
+    int root_direction(int i) const override { return i == 0 ? +1 : -1; }
+};
+
+TEST(Integrators, Rk4LocatesALevelAndAnApogeeToTheirClosedFormTimes) {
+    constexpr double kRounding = 1e-13;
+    VerticalCoast sys;
+    Rk4Integrator rk4;
+    rk4.begin(tight(), sys);
+    State y0{};
+    y0[kVx] = VerticalCoast::kV0;
+    rk4.restart(0.0, y0, 100.0, 1.0);
+    const double g0 = VerticalCoast::kG0, v0 = VerticalCoast::kV0;
+    const double t_level = (v0 - std::sqrt(v0 * v0 - 2.0 * g0 * VerticalCoast::kLevel)) / g0;
+    const double t_apogee = v0 / g0;
+
+    StepOutcome out = run_to_event(rk4);
+    ASSERT_EQ(out.kind, StepKind::Root);
+    EXPECT_NE(out.roots[0], 0);
+    EXPECT_GE(out.t - t_level, -kRounding);
+    EXPECT_LE(out.t - t_level, 1e-10 + kRounding);
+    EXPECT_GT(out.y[kRx] - VerticalCoast::kLevel, 0.0);  // the level is crossed where the event is placed
+
+    out = run_to_event(rk4);
+    ASSERT_EQ(out.kind, StepKind::Root);
+    EXPECT_NE(out.roots[1], 0);
+    EXPECT_GE(out.t - t_apogee, -kRounding);
+    EXPECT_LE(out.t - t_apogee, 1e-10 + kRounding);
+    EXPECT_LE(out.y[kVx], 0.0);
+    EXPECT_NEAR(out.y[kRx], v0 * v0 / (2.0 * g0), 1e-6);  // the apogee height, v0²/2g0
+
+    // Every step costs 4 right-hand sides; the rest are the two searches' partial steps.
+    FlightCounters c;
+    rk4.read_counters(c);
+    const long search_evaluations = (c.rhs_evaluations - 4 * c.steps) / 3;
+    EXPECT_EQ((c.rhs_evaluations - 4 * c.steps) % 3, 0);
+    EXPECT_LE(search_evaluations, 8);
 }
 
 // Dense output inside the last step and the print states: CVODE interpolates (its

@@ -64,11 +64,11 @@ TEST(RunSummary, FullReportNamesEveryField) {
           "returned point          5594.709215 kg, from iteration 6", "at the targets          5594.695369 kg",
           // The optimality measures against their tolerances; the gain's is relative to
           // max(|payoff|, 1): 1e-6 x 5594.7092 kg.
-          "first-order (reduced gradient)  1.04454e-07", "1e-05", "met", "predicted gain", "2.30319e-05 kg",
+          "first-order (reduced gradient)  1.04454e-07", "1e-05", "met", "predicted gain", "2.30304e-05 kg",
           "0.00559471 kg (1e-06 x max(|payoff|, 1))",
           // Every constraint: value, target, tolerance, residual (the golden's numbers).
           "inertial_velocity", "7784.263792", "= 7784.27", "0.5", "-0.00620811", "inertial_flight_path_angle",
-          "= 0", "0.01", "radius", "6578164.162", "= 6578165", "100", "-0.838082",
+          "= 0", "0.01", "radius", "6578164.162", "= 6578165", "100", "-0.838081",
           "Active bounds             none (bounded parameters: 1)", "Warnings (1)",
           "/optimization/parameters/3: TAUT(4) moves no function"})
         EXPECT_NE(r.find(want), std::string::npos) << "missing '" << want << "' in\n" << r;

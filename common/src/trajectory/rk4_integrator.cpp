@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "same_bits.hpp"
+#include "sign_change.hpp"
 
 namespace ragmop::detail {
 
@@ -45,30 +46,20 @@ bool Rk4Integrator::advance(double t0, const State& y0, double h, State& y1) {
 }
 
 Rk4Integrator::RootPoint Rk4Integrator::locate_root(int i, const RootPoint& end, double g_start) {
-    const std::size_t k = static_cast<std::size_t>(i);
     RootPoint at_b = end;
-    double a = 0.0, b = end.h, ga = g_start, gb = end.g[k];
     RootPoint trial;
     bool moved = false;  // b moved off the step's end: its other event functions are still to evaluate
-    for (int it = 0; it < 60 && b - a > 1e-10; ++it) {
-        double c = b - gb * (b - a) / (gb - ga);
-        if (!(c > a && c < b)) c = 0.5 * (a + b);
-        trial.h = c;
-        double gc = 0.0;
-        if (!advance(t_, y_, c, trial.y) || !system_->root(i, t_ + c, trial.y, gc)) break;
-        if ((gc > 0) == (gb > 0)) {
-            b = c;
-            gb = gc;
-            ga *= 0.5;
-            at_b.h = trial.h;
-            at_b.y = trial.y;
-            moved = true;
-        } else {
-            a = c;
-            ga = gc;
-            gb *= 0.5;
-        }
-    }
+    const auto eval = [&](double h, double& g) {
+        trial.h = h;
+        return advance(t_, y_, h, trial.y) && system_->root(i, t_ + h, trial.y, g);
+    };
+    const auto keep_after = [&] {
+        at_b.h = trial.h;
+        at_b.y = trial.y;
+        moved = true;
+    };
+    locate_sign_change(0.0, g_start, end.h, end.g[static_cast<std::size_t>(i)], kRootBracket_s, kRootEvaluations,
+                       eval, keep_after);
     // Every event function at b (found_roots reads them); a failure here is the flight's
     // model failure, which the sequencer reports.
     if (moved) system_->roots(t_ + at_b.h, at_b.y, at_b.g.data());

@@ -1,7 +1,9 @@
 // Classic fixed-step RK4 (KIND = 2) behind the Integrator interface, with the same event
-// functions as CVODE: a root inside a step is located by secant (Illinois) iteration on
-// the step length from the step's start. Every partial step from the step's start (the
-// root iterations, the step maxima's samples) shares its first stage k1 = f(t0, y0),
+// functions as CVODE: a root inside a step is located on the step length from the step's
+// start, as a sign change of the event function at the end of a partial RK4 step of
+// that length (sign_change.hpp: the event lands at most kRootBracket_s after the root of
+// that function, never before it). Every partial step from the step's start (the root
+// iterations, the step maxima's samples) shares its first stage k1 = f(t0, y0),
 // evaluated once per step. Private to the engine.
 #pragma once
 
@@ -31,6 +33,13 @@ private:
     bool deriv(double t, const State& s, State& out);
     // One RK4 step of length h from (t0, y0).
     bool advance(double t0, const State& y0, double h, State& y1);
+    // The located root's bracket [s]: the event is placed at most this long after the
+    // root of the partial step's event function (1e-10 s: far below anything the flight
+    // resolves, far above the rounding of t ≈ 1e3 s, ~1e-13 s).
+    static constexpr double kRootBracket_s = 1e-10;
+    // Evaluations a root may take (a simple root takes 2–8 from a step's bracket; the
+    // bisection safeguard halves a 2 s bracket to 1e-10 s within 4 × 35).
+    static constexpr int kRootEvaluations = 160;
     // Where root i lies in (0, h] of the step from its start: the step length, the state
     // there and every event function there (the iterations evaluate root i alone, from
     // only the models it reads; the others once, where it ends).
