@@ -1,11 +1,14 @@
 // The step maxima's sampler contract: the sample at the step's middle asks for every
-// quantity (all three raise the running maxima), a golden-section search asks only for
-// the quantity it locates, and what a sampler leaves out of a partial sample is never
+// quantity (all three raise the running maxima), a search asks only for the quantity it
+// locates, and what a sampler leaves out of a partial sample is never
 // read — so a flight may evaluate only the models that quantity needs
 // (Flight::extremes_at) and locate the same maxima, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -44,9 +47,9 @@ Located locate(bool partial) {
     return out;
 }
 
-TEST(StepMaxima, GoldenSearchAsksOnlyForTheQuantityItLocates) {
+TEST(StepMaxima, SearchAsksOnlyForTheQuantityItLocates) {
     const Located full = locate(false);
-    ASSERT_GT(full.requests.size(), 3u);  // the middle, then golden-section searches
+    ASSERT_GT(full.requests.size(), 3u);  // the middle, then the searches
     EXPECT_EQ(full.requests.front(), kAllExtremes);
     for (std::size_t k = 1; k < full.requests.size(); ++k) {
         EXPECT_GE(full.requests[k], 0) << "request " << k;
@@ -67,11 +70,44 @@ TEST(StepMaxima, QuantitiesLeftOutOfAPartialSampleAreNotRead) {
         EXPECT_EQ(partial.running[i], full.running[i]) << i;
         EXPECT_FALSE(std::isnan(partial.running[i])) << i;
     }
-    // The peaks (1, 2, 0.5) are located to the golden search's resolution: within 1e-6
-    // of the step of the peak time, so below f''/2 (1e-6)^2 <= 3e-12 of the peak value.
+    // The peaks (1, 2, 0.5) are located to the search's resolution: within 1e-6 of the
+    // step of the peak time, so below f''/2 (1e-6)^2 <= 3e-12 of the peak value.
     EXPECT_NEAR(full.running[0], 1.0, 1e-11);
     EXPECT_NEAR(full.running[1], 2.0, 1e-11);
     EXPECT_NEAR(full.running[2], 0.5, 1e-11);
+}
+
+// Brent's method from the step's parabola: on these parabolas its first step is the
+// vertex, and it needs 3 samples a peak to bracket it to 1e-6 of the step (measured;
+// the golden-section search it replaced took 31). On smooth peaks that are not
+// parabolas (a Gaussian, a Lorentzian, a sine; peaks 1 at 0.37, 0.62 and π/6) it takes
+// 5-10 (bound 12) and the located values are within 1e-12 of the peaks (the value's
+// error is quadratic in the peak time's).
+TEST(StepMaxima, BrentsSearchTakesFewSamplesAPeak) {
+    const auto count = [](const std::function<ExtremeValues(double)>& f, ExtremeValues& running) {
+        const ExtremeSample start{0.0, f(0.0)}, end{1.0, f(1.0)};
+        for (std::size_t i = 0; i < 3; ++i) running[i] = std::max(start.f[i], end.f[i]);
+        std::array<int, 3> samples{};
+        const ExtremeSampler sample = [&](double t, int which, ExtremeValues& v) {
+            v = f(t);
+            if (which != kAllExtremes) ++samples[static_cast<std::size_t>(which)];
+            return true;
+        };
+        locate_step_maxima(nullptr, start, end, sample, running);
+        return samples;
+    };
+    ExtremeValues running{};
+    const std::array<int, 3> on_parabolas = count(humps, running);
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_LE(on_parabolas[i], 3) << i;
+    const auto smooth = [](double t) -> ExtremeValues {
+        return {std::exp(-50.0 * (t - 0.37) * (t - 0.37)), 1.0 / (1.0 + 40.0 * (t - 0.62) * (t - 0.62)),
+                std::sin(3.0 * t)};
+    };
+    const std::array<int, 3> on_smooth = count(smooth, running);
+    for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_LE(on_smooth[i], 12) << i;
+        EXPECT_NEAR(running[i], 1.0, 1e-12) << i;
+    }
 }
 
 }  // namespace

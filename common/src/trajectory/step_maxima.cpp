@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <tuple>
 
 namespace ragmop::detail {
@@ -11,39 +12,77 @@ namespace {
 // A step is examined when one of its end values is within this fraction of the running
 // maximum (a hump well below the maximum cannot become it within one perturbation).
 constexpr double kNearFraction = 0.5;
-constexpr double kGolden = 0.6180339887498949;
+constexpr double kGoldenSection = 0.3819660112501051;  // (3 − √5)/2
 constexpr double kRelativeWidth = 1e-6;
-constexpr int kMaxGoldenIterations = 100;
+constexpr int kMaxSamples = 100;
 
-double golden_maximum(double a, double b, int i, const ExtremeSampler& sample, double best) {
-    ExtremeValues v{};
-    double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
-    if (!sample(c, i, v)) return best;
-    double fc = v[static_cast<std::size_t>(i)];
-    if (!sample(d, i, v)) return best;
-    double fd = v[static_cast<std::size_t>(i)];
-    const double width = kRelativeWidth * (b - a);
-    // 29 iterations shrink any interval to kRelativeWidth of itself; the cap ends the
-    // search on a step only a few ulps wide, whose width rounding cannot shrink (a
-    // 6-stage flight hung here on a 6e-14 s step at t = 438 s).
-    for (int iteration = 0; iteration < kMaxGoldenIterations && b - a > width; ++iteration) {
-        if (fc >= fd) {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - kGolden * (b - a);
-            if (!sample(c, i, v)) break;
-            fc = v[static_cast<std::size_t>(i)];
+// The maximum of quantity i over [a, b] by Brent's method (Brent 1973, "Algorithms for
+// minimization without derivatives", ch. 5: parabolic interpolation through the best
+// three samples, a golden-section step where the parabola is not trusted), started from
+// the step's parabola: x = the middle (value fx, already sampled), the other two points
+// the step's ends (values fa, fb). It ends with the maximum bracketed to about
+// kRelativeWidth of the step, as a golden-section search would, in a few samples rather
+// than ~30 (the quantities are smooth: their parabola is nearly exact). The cap ends
+// the search on a step only a few ulps wide, whose width rounding cannot shrink (a
+// 6-stage flight hung on a 6e-14 s step at t = 438 s).
+double interior_maximum(double a, double b, double fa, double x, double fx, double fb, int i,
+                        const ExtremeSampler& sample, double best) {
+    // Brent's minimisation of −f, in his names: x the best point, w the second best, v
+    // the previous w; e the step before last, d the last step.
+    double w = b, v = a, fw = -fb, fv = -fa;
+    fx = -fx;
+    // Both "steps" start at the bracket's width, so that the first two steps may be
+    // parabolic (Brent starts them at 0: a golden-section step first).
+    double d = b - a, e = b - a;
+    const double t = 0.25 * kRelativeWidth * (b - a);
+    ExtremeValues values{};
+    for (int n = 0; n < kMaxSamples; ++n) {
+        const double m = 0.5 * (a + b), tol = 4.0 * std::numeric_limits<double>::epsilon() * std::abs(x) + t;
+        if (std::abs(x - m) <= 2.0 * tol - 0.5 * (b - a)) break;
+        double p = 0.0, q = 0.0, r = 0.0;
+        if (std::abs(e) > tol) {
+            r = (x - w) * (fx - fv);
+            q = (x - v) * (fx - fw);
+            p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if (q > 0.0) p = -p;
+            q = std::abs(q);
+            r = e;
+            e = d;
+        }
+        if (std::abs(p) < std::abs(0.5 * q * r) && p > q * (a - x) && p < q * (b - x)) {
+            d = p / q;  // the parabola's vertex, not too close to the bracket's ends
+            const double u = x + d;
+            if (u - a < 2.0 * tol || b - u < 2.0 * tol) d = x < m ? tol : -tol;
         } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + kGolden * (b - a);
-            if (!sample(d, i, v)) break;
-            fd = v[static_cast<std::size_t>(i)];
+            e = (x < m ? b : a) - x;
+            d = kGoldenSection * e;
+        }
+        const double u = x + (std::abs(d) >= tol ? d : (d > 0.0 ? tol : -tol));
+        if (!sample(u, i, values)) break;
+        const double fu = -values[static_cast<std::size_t>(i)];
+        if (fu <= fx) {
+            (u < x ? b : a) = x;
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            (u < x ? a : b) = u;
+            if (fu <= fw || w == x) {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if (fu <= fv || v == x || v == w) {
+                v = u;
+                fv = fu;
+            }
         }
     }
-    return std::max({best, fc, fd});
+    return std::max(best, -fx);
 }
 
 // Whether quantity i may peak inside [t0, t1] (see the header).
@@ -85,7 +124,7 @@ void locate_step_maxima(const ExtremeSample* before, const ExtremeSample& start,
         if (!(vertex > -1.0 && vertex < 1.0)) continue;
         const double predicted = fm[i] - 0.125 * (f1[i] - f0[i]) * (f1[i] - f0[i]) / curvature;
         if (predicted < running[i] * (1.0 - 1e-6)) continue;
-        running[i] = golden_maximum(t0, t1, static_cast<int>(i), sample, running[i]);
+        running[i] = interior_maximum(t0, t1, f0[i], tm, fm[i], f1[i], static_cast<int>(i), sample, running[i]);
     }
 }
 

@@ -11,12 +11,14 @@
 // step's start) — unless the previous step's start shows the quantity monotone over
 // both steps with its slope not yet halved, in which case its peak (slope 0, by linear
 // extrapolation of the slope) lies beyond this step, or decreasing on both, so that the
-// extra evaluation is spent only near a peak. A parabola through the three samples says whether the step holds an
-// interior maximum that could beat the running one, and if so the maximum is located on
-// the interpolant by golden-section search to 1e-6 of the step. The interpolant is
-// accurate to the integration tolerance (relative 1e-11 by default), so the located
-// maximum moves continuously with the parameters to that accuracy — as max q does
-// through its dq/dt = 0 root. Maxima at event boundaries (burnout accelerations) are
+// extra evaluation is spent only near a peak. A parabola through the three samples says
+// whether the step holds an interior maximum that could beat the running one, and if so
+// the maximum is located on the interpolant by Brent's method (parabolic interpolation
+// started from those three samples, golden-section steps where it is not trusted) to
+// about 1e-6 of the step, in 3-10 samples. The interpolant is accurate to the
+// integration tolerance (relative 1e-11 by default), so the located maximum moves
+// continuously with the parameters to that accuracy — as max q does through its
+// dq/dt = 0 root. Maxima at event boundaries (burnout accelerations) are
 // exact already: the engine records the state there.
 #pragma once
 
@@ -29,7 +31,7 @@ namespace ragmop::detail {
 using ExtremeValues = std::array<double, 3>;
 
 // Which quantities a sample must give: every one (kAllExtremes), or only quantity i,
-// the one a golden-section search is locating (the others are not read, so the sampler
+// the one a search is locating (the others are not read, so the sampler
 // may skip the models only they need).
 constexpr int kAllExtremes = -1;
 
