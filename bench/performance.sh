@@ -89,6 +89,21 @@
 #                       root location (~25 %: ~28 Illinois iterations of a partial RK4
 #                       step each, to a 1e-10 s bracket), the atmosphere and aero splines;
 #                       three-stage: re-validating the rebuilt case JSON (~25 %)
+#
+# 2026-12-22, trajectory cost: event roots and step maxima, branch s32b (from 80a5a8e),
+# callgrind instructions per trajectory in an optimisation (same trajectory counts:
+# sample 95, demo 63, max-q 72, three-stage 116; the RK4 results move in the last
+# digits, the sample's only in its summary extremes, ~1e-13):
+#   RK4 event roots     Anderson-Bjorck regula falsi (sign_change.hpp) for the Illinois
+#                       iteration, which converged as a bisection: 2-7 partial steps a
+#                       root instead of 26-36; demo 3.99 -> 3.17 M, max-q 4.03 -> 3.18 M,
+#                       three-stage 7.78 -> 6.43 M
+#   step maxima         Brent's method from the step's parabola for the golden-section
+#                       search: 3-10 samples a peak instead of 31; demo 3.17 -> 2.80 M,
+#                       max-q 3.18 -> 2.79 M, three-stage 6.43 -> 6.10 M, sample 43.55 ->
+#                       40.73 M
+#   against cea5d13     demo 5.84 -> 2.80 M (0.48x), max-q 5.89 -> 2.79 M (0.47x),
+#                       three-stage 11.13 -> 6.10 M (0.55x), sample 72.97 -> 40.73 M (0.56x)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
