@@ -27,7 +27,7 @@
 // search's secant iterations (28 % of the demo) and the step maxima's samples (24 %), at
 // ~2 300 instructions per evaluation (attitude iterations 23 %, atmosphere 11 %, aero
 // splines 9 %). Since then the root search takes 2-7 partial steps a root (26-36 before)
-// and the maxima search 3-10 samples a peak (31): bench/performance.sh has the figures.
+// and the maxima search 8-19 samples a peak (31): bench/performance.sh has the figures.
 // CPU per trajectory (bench cpu column, load average 8-60, so to ~10-30 %): sample 5.6-6.0
 // -> 3.9 ms, demo 0.655 -> 0.480 ms, max-q 0.763 -> 0.476 ms, three-stage 1.09 -> 0.673 ms.
 #include <benchmark/benchmark.h>

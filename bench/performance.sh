@@ -99,7 +99,9 @@
 #                       root instead of 26-36; demo 3.99 -> 3.17 M, max-q 4.03 -> 3.18 M,
 #                       three-stage 7.78 -> 6.43 M
 #   step maxima         Brent's method from the step's parabola for the golden-section
-#                       search: 3-10 samples a peak instead of 31; demo 3.17 -> 2.80 M,
+#                       search: 8-19 samples a peak instead of 31 (3 on a parabola; the
+#                       last few are golden-section steps in the quantities' ~1e-13
+#                       noise near the peak); demo 3.17 -> 2.80 M,
 #                       max-q 3.18 -> 2.79 M, three-stage 6.43 -> 6.10 M, sample 43.55 ->
 #                       40.73 M
 #   against cea5d13     demo 5.84 -> 2.80 M (0.48x), max-q 5.89 -> 2.79 M (0.47x),
