@@ -125,8 +125,8 @@ TEST(Integrators, Rk4LocatesRootsAndStopsAtTheStopTime) {
 // (rk4_integrator.hpp): the event at most 1e-10 s after the root, never before it; the
 // closed forms and t + h carry ~1e-14 s of rounding (kRounding). And the search is
 // cheap: each of its evaluations is a partial step of 3 right-hand sides (k1 shared),
-// 6 for the two roots here with 1 s steps, bound 8 (the Illinois iteration it replaced
-// took 31).
+// 6 for the two roots here with 1 s steps, bound 8 (a bisection of the 1 s steps takes
+// 34 a root).
 class VerticalCoast final : public OdeSystem {
 public:
     static constexpr double kG0 = 9.80665, kV0 = 300.0, kLevel = 1000.0;

@@ -7,9 +7,9 @@
 // with that slack (kRounding).
 //
 // Evaluation counts: each evaluation is a partial RK4 step in a flight, so the counts
-// are part of the contract. The bounds are the counts measured on these functions plus
-// one (regula falsi with the Anderson–Björck modification converges with order ≈ 1.7);
-// the Illinois iteration it replaced took 26–36 on the flights' event functions.
+// are part of the contract. The bounds for smooth simple roots are the counts measured
+// on these functions plus one (regula falsi with the Anderson–Björck modification converges with order ≈ 1.7);
+// a bisection takes 34 to shrink a 1 s bracket to 1e-10.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -79,7 +79,7 @@ TEST(StepMaxima, QuantitiesLeftOutOfAPartialSampleAreNotRead) {
 
 // Brent's method from the step's parabola: on these parabolas its first step is the
 // vertex, and it needs 3 samples a peak to bracket it to 1e-6 of the step (measured;
-// the golden-section search it replaced took 31). On smooth peaks that are not
+// golden section alone takes 31). On smooth peaks that are not
 // parabolas (a Gaussian, a Lorentzian, a sine; peaks 1 at 0.37, 0.62 and π/6) it takes
 // 5-10 (bound 12) and the located values are within 1e-12 of the peaks (the value's
 // error is quadratic in the peak time's).

@@ -37,7 +37,7 @@ private:
     // root of the partial step's event function (1e-10 s: far below anything the flight
     // resolves, far above the rounding of t ≈ 1e3 s, ~1e-13 s).
     static constexpr double kRootBracket_s = 1e-10;
-    // Evaluations a root may take (a simple root takes 2–8 from a step's bracket; the
+    // Evaluations a root may take (a simple root takes 2–12 from a step's bracket; the
     // bisection safeguard halves a 2 s bracket to 1e-10 s within 4 × 35).
     static constexpr int kRootEvaluations = 160;
     // Where root i lies in (0, h] of the step from its start: the step length, the state

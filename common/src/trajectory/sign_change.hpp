@@ -10,8 +10,8 @@
 // that bracket. A root of a continuous g therefore lies in the returned [a, b], and the
 // event is placed at b: at most tol after the root, never before it (g has crossed
 // there). It stops early only when an evaluation fails (the bracket so far is returned,
-// failed) or after max_evaluations (then b − a may exceed tol; a continuous g with a
-// simple root needs about 4–8, see below).
+// failed) or after max_evaluations (then b − a may exceed tol; a smooth g with a simple
+// root needs 2–12 from a bracket of 1–2 s, the flights' event functions 2–7).
 //
 // Method: regula falsi with the Anderson–Björck modification (Anderson & Björck 1973,
 // BIT 13:253): when the new point falls on the same side as the previous one, the

@@ -22,7 +22,7 @@ constexpr int kMaxSamples = 100;
 // the step's parabola: x = the middle (value fx, already sampled), the other two points
 // the step's ends (values fa, fb). It ends with the maximum bracketed to about
 // kRelativeWidth of the step, as a golden-section search would, in 8-19 samples on the
-// flights rather than 31 (3 on a parabola: its first step is the vertex). The cap ends
+// flights rather than golden section's 31 (3 on a parabola: its first step is the vertex). The cap ends
 // the search on a step only a few ulps wide, whose width rounding cannot shrink (a
 // 6-stage flight hung on a 6e-14 s step at t = 438 s).
 double interior_maximum(double a, double b, double fa, double x, double fx, double fb, int i,

@@ -15,8 +15,8 @@
 // whether the step holds an interior maximum that could beat the running one, and if so
 // the maximum is located on the interpolant by Brent's method (parabolic interpolation
 // started from those three samples, golden-section steps where it is not trusted) to
-// about 1e-6 of the step, in 8-19 samples on the flights' humps (31 by golden section
-// alone; the last few are golden-section steps, as the quantities' own noise, ~1e-13
+// about 1e-6 of the step, in 8-19 samples on the flights' humps (golden section alone
+// takes 31; the last few are golden-section steps, as the quantities' own noise, ~1e-13
 // relative, hides the parabola that close to the peak). The interpolant is accurate to
 // the integration tolerance (relative 1e-11 by default), so the located maximum moves
 // continuously with the parameters to that accuracy — as max q does through its
