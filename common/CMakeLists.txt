@@ -49,6 +49,7 @@ set(RAGMOP_EVALUATION_SOURCES
 set(RAGMOP_OPTIMIZER_SOURCES
   src/optimizer/batch_merger.cpp
   src/optimizer/batch_runner.cpp
+  src/optimizer/broyden.cpp
   src/optimizer/curvature_model.cpp
   src/optimizer/dense_qp.cpp
   src/optimizer/flying_start.cpp
