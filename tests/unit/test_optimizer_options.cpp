@@ -88,6 +88,15 @@ TEST(OptimizerOptions, EachInvalidKnobIsNamedWithWhatItAccepts) {
     o.sqp.influence_scaled_beyond = -50.0;
     EXPECT_EQ(problem_of(o), "sqp.influence_scaled_beyond must be >= 0 (got -50)");
     o = {};
+    o.sqp.broyden_iterations = -1;
+    EXPECT_EQ(problem_of(o), "sqp.broyden_iterations must be an integer >= 0 (got -1)");
+    o = {};
+    o.sqp.broyden_ratio = 0.0;
+    EXPECT_EQ(problem_of(o), "sqp.broyden_ratio must be > 0 (got 0)");
+    o = {};
+    o.sqp.broyden_near = 0.5;
+    EXPECT_EQ(problem_of(o), "sqp.broyden_near must be >= 1 (got 0.5)");
+    o = {};
     o.feasibility_guard = -1.0;
     EXPECT_EQ(problem_of(o), "feasibility_guard must be >= 0 (0: no guard) (got -1)");
 }

@@ -58,6 +58,9 @@ void check_sqp(const SqpOptions& q, Check& c) {
     c.real("sqp.rank_threshold", q.rank_threshold, q.rank_threshold > 0.0 && q.rank_threshold < 1.0, "in (0, 1)");
     c.real("sqp.influence_scaled_beyond", q.influence_scaled_beyond, q.influence_scaled_beyond >= 0.0, ">= 0");
     c.real("sqp.influence_power", q.influence_power, q.influence_power >= 0.0, ">= 0");
+    c.integer("sqp.broyden_iterations", q.broyden_iterations, 0);
+    c.real("sqp.broyden_ratio", q.broyden_ratio, q.broyden_ratio > 0.0, "> 0");
+    c.real("sqp.broyden_near", q.broyden_near, q.broyden_near >= 1.0, ">= 1");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "internal.hpp"
 #include "ragmop/core/number_text.hpp"
+#include "ragmop/optimizer/broyden.hpp"
 #include "run_base.hpp"
 #include "ragmop/optimizer/dense_qp.hpp"
 #include "ragmop/optimizer/optimality.hpp"
@@ -46,8 +47,9 @@ struct Point {
 // Gradients at an iterate, scaled.
 struct Derivatives {
     InfluenceCoefficients influence;
-    VectorXd grad_f;  // ∂f/∂x
-    MatrixXd jac;     // rows × n: ∂c/∂x
+    VectorXd grad_f;     // ∂f/∂x
+    MatrixXd jac;        // rows × n: ∂c/∂x
+    bool exact = true;   // from a finite-difference batch; false: Broyden-updated
 };
 
 // The trust box around the current point, inside the bounds: offsets lo <= 0 <= hi.
@@ -209,7 +211,7 @@ private:
 
     // The latest multipliers known (the trade factors the returned point is chosen by).
     std::vector<double> reference_multipliers() const {
-        if (current_optimality_) return current_optimality_->multipliers;
+        if (current_optimality_ && derivatives_ && derivatives_->exact) return current_optimality_->multipliers;
         return feasible_.latest_multipliers();
     }
 
@@ -248,13 +250,16 @@ private:
         done_ = true;
         publish(std::nullopt);  // a stop it asks for is moot: the run ends here
         const std::vector<double> reference = reference_multipliers();
+        const bool exact = derivatives_ && derivatives_->exact;
         const bool at_end = return_point(
             status, std::move(message),
-            detail::EndPoint{current_.beta, current_.result, current_.errors, current_optimality_}, reference);
+            detail::EndPoint{current_.beta, current_.result, current_.errors,
+                             exact ? current_optimality_ : std::nullopt},
+            reference);
         result_.trade_factors = result_.optimality ? result_.optimality->multipliers : reference;
         result_.gnu.resize(result_.trade_factors.size());
         for (std::size_t i = 0; i < result_.trade_factors.size(); ++i) result_.gnu[i] = -sigma_ * result_.trade_factors[i];
-        if (derivatives_ && at_end) {
+        if (exact && at_end) {
             const DenseMatrix& pm = derivatives_->influence.partials;
             result_.total_derivative.assign(static_cast<std::size_t>(n_), 0.0);
             for (int j = 0; j < n_; ++j) {
@@ -312,6 +317,14 @@ private:
             f_scale_ = g > 0.0 && std::isfinite(g) ? g : std::max(std::abs(pt.result.payoff), 1.0);
             f_scale_set_ = true;
         }
+        scale_derivatives(d);
+        if (o_.sqp.broyden_iterations > 0) broyden_.reset(unscaled_jacobian(pm));
+        return d;
+    }
+
+    // grad_f and jac from the influence coefficients (problem units).
+    void scale_derivatives(Derivatives& d) const {
+        const DenseMatrix& pm = d.influence.partials;
         d.grad_f.resize(n_);
         d.jac.resize(static_cast<Eigen::Index>(rows_.size()), n_);
         for (int j = 0; j < n_; ++j) {
@@ -322,7 +335,57 @@ private:
                 d.jac(static_cast<Eigen::Index>(k), j) = row.sign * pm(j, 1 + row.constraint) * scale_(j) / end;
             }
         }
-        return d;
+    }
+
+    // ∂(φ, ψ_1 … ψ_m)/∂x, (1 + m) × n, from the influence coefficients: what the Broyden
+    // update works on (the payoff and constraint values themselves, the scaled parameters).
+    MatrixXd unscaled_jacobian(const DenseMatrix& pm) const {
+        MatrixXd f(1 + m_, n_);
+        for (int k = 0; k <= m_; ++k)
+            for (int j = 0; j < n_; ++j) f(k, j) = pm(j, k) * scale_(j);
+        return f;
+    }
+
+    // The Broyden-updated derivatives at the accepted point (SqpOptions::broyden_iterations),
+    // or none when a full batch is to be flown there: the option off, no constraint, a
+    // step from a point within END (an optimization step, which needs the payoff's exact
+    // reduced gradient next), as many updated iterates in a row as the option allows,
+    // the iterate NMAX would end the run at, or the constraint change of the step
+    // predicted by the Jacobian it was taken with worse than broyden_ratio (relative to
+    // the change, or to 1 END if it is smaller). The decision depends on the flown
+    // values only, never on the slot count.
+    std::optional<Derivatives> broyden_derivatives(const Derivatives& d, const Point& start, const Point& accepted) {
+        const SqpOptions& q = o_.sqp;
+        if (q.broyden_iterations <= 0 || rows_.empty() || start.feasible || !accepted.result.ok) return std::nullopt;
+        if (broyden_.updates() >= q.broyden_iterations || counters_.iterations + 1 >= p_.max_iterations)
+            return std::nullopt;
+        const VectorXd s = accepted.x - start.x;
+        if (!(secant_prediction_error(d.jac, s, accepted.c - start.c, 1.0) <= q.broyden_ratio)) return std::nullopt;
+        VectorXd dy(1 + m_);
+        dy(0) = accepted.result.payoff - start.result.payoff;
+        for (int i = 0; i < m_; ++i)
+            dy(1 + i) = accepted.result.constraints[static_cast<std::size_t>(i)] -
+                        start.result.constraints[static_cast<std::size_t>(i)];
+        if (!broyden_.update(s, dy)) return std::nullopt;
+        Derivatives b;
+        b.exact = false;
+        b.influence = d.influence;
+        const MatrixXd& f = broyden_.jacobian();
+        for (int j = 0; j < n_; ++j)
+            for (int k = 0; k <= m_; ++k) b.influence.partials(j, k) = f(k, j) / scale_(j);
+        scale_derivatives(b);
+        return b;
+    }
+
+    // A feasible iterate whose Broyden-model optimality is within broyden_near of the
+    // convergence test (measure or predicted gain) gets a full batch: convergence is only
+    // ever judged, and the multipliers and predicted gain reported, on exact partials.
+    bool near_convergence(const Optimality& opt) const {
+        if (!current_.feasible) return false;
+        const double near = o_.sqp.broyden_near;
+        const double size = std::max(std::abs(current_.result.payoff), 1.0);
+        return opt.measure <= near * opt.tolerance ||
+               (opt.predicted_gain_known && opt.predicted_gain <= near * opt.gain_tolerance * size);
     }
 
     Optimality optimality_at(const Point& pt, const Derivatives& d) const {
@@ -377,16 +440,36 @@ private:
     // The current iterate's gradient batch, the BFGS update it completes, its record and
     // the convergence test (judged on central differences only: forward ones, far from
     // the constraints, are not accurate enough for the measure).
+    //
+    // With a Broyden candidate for this iterate (broyden_derivatives) and the iterate not
+    // near convergence by that model, the candidate is used instead of a batch: its
+    // record is published with the model's measure, the BFGS pair waits for the next
+    // exact gradient, and convergence is not tested.
     void differentiate() {
+        if (broyden_candidate_) {
+            std::optional<Derivatives> candidate = std::move(broyden_candidate_);
+            broyden_candidate_.reset();
+            const Optimality model = optimality_at(current_, *candidate);
+            if (!near_convergence(model)) {
+                derivatives_ = std::move(candidate);
+                current_optimality_ = model;
+                ++counters_.broyden_updates;
+                note(current_, counters_.iterations);
+                publish(model.measure);
+                return;
+            }
+        }
         derivatives_ = derivatives(current_);
         if (!derivatives_) return;
         result_.influence = derivatives_->influence;
         if (o_.on_influence) o_.on_influence(derivatives_->influence);
-        if (pending_secant_) {
-            bfgs_update(pending_secant_->s, lagrangian_gradient(*derivatives_, pending_secant_->multipliers) -
-                                                pending_secant_->grad_lagrangian_before);
-            pending_secant_.reset();
+        if (secant_multipliers_ && secant_start_) {
+            const VectorXd& lambda = *secant_multipliers_;
+            const VectorXd before = secant_start_->grad_f + secant_start_->jac.transpose() * lambda;
+            bfgs_update(current_.x - secant_start_->x, lagrangian_gradient(*derivatives_, lambda) - before);
         }
+        secant_multipliers_.reset();
+        secant_start_ = SecantStart{current_.x, derivatives_->grad_f, derivatives_->jac};
         current_optimality_ = optimality_at(current_, *derivatives_);
         note(current_, counters_.iterations, current_optimality_);
         publish(current_optimality_->measure);
@@ -435,7 +518,8 @@ private:
         feasibility_correction(d, *ls.accepted);
         trust_resets_ = 0;
         update_trust(ls.alpha, step_norm);
-        advance(start, std::move(*ls.accepted), ls.alpha, d, qp.multipliers);
+        broyden_candidate_ = broyden_derivatives(d, start, *ls.accepted);
+        advance(start, std::move(*ls.accepted), ls.alpha, qp.multipliers);
     }
 
     // ---- the steps of an iteration -----------------------------------------------------
@@ -661,6 +745,10 @@ private:
     // else end the run Stalled (feasible) or Infeasible.
     void no_acceptable_step(double step_norm) {
         const SqpOptions& q = o_.sqp;
+        if (!derivatives_->exact) {  // first the Broyden model: a full batch here
+            derivatives_.reset();
+            return;
+        }
         if (!b_fresh_) {
             b_ = initial_hessian();
             b_fresh_ = true;
@@ -716,10 +804,11 @@ private:
         }
     }
 
-    // The accepted trial becomes the iterate; its secant pair waits for its gradient.
-    void advance(const Point& start, Point accepted, double alpha, const Derivatives& d, const VectorXd& multipliers) {
+    // The accepted trial becomes the iterate; its step's multipliers wait for the next
+    // exact gradient, which completes the BFGS pair from the last one (secant_start_).
+    void advance(const Point& start, Point accepted, double alpha, const VectorXd& multipliers) {
         const StepKind kind = start.feasible ? StepKind::Optimization : StepKind::Restoration;
-        pending_secant_ = Secant{accepted.x - start.x, multipliers, lagrangian_gradient(d, multipliers)};
+        secant_multipliers_ = multipliers;
         current_ = std::move(accepted);
         ever_feasible_ = ever_feasible_ || current_.feasible;
         derivatives_.reset();
@@ -748,12 +837,16 @@ private:
     EvaluationResult last_trial_result_;  // the first trial of the last ladder batch
     std::optional<Derivatives> derivatives_;
     std::optional<Optimality> current_optimality_;
-    struct Secant {
-        VectorXd s;
-        VectorXd multipliers;
-        VectorXd grad_lagrangian_before;
+    // The last iterate with exact derivatives, where the next BFGS pair starts.
+    struct SecantStart {
+        VectorXd x;
+        VectorXd grad_f;
+        MatrixXd jac;
     };
-    std::optional<Secant> pending_secant_;
+    std::optional<SecantStart> secant_start_;
+    std::optional<VectorXd> secant_multipliers_;  // of the latest accepted step
+    BroydenJacobian broyden_;                     // ∂(φ, ψ)/∂x since the last batch
+    std::optional<Derivatives> broyden_candidate_;  // for the iterate just accepted
     std::optional<double> best_j_;  // the lowest J = σφ among the feasible points (the line search's reference)
 };
 

@@ -27,6 +27,12 @@
 //    accuracy); a parameter whose ±step would
 //    leave its bounds is differenced one-sided inward; a failed run is retried once at
 //    half the step; the last-burn-time column from the evaluator's Appendix G partials.
+//  - Optionally (SqpOptions::broyden_iterations, off by default), after a restoration
+//    step whose constraint change the Jacobian predicted to broyden_ratio, the next
+//    iterate's gradients are the last batch's updated by the step's secant
+//    (broyden.hpp) instead of a new batch, up to broyden_iterations in a row; never
+//    near convergence (broyden_near), never for the convergence test, and a failed line
+//    search from them flies a batch first. The BFGS pairs join exact gradients only.
 //  - Step: the QP min ∇fᵀd + ½dᵀBd on the linearised constraints, the parameter bounds
 //    and a trust box |d_j| <= Δ. When the linearisation is incompatible with the box, it
 //    is relaxed as Byrd–Omojokun do: a Gauss–Newton step toward the constraints, cut to
