@@ -8,7 +8,8 @@
 //   failed_start  — runs that ended trajectory_failed (nothing around the nominal flew)
 // Run: build/bin/ragmop_bench --benchmark_filter=BM_Basin  (N = 24 per configuration),
 // or one case at a time, BM_Basin/<case>/ with case 0 the sample, 1 the demo, 2 the
-// three-stage example (method 1 SQP, 0 gradient projection). Measured on the shared
+// three-stage example (method 1 SQP, 0 gradient projection, 2 SQP with Broyden updates
+// between gradient batches, SqpOptions::broyden_iterations = 3). Measured on the shared
 // 2-core machine: the sample takes most of it (SQP 198 s wall, 87 s of CPU; gradient
 // projection 82 s), the demo 15 s and the three-stage example 39 s for both methods.
 #include <benchmark/benchmark.h>
@@ -30,6 +31,7 @@
 namespace {
 
 constexpr int kRuns = 24;
+constexpr int kBroydenIterations = 3;  // SqpOptions::broyden_iterations of the "broyden" runs
 
 // RAGMOP_BASIN_SEEDS="2,7,12": only those seeds (a quick look at a few runs; the
 // counters then describe those runs).
@@ -87,7 +89,8 @@ void BM_Basin(benchmark::State& state) {
     const auto& box = ragmop::basin::boxes().at(static_cast<std::size_t>(state.range(0)));
     const auto method = state.range(1) == 0 ? ragmop::optimizer::Method::GradientProjection
                                             : ragmop::optimizer::Method::Sqp;
-    state.SetLabel(box.case_file + " " + ragmop::optimizer::to_string(method));
+    const int broyden = state.range(1) == 2 ? kBroydenIterations : 0;
+    state.SetLabel(box.case_file + " " + ragmop::optimizer::to_string(method) + (broyden ? " broyden" : ""));
     const nlohmann::json doc =
         ragmop::read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + box.case_file);
     int converged = 0, failed_start = 0, runs = 0;
@@ -104,6 +107,7 @@ void BM_Basin(benchmark::State& state) {
             auto evaluator = ragmop::make_local_evaluator(settings, 2);
             ragmop::optimizer::OptimizerOptions options;
             options.method = method;
+            options.sqp.broyden_iterations = broyden;
             const auto r = ragmop::optimizer::optimize(cp.problem(), *evaluator, options);
             print_run(seed, r);
             if (r.status == ragmop::optimizer::OptimizationStatus::EvaluationFailed) ++failed_start;
@@ -120,7 +124,7 @@ void BM_Basin(benchmark::State& state) {
 
 void configurations(benchmark::internal::Benchmark* b) {
     for (int c = 0; c < 3; ++c)
-        for (int method : {1, 0}) b->Args({c, method});
+        for (int method : {1, 0, 2}) b->Args({c, method});
 }
 
 }  // namespace
@@ -185,3 +189,39 @@ void BM_BasinMultiStartWide(benchmark::State& state) { basin_multi_start(state, 
 
 BENCHMARK(BM_BasinMultiStartWide)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BasinMultiStart)->DenseRange(0, 2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+// The shipped cases from their own nominals, SQP, at the case's optimality tolerance and
+// at 1e-7, without and with Broyden updates between gradient batches
+// (BM_ShippedCases/<case>/<broyden 0|1>, case 0 the sample, 1 the demo, 2 its max-q
+// variant, 3 the three-stage example, 4 the sample's poor nominal): trajectories
+// (traj, traj_tight), iterates on Broyden-updated derivatives (broyden, broyden_tight)
+// and the payoffs at the targets. The same counts as `ragmop run CASE` (any slot count).
+void BM_ShippedCases(benchmark::State& state) {
+    static const char* const files[] = {"shuttle-1972-sample.json", "two-stage-demo.json",
+                                        "two-stage-demo-max-q.json", "three-stage-example.json",
+                                        "shuttle-1972-sample-poor-nominal.json"};
+    const std::string file = files[state.range(0)];
+    const int broyden = state.range(1) != 0 ? kBroydenIterations : 0;
+    state.SetLabel(file + (broyden ? " sqp broyden" : " sqp"));
+    const ragmop::CaseSettings settings =
+        ragmop::case_from_json(ragmop::read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/" + file));
+    const ragmop::CaseProblem cp(settings);
+    for (auto _ : state) {
+        for (const bool tight : {false, true}) {
+            auto evaluator = ragmop::make_local_evaluator(settings, 2);
+            ragmop::optimizer::OptimizerOptions options;
+            options.method = ragmop::optimizer::Method::Sqp;
+            options.optimality_tolerance = tight ? 1e-7 : settings.optimization->optimality_tolerance;
+            options.gain_tolerance = settings.optimization->gain_tolerance;
+            options.sqp.broyden_iterations = broyden;
+            const auto r = ragmop::optimizer::optimize(cp.problem(), *evaluator, options);
+            const std::string suffix = tight ? "_tight" : "";
+            state.counters["traj" + suffix] = r.counters.trajectories;
+            state.counters["broyden" + suffix] = r.counters.broyden_updates;
+            state.counters["converged" + suffix] = r.status == ragmop::optimizer::OptimizationStatus::Converged;
+            state.counters["at_targets" + suffix] = r.payoff_at_targets.value_or(0.0);
+        }
+    }
+}
+
+BENCHMARK(BM_ShippedCases)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kSecond)->Iterations(1);
