@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <functional>
 #include <limits>
 #include <vector>
@@ -466,4 +467,67 @@ TEST(Sqp, MaxIterationsEndsWithTheBestFeasiblePoint) {
     ASSERT_GT(best, -kInf) << "no feasible iterate in three steps";
     EXPECT_GE(r.payoff, best);
     EXPECT_LE(std::abs(r.constraint_errors[0]), 1e-3);
+}
+
+// Broyden-updated gradients between batches (SqpOptions::broyden_iterations) on a
+// restoration the Jacobian predicts well: six parameters (a batch is 6 or 12 runs), a
+// nearly linear equality g = Σ x_i + 0.01 x_0² = 1 from x = a + 3, a_i = i/2, about
+// 4e7 END outside. The KKT point of max -Σ (x_i - a_i)² on it, by hand: ∇φ = λ∇g gives
+// x_i = a_i - λ/2 (i >= 1) and x_0 = (a_0 - λ/2) / (1 + 0.01 λ); λ from the constraint
+// by bisection below. The updated iterates must reach it as the batches do (1e-4, the
+// tolerance of the other KKT tests here), and convergence must have been judged on a
+// batch (the final record's measure within the tolerance). Not fewer trajectories here
+// (measured 53 with batches, 55 with updates: far out the x_0² term changes the
+// Jacobian's first column, which the rank-one update spreads over the step's
+// direction); tests/integration/test_sqp_broyden.cpp shows the saving on a real case.
+TEST(Sqp, BroydenUpdatesReachTheSameKktPoint) {
+    constexpr int n = 6;
+    auto f = [](const std::vector<double>& x) {
+        EvaluationResult r;
+        r.ok = true;
+        double g = 0.01 * x[0] * x[0];
+        for (int i = 0; i < n; ++i) {
+            r.payoff -= (x[i] - 0.5 * i) * (x[i] - 0.5 * i);
+            g += x[i];
+        }
+        r.constraints = {g};
+        return r;
+    };
+    OptimizationProblem p;
+    for (int i = 0; i < n; ++i) p.parameters.push_back(parameter("X" + std::to_string(i), 0.5 * i + 3.0));
+    p.constraints = {equal("G", 1.0, 1e-6)};
+    p.payoff_name = "PHI";
+    p.maximize = true;
+    p.max_iterations = 40;
+    const auto x_of = [](double lambda) {
+        std::vector<double> x(n);
+        x[0] = -0.5 * lambda / (1.0 + 0.01 * lambda);
+        for (int i = 1; i < n; ++i) x[i] = 0.5 * i - 0.5 * lambda;
+        return x;
+    };
+    double lo = 0.0, hi = 10.0;  // g(x(λ)) - 1 falls with λ
+    for (int i = 0; i < 200; ++i) {
+        const double m = 0.5 * (lo + hi);
+        const std::vector<double> x = x_of(m);
+        double g = 0.01 * x[0] * x[0];
+        for (double v : x) g += v;
+        (g > 1.0 ? lo : hi) = m;
+    }
+    const std::vector<double> xs = x_of(0.5 * (lo + hi));
+
+    OptimizationResult runs[2];
+    for (int k = 0; k < 2; ++k) {
+        ThreadPoolEvaluator ev([f](const std::vector<double>& x, int) { return f(x); }, 2);
+        OptimizerOptions o;
+        o.method = Method::Sqp;
+        o.optimality_tolerance = 1e-7;
+        o.sqp.broyden_iterations = k == 0 ? 0 : 3;
+        runs[k] = optimize(p, ev, o);
+        ASSERT_EQ(runs[k].status, OptimizationStatus::Converged) << runs[k].message;
+        for (int i = 0; i < n; ++i) EXPECT_NEAR(runs[k].parameters[i], xs[i], 1e-4) << k << " x" << i;
+        ASSERT_TRUE(runs[k].history.back().optimality);
+        EXPECT_LE(*runs[k].history.back().optimality, o.optimality_tolerance);
+    }
+    EXPECT_EQ(runs[0].counters.broyden_updates, 0);
+    EXPECT_GT(runs[1].counters.broyden_updates, 0);
 }

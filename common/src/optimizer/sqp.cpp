@@ -348,15 +348,16 @@ private:
 
     // The Broyden-updated derivatives at the accepted point (SqpOptions::broyden_iterations),
     // or none when a full batch is to be flown there: the option off, no constraint, a
-    // step from a point within END (an optimization step, which needs the payoff's exact
-    // reduced gradient next), as many updated iterates in a row as the option allows,
+    // step from or to a point within END (the next step optimises, and needs the payoff's
+    // exact reduced gradient), as many updated iterates in a row as the option allows,
     // the iterate NMAX would end the run at, or the constraint change of the step
     // predicted by the Jacobian it was taken with worse than broyden_ratio (relative to
     // the change, or to 1 END if it is smaller). The decision depends on the flown
     // values only, never on the slot count.
     std::optional<Derivatives> broyden_derivatives(const Derivatives& d, const Point& start, const Point& accepted) {
         const SqpOptions& q = o_.sqp;
-        if (q.broyden_iterations <= 0 || rows_.empty() || start.feasible || !accepted.result.ok) return std::nullopt;
+        if (q.broyden_iterations <= 0 || rows_.empty() || start.feasible || !accepted.result.ok || accepted.feasible)
+            return std::nullopt;
         if (broyden_.updates() >= q.broyden_iterations || counters_.iterations + 1 >= p_.max_iterations)
             return std::nullopt;
         const VectorXd s = accepted.x - start.x;

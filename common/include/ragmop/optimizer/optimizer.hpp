@@ -197,9 +197,9 @@ struct SqpOptions {
     // by measurement against 1 (the bench's 24 seeds of the sample).
     double influence_scaled_beyond = 50.0;
     double influence_power = 2.0;
-    // Broyden updates between gradient batches: after an accepted restoration step (from
-    // a point outside END: there the constraint Jacobian steers and the payoff's gradient
-    // matters little), the next iterate's influence coefficients are the last ones
+    // Broyden updates between gradient batches: after an accepted restoration step that
+    // began and ended outside END (the next step restores too: the constraint Jacobian
+    // steers and the payoff's gradient matters little), the next iterate's influence coefficients are the last ones
     // updated by the step's secant (broyden.hpp) instead of a new finite-difference
     // batch, for at most broyden_iterations iterates in a row (0: a batch at every
     // iterate). A batch is flown instead when the Jacobian the step was taken with
@@ -210,11 +210,13 @@ struct SqpOptions {
     // test, and at once when a line search from updated derivatives finds no acceptable
     // step. Convergence is judged on a batch only. Measured (README "Broyden updates"):
     // with 3, 0.1 and 10 the shipped cases take up to 10 % fewer trajectories at 1e-7
-    // and none more, but from the random nominals of the §9.5 sample the median rises
+    // (the max-q demo with SQP 37 %) and none more, but from the random nominals of the §9.5 sample the median rises
     // (161 -> 163) and one converged answer (in the second local optimum's basin) ends
-    // 2.7 kg lower, so the default is off. Optimization steps (from a point within END)
-    // never reuse: there the rank-one update leaves the payoff's reduced gradient stale
-    // and the sample at 1e-7 took 106 -> 112 trajectories.
+    // 2.7 kg lower, so the default is off. Steps from or to a point within END never
+    // reuse: an optimization step needs the payoff's reduced gradient, which the
+    // rank-one update leaves stale (reusing after optimization steps, the sample at 1e-7
+    // took 106 -> 112 trajectories; after restoration steps that end within END, the
+    // max-q demo with SQP 52 -> 64).
     int broyden_iterations = 0;
     double broyden_ratio = 0.1;
     double broyden_near = 10.0;

@@ -28,7 +28,7 @@
 //    leave its bounds is differenced one-sided inward; a failed run is retried once at
 //    half the step; the last-burn-time column from the evaluator's Appendix G partials.
 //  - Optionally (SqpOptions::broyden_iterations, off by default), after a restoration
-//    step whose constraint change the Jacobian predicted to broyden_ratio, the next
+//    step that ends outside END too and whose constraint change the Jacobian predicted to broyden_ratio, the next
 //    iterate's gradients are the last batch's updated by the step's secant
 //    (broyden.hpp) instead of a new batch, up to broyden_iterations in a row; never
 //    near convergence (broyden_near), never for the convergence test, and a failed line
