@@ -472,7 +472,7 @@ TEST(Sqp, MaxIterationsEndsWithTheBestFeasiblePoint) {
 // Broyden-updated gradients between batches (SqpOptions::broyden_iterations) on a
 // restoration the Jacobian predicts well: six parameters (a batch is 6 or 12 runs), a
 // nearly linear equality g = Σ x_i + 0.01 x_0² = 1 from x = a + 3, a_i = i/2, about
-// 4e7 END outside. The KKT point of max -Σ (x_i - a_i)² on it, by hand: ∇φ = λ∇g gives
+// 2.5e7 END outside. The KKT point of max -Σ (x_i - a_i)² on it, by hand: ∇φ = λ∇g gives
 // x_i = a_i - λ/2 (i >= 1) and x_0 = (a_0 - λ/2) / (1 + 0.01 λ); λ from the constraint
 // by bisection below. The updated iterates must reach it as the batches do (1e-4, the
 // tolerance of the other KKT tests here), and convergence must have been judged on a
