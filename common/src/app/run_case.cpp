@@ -42,7 +42,7 @@ ProgressLine progress_line(const optimizer::ProgressRecord& r, optimizer::Method
     return p;
 }
 
-// optimization.method / optimization.convergence of the case onto the optimizer's
+// optimization.method, .convergence and .broyden_iterations of the case onto the optimizer's
 // options (everything else keeps the optimizer's defaults, the manual's presets).
 optimizer::OptimizerOptions optimizer_options(const OptimizationSettings& o) {
     optimizer::OptimizerOptions options;
@@ -52,6 +52,7 @@ optimizer::OptimizerOptions optimizer_options(const OptimizationSettings& o) {
     options.optimality_tolerance = o.optimality_tolerance;
     options.gain_tolerance = o.gain_tolerance;
     options.pcon_tolerance = o.pcon_tolerance;
+    options.sqp.broyden_iterations = o.broyden_iterations;
     return options;
 }
 

@@ -206,6 +206,7 @@ void read_optimization_limits(const json& o, OptimizationSettings& s) {
         if (c.contains("gain_tolerance")) s.gain_tolerance = c.at("gain_tolerance").get<double>();
         if (c.contains("pcon_tolerance")) s.pcon_tolerance = c.at("pcon_tolerance").get<double>();
     }
+    if (o.contains("broyden_iterations")) s.broyden_iterations = o.at("broyden_iterations").get<int>();
     if (o.contains("starts")) {
         const json& st = o.at("starts");
         StartsSettings starts;

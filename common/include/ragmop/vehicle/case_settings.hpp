@@ -303,6 +303,7 @@ struct OptimizationSettings {
     double optimality_tolerance = 1e-5;     // relative first-order measure (OptimizerOptions)
     double gain_tolerance = 1e-6;           // relative predicted gain (OptimizerOptions)
     double pcon_tolerance = 0.025;          // §3.3.6
+    int broyden_iterations = 0;             // SQP: updated iterates in a row (SqpOptions; 0 off)
     std::optional<StartsSettings> starts;   // none: one start, the nominal
 };
 
