@@ -10,11 +10,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "ragmop/app/local_evaluator.hpp"
+#include "ragmop/app/run_case.hpp"
 #include "ragmop/io/case_json.hpp"
 #include "ragmop/optimizer/optimizer.hpp"
 #include "ragmop/problem/case_problem.hpp"
@@ -78,4 +80,28 @@ TEST(SqpBroyden, BitIdenticalForOneAndTwoSlots) {
     ASSERT_EQ(one.result.history.size(), two.result.history.size());
     for (std::size_t k = 0; k < one.result.history.size(); ++k)
         EXPECT_EQ(one.result.history[k].parameters, two.result.history[k].parameters) << "record " << k;
+}
+
+// The case key optimization.broyden_iterations reaches SQP through run_case (the path of
+// run, study, submit and the coordinator): the same trajectories as the option set
+// directly, fewer than without it.
+TEST(SqpBroyden, CaseKeyReachesTheOptimizerThroughRunCase) {
+    nlohmann::json doc = read_json_file(std::string(RAGMOP_SOURCE_DIR) + "/configs/cases/three-stage-example.json");
+    auto run = [&](int k) {
+        doc["optimization"]["broyden_iterations"] = k;
+        const CaseSettings settings = case_from_json(doc);
+        auto evaluator = make_local_evaluator(settings, 2);
+        std::ostringstream text;
+        RunOptions ro;
+        ro.print_text = false;
+        ro.print_progress = false;
+        ro.text = &text;
+        return run_case(doc, *evaluator, ro).summary;
+    };
+    const nlohmann::json off = run(0);
+    const nlohmann::json on = run(3);
+    const Flown direct = optimise(3, 2);
+    EXPECT_EQ(on.at("counters").at("trajectories").get<int>(), direct.result.counters.trajectories);
+    EXPECT_LT(on.at("counters").at("trajectories").get<int>(), off.at("counters").at("trajectories").get<int>());
+    EXPECT_EQ(on.at("status"), "converged");
 }

@@ -38,6 +38,7 @@ TEST(CaseLimits, PresetsAreSqpFirstOrderAndNoBounds) {
     EXPECT_DOUBLE_EQ(o.optimality_tolerance, 1e-5);
     EXPECT_DOUBLE_EQ(o.gain_tolerance, 1e-6);
     EXPECT_DOUBLE_EQ(o.pcon_tolerance, 0.025);
+    EXPECT_EQ(o.broyden_iterations, 0);  // a gradient batch at every iterate
     ASSERT_EQ(o.limits.size(), o.parameters.size());
     for (const auto& l : o.limits) EXPECT_FALSE(l.lower || l.upper || l.scale);
     for (const auto& f : o.terminal) EXPECT_FALSE(f.is_inequality());
@@ -52,6 +53,7 @@ TEST(CaseLimits, InequalitiesBoundsScalesMethodAndConvergenceLoad) {
     o["bounds"] = {{"CPTBL(2)", {{"lower", 10.0}, {"upper", 40.0}}}, {"TAUT(2)", {{"upper", 1000.0}}}};
     o["scales"] = {{"CPTBL(3)", 0.5}};
     o["method"] = "sqp";
+    o["broyden_iterations"] = 3;
     o["convergence"] = {{"test", "pcon"}, {"pcon_tolerance", 0.01}, {"optimality_tolerance", 1e-7}, {"gain_tolerance", 1e-8}};
     const auto issues = ragmop::validate_case(doc);
     ASSERT_TRUE(issues.empty()) << dump(issues);
@@ -62,6 +64,7 @@ TEST(CaseLimits, InequalitiesBoundsScalesMethodAndConvergenceLoad) {
     EXPECT_DOUBLE_EQ(s.pcon_tolerance, 0.01);
     EXPECT_DOUBLE_EQ(s.optimality_tolerance, 1e-7);
     EXPECT_DOUBLE_EQ(s.gain_tolerance, 1e-8);
+    EXPECT_EQ(s.broyden_iterations, 3);
     ASSERT_EQ(s.terminal.size(), 6u);
     EXPECT_FALSE(s.terminal[3].lower);
     EXPECT_DOUBLE_EQ(*s.terminal[3].upper, 30000.0);
@@ -114,6 +117,7 @@ TEST(CaseLimits, BadKeysAreReportedAtTheirPointers) {
                    {"CPOTBL(1)", json::object()}};                    // no bound at all
     o["scales"] = {{"W01", 10.0}, {"CPTBL(2)", 0.0}};
     o["method"] = "newton";
+    o["broyden_iterations"] = -1;
     o["convergence"] = {{"test", "kkt"}, {"optimality_tolerance", -1.0}, {"gain_tolerance", 0.0}};
     const auto issues = ragmop::validate_case(doc);
     const std::string p = "/optimization";
@@ -128,6 +132,7 @@ TEST(CaseLimits, BadKeysAreReportedAtTheirPointers) {
     EXPECT_TRUE(has_issue(issues, p + "/scales/W01", "not an optimised parameter")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, p + "/scales/CPTBL(2)", "")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, p + "/method", "")) << dump(issues);
+    EXPECT_TRUE(has_issue(issues, p + "/broyden_iterations", "between 0 and 100")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, p + "/convergence/test", "")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, p + "/convergence/optimality_tolerance", "")) << dump(issues);
     EXPECT_TRUE(has_issue(issues, p + "/convergence/gain_tolerance", "")) << dump(issues);
