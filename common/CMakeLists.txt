@@ -86,11 +86,13 @@ set(RAGMOP_IO_SOURCES
   src/io/namelist_import.cpp
   src/io/oem.cpp
   src/io/optimality_json.cpp
+  src/io/pointer_case_builder.cpp
   src/io/pointer_parameters.cpp
   src/io/printout.cpp
   src/io/run_outputs.cpp
   src/io/run_summary.cpp
   src/io/run_summary_full.cpp
+  src/io/schema_leaf.cpp
   src/io/summary_json.cpp
   src/io/text_file.cpp
   src/io/trajectory_csv.cpp

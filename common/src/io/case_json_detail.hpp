@@ -1,8 +1,9 @@
-// Private to the case JSON layer (case_json*.cpp): the pieces its five files share.
+// Private to the case JSON layer (case_json*.cpp): the pieces its files share.
 // case_json_pointer.cpp  RFC 6901 pointer text and lookup
 // case_json_errors.cpp   schema validation and the wording of every issue
 // case_json_check.cpp    what the schema cannot express (the consistency checker)
 // case_json_settings.cpp schema defaults and the conversion to CaseSettings
+// schema_leaf.cpp        which rewritten numbers keep a valid case schema-valid
 // case_json.cpp          parsing and the public API of ragmop/io/case_json.hpp
 #pragma once
 
@@ -48,6 +49,15 @@ void schema_issues(const json& doc, Issues& out);
 // Sorted by pointer (array indices numerically) then message, duplicates removed.
 void sort_unique(Issues& issues);
 
+// ---- numbers rewritten in a valid case (schema_leaf.cpp)
+// The schema node of the number at `segments` when replacing that number by another in
+// a schema-valid case can change no verdict but this node's, and the node asks for
+// nothing but a numeric type and a range; nullptr otherwise (validate it all).
+const json* number_leaf_schema(const std::vector<std::string>& segments);
+// True when v is finite and strictly inside every bound of `leaf` (a number_leaf_schema
+// node): the schema certainly accepts it there. False says "validate", not "invalid".
+bool number_certainly_passes(const json& leaf, double v);
+
 // ---- consistency (case_json_check.cpp)
 void consistency_issues(const json& doc, Issues& out);
 
@@ -60,6 +70,12 @@ void inert_pointer_issues(const json& doc, const std::string& name, const std::s
 
 // ---- conversion (case_json_settings.cpp); doc must be valid.
 CaseSettings settings_from_json(json doc);
+// The two halves of settings_from_json: every absent optional key at its schema default
+// (and STEP's first-event preset), then the conversion of that document. Presence of
+// keys alone decides what with_defaults adds, so a number written into its result at a
+// pointer the case file gives converts as the same number written before it.
+json with_defaults(json doc);
+CaseSettings settings_from_defaulted_json(const json& doc);
 
 // ---- guided flight (case_json_guidance.cpp): end_on targets and stages[i].guidance
 void guidance_issues(const json& doc, Issues& out);

@@ -280,12 +280,17 @@ OptimizationSettings optimization_settings(const json& o, const json& doc) {
 
 }  // namespace
 
-CaseSettings settings_from_json(json d) {
+json with_defaults(json d) {
     // STEP's preset depends on the event: 1 s for the first, 8 s (the schema default) after.
     if (auto& events = d["thrust_events"]; !events.empty() && !events[0].contains("step_s")) events[0]["step_s"] = 1.0;
     const json& root = schema_doc();
     apply_defaults(root, root, d);
+    return d;
+}
 
+CaseSettings settings_from_json(json d) { return settings_from_defaulted_json(with_defaults(std::move(d))); }
+
+CaseSettings settings_from_defaulted_json(const json& d) {
     CaseSettings c;
     c.name = d.at("name").get<std::string>();
     c.description = d.at("description").get<std::string>();

@@ -155,40 +155,4 @@ std::vector<ValidationIssue> check_pointer_parameters(const json& doc) {
     return out;
 }
 
-namespace {
-
-// Writes the values into a copy of the case document and converts it as case_from_json
-// does, validation included.
-class DocumentCaseBuilder final : public PointerCaseBuilder,
-                                  public std::enable_shared_from_this<DocumentCaseBuilder> {
-public:
-    DocumentCaseBuilder(json doc, const std::vector<PointerParameter>& parameters) : doc_(std::move(doc)) {
-        for (const PointerParameter& p : parameters) where_.emplace_back(p.pointer);
-    }
-
-    CaseSettings build(const std::vector<double>& values) const override {
-        if (values.size() != where_.size())
-            throw std::invalid_argument("pointer parameters: " + std::to_string(values.size()) + " values for " +
-                                        std::to_string(where_.size()) + " pointers");
-        json d = doc_;
-        for (std::size_t i = 0; i < where_.size(); ++i) d[where_[i]] = values[i];
-        auto issues = validate_case(d);
-        if (!issues.empty()) throw CaseError(std::move(issues));
-        CaseSettings c = settings_from_json(std::move(d));
-        if (c.optimization) c.optimization->case_builder = shared_from_this();
-        return c;
-    }
-
-private:
-    json doc_;
-    std::vector<json::json_pointer> where_;
-};
-
-}  // namespace
-
-std::shared_ptr<const PointerCaseBuilder> make_pointer_case_builder(const json& doc,
-                                                                    const std::vector<PointerParameter>& parameters) {
-    return std::make_shared<DocumentCaseBuilder>(doc, parameters);
-}
-
 }  // namespace ragmop
