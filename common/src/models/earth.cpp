@@ -20,18 +20,24 @@ double Earth::surface_radius_m(double cos_colat) const {
 }
 
 double Earth::surface_radius_slope_m(double cos_colat, double sin_colat) const {
+    return surface_radius_slope_m(surface_radius_m(cos_colat), cos_colat, sin_colat);
+}
+
+double Earth::surface_radius_slope_m(double R, double cos_colat, double sin_colat) const {
     if (!s_.oblate) return 0.0;
     const double f = s_.flattening;
-    const double R = surface_radius_m(cos_colat);
     const double Re = s_.equatorial_radius_m;
     return R * R * R * f * (2.0 - f) * sin_colat * cos_colat / (Re * Re * (1.0 - f) * (1.0 - f));
 }
 
 Vec3 Earth::gravity(const Vec3& r, const Vec3& pole) const {
     const double rn = r.norm();
+    return gravity(r, pole, rn, s_.oblate ? r.dot(pole) / rn : 0.0);
+}
+
+Vec3 Earth::gravity(const Vec3& r, const Vec3& pole, double rn, double c) const {
     const double mu = s_.mu_m3_s2;
     if (!s_.oblate) return (-mu / (rn * rn * rn)) * r;
-    const double c = r.dot(pole) / rn;
     const double c2 = c * c;
     const double q = s_.equatorial_radius_m / rn;
     const double q2 = q * q, q3 = q2 * q, q4 = q2 * q2;

@@ -317,7 +317,7 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
         if (earth.settings().oblate && d.sin_colat > 1e-12) {
             const double colat_dot =
                 -(d.v_P.dot(frame_.pole_P) / d.radius - d.cos_colat * rdot / d.radius) / d.sin_colat;
-            hdot -= earth.surface_radius_slope_m(d.cos_colat, d.sin_colat) * colat_dot;
+            hdot -= earth.surface_radius_slope_m(d.surface_radius_m, d.cos_colat, d.sin_colat) * colat_dot;
         }
         Vec3 vrel_dot = d.accel - frame_.omega_P.cross(d.v_P);
         if (d.wind_speed > 0) vrel_dot -= (d.wind_speed_slope * hdot / d.wind_speed) * d.wind;

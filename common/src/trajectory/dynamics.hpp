@@ -60,7 +60,7 @@ struct Derived {
     double t = 0;
     Vec3 r_P, v_P;               // position, inertial velocity: launch plumbline inertial frame P (§3.2.2.2)
     double radius = 0, cos_colat = 0, sin_colat = 0;
-    double altitude_m = 0;
+    double altitude_m = 0, surface_radius_m = 0;  // r - R(θ), R(θ)
     double pressure_Pa = 0, density_kg_m3 = 0, sound_speed_m_s = 0, density_slope_kg_m4 = 0;
     Vec3 wind;                   // P frame
     double wind_speed = 0, wind_azimuth = 0, wind_speed_slope = 0;

@@ -14,7 +14,8 @@ void FlightConditionsModel::update(double t, const State& y, Derived& d) const {
     d.cos_colat = d.r_P.dot(frame_.pole_P) / d.radius;
     d.sin_colat = std::sqrt(std::max(0.0, 1.0 - d.cos_colat * d.cos_colat));
     // Altitude over the ellipsoid measured along the radius, r − R(θ) (§3.2.5).
-    d.altitude_m = d.radius - earth.surface_radius_m(d.cos_colat);
+    d.surface_radius_m = earth.surface_radius_m(d.cos_colat);
+    d.altitude_m = d.radius - d.surface_radius_m;
 
     const AtmosphereState atm = vehicle_.atmosphere().at(d.altitude_m, atmo_cursor_);
     d.pressure_Pa = atm.pressure_Pa;

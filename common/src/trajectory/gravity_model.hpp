@@ -9,7 +9,8 @@ namespace ragmop::detail {
 class GravityModel {
 public:
     GravityModel(const Earth& earth, const LaunchFrame& frame) : earth_(earth), frame_(frame) {}
-    void update(Derived& d) const { d.gravity_P = earth_.gravity(d.r_P, frame_.pole_P); }
+    // d.radius and d.cos_colat are |r| and r·pole/|r| of the flight conditions.
+    void update(Derived& d) const { d.gravity_P = earth_.gravity(d.r_P, frame_.pole_P, d.radius, d.cos_colat); }
 
 private:
     const Earth& earth_;

@@ -37,10 +37,15 @@ public:
     double surface_radius_m(double cos_colatitude) const;
     // dR/dθ of §3.2.5 (for dh/dt in the max-q trigger).
     double surface_radius_slope_m(double cos_colatitude, double sin_colatitude) const;
+    // The same from R = surface_radius_m(cos_colatitude) already known (same bits).
+    double surface_radius_slope_m(double surface_radius, double cos_colatitude, double sin_colatitude) const;
 
     // Gravitational acceleration (∂U/∂r) of §3.2.5.2 at position r, with pole the unit
     // vector of the earth's axis, both in the same frame: g = G11 r − GT0 pole.
     Vec3 gravity(const Vec3& r, const Vec3& pole) const;
+    // The same with |r| and cos θ = r·pole/|r| already known, computed exactly so (same
+    // bits): the flight conditions have them.
+    Vec3 gravity(const Vec3& r, const Vec3& pole, double r_norm, double cos_colatitude) const;
     // The potential U itself (for tests and energy checks).
     double potential(const Vec3& r, const Vec3& pole) const;
 
