@@ -260,6 +260,41 @@ TEST(SplineTable, MultiColumnEvaluationMatchesSingleColumn) {
     }
 }
 
+// The lookup of all columns (two at a time where the processor allows) gives each
+// column the bits of its own lookup, for every column count up to the aero table's 9
+// (even and odd: the pair loop and the single tail), both modes, inside, on and beyond
+// the nodes.
+TEST(SplineTable, EveryColumnCountGivesEachColumnsOwnBits) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    const std::vector<double> x{0.0, 0.3, 1.1, 2.0, 3.7, 5.0};
+    for (const Interpolation mode : {Interpolation::Spline, Interpolation::Linear}) {
+        for (std::size_t n = 1; n <= 9; ++n) {
+            std::vector<std::vector<double>> cols(n, std::vector<double>(x.size()));
+            for (auto& col : cols)
+                for (double& v : col) v = u(rng);
+            const SplineTable t(x, cols, mode);
+            Cursor walking;
+            std::vector<double> v(n), d(n);
+            for (double xq = -1.0; xq <= 6.0; xq += 0.03125) {
+                for (const double q : {xq, std::nextafter(xq, 10.0)}) {
+                    t.evaluate(q, walking, v.data(), d.data());
+                    for (std::size_t k = 0; k < n; ++k) {
+                        Cursor fresh;
+                        const ValueSlope s = t.evaluate(q, k, fresh);
+                        ASSERT_EQ(v[k], s.value) << "n " << n << " x " << q << " column " << k;
+                        ASSERT_EQ(d[k], s.slope) << "n " << n << " x " << q << " column " << k;
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                t.evaluate(x[i], walking, v.data());
+                for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(v[k], cols[k][i]) << "n " << n << " node " << i;
+            }
+        }
+    }
+}
+
 TEST(SplineTable, RejectsInvalidTables) {
     EXPECT_THROW(SplineTable({}, {}), std::invalid_argument);
     EXPECT_THROW(SplineTable({1.0}, {{2.0}}), std::invalid_argument);

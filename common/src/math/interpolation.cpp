@@ -2,6 +2,10 @@
 
 #include "ragmop/core/number_text.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -94,18 +98,18 @@ SplineTable::SplineTable(std::vector<double> x, std::vector<std::vector<double>>
         is_break[b] = true;
     }
     const std::size_t nc = columns.size();
-    nodes_.assign(n * nc, Node{0.0, 0.0, 0.0, 0.0});
+    nodes_.assign(n * 4 * nc, 0.0);
     std::vector<double> chord(n - 1);
     for (std::size_t k = 0; k < nc; ++k) {
         const std::vector<double>& y = columns[k];
         check_ordinates(y, n, "spline table column " + std::to_string(k));
-        for (std::size_t i = 0; i < n; ++i) nodes_[i * nc + k].y = y[i];
+        for (std::size_t i = 0; i < n; ++i) nodes_[i * 4 * nc + k] = y[i];
         for (std::size_t i = 0; i + 1 < n; ++i) chord[i] = (y[i + 1] - y[i]) / (x_[i + 1] - x_[i]);
         for (std::size_t m = 0; m + 1 < n; ++m) {
-            Node& node = nodes_[m * nc + k];
+            double* node = nodes_.data() + m * 4 * nc + k;  // y, then a, b, c one column count apart
             const double s = chord[m];
             if (mode == Interpolation::Linear) {
-                node.a = 0.0, node.b = 0.0, node.c = s;
+                node[nc] = 0.0, node[2 * nc] = 0.0, node[3 * nc] = s;
                 continue;
             }
             // First / last interval of its piece (the table's ends or a break).
@@ -119,7 +123,7 @@ SplineTable::SplineTable(std::vector<double> x, std::vector<std::vector<double>>
             if (last && !first) s_p = 2.0 * s - s_m;
             const double c0 = 0.5 * (s + s_m);
             const double c1 = 0.5 * (s + s_p);
-            node.a = c0 + c1 - 2.0 * s, node.b = 3.0 * s - 2.0 * c0 - c1, node.c = c0;
+            node[nc] = c0 + c1 - 2.0 * s, node[2 * nc] = 3.0 * s - 2.0 * c0 - c1, node[3 * nc] = c0;
         }
     }
 }
@@ -134,24 +138,44 @@ void SplineTable::evaluate(double x, Cursor& cursor, double* values, double* slo
     const double dx = x - x_[m];
     const double r = dx / (x_[m + 1] - x_[m]);
     const std::size_t n = column_count_;
-    const Node* lo = nodes_.data() + m * n;
-    // The branches taken once per lookup, not per column (the loops then vectorise).
+    const double* y = nodes_.data() + m * 4 * n;
+    const double *a = y + n, *b = y + 2 * n, *c = y + 3 * n;
+    std::size_t k = 0;
     if (x == x_[m + 1]) {
-        const Node* hi = lo + n;
-        for (std::size_t k = 0; k < n; ++k) values[k] = hi[k].y;
+        for (k = 0; k < n; ++k) values[k] = y[4 * n + k];
     } else {
-        for (std::size_t k = 0; k < n; ++k) values[k] = lo[k].y + ((lo[k].a * r + lo[k].b) * r + lo[k].c) * dx;
+#if defined(__SSE2__)
+        // Two columns per SSE2 operation: each lane does the scalar form's operations in
+        // its order (no contraction), so the bits of y + ((a R + b) R + c) dx per column.
+        const __m128d vr = _mm_set1_pd(r), vdx = _mm_set1_pd(dx);
+        for (; k + 2 <= n; k += 2) {
+            __m128d p = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(a + k), vr), _mm_loadu_pd(b + k));
+            p = _mm_add_pd(_mm_mul_pd(p, vr), _mm_loadu_pd(c + k));
+            _mm_storeu_pd(values + k, _mm_add_pd(_mm_loadu_pd(y + k), _mm_mul_pd(p, vdx)));
+        }
+#endif
+        for (; k < n; ++k) values[k] = y[k] + ((a[k] * r + b[k]) * r + c[k]) * dx;
     }
     if (slopes == nullptr) return;
-    for (std::size_t k = 0; k < n; ++k) slopes[k] = (3.0 * lo[k].a * r + 2.0 * lo[k].b) * r + lo[k].c;
+    k = 0;
+#if defined(__SSE2__)
+    const __m128d vr = _mm_set1_pd(r), three = _mm_set1_pd(3.0), two = _mm_set1_pd(2.0);
+    for (; k + 2 <= n; k += 2) {
+        const __m128d p = _mm_add_pd(_mm_mul_pd(_mm_mul_pd(three, _mm_loadu_pd(a + k)), vr),
+                                     _mm_mul_pd(two, _mm_loadu_pd(b + k)));
+        _mm_storeu_pd(slopes + k, _mm_add_pd(_mm_mul_pd(p, vr), _mm_loadu_pd(c + k)));
+    }
+#endif
+    for (; k < n; ++k) slopes[k] = (3.0 * a[k] * r + 2.0 * b[k]) * r + c[k];
 }
 
 double SplineTable::value_in(std::size_t m, double x, std::size_t column) const {
-    const Node& c = nodes_[m * column_count_ + column];
-    if (x == x_[m + 1]) return nodes_[(m + 1) * column_count_ + column].y;
+    const std::size_t n = column_count_;
+    const double* c = nodes_.data() + m * 4 * n + column;
+    if (x == x_[m + 1]) return c[4 * n];
     const double dx = x - x_[m];
     const double r = dx / (x_[m + 1] - x_[m]);
-    return c.y + ((c.a * r + c.b) * r + c.c) * dx;
+    return c[0] + ((c[n] * r + c[2 * n]) * r + c[3 * n]) * dx;
 }
 
 ValueSlope SplineTable::evaluate(double x, std::size_t column, Cursor& cursor) const {
@@ -162,10 +186,11 @@ ValueSlope SplineTable::evaluate(double x, std::size_t column, Cursor& cursor) c
     const std::size_t m = locate(x, cursor);
     const double dx = x - x_[m];
     const double r = dx / (x_[m + 1] - x_[m]);
-    const Node& c = nodes_[m * column_count_ + column];
-    const double slope = (3.0 * c.a * r + 2.0 * c.b) * r + c.c;
-    if (x == x_[m + 1]) return {nodes_[(m + 1) * column_count_ + column].y, slope};
-    return {c.y + ((c.a * r + c.b) * r + c.c) * dx, slope};
+    const std::size_t n = column_count_;
+    const double* c = nodes_.data() + m * 4 * n + column;
+    const double slope = (3.0 * c[n] * r + 2.0 * c[2 * n]) * r + c[3 * n];
+    if (x == x_[m + 1]) return {c[4 * n], slope};
+    return {c[0] + ((c[n] * r + c[2 * n]) * r + c[3 * n]) * dx, slope};
 }
 
 Table1D::Table1D(std::vector<double> x, std::vector<double> y, Interpolation mode) {

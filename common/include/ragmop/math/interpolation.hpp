@@ -80,12 +80,12 @@ private:
     std::size_t locate(double x, Cursor& cursor) const;
     std::vector<double> x_;
     std::size_t column_count_ = 0;
-    // Per point and column, interleaved ([point * columns + column]) so one lookup reads
-    // one contiguous stretch: y_m and the cubic coefficients of interval m in
+    // Per point, one block of 4 x columns: y_m of every column, then the cubic
+    // coefficients a, b, c of interval m of every column, in
     // R = (x - x_m)/(x_{m+1} - x_m), y = y_m + ((a R + b) R + c) dx (precomputed,
-    // Appendix B stores them too); the last point has y only.
-    struct Node { double y, a, b, c; };
-    std::vector<Node> nodes_;
+    // Appendix B stores them too); the last point has y only. One lookup reads one
+    // contiguous stretch, each quantity of all columns side by side.
+    std::vector<double> nodes_;
 };
 
 // One dependent variable interpolated as its table says: LinearTable (AMULG, one point =
