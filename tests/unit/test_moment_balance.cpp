@@ -70,6 +70,39 @@ TEST(MomentBalance, PitchPlaneBalanceIsExact) {
     EXPECT_GT(mb.thrust_body.y(), 0.0);  // forward
 }
 
+// The angles a flight computes only at its printed points (gimbal_angles of the kept
+// vectors) are bit for bit those a balance computes at once, and are the manual's
+// definitions of the thrust (DELYC = atan(T_z/T_y), GIMAN the through-c.g. line, the
+// pitch plane's DELPC = −atan(T_x/T_y); a balance without thrust points along GIMAN).
+TEST(MomentBalance, GimbalAnglesLaterAreTheAnglesAtOnce) {
+    for (const Vector3d& m : {Vector3d(0, 0, 0), Vector3d(0, 0, 3e6), Vector3d(1e6, 5e5, 3e6), Vector3d(-4e6, 0, -8e6)}) {
+        const MomentBalance now = balance_two_engines(kPair, kThrust, m);
+        const MomentBalance later = balance_two_engines(kPair, kThrust, m, false);
+        EXPECT_EQ(later.pitch_gimbal_rad, 0.0);
+        const GimbalAngles a = gimbal_angles(later.gimbal);
+        EXPECT_EQ(a.pitch_rad, now.pitch_gimbal_rad);
+        EXPECT_EQ(a.yaw_rad, now.yaw_gimbal_rad);
+        EXPECT_EQ(a.zero_moment_rad, now.zero_moment_gimbal_rad);
+        EXPECT_EQ(later.thrust_body, now.thrust_body);
+        EXPECT_EQ(a.yaw_rad, std::atan2(now.thrust_body.z(), now.thrust_body.y()));
+        const Vector3d u0 = through_cg_direction(kPair);
+        EXPECT_EQ(a.zero_moment_rad, -std::atan2(u0.x(), u0.y()));
+    }
+    for (const double thrust : {kThrust, 0.0}) {
+        const MomentBalance now = balance_pitch_plane(kPair, thrust, 4e6);
+        const GimbalAngles a = gimbal_angles(balance_pitch_plane(kPair, thrust, 4e6, false).gimbal);
+        EXPECT_EQ(a.pitch_rad, now.pitch_gimbal_rad);
+        EXPECT_EQ(a.yaw_rad, 0.0);
+        EXPECT_EQ(a.zero_moment_rad, now.zero_moment_gimbal_rad);
+        if (thrust > 0) {
+            EXPECT_EQ(a.pitch_rad, -std::atan2(now.thrust_body.x(), now.thrust_body.y()));
+        } else {
+            EXPECT_EQ(a.pitch_rad, a.zero_moment_rad);
+        }
+    }
+    EXPECT_EQ(gimbal_angles(GimbalVectors{}).pitch_rad, 0.0);  // no balance: no deflection
+}
+
 namespace {
 
 CaseSettings demo() {

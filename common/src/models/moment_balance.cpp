@@ -18,12 +18,35 @@ Vector3d through_cg_direction(const Vector3d& p) {
 
 namespace {
 double pitch_angle(const Vector3d& u) { return -std::atan2(u.x(), u.y()); }
+
+void set_angles(MomentBalance& out) {
+    const GimbalAngles a = gimbal_angles(out.gimbal);
+    out.pitch_gimbal_rad = a.pitch_rad;
+    out.yaw_gimbal_rad = a.yaw_rad;
+    out.zero_moment_gimbal_rad = a.zero_moment_rad;
+}
 }  // namespace
 
-MomentBalance balance_two_engines(const Vector3d& p, double thrust_N, const Vector3d& moment_Nm) {
+GimbalAngles gimbal_angles(const GimbalVectors& v) {
+    GimbalAngles a;
+    switch (v.kind) {
+        case GimbalVectors::Kind::None: break;
+        case GimbalVectors::Kind::TwoEngines:
+            a.zero_moment_rad = pitch_angle(v.zero_moment);
+            a.pitch_rad = 0.5 * (pitch_angle(v.first) + pitch_angle(v.second));
+            a.yaw_rad = std::atan2(v.total.z(), v.total.y());
+            break;
+        case GimbalVectors::Kind::PitchPlane:
+            a.zero_moment_rad = pitch_angle(v.zero_moment);
+            a.pitch_rad = pitch_angle(v.first);
+            break;
+    }
+    return a;
+}
+
+MomentBalance balance_two_engines(const Vector3d& p, double thrust_N, const Vector3d& moment_Nm, bool with_angles) {
     MomentBalance out;
     const Vector3d u0 = through_cg_direction(p);
-    out.zero_moment_gimbal_rad = pitch_angle(u0);
     // G axes: y along the through-c.g. line, z the body z', x = y × z.
     const Vector3d gy = u0, gz(0.0, 0.0, 1.0);
     const Vector3d gx = gy.cross(gz);
@@ -49,20 +72,21 @@ MomentBalance balance_two_engines(const Vector3d& p, double thrust_N, const Vect
     const Vector3d f1 = engine(t[0]), f2 = engine(t[1]);
     out.thrust_body = f1 + f2;
     out.residual_moment = p1.cross(f1) + p2.cross(f2) + moment_Nm;
-    out.pitch_gimbal_rad = 0.5 * (pitch_angle(f1) + pitch_angle(f2));
-    out.yaw_gimbal_rad = std::atan2(out.thrust_body.z(), out.thrust_body.y());
+    out.gimbal = {GimbalVectors::Kind::TwoEngines, u0, f1, f2, out.thrust_body};
+    if (with_angles) set_angles(out);
     return out;
 }
 
-MomentBalance balance_pitch_plane(const Vector3d& p, double thrust_N, double pitch_moment_Nm) {
+MomentBalance balance_pitch_plane(const Vector3d& p, double thrust_N, double pitch_moment_Nm, bool with_angles) {
     MomentBalance out;
     const Vector3d u0 = through_cg_direction(p);
-    out.zero_moment_gimbal_rad = pitch_angle(u0);
     const double r = std::hypot(p.x(), p.y());
     if (r < 1e-9 || thrust_N <= 0.0) {
         out.thrust_body = thrust_N * u0;
         out.residual_moment = Vector3d(0, 0, pitch_moment_Nm);
-        out.pitch_gimbal_rad = out.zero_moment_gimbal_rad;
+        // DELPC = GIMAN: the pitch angle of u0 itself.
+        out.gimbal = {GimbalVectors::Kind::PitchPlane, u0, u0, Vector3d::Zero(), out.thrust_body};
+        if (with_angles) set_angles(out);
         return out;
     }
     // Moment of T u(θ) at (X, Y), u = (−sin θ, cos θ): T (X cos θ + Y sin θ) = T r sin(θ + φ),
@@ -76,7 +100,8 @@ MomentBalance balance_pitch_plane(const Vector3d& p, double thrust_N, double pit
     const double theta = units::pi - phi + std::asin(s);
     out.thrust_body = thrust_N * Vector3d(-std::sin(theta), std::cos(theta), 0.0);
     out.residual_moment = Vector3d(0, 0, p.x() * out.thrust_body.y() - p.y() * out.thrust_body.x() + pitch_moment_Nm);
-    out.pitch_gimbal_rad = pitch_angle(out.thrust_body);
+    out.gimbal = {GimbalVectors::Kind::PitchPlane, u0, out.thrust_body, Vector3d::Zero(), out.thrust_body};
+    if (with_angles) set_angles(out);
     return out;
 }
 

@@ -218,7 +218,7 @@ void Dynamics::thrust_vector(const Segment& seg, const StageModel& stage, const 
                              Derived& d) const {
     constexpr double kMinBalancingThrust_N = 1.0e4;
     const int mombal = vehicle_.settings().control.moment_balance;
-    d.pitch_gimbal = d.yaw_gimbal = d.zero_moment_gimbal = 0.0;
+    d.gimbal.kind = GimbalVectors::Kind::None;
     d.balanced_moment = d.aero_moment_body;
     d.residual_moment = d.aero_moment_body;
     if (mombal == 0) {
@@ -252,18 +252,15 @@ void Dynamics::thrust_vector(const Segment& seg, const StageModel& stage, const 
         balancing_force = Vec3(0.0, balancing_thrust, 0.0);
         d.residual_moment = d.balanced_moment;
     } else if (ev.coordinated_turn != 0 && seg.phase == AttitudePhase::Programmed) {
-        const MomentBalance mb = balance_pitch_plane(pair, balancing_thrust, d.balanced_moment.z());
+        const MomentBalance mb = balance_pitch_plane(pair, balancing_thrust, d.balanced_moment.z(), false);
         balancing_force = mb.thrust_body;
         d.residual_moment = d.balanced_moment + pair.cross(mb.thrust_body);
-        d.pitch_gimbal = mb.pitch_gimbal_rad;
-        d.zero_moment_gimbal = mb.zero_moment_gimbal_rad;
+        d.gimbal = mb.gimbal;
     } else {
-        const MomentBalance mb = balance_two_engines(pair, balancing_thrust, d.balanced_moment);
+        const MomentBalance mb = balance_two_engines(pair, balancing_thrust, d.balanced_moment, false);
         balancing_force = mb.thrust_body;
         d.residual_moment = mb.residual_moment;
-        d.pitch_gimbal = mb.pitch_gimbal_rad;
-        d.yaw_gimbal = mb.yaw_gimbal_rad;
-        d.zero_moment_gimbal = mb.zero_moment_gimbal_rad;
+        d.gimbal = mb.gimbal;
     }
     d.thrust_body = balancing_force + (combined ? Vec3::Zero() : srm_force);
 }

@@ -15,6 +15,7 @@
 
 #include "ragmop/guidance/linear_tangent.hpp"
 #include "ragmop/models/earth.hpp"
+#include "ragmop/models/moment_balance.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
 
 namespace ragmop::detail {
@@ -76,7 +77,7 @@ struct Derived {
     Vec3 aero_moment_body;       // about the c.g.
     Vec3 balanced_moment;        // what the thrust vectoring had to cancel (PIT/YAW/ROL M)
     Vec3 residual_moment;        // left after balancing
-    double pitch_gimbal = 0, yaw_gimbal = 0, zero_moment_gimbal = 0;  // DELPC, DELYC, GIMAN
+    GimbalVectors gimbal;        // DELPC, DELYC, GIMAN: gimbal_angles(gimbal) where printed
     double alpha = 0, beta = 0;
     double ca = 0, cn = 0, cy = 0;   // total coefficients at α, β (body axes)
     double cd = 0, cl = 0;           // wind-axis CD, CL at (M, α) (wind-axis aero only)

@@ -113,10 +113,11 @@ TrajectoryPoint make_point(const Dynamics& dyn, const Derived& d, const State& y
     p.chi_pitch_rad = d.chi_p;
     p.chi_yaw_rad = d.chi_y;
     p.chi_roll_rad = d.chi_r;
-    p.pitch_gimbal_rad = d.pitch_gimbal;
-    p.yaw_gimbal_rad = d.yaw_gimbal;
+    const GimbalAngles gimbal = gimbal_angles(d.gimbal);
+    p.pitch_gimbal_rad = gimbal.pitch_rad;
+    p.yaw_gimbal_rad = gimbal.yaw_rad;
     p.roll_gimbal_rad = 0.0;
-    p.zero_moment_gimbal_rad = d.zero_moment_gimbal;
+    p.zero_moment_gimbal_rad = gimbal.zero_moment_rad;
     // PIT M / YAW M / ROL M: the total moment left after the balance (the manual prints
     // ~1e5 N·m where balancing needs ~1e7); the balanced moment is kept beside it.
     p.pitch_moment_Nm = d.residual_moment.z();
