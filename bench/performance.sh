@@ -94,15 +94,16 @@
 # trajectory in an optimisation (run --workers 1, inside CaseProblem::evaluate), every
 # result bit-identical (cli.golden unchanged; same trajectories: sample 95, demo 63,
 # max-q 72, three-stage 116):
-#   in an optimisation  sample 43.55 M -> 43.28 M, demo 3.99 -> 3.88 M, max-q 4.03 ->
-#                       3.92 M, three-stage 7.79 -> 6.06 M; against cea5d13 (72.97, 5.84,
-#                       5.89, 11.13 M): 0.59x, 0.66x, 0.67x, 0.54x
+#   in an optimisation  sample 43.55 M -> 41.78 M, demo 3.99 -> 3.90 M, max-q 4.03 ->
+#                       3.94 M, three-stage 7.79 -> 6.08 M; against cea5d13 (72.97, 5.84,
+#                       5.89, 11.13 M): 0.57x, 0.67x, 0.67x, 0.55x
 #   where it went       three-stage: its pointer design variables' rebuilt case no longer
 #                       runs the schema (a value strictly inside its field's range keeps
 #                       the nominal's verdict; anything else is validated in full) nor
 #                       fills the defaults again, and reuses its documents (1.9 -> 0.37 M
 #                       of a trajectory); every case: spline lookups two columns per SSE2
-#                       operation, gravity and dR/dθ reuse |r|, cos θ and R(θ)
+#                       operation, gravity and dR/dθ reuse |r|, cos θ and R(θ); sample:
+#                       the moment balance's gimbal angles (4 atan2) only at printed points
 #   what is left        RK4 cases: root location (~25 %), libm (sincos, atan2, asin, exp:
 #                       ~20 %), the spline lookups and the atmosphere; three-stage: the
 #                       consistency checks of each rebuilt case (0.21 M); sample: CVODE
