@@ -218,7 +218,7 @@ void Dynamics::thrust_vector(const Segment& seg, const StageModel& stage, const 
                              Derived& d) const {
     constexpr double kMinBalancingThrust_N = 1.0e4;
     const int mombal = vehicle_.settings().control.moment_balance;
-    d.pitch_gimbal = d.yaw_gimbal = d.zero_moment_gimbal = 0.0;
+    d.gimbal.kind = GimbalVectors::Kind::None;
     d.balanced_moment = d.aero_moment_body;
     d.residual_moment = d.aero_moment_body;
     if (mombal == 0) {
@@ -252,18 +252,15 @@ void Dynamics::thrust_vector(const Segment& seg, const StageModel& stage, const 
         balancing_force = Vec3(0.0, balancing_thrust, 0.0);
         d.residual_moment = d.balanced_moment;
     } else if (ev.coordinated_turn != 0 && seg.phase == AttitudePhase::Programmed) {
-        const MomentBalance mb = balance_pitch_plane(pair, balancing_thrust, d.balanced_moment.z());
+        const MomentBalance mb = balance_pitch_plane(pair, balancing_thrust, d.balanced_moment.z(), false);
         balancing_force = mb.thrust_body;
         d.residual_moment = d.balanced_moment + pair.cross(mb.thrust_body);
-        d.pitch_gimbal = mb.pitch_gimbal_rad;
-        d.zero_moment_gimbal = mb.zero_moment_gimbal_rad;
+        d.gimbal = mb.gimbal;
     } else {
-        const MomentBalance mb = balance_two_engines(pair, balancing_thrust, d.balanced_moment);
+        const MomentBalance mb = balance_two_engines(pair, balancing_thrust, d.balanced_moment, false);
         balancing_force = mb.thrust_body;
         d.residual_moment = mb.residual_moment;
-        d.pitch_gimbal = mb.pitch_gimbal_rad;
-        d.yaw_gimbal = mb.yaw_gimbal_rad;
-        d.zero_moment_gimbal = mb.zero_moment_gimbal_rad;
+        d.gimbal = mb.gimbal;
     }
     d.thrust_body = balancing_force + (combined ? Vec3::Zero() : srm_force);
 }
@@ -317,7 +314,7 @@ bool Dynamics::evaluate(double t, const State& y, const Segment& seg, Derived& d
         if (earth.settings().oblate && d.sin_colat > 1e-12) {
             const double colat_dot =
                 -(d.v_P.dot(frame_.pole_P) / d.radius - d.cos_colat * rdot / d.radius) / d.sin_colat;
-            hdot -= earth.surface_radius_slope_m(d.cos_colat, d.sin_colat) * colat_dot;
+            hdot -= earth.surface_radius_slope_m(d.surface_radius_m, d.cos_colat, d.sin_colat) * colat_dot;
         }
         Vec3 vrel_dot = d.accel - frame_.omega_P.cross(d.v_P);
         if (d.wind_speed > 0) vrel_dot -= (d.wind_speed_slope * hdot / d.wind_speed) * d.wind;

@@ -15,6 +15,7 @@
 
 #include "ragmop/guidance/linear_tangent.hpp"
 #include "ragmop/models/earth.hpp"
+#include "ragmop/models/moment_balance.hpp"
 #include "ragmop/vehicle/vehicle.hpp"
 
 namespace ragmop::detail {
@@ -60,7 +61,7 @@ struct Derived {
     double t = 0;
     Vec3 r_P, v_P;               // position, inertial velocity: launch plumbline inertial frame P (§3.2.2.2)
     double radius = 0, cos_colat = 0, sin_colat = 0;
-    double altitude_m = 0;
+    double altitude_m = 0, surface_radius_m = 0;  // r - R(θ), R(θ)
     double pressure_Pa = 0, density_kg_m3 = 0, sound_speed_m_s = 0, density_slope_kg_m4 = 0;
     Vec3 wind;                   // P frame
     double wind_speed = 0, wind_azimuth = 0, wind_speed_slope = 0;
@@ -76,7 +77,7 @@ struct Derived {
     Vec3 aero_moment_body;       // about the c.g.
     Vec3 balanced_moment;        // what the thrust vectoring had to cancel (PIT/YAW/ROL M)
     Vec3 residual_moment;        // left after balancing
-    double pitch_gimbal = 0, yaw_gimbal = 0, zero_moment_gimbal = 0;  // DELPC, DELYC, GIMAN
+    GimbalVectors gimbal;        // DELPC, DELYC, GIMAN: gimbal_angles(gimbal) where printed
     double alpha = 0, beta = 0;
     double ca = 0, cn = 0, cy = 0;   // total coefficients at α, β (body axes)
     double cd = 0, cl = 0;           // wind-axis CD, CL at (M, α) (wind-axis aero only)
