@@ -124,6 +124,16 @@
 #                       ~20 %), the spline lookups and the atmosphere; three-stage: the
 #                       consistency checks of each rebuilt case (0.21 M); sample: CVODE
 #                       (~35 %) and the moment balance's decomposition (~24 %)
+# 2026-12-22, s32a and s32b merged (main), quiet machine (load < 1, every engineer's work
+# done), REPEATS=3:
+#   per opt trajectory  sample 38.98 M (0.53x of cea5d13), demo 2.74 M (0.47x), max-q
+#                       2.74 M (0.46x), three-stage 4.45 M (0.40x); simulate nominal
+#                       sample 42.27 M, demo 5.62 M, max-q 5.62 M, three-stage 8.60 M
+#   sample run          1 slot 0.55 s wall / 0.60 s CPU, 2 slots 0.40 s / 0.62 s (1.55)
+#   study demo-36       1 slot 1.39 s / 2.33 s CPU (1.68 cores), 2 slots 1.32 s / 2.41 s
+#                       (1.83): 1.05x; with 1 slot the outputs already fill the 2nd core
+#   trajectories        default / 1e-7: sample 95 / 106, demo 63 / 72, max-q 72 / 72,
+#                       three-stage 116 / 129
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
