@@ -15,6 +15,11 @@ constexpr double kNearFraction = 0.5;
 constexpr double kGoldenSection = 0.3819660112501051;  // (3 − √5)/2
 constexpr double kRelativeWidth = 1e-6;
 constexpr int kMaxSamples = 100;
+// A step whose parabola peaks no more than this fraction above the running maximum is
+// not searched: the search could raise the maximum by at most about that much. This is
+// the plateau of a held limit (q alpha held at its limit through much of a stage, the
+// same value to ~1e-13 at every step), where a search per step would only resolve noise.
+constexpr double kPlateauFraction = 1e-9;
 
 // The maximum of quantity i over [a, b] by Brent's method (Brent 1973, "Algorithms for
 // minimization without derivatives", ch. 5: parabolic interpolation through the best
@@ -124,6 +129,7 @@ void locate_step_maxima(const ExtremeSample* before, const ExtremeSample& start,
         if (!(vertex > -1.0 && vertex < 1.0)) continue;
         const double predicted = fm[i] - 0.125 * (f1[i] - f0[i]) * (f1[i] - f0[i]) / curvature;
         if (predicted < running[i] * (1.0 - 1e-6)) continue;
+        if (running[i] > 0.0 && predicted <= running[i] * (1.0 + kPlateauFraction)) continue;
         running[i] = interior_maximum(t0, t1, f0[i], tm, fm[i], f1[i], static_cast<int>(i), sample, running[i]);
     }
 }
