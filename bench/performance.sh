@@ -134,6 +134,10 @@
 #                       (1.83): 1.05x; with 1 slot the outputs already fill the 2nd core
 #   trajectories        default / 1e-7: sample 95 / 106, demo 63 / 72, max-q 72 / 72,
 #                       three-stage 116 / 129
+# then branch s33a: a step whose parabola peaks within 1e-9 of the running maximum is not
+# searched (the sample's q alpha plateau at its limit): sample 38.98 M -> 32.81 M per
+# optimisation trajectory (0.45x of cea5d13), the RK4 cases unchanged; every iterate
+# the same (one golden's summary extremes moved by 6e-16 relative)
 set -u
 ragmop=${1:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
 src=${2:?usage: performance.sh RAGMOP SOURCE_DIR [REPEATS]}
