@@ -211,7 +211,9 @@ TEST(Integrators, StatesInsideAStepFollowTheSolution) {
         EXPECT_NEAR(ym[kRx], std::cos(tm), 1e-8);
         EXPECT_NEAR(ym[kVx], -std::sin(tm), 1e-8);
         const State yp = integ->print_state(0.3, out);
-        if (integ == &rk4) EXPECT_EQ(out.t, 0.3);
+        if (integ == &rk4) {
+            EXPECT_EQ(out.t, 0.3);
+        }
         EXPECT_NEAR(yp[kRx], std::cos(0.3), 1e-8);
     }
 }

@@ -144,7 +144,9 @@ TEST(MultiStart, ReturnsTheBestConvergedAnswerWhateverTheSlots) {
     for (std::size_t k = 0; k < r.starts.size(); ++k) {
         EXPECT_EQ(results[1].starts[k].rank, r.starts[k].rank);
         ASSERT_EQ(results[1].starts[k].result.has_value(), r.starts[k].result.has_value());
-        if (r.starts[k].result) EXPECT_EQ(results[1].starts[k].result->parameters, r.starts[k].result->parameters);
+        if (r.starts[k].result) {
+            EXPECT_EQ(results[1].starts[k].result->parameters, r.starts[k].result->parameters);
+        }
     }
 }
 

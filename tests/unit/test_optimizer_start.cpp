@@ -149,10 +149,12 @@ TEST_P(BothMethods, ReturnedPointIsTheBestFeasibleAtTheTargets) {
     ASSERT_TRUE(r.payoff_at_targets.has_value());
     ASSERT_EQ(r.trade_factors.size(), 1u);
     EXPECT_DOUBLE_EQ(*r.payoff_at_targets, r.payoff - r.trade_factors[0] * r.constraint_errors[0]);
-    for (const auto& h : r.history)
-        if (h.worst_constraint_error <= 1.0)
+    for (const auto& h : r.history) {
+        if (h.worst_constraint_error <= 1.0) {
             EXPECT_LE(payoff_at_targets(h.payoff, h.constraint_errors, r.trade_factors), *r.payoff_at_targets + 1e-15)
                 << "iteration " << h.iteration;
+        }
+    }
     // The returned iteration is the record with the returned parameters.
     bool named = false;
     for (const auto& h : r.history) named = named || (h.iteration == r.returned_iteration && h.parameters == r.parameters);

@@ -354,10 +354,12 @@ TEST(Sqp, ReturnsTheBestFeasiblePointVisited) {
     EXPECT_NEAR(r.trade_factors[0], 1.0, 1e-3);
     ASSERT_TRUE(r.payoff_at_targets.has_value());
     EXPECT_NEAR(*r.payoff_at_targets, 0.025, 1e-4);
-    for (const auto& h : r.history)
-        if (h.worst_constraint_error <= 1.0)
+    for (const auto& h : r.history) {
+        if (h.worst_constraint_error <= 1.0) {
             EXPECT_LE(h.payoff - r.trade_factors[0] * h.constraint_errors[0], *r.payoff_at_targets + 1e-12)
                 << "iteration " << h.iteration;
+        }
+    }
     EXPECT_LT(r.payoff, 0.09);  // the slack-rich nominal is not returned
 }
 
