@@ -188,27 +188,39 @@ struct Resumed {
 
 // SIGKILLs the coordinator once `submit`'s progress says at least `min_done` of `samples`
 // are done (waiting up to `start_wait`), and fewer than all; starts another one; waits up
-// to `finish` for `submit --wait` to end with exit 0 and compares the tables it wrote at
+// to `finish` for `submit --wait` to end with exit 0 (both waits well inside the test's
+// 90 s CTest timeout, so a hang fails here with both logs instead of being killed
+// silently; a normal run takes 13-14 s in all) and compares the tables it wrote at
 // `out` with the embedded ones at `want`. Then reads the new coordinator's log: it kept
 // at least one sample, and flown plus kept is every sample.
 void kill_mid_run_and_resume(Services& s, Process& submit, int samples, int min_done, std::chrono::seconds start_wait,
                              std::chrono::seconds finish, const fs::path& out, const fs::path& want,
                              const std::string& what, Resumed& r) {
     const std::regex progress(": ([1-9][0-9]*) of " + std::to_string(samples) + " samples");
+    // The latest progress line's count (0: none yet): the log holds every line so far.
+    const auto latest_done = [&](const std::string& text) {
+        int done = 0;
+        for (std::sregex_iterator it(text.begin(), text.end(), progress), stop; it != stop; ++it)
+            done = std::stoi((*it)[1]);
+        return done;
+    };
     const auto end = std::chrono::steady_clock::now() + start_wait;
-    std::smatch m;
     std::string log;
+    int done = 0;
     while (std::chrono::steady_clock::now() < end) {
         log = submit.log();
-        if (std::regex_search(log, m, progress) && std::stoi(m[1]) >= min_done) break;
+        if ((done = latest_done(log)) >= min_done) break;
         std::this_thread::sleep_for(20ms);
     }
-    ASSERT_TRUE(std::regex_search(log, m, progress)) << log;
-    ASSERT_LT(std::stoi(m[1]), samples) << "the run ended before the restart\n" << log;
+    ASSERT_GE(done, min_done) << log;
+    ASSERT_LT(done, samples) << "the run ended before the restart\n" << log;
     s.coordinator->kill(SIGKILL);
     s.coordinator->wait();
     s.start_coordinator({}, "coordinator-2.log");
-    ASSERT_TRUE(submit.wait_for(finish)) << submit.log();
+    // On a timeout both sides' logs: which of them stopped following the other.
+    ASSERT_TRUE(submit.wait_for(finish)) << "submit --wait did not end within " << finish.count() << " s\n"
+                                         << submit.log() << "\n--- the restarted coordinator:\n"
+                                         << s.coordinator->log();
     EXPECT_EQ(submit.wait(), 0) << submit.log();
     expect_same_tables(out, want, what);
     const std::string clog = s.coordinator->log();
@@ -232,12 +244,15 @@ TEST(ServiceDispersions, RunResumesAfterACoordinatorRestart) {
     const fs::path file = demo_dispersions(s.dir, "demo-restart", kSamples, "open_loop");
     const fs::path want = embedded(file, s.dir / "embedded");
     s.start_coordinator();
-    s.start_worker(2, 60);
-    s.start_worker(2, 60);
+    // The coordinator sends the samples in a few jobs (the first progress line after 0
+    // says 3 of 40, the next 40 of 40), so the kill follows the first line with any
+    // sample done; 250 ms a job keeps the rest in flight until it lands.
+    s.start_worker(2, 250);
+    s.start_worker(2, 250);
     const fs::path out = s.dir / "submitted";
     Process submit({bin("ragmop"), "submit", file.string(), "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
     Resumed r;
-    kill_mid_run_and_resume(s, submit, kSamples, 4, 90s, 120s, out, want, "after a coordinator restart mid-run", r);
+    kill_mid_run_and_resume(s, submit, kSamples, 1, 30s, 40s, out, want, "after a coordinator restart mid-run", r);
     if (HasFatalFailure()) return;
     EXPECT_EQ(r.from_store, r.kept);  // only the samples not kept are flown again
 }
@@ -310,7 +325,7 @@ TEST(ServiceDispersions, ReoptimisedRunResumesAfterACoordinatorRestart) {
     const fs::path out = s.dir / "submitted";
     Process submit({bin("ragmop"), "submit", file.string(), "--wait", "--out", out.string()}, (s.dir / "submit.log").string());
     Resumed r;
-    kill_mid_run_and_resume(s, submit, kSamples, 1, 120s, 150s, out, want,
+    kill_mid_run_and_resume(s, submit, kSamples, 1, 30s, 45s, out, want,
                             "re-optimised, after a coordinator restart mid-run", r);
     if (HasFatalFailure()) return;
     const std::string clog = s.coordinator->log();
