@@ -110,6 +110,19 @@ TEST(StepMaxima, BrentsSearchTakesFewSamplesAPeak) {
     }
 }
 
+// One step [t0, t1] of f through locate_step_maxima; the samples its searches asked for
+// (the middle sample, which asks for every quantity, not counted).
+int search_samples(const std::function<ExtremeValues(double)>& f, double t0, double t1, ExtremeValues& running) {
+    int searched = 0;
+    const ExtremeSampler sample = [&](double t, int which, ExtremeValues& v) {
+        v = f(t);
+        if (which != kAllExtremes) ++searched;
+        return true;
+    };
+    locate_step_maxima(nullptr, ExtremeSample{t0, f(t0)}, ExtremeSample{t1, f(t1)}, sample, running);
+    return searched;
+}
+
 // A held limit: the quantity flat at its limit to ~1e-13 over many steps (q alpha while
 // the limit holds the attitude), with an interior bump of 1e-13 per step. No step is
 // searched: each costs its middle sample only, and the maximum stays within 1e-9 of the
@@ -121,20 +134,9 @@ TEST(StepMaxima, APlateauAtTheRunningMaximumIsNotSearchedAgain) {
         const double bump = 1e-13 * limit * (0.25 - (t - std::floor(t) - 0.5) * (t - std::floor(t) - 0.5));
         return {limit + bump, 0.0, 0.0};
     };
-    ExtremeValues running{};
+    ExtremeValues running{std::max(plateau(0.0)[0], plateau(1.0)[0]), 0.0, 0.0};
     std::vector<int> searched_per_step;
-    for (int k = 0; k < 20; ++k) {
-        const ExtremeSample start{double(k), plateau(double(k))}, end{k + 1.0, plateau(k + 1.0)};
-        if (k == 0) running = {std::max(start.f[0], end.f[0]), 0.0, 0.0};
-        int searched = 0;
-        const ExtremeSampler sample = [&](double t, int which, ExtremeValues& v) {
-            v = plateau(t);
-            if (which != kAllExtremes) ++searched;
-            return true;
-        };
-        locate_step_maxima(nullptr, start, end, sample, running);
-        searched_per_step.push_back(searched);
-    }
+    for (int k = 0; k < 20; ++k) searched_per_step.push_back(search_samples(plateau, k, k + 1.0, running));
     for (std::size_t k = 0; k < searched_per_step.size(); ++k) EXPECT_EQ(searched_per_step[k], 0) << "step " << k;
     EXPECT_GE(running[0], limit);
     EXPECT_NEAR(running[0], limit * (1.0 + 0.25e-13), 1e-9 * limit);
@@ -145,15 +147,7 @@ TEST(StepMaxima, APlateauAtTheRunningMaximumIsNotSearchedAgain) {
         const double u = (t - 0.3) / 0.7;
         return {limit * (1.0 + 1e-6 * (1.0 - u * u)), 0.0, 0.0};
     };
-    const ExtremeSample start{0.0, hump(0.0)}, end{1.0, hump(1.0)};
-    int searched = 0;
-    const ExtremeSampler sample = [&](double t, int which, ExtremeValues& v) {
-        v = hump(t);
-        if (which != kAllExtremes) ++searched;
-        return true;
-    };
-    locate_step_maxima(nullptr, start, end, sample, running);
-    EXPECT_GT(searched, 0);
+    EXPECT_GT(search_samples(hump, 0.0, 1.0, running), 0);
     EXPECT_NEAR(running[0], limit * (1.0 + 1e-6), 1e-12 * limit);
 }
 
